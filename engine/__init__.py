@@ -1,0 +1,1 @@
+"""villa engine: configuration, kinematics, vision, strategy and simulation. No printing, no CLI."""

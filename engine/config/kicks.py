@@ -1,0 +1,70 @@
+"""Kick profiles and kick strategies (`kicks/`), paper Section V-B and spl-facts section 6."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+
+from .base import ConfigModel
+from .quantities import Angle, Duration, Length, Number, described
+
+
+class KickProfile(ConfigModel):
+    """How one kick moves the ball: nominal distance and heading with their spreads."""
+
+    distance: Length = described("Nominal distance the ball travels", "m", gt=0)
+    distance_sd: Number = described(
+        "Standard deviation of the distance as a fraction of it", "fraction of distance",
+        default=0.225, ge=0, le=1)
+    heading: Angle = described("Kick direction relative to the robot's heading, +left", "rad",
+                               default=0.0, ge=-3.1416, le=3.1416)
+    heading_sd: Angle = described("Standard deviation of the kick direction", "rad",
+                                  default=0.1745, ge=0, le=1.5708)
+    time: Duration = described("Execution time from start to ball contact", "s", gt=0)
+    slow: bool = Field(default=False, description="True when the robot stands still for the kick "
+                                                  "(kick engine); slow kicks need clearance")
+    foot: Literal["left", "right", "either"] = Field(
+        default="either", description="Foot that kicks; 'either' lets the behaviour choose")
+
+
+class FieldMargins(ConfigModel):
+    """Where a kick may land (spl-facts section 6)."""
+
+    sideline: Length = described("Landing points closer than this to a sideline are invalid", "m",
+                                 default=0.7, ge=0)
+    own_goal: Length = described("Landing points closer than this to the own goal centre are "
+                                 "invalid", "m", default=1.5, ge=0)
+    goal_post: Length = described("A goal counts only between the posts less this margin", "m",
+                                  default=0.22, ge=0)
+
+
+class KickStrategy(ConfigModel):
+    """An ordered list of usable kicks and the rules for choosing among them."""
+
+    kicks: list[str] = Field(min_length=1, description="Kick profile names in order of preference")
+    default_kick: str = Field(description="Kick taken when no kick in the list is valid")
+    margins: FieldMargins = Field(default_factory=FieldMargins,
+                                  description="Valid landing region")
+    slow_kick_clearance: Length = described(
+        "No slow kick when an opponent is within this distance of the ball", "m", default=0.25, ge=0)
+    clearance_overrides: dict[str, Length] = Field(
+        default_factory=dict,
+        description="Per-kick clearance in metres replacing slow_kick_clearance (kick name -> m)")
+    ignore_behind: Angle = described(
+        "Opponents within this full angle behind the robot are ignored for the clearance", "rad",
+        default=1.0472, ge=0, le=6.2832)
+    landing_block_radius: Length = described(
+        "An opponent within this distance of a landing point blocks the kick", "m", default=0.65, ge=0)
+    path_block_width: Length = described(
+        "An opponent within this distance of the kick's path blocks it", "m", default=0.3, ge=0)
+    slow_kicks_always: bool = Field(
+        default=False, description="Allow slow kicks whatever the opponents (desperation)")
+
+
+class KicksFile(ConfigModel):
+    """One file under `kicks/`: named kick profiles and named kick strategies."""
+
+    profiles: dict[str, KickProfile] = Field(default_factory=dict, description="Kick profiles by name")
+    strategies: dict[str, KickStrategy] = Field(default_factory=dict,
+                                                description="Kick strategies by name")

@@ -1,0 +1,24 @@
+"""JSON Schemas generated from the pydantic models, one per config family."""
+
+from __future__ import annotations
+
+import json
+
+from .tree import FAMILIES, ROOT_FILES
+
+
+def json_schemas() -> dict[str, dict]:
+    """Family name -> JSON Schema (draft 2020-12) for its YAML files."""
+    out = {}
+    for name, model in {**ROOT_FILES, **FAMILIES}.items():
+        schema = model.model_json_schema(mode="validation")
+        schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+        schema.setdefault("title", model.__name__)
+        out[name] = schema
+    return out
+
+
+def schema_texts() -> dict[str, str]:
+    """File name -> JSON text, e.g. 'formations.schema.json'."""
+    return {f"{name}.schema.json": json.dumps(s, indent=2, sort_keys=True) + "\n"
+            for name, s in json_schemas().items()}

@@ -1,0 +1,494 @@
+"""Load and validate a config tree: YAML with line marks -> pydantic models -> cross-file checks.
+
+A tree is a folder holding `team.yaml`, `field.yaml` and the family folders `detectors/`,
+`formations/`, `set_plays/` and `kicks/` (one YAML file per named config; the name is the file's
+stem; `kicks/` files each hold named profiles and strategies).
+"""
+
+from __future__ import annotations
+
+import difflib
+import os
+import types
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterable
+
+from pydantic import BaseModel, Field, ValidationError
+
+from .base import ConfigModel
+from .detectors import FEATURES, DetectorConfig
+from .errors import ConfigError, ConfigInvalid
+from .field import FieldConfig
+from .formations import FormationConfig
+from .kicks import KickProfile, KicksFile, KickStrategy
+from .set_plays import SetPlayConfig
+from .yaml_loader import Document, YamlProblem, load_document
+
+FAMILIES: dict[str, type[ConfigModel]] = {
+    "detectors": DetectorConfig,
+    "formations": FormationConfig,
+    "set_plays": SetPlayConfig,
+    "kicks": KicksFile,
+}
+YAML_SUFFIXES = (".yaml", ".yml")
+
+
+class TeamFile(ConfigModel):
+    """`team.yaml`: which named configs the team plays with."""
+
+    name: str = Field(default="villa", description="Team name")
+    number: int = Field(default=0, ge=0, le=255, description="SPL team number")
+    formation: str = Field(default="default", description="Formation name from `formations/`")
+    detector: str = Field(default="default", description="Detector name from `detectors/`")
+
+
+ROOT_FILES: dict[str, type[ConfigModel]] = {"team": TeamFile, "field": FieldConfig}
+
+
+@dataclass(frozen=True)
+class TeamConfig:
+    """A whole validated config tree. `sources` maps 'family/name' to the file it came from."""
+
+    root: Path
+    team: TeamFile
+    field: FieldConfig
+    detectors: dict[str, DetectorConfig]
+    formations: dict[str, FormationConfig]
+    set_plays: dict[str, SetPlayConfig]
+    kick_profiles: dict[str, KickProfile]
+    kick_strategies: dict[str, KickStrategy]
+    sources: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def formation(self) -> FormationConfig:
+        return self.formations[self.team.formation]
+
+    @property
+    def detector(self) -> DetectorConfig:
+        return self.detectors[self.team.detector]
+
+
+def shipped_root() -> Path:
+    """The config tree shipped with villa (the repository root, beside `engine/`)."""
+    return Path(__file__).resolve().parents[2]
+
+
+def default_root() -> Path:
+    env = os.environ.get("VILLA_CONFIG_ROOT")
+    return Path(env) if env else shipped_root()
+
+
+# ---------------------------------------------------------------------------------------------
+# pydantic errors -> file:line:col
+
+
+def _unwrap(tp: Any) -> list[Any]:
+    """The concrete types behind Annotated / Optional / Union."""
+    origin = typing.get_origin(tp)
+    if origin is typing.Annotated:
+        return _unwrap(typing.get_args(tp)[0])
+    if origin in (typing.Union, types.UnionType):
+        out = []
+        for arg in typing.get_args(tp):
+            if arg is not type(None):
+                out.extend(_unwrap(arg))
+        return out
+    return [tp]
+
+
+def _descend(tp: Any, comp: Any) -> Any:
+    for cand in _unwrap(tp):
+        if isinstance(cand, type) and issubclass(cand, BaseModel):
+            if isinstance(comp, str) and comp in cand.model_fields:
+                return cand.model_fields[comp].annotation
+            tag = cand.model_fields.get("model")
+            if tag is not None and comp in typing.get_args(tag.annotation):
+                return cand  # a discriminated union's tag in the error location
+            continue
+        origin, args = typing.get_origin(cand), typing.get_args(cand)
+        if origin in (list, tuple) and isinstance(comp, int) and args:
+            return args[comp] if origin is tuple and args[-1] is not Ellipsis and comp < len(args) \
+                else args[0]
+        if origin is dict and isinstance(comp, str) and len(args) == 2:
+            return args[1]
+    return None
+
+
+def _allowed_keys(model: type[BaseModel], loc: tuple) -> list[str]:
+    tp: Any = model
+    for comp in loc:
+        tp = _descend(tp, comp)
+        if tp is None:
+            return []
+    for cand in _unwrap(tp):
+        if isinstance(cand, type) and issubclass(cand, BaseModel):
+            return list(cand.model_fields)
+    return []
+
+
+def did_you_mean(name: str, known: Iterable[str]) -> str:
+    known = sorted(set(known))
+    close = difflib.get_close_matches(str(name), known, n=1, cutoff=0.6)
+    hint = f"did you mean '{close[0]}'? " if close else ""
+    return f"{hint}known: {', '.join(known) if known else '(none)'}"
+
+
+def _data_path(data: Any, loc: tuple) -> tuple:
+    """Map a pydantic location to a path in the data, skipping union tags."""
+    path: list = []
+    for i, comp in enumerate(loc):
+        last = i == len(loc) - 1
+        if isinstance(data, dict) and comp in data:
+            data = data[comp]
+            path.append(comp)
+        elif isinstance(data, list) and isinstance(comp, int) and 0 <= comp < len(data):
+            data = data[comp]
+            path.append(comp)
+        elif last:
+            path.append(comp)
+        # else: a tag such as 'gaussian' or a validator name; not a key in the file
+    return tuple(path)
+
+
+def _message(err: dict, model: type[BaseModel], loc: tuple, data_loc: tuple) -> tuple[str, bool]:
+    kind = err["type"]
+    msg = err["msg"]
+    if kind == "extra_forbidden":
+        key = data_loc[-1] if data_loc else "?"
+        return f"unknown key '{key}'; {did_you_mean(str(key), _allowed_keys(model, loc[:-1]))}", True
+    if kind == "missing":
+        if isinstance(loc[-1], int):
+            return f"too few items: expected {loc[-1] + 1} or more, got {loc[-1]}", False
+        return f"missing required key '{loc[-1]}'", False
+    if kind == "too_long":
+        return f"too many items: expected at most {err.get('ctx', {}).get('max_length', '?')}", False
+    if kind == "model_type" or kind == "dict_type":
+        return "expected a mapping of keys to values here", False
+    for prefix in ("Value error, ", "Assertion failed, "):
+        if msg.startswith(prefix):
+            msg = msg[len(prefix):]
+    if kind in ("finite_number",):
+        msg = "must be a finite number (not .inf or .nan)"
+    got = err.get("input")
+    if not kind.startswith("value_error") and (isinstance(got, (str, int, float, bool))
+                                               or got is None):
+        msg = f"{msg}, got {got!r}"
+    return msg, False
+
+
+def validate_document(doc: Document, model: type[ConfigModel], context: dict | None = None
+                      ) -> tuple[ConfigModel | None, list[ConfigError]]:
+    """Validate a loaded document against a model; return the model or every error."""
+    if not isinstance(doc.data, dict):
+        return None, [doc.error((), f"expected a mapping of keys at the top of the file, got "
+                                    f"{type(doc.data).__name__}; see `villa schema`")]
+    try:
+        return model.model_validate(doc.data, context=context), []
+    except ValidationError as exc:
+        errors = []
+        for err in exc.errors(include_url=False):
+            loc = tuple(err["loc"])
+            path = _data_path(doc.data, loc)
+            message, on_key = _message(err, model, loc, path)
+            errors.append(doc.error(path, message, key=on_key))
+        return None, errors
+    except RecursionError:
+        return None, [doc.error((), "nested too deeply to be a config file")]
+
+
+# ---------------------------------------------------------------------------------------------
+# tree
+
+
+def family_of(path: Path) -> str | None:
+    """The family a file belongs to, from its folder (or its name for team/field)."""
+    if path.parent.name in FAMILIES:
+        return path.parent.name
+    if path.stem in ROOT_FILES:
+        return path.stem
+    return None
+
+
+def tree_files(root: Path) -> list[Path]:
+    files = [root / f"{name}.yaml" for name in ROOT_FILES if (root / f"{name}.yaml").exists()]
+    for fam in FAMILIES:
+        folder = root / fam
+        if folder.is_dir():
+            files += sorted(p for p in folder.iterdir() if p.suffix in YAML_SUFFIXES)
+    return files
+
+
+class _Loader:
+    """Collects documents, models and errors for one tree."""
+
+    def __init__(self, root: Path):
+        self.root = root
+        self.errors: list[ConfigError] = []
+        self.docs: dict[Path, Document] = {}
+        self.models: dict[Path, ConfigModel] = {}
+
+    def display(self, path: Path) -> str:
+        try:
+            return str(path.resolve().relative_to(Path.cwd().resolve()))
+        except ValueError:
+            return str(path)
+
+    def load(self, path: Path, family: str, context: dict | None) -> ConfigModel | None:
+        try:
+            doc = load_document(path, display=self.display(path))
+        except YamlProblem as exc:
+            self.errors.append(exc.error)
+            return None
+        self.docs[path] = doc
+        model_cls = FAMILIES.get(family) or ROOT_FILES[family]
+        model, errors = validate_document(doc, model_cls, context)
+        self.errors += doc.problems + errors
+        if model is not None and not doc.problems:
+            self.models[path] = model
+        return model
+
+
+def load_tree(root: Path | str | None = None) -> TeamConfig:
+    """Load and check the whole tree; raise ConfigInvalid listing every problem."""
+    config, errors = check_tree(root)
+    if errors:
+        raise ConfigInvalid(errors)
+    assert config is not None
+    return config
+
+
+def check_tree(root: Path | str | None = None, only: Iterable[Path] | None = None,
+               extra: dict[Path, str] | None = None) -> tuple[TeamConfig | None, list[ConfigError]]:
+    """Validate a tree. `only` limits reported errors to those files; `extra` adds files outside
+    the tree with their family. Returns the config (None when anything is wrong) and the errors."""
+    root = Path(root) if root is not None else default_root()
+    ld = _Loader(root)
+    if not root.is_dir():
+        return None, [ConfigError(str(root), 0, 0, "", "config root is not a folder; pass --root "
+                                                       "DIR or set VILLA_CONFIG_ROOT")]
+    field_path = root / "field.yaml"
+    field_cfg = ld.load(field_path, "field", None) if field_path.exists() else FieldConfig()
+    names = (field_cfg or FieldConfig()).names()
+    context = {"names": names}
+    team_path = root / "team.yaml"
+    team = ld.load(team_path, "team", context) if team_path.exists() else TeamFile()
+
+    files: dict[str, dict[str, Path]] = {fam: {} for fam in FAMILIES}
+    paths = [p for p in tree_files(root) if p.parent.name in FAMILIES]
+    paths += [p for p, fam in (extra or {}).items() if fam in FAMILIES and p not in paths]
+    fam_of = {p: (extra or {}).get(p) or p.parent.name for p in paths}
+    for p in paths:
+        files[fam_of[p]][p.stem] = p
+        ld.load(p, fam_of[p], context)
+
+    _cross_checks(ld, files, team if isinstance(team, TeamFile) else None, team_path)
+
+    errors = ld.errors
+    if only is not None:
+        wanted = {ld.display(Path(p)) for p in only}
+        errors = [e for e in errors if e.file in wanted]
+    if ld.errors:
+        return None, errors
+    m = ld.models
+    kicks_profiles, kicks_strategies, sources = {}, {}, {}
+    for stem, p in files["kicks"].items():
+        kf: KicksFile = m[p]  # type: ignore[assignment]
+        for n, prof in kf.profiles.items():
+            kicks_profiles[n] = prof
+            sources[f"kicks/{n}"] = ld.display(p)
+        for n, strat in kf.strategies.items():
+            kicks_strategies[n] = strat
+            sources[f"kick_strategies/{n}"] = ld.display(p)
+    for fam in ("detectors", "formations", "set_plays"):
+        for stem, p in files[fam].items():
+            sources[f"{fam}/{stem}"] = ld.display(p)
+    config = TeamConfig(
+        root=root, team=team, field=field_cfg,  # type: ignore[arg-type]
+        detectors={s: m[p] for s, p in files["detectors"].items()},  # type: ignore[misc]
+        formations={s: m[p] for s, p in files["formations"].items()},  # type: ignore[misc]
+        set_plays={s: m[p] for s, p in files["set_plays"].items()},  # type: ignore[misc]
+        kick_profiles=kicks_profiles, kick_strategies=kicks_strategies, sources=sources)
+    return config, errors
+
+
+def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile | None,
+                  team_path: Path) -> None:
+    m, docs = ld.models, ld.docs
+    err = ld.errors.append
+
+    def ref(doc: Document, path: tuple, kind: str, name: str, known: Iterable[str],
+            note: str = "") -> None:
+        known = list(known)
+        if name not in known:
+            err(doc.error(path, f"unknown {kind} '{name}'{note}; {did_you_mean(name, known)}"))
+
+    # kicks: one namespace over all files
+    profiles: dict[str, Path] = {}
+    strategies: dict[str, Path] = {}
+    for p in files["kicks"].values():
+        kf = m.get(p)
+        if not isinstance(kf, KicksFile):
+            continue
+        for table, names, key in ((profiles, kf.profiles, "profiles"),
+                                  (strategies, kf.strategies, "strategies")):
+            for n in names:
+                if n in table:
+                    err(docs[p].error((key, n), f"'{n}' is also defined in "
+                                                f"{ld.display(table[n])}; names must be unique",
+                                      key=True))
+                table.setdefault(n, p)
+    for p in files["kicks"].values():
+        kf = m.get(p)
+        if not isinstance(kf, KicksFile):
+            continue
+        for sn, strat in kf.strategies.items():
+            base = ("strategies", sn)
+            for i, k in enumerate(strat.kicks):
+                ref(docs[p], base + ("kicks", i), "kick", k, profiles)
+            ref(docs[p], base + ("default_kick",), "kick", strat.default_kick, profiles)
+            for k in strat.clearance_overrides:
+                ref(docs[p], base + ("clearance_overrides", k), "kick", k, profiles)
+
+    # detectors
+    for p in files["detectors"].values():
+        det = m.get(p)
+        if not isinstance(det, DetectorConfig):
+            continue
+        for obj in FEATURES:
+            od = getattr(det, obj)
+            if od is None:
+                continue
+            ref(docs[p], (obj, "color"), "colour class", od.color, det.colors)
+            seen: set[str] = set()
+            for i, feat in enumerate(od.features):
+                ref(docs[p], (obj, "features", i, "name"), f"{obj} feature", feat.name,
+                    FEATURES[obj])
+                if feat.name in seen:
+                    err(docs[p].error((obj, "features", i, "name"),
+                                      f"feature '{feat.name}' is listed twice"))
+                seen.add(feat.name)
+
+    # formations and the set plays they use
+    for p in files["formations"].values():
+        f = m.get(p)
+        if not isinstance(f, FormationConfig):
+            continue
+        d = docs[p]
+        ref(d, ("kick_strategy",), "kick strategy", f.kick_strategy, strategies)
+        _check_areas(d, f.areas, ("areas",), f.roles, err, ref)
+        for i, r in enumerate(f.kickoff_roles):
+            ref(d, ("kickoff_roles", i), "role", r, f.roles)
+        for i, rule in enumerate(f.rules):
+            base = ("rules", i, "then")
+            eff = rule.then
+            if eff.areas is not None:
+                _check_areas(d, eff.areas, base + ("areas",), f.roles, err, ref)
+            area_names = [a.name for a in (eff.areas or f.areas)]
+            for an, roles in (eff.roles or {}).items():
+                ref(d, base + ("roles", an), "area", an, area_names)
+                for j, r in enumerate(roles):
+                    ref(d, base + ("roles", an, j), "role", r, f.roles)
+            for rn in eff.offsets or {}:
+                ref(d, base + ("offsets", rn), "role", rn, f.roles)
+            if eff.kick_strategy is not None:
+                ref(d, base + ("kick_strategy",), "kick strategy", eff.kick_strategy, strategies)
+        for i, sp in enumerate(f.set_plays):
+            ref(d, ("set_plays", i), "set play", sp, files["set_plays"])
+            sp_path = files["set_plays"].get(sp)
+            play = m.get(sp_path) if sp_path else None
+            if isinstance(play, SetPlayConfig):
+                roles = list(f.roles) + ["chaser", "keeper"]
+                sd = docs[sp_path]
+                for j, part in enumerate(play.participants):
+                    note = f" in formation '{p.stem}', which uses this set play"
+                    ref(sd, ("participants", j, "role"), "role", part.role, roles, note)
+                    if part.action.pass_to is not None:
+                        ref(sd, ("participants", j, "action", "pass_to"), "role",
+                            part.action.pass_to, roles, note)
+    for p in files["set_plays"].values():
+        play = m.get(p)
+        if isinstance(play, SetPlayConfig):
+            for j, part in enumerate(play.participants):
+                if part.action.kick is not None:
+                    ref(docs[p], ("participants", j, "action", "kick"), "kick", part.action.kick,
+                        profiles)
+
+    if team is not None and team_path in docs:
+        ref(docs[team_path], ("formation",), "formation", team.formation, files["formations"])
+        ref(docs[team_path], ("detector",), "detector", team.detector, files["detectors"])
+
+
+def _check_areas(doc: Document, areas: list, base: tuple, roles: dict, err, ref) -> None:
+    names: set[str] = set()
+    for i, area in enumerate(areas):
+        if area.name in names:
+            err(doc.error(base + (i, "name"), f"area name '{area.name}' is used twice"))
+        names.add(area.name)
+        seen: set[str] = set()
+        for j, r in enumerate(area.roles):
+            ref(doc, base + (i, "roles", j), "role", r, roles)
+            if r in seen:
+                err(doc.error(base + (i, "roles", j), f"role '{r}' is listed twice in this area"))
+            seen.add(r)
+    last = areas[-1]
+    bounded = [b for b in (last.ball_x.min, last.ball_x.max, last.ball_y.min, last.ball_y.max)
+               if b is not None]
+    if bounded:
+        err(doc.error(base + (len(areas) - 1,), "the last area must match any ball position (give "
+                                                 "it no ball_x/ball_y) so every ball has an area"))
+
+
+def check_paths(paths: Iterable[Path | str], root: Path | str | None = None,
+                family: str | None = None) -> list[ConfigError]:
+    """Validate files or folders. A file inside a config tree is checked in that tree's context;
+    a loose file needs `family`. A folder is validated as a whole tree."""
+    errors: list[ConfigError] = []
+    by_root: dict[Path, tuple[list[Path], dict[Path, str]]] = {}
+    for raw in paths:
+        p = Path(raw)
+        if p.is_dir():
+            if any((p / fam).is_dir() for fam in FAMILIES) or any(
+                    (p / f"{n}.yaml").exists() for n in ROOT_FILES):
+                errors += check_tree(p)[1]
+                continue
+            if p.name in FAMILIES:
+                files = [f for f in sorted(p.iterdir()) if f.suffix in YAML_SUFFIXES]
+                if not files:
+                    errors.append(ConfigError(str(p), 0, 0, "", "folder holds no .yaml files"))
+                for f in files:
+                    only, extra = by_root.setdefault(p.parent, ([], {}))
+                    only.append(f)
+                continue
+            errors.append(ConfigError(str(p), 0, 0, "", "folder is neither a config tree nor a "
+                                                        "family folder (detectors/, formations/, "
+                                                        "set_plays/, kicks/)"))
+            continue
+        fam = family or family_of(p)
+        if not p.exists():
+            errors.append(ConfigError(str(p), 0, 0, "", "no such file; check the path"))
+            continue
+        if fam is None:
+            errors.append(ConfigError(str(p), 0, 0, "", "cannot tell which config family this file "
+                                                        "is; put it under detectors/, formations/, "
+                                                        "set_plays/ or kicks/, or pass --family"))
+            continue
+        in_tree = (p.parent.name == fam and fam in FAMILIES) or (fam in ROOT_FILES and
+                                                                 p.stem == fam)
+        tree = (p.parent.parent if fam in FAMILIES else p.parent) if in_tree else Path(
+            root) if root is not None else default_root()
+        only, extra = by_root.setdefault(tree, ([], {}))
+        only.append(p)
+        if not in_tree:
+            if fam in ROOT_FILES:
+                ld = _Loader(tree)
+                ld.load(p, fam, {"names": FieldConfig().names()})
+                errors += ld.errors
+                only.remove(p)
+            else:
+                extra[p] = fam
+    for tree, (only, extra) in by_root.items():
+        if only:
+            errors += check_tree(tree, only=only, extra=extra)[1]
+    return sorted(set(errors))

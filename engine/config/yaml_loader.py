@@ -1,0 +1,170 @@
+"""Safe YAML loading that remembers where every key and value came from.
+
+PyYAML's SafeLoader is used to compose the node graph and to construct scalars; the mappings and
+sequences are built here so that each node's position is recorded and duplicate keys are caught
+(PyYAML itself keeps the last of two equal keys silently).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .errors import ConfigError, format_path
+
+Mark = tuple[int, int]  # (line, column), 1-based
+
+
+@dataclass
+class Document:
+    """A loaded YAML file: plain data plus the position of every value and key by key path."""
+
+    file: str
+    data: Any
+    marks: dict[tuple, Mark] = field(default_factory=dict)
+    key_marks: dict[tuple, Mark] = field(default_factory=dict)
+    problems: list[ConfigError] = field(default_factory=list)  # e.g. duplicate keys
+
+    def mark(self, path: tuple, key: bool = False) -> Mark:
+        """Position of the node at `path`, or of the nearest enclosing node that has one."""
+        table = self.key_marks if key else self.marks
+        p = tuple(path)
+        while p:
+            if p in table:
+                return table[p]
+            if p in self.marks:
+                return self.marks[p]
+            p = p[:-1]
+        return self.marks.get((), (1, 1))
+
+    def error(self, path: tuple, message: str, key: bool = False) -> ConfigError:
+        line, col = self.mark(path, key)
+        return ConfigError(self.file, line, col, format_path(path), message)
+
+
+class YamlProblem(Exception):
+    """A file that cannot be read as YAML; carries a ConfigError."""
+
+    def __init__(self, error: ConfigError):
+        self.error = error
+        super().__init__(str(error))
+
+
+def _mark(node: yaml.Node) -> Mark:
+    return node.start_mark.line + 1, node.start_mark.column + 1
+
+
+class _Builder:
+    def __init__(self, file: str, loader: yaml.SafeLoader):
+        self.file = file
+        self.loader = loader
+        self.marks: dict[tuple, Mark] = {}
+        self.key_marks: dict[tuple, Mark] = {}
+        self.active: set[int] = set()
+        self.problems: list[ConfigError] = []
+
+    def fail(self, node: yaml.Node, path: tuple, message: str) -> None:
+        line, col = _mark(node)
+        raise YamlProblem(ConfigError(self.file, line, col, format_path(path), message))
+
+    def build(self, node: yaml.Node, path: tuple) -> Any:
+        self.marks.setdefault(path, _mark(node))
+        if isinstance(node, yaml.ScalarNode):
+            value = self.loader.construct_object(node, deep=True)
+            if isinstance(value, (bytes, bytearray)) or not isinstance(
+                    value, (str, int, float, bool, type(None))):
+                self.fail(node, path, f"unsupported YAML value of type {type(value).__name__}; "
+                                      "use a number, string, true/false or null")
+            return value
+        if id(node) in self.active:
+            self.fail(node, path, "recursive YAML alias; an anchor cannot contain itself")
+        self.active.add(id(node))
+        try:
+            if isinstance(node, yaml.SequenceNode):
+                return [self.build(child, path + (i,)) for i, child in enumerate(node.value)]
+            if isinstance(node, yaml.MappingNode):
+                return self.build_mapping(node, path)
+        finally:
+            self.active.discard(id(node))
+        self.fail(node, path, "unsupported YAML node")  # pragma: no cover
+
+    def build_mapping(self, node: yaml.MappingNode, path: tuple) -> dict:
+        seen: dict[Any, Mark] = {}
+        for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue
+            key = self.loader.construct_object(key_node, deep=True)
+            if not isinstance(key, (str, int, float, bool)) or key is None:
+                self.fail(key_node, path, "mapping keys must be plain strings or numbers")
+            if key in seen:
+                first, (line, col) = seen[key], _mark(key_node)
+                self.problems.append(ConfigError(
+                    self.file, line, col, format_path(path + (key,)),
+                    f"duplicate key '{key}' (first at line {first[0]}); remove one of them"))
+                continue
+            seen[key] = _mark(key_node)
+        self.loader.flatten_mapping(node)  # resolves `<<: *anchor` merge keys
+        result: dict = {}
+        for key_node, value_node in node.value:
+            key = self.loader.construct_object(key_node, deep=True)
+            if isinstance(key, float) or isinstance(key, bool):
+                key = str(key)
+            child = path + (key,)
+            self.key_marks[child] = _mark(key_node)
+            self.marks.pop(child, None)  # a merge value is replaced by the explicit one
+            result[key] = self.build(value_node, child)
+        return result
+
+
+def load_document(path: Path | str, text: str | None = None, display: str | None = None) -> Document:
+    """Read one YAML file into a Document. Raises YamlProblem with a one-line error on any failure."""
+    path = Path(path)
+    name = display or str(path)
+
+    def problem(message: str, line: int = 0, col: int = 0) -> YamlProblem:
+        return YamlProblem(ConfigError(name, line, col, "", message))
+
+    if text is None:
+        if path.is_dir():
+            raise problem("is a directory, not a YAML file; pass the file or let villa walk the tree")
+        try:
+            raw = path.read_bytes()
+        except FileNotFoundError:
+            raise problem("no such file; check the path") from None
+        except OSError as exc:
+            raise problem(f"cannot read the file ({exc.strerror}); check its permissions") from None
+        if b"\x00" in raw:
+            raise problem("is a binary file, not YAML text")
+        try:
+            text = raw.decode("utf-8-sig")
+        except UnicodeDecodeError as exc:
+            line = raw[: exc.start].count(b"\n") + 1
+            raise problem(f"is not UTF-8 text (bad byte at offset {exc.start}); save it as UTF-8",
+                          line, 1) from None
+    loader = yaml.SafeLoader(text)
+    try:
+        try:
+            root = loader.get_single_node()
+        except yaml.MarkedYAMLError as exc:
+            mark = exc.problem_mark or exc.context_mark
+            what = exc.problem or exc.context or "invalid YAML"
+            line, col = (mark.line + 1, mark.column + 1) if mark else (0, 0)
+            raise problem(f"not valid YAML: {what}", line, col) from None
+        except yaml.YAMLError as exc:
+            raise problem(f"not valid YAML: {exc}".splitlines()[0]) from None
+        if root is None:
+            raise problem("is empty; a config file needs at least one key", 1, 1)
+        builder = _Builder(name, loader)
+        try:
+            data = builder.build(root, ())
+        except yaml.YAMLError as exc:
+            line, col = _mark(root)
+            raise problem(f"not valid YAML: {str(exc).splitlines()[0]}", line, col) from None
+        except RecursionError:
+            raise problem("YAML nested too deeply to be a config file") from None
+    finally:
+        loader.dispose()
+    return Document(name, data, builder.marks, builder.key_marks, builder.problems)

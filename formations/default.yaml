@@ -1,0 +1,46 @@
+# The 2013 team's formation (spl-facts section 6), converted to metres and radians.
+description: UT Austin Villa 2013 roles, field areas and desperation rule
+kick_strategy: default
+decision_rate: 6          # role decisions per second
+assignment: dominant_axis # roles sorted by target x matched to robots sorted by x
+
+chaser:
+  distance_weight: 1.0
+  bearing_dead_zone: 30deg
+  bearing_weight: 0.1719   # 3 mm per degree = 0.1719 m per radian
+  downfield_max: 0.8
+  obstacle_penalty: 0.5
+  obstacle_memory: 250ms
+  keeper_multiplier: 1.5
+  no_bid: 6.0
+  ball_lost_after: 3s
+  not_heard_after: 5s
+  hysteresis: 0.15
+
+keeper:
+  number: 1
+  home: [-half_length + 0.3, 0]
+  goal_shadow: true
+
+roles:
+  defender:          {offset: [-1.8, 1.5],  x_clamp: {min: -3.0, max: -0.6}}
+  supporter:         {offset: [-0.35, 0.65], x_clamp: {min: -1.5, max: 3.5}}
+  midfield:          {offset: [2.0, 0.7],   x_clamp: {min: -2.0, max: 1.0}}
+  forward:           {offset: [3.0, 0.7],   x_clamp: {min: 0.0, max: 3.5}}
+  cautious_defender: {offset: [-5.0, 0.4],  x_clamp: {min: -3.5, max: -2.0}, goal_shadow: true}
+
+areas:   # first match wins
+  - {name: attack,      ball_x: {min: 2.25},  roles: [defender, supporter, cautious_defender]}
+  - {name: midfield_up, ball_x: {min: 0.5},   roles: [defender, forward, cautious_defender]}
+  - {name: midfield,    ball_x: {min: -1.0},  roles: [defender, forward, cautious_defender]}
+  - {name: defence,     ball_x: {min: -3.0},  roles: [cautious_defender, forward, defender]}
+  - {name: anywhere,                          roles: [cautious_defender, forward, supporter]}
+
+kickoff_roles: [forward, defender, supporter]
+
+rules:
+  - name: desperation
+    when: {score_diff_max: -1, seconds_remaining_max: 30s, half: 2, state: playing}
+    then: {kick_strategy: desperation}
+
+set_plays: [diagonal_pass, bury_deep]

@@ -1,0 +1,31 @@
+# Kick profiles and strategies, the 2013 team's table (spl-facts section 6), in SI units.
+# distance_sd is relative (x (1 +- 0.225) gives the landing-point test's near and far points).
+# heading_sd is not in the reference table; 10 deg is a starting value to tune on the carpet.
+profiles:
+  short_straight:   {distance: 1.5,  time: 2.0,  slow: true}
+  medium_straight:  {distance: 2.4,  time: 2.0,  slow: true}
+  long_straight:    {distance: 3.95, time: 2.0,  slow: true}
+  super:            {distance: 8.0,  time: 5.6,  slow: true}
+  walk_kick_front:  {distance: 1.5,  time: 250ms}
+  walk_kick_angled_left:  {distance: 1.0, heading: 45deg,  time: 250ms}
+  walk_kick_angled_right: {distance: 1.0, heading: -45deg, time: 250ms}
+  walk_kick_side_left:    {distance: 0.5, heading: 90deg,  time: 250ms}
+  walk_kick_side_right:   {distance: 0.5, heading: -90deg, time: 250ms}
+  dribble:          {distance: 0.25, time: 500ms}
+
+strategies:
+  default:
+    kicks: [super, long_straight, medium_straight, walk_kick_front, walk_kick_angled_left,
+            walk_kick_angled_right, short_straight, walk_kick_side_left, walk_kick_side_right]
+    default_kick: dribble
+    margins: {sideline: 0.7, own_goal: 1.5, goal_post: 0.22}
+    slow_kick_clearance: 0.25
+    clearance_overrides: {super: 0.5}
+    ignore_behind: 60deg
+    landing_block_radius: 0.65
+    path_block_width: 0.3
+  desperation:
+    # behind with under 30 s left: only the longest kick, slow kicks always allowed
+    kicks: [super]
+    default_kick: super
+    slow_kicks_always: true

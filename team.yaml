@@ -1,0 +1,5 @@
+# Which named configs the team plays with. Swap these (or use profiles) between games.
+name: villa
+number: 0
+formation: default
+detector: default

@@ -1,0 +1,1 @@
+"""villa command line: click commands that parse, call the engine and format output."""
