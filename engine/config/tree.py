@@ -135,11 +135,26 @@ def did_you_mean(name: str, known: Iterable[str]) -> str:
     return f"{hint}known: {', '.join(known) if known else '(none)'}"
 
 
-def _data_path(data: Any, loc: tuple) -> tuple:
+def _is_tag(tp: Any, comp: Any) -> bool:
+    """True when `comp` is a discriminated union's tag at type `tp` (pydantic puts it in `loc`)."""
+    for cand in _unwrap(tp):
+        if isinstance(cand, type) and issubclass(cand, BaseModel):
+            tag = cand.model_fields.get("model")
+            if tag is not None and comp in typing.get_args(tag.annotation):
+                return True
+    return False
+
+
+def _data_path(data: Any, loc: tuple, model: Any = None) -> tuple:
     """Map a pydantic location to a path in the data, skipping union tags."""
     path: list = []
+    tp = model
     for i, comp in enumerate(loc):
         last = i == len(loc) - 1
+        if tp is not None and _is_tag(tp, comp):
+            tp = _descend(tp, comp)
+            continue
+        tp = _descend(tp, comp) if tp is not None else None
         if isinstance(data, dict) and comp in data:
             data = data[comp]
             path.append(comp)
@@ -190,7 +205,9 @@ def validate_document(doc: Document, model: type[ConfigModel], context: dict | N
         errors = []
         for err in exc.errors(include_url=False):
             loc = tuple(err["loc"])
-            path = _data_path(doc.data, loc)
+            path = _data_path(doc.data, loc, model)
+            if err["type"] == "missing" and path and isinstance(path[-1], int):
+                path = path[:-1]  # a short list: point at the list itself
             message, on_key = _message(err, model, loc, path)
             errors.append(doc.error(path, message, key=on_key))
         return None, errors

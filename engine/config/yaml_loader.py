@@ -144,7 +144,10 @@ def load_document(path: Path | str, text: str | None = None, display: str | None
             line = raw[: exc.start].count(b"\n") + 1
             raise problem(f"is not UTF-8 text (bad byte at offset {exc.start}); save it as UTF-8",
                           line, 1) from None
-    loader = yaml.SafeLoader(text)
+    try:
+        loader = yaml.SafeLoader(text)
+    except yaml.YAMLError as exc:  # the reader rejects control characters up front
+        raise problem(f"not valid YAML: {str(exc).splitlines()[0]}") from None
     try:
         try:
             root = loader.get_single_node()
@@ -155,6 +158,8 @@ def load_document(path: Path | str, text: str | None = None, display: str | None
             raise problem(f"not valid YAML: {what}", line, col) from None
         except yaml.YAMLError as exc:
             raise problem(f"not valid YAML: {exc}".splitlines()[0]) from None
+        except RecursionError:
+            raise problem("YAML nested too deeply to be a config file") from None
         if root is None:
             raise problem("is empty; a config file needs at least one key", 1, 1)
         builder = _Builder(name, loader)

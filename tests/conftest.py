@@ -1,0 +1,30 @@
+import shutil
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+SHARED = REPO.parent / "shared"
+CONFIG_ITEMS = ("team.yaml", "field.yaml", "detectors", "formations", "set_plays", "kicks")
+
+
+@pytest.fixture
+def tree(tmp_path: Path) -> Path:
+    """A private copy of the shipped config tree that a test may break."""
+    root = tmp_path / "cfg"
+    root.mkdir()
+    for item in CONFIG_ITEMS:
+        src = REPO / item
+        if src.is_dir():
+            shutil.copytree(src, root / item)
+        else:
+            shutil.copy(src, root / item)
+    return root
+
+
+@pytest.fixture
+def shared_data() -> Path:
+    data = SHARED / "data"
+    if not data.is_dir():
+        pytest.skip(f"shared data folder {data} is absent")
+    return data

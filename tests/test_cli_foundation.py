@@ -1,0 +1,108 @@
+"""`villa validate`, `villa schema`, `villa summary`: exit codes, formats, no tracebacks."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from villa_cli.main import cli
+
+from conftest import REPO
+
+
+def run(*args, env=None):
+    return CliRunner().invoke(cli, list(args), env=env, catch_exceptions=False)
+
+
+def test_validate_shipped_config_exits_zero():
+    r = run("validate")
+    assert r.exit_code == 0, r.output
+    assert "valid" in r.output
+
+
+def test_validate_broken_tree_lists_every_problem_and_exits_one(tree):
+    f = tree / "formations" / "default.yaml"
+    f.write_text(f.read_text().replace("kick_strategy: default", "kick_strategy: defualt")
+                 .replace("hysteresis: 0.15", "hysteresis: -0.15"))
+    r = run("--root", str(tree), "validate")
+    assert r.exit_code == 1
+    lines = [ln for ln in r.stdout.splitlines() if ln]
+    assert len(lines) == 1 and "chaser.hysteresis" in lines[0]  # schema errors first
+    f.write_text(f.read_text().replace("hysteresis: -0.15", "hysteresis: 0.15"))
+    r = run("--root", str(tree), "validate")
+    assert r.exit_code == 1
+    assert "default.yaml:3:16: kick_strategy: unknown kick strategy 'defualt'" in r.stdout
+
+
+def test_validate_json_format(tree):
+    (tree / "kicks" / "x.yaml").write_text("profiles: {chip: {distance: 1}}\n")
+    r = run("validate", "--format", "json", str(tree / "kicks" / "x.yaml"))
+    assert r.exit_code == 1
+    out = json.loads(r.stdout)
+    assert out["valid"] is False
+    assert out["errors"][0]["line"] == 1 and out["errors"][0]["path"] == "profiles.chip.time"
+
+
+def test_env_var_points_at_another_tree(tree):
+    (tree / "team.yaml").write_text("name: testers\nformation: default\ndetector: default\n")
+    r = run("summary", env={"VILLA_CONFIG_ROOT": str(tree)})
+    assert r.exit_code == 0, r.output
+    assert "team testers" in r.stdout
+
+
+def test_usage_error_exits_two():
+    r = CliRunner().invoke(cli, ["validate", "--format", "xml"])
+    assert r.exit_code == 2
+
+
+@pytest.mark.parametrize("content", [b"\x00\x01\x02", b"\xff\xfe\xfd", b"", b"{{{", b"[1, 2]",
+                                     b"a: !!python/name:os.system\n", b"a: *undefined\n"])
+def test_no_traceback_for_any_file(tmp_path, content):
+    f = tmp_path / "formations" / "x.yaml"
+    f.parent.mkdir()
+    f.write_bytes(content)
+    proc = subprocess.run([sys.executable, "-m", "villa_cli", "validate", str(f)],
+                          capture_output=True, text=True, cwd=REPO)
+    assert proc.returncode == 1, proc.stderr
+    assert "Traceback" not in proc.stdout + proc.stderr
+    assert str(f) in proc.stdout or "x.yaml" in proc.stdout
+
+
+def test_schema_writes_one_file_per_family(tmp_path):
+    r = run("schema", "--out", str(tmp_path / "schema"))
+    assert r.exit_code == 0, r.output
+    names = sorted(p.name for p in (tmp_path / "schema").iterdir())
+    assert names == sorted(f"{n}.schema.json" for n in
+                           ("team", "field", "detectors", "formations", "set_plays", "kicks"))
+    formations = json.loads((tmp_path / "schema" / "formations.schema.json").read_text())
+    assert formations["additionalProperties"] is False
+    assert "roles" in formations["required"]
+
+
+def test_every_schema_property_has_a_description():
+    from engine.config.schema import json_schemas
+
+    def walk(node, where):
+        if isinstance(node, dict):
+            for name, prop in node.get("properties", {}).items():
+                assert "description" in prop, f"{where}.{name} has no description"
+            for k, v in node.items():
+                walk(v, f"{where}.{k}")
+        elif isinstance(node, list):
+            for i, v in enumerate(node):
+                walk(v, f"{where}[{i}]")
+
+    for family, s in json_schemas().items():
+        walk(s, family)
+
+
+def test_length_fields_name_their_unit_in_the_schema():
+    from engine.config.schema import json_schemas
+    role = json_schemas()["formations"]["$defs"]["Role"]["properties"]
+    assert "metres" in role["offset"]["description"]
+    chaser = json_schemas()["formations"]["$defs"]["ChaserBid"]["properties"]
+    assert "seconds" in chaser["ball_lost_after"]["description"]
+    assert "radians" in chaser["bearing_dead_zone"]["description"]

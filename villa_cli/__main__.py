@@ -1,0 +1,3 @@
+from villa_cli.main import cli
+
+cli(prog_name="villa")
