@@ -23,6 +23,7 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_config.py
+	$(PY) benchmarks/bench_kinematics.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info
