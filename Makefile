@@ -24,6 +24,7 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(PY) benchmarks/bench_config.py
 	$(PY) benchmarks/bench_kinematics.py
+	$(PY) benchmarks/bench_strategy.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -7,7 +7,7 @@ assignment: dominant_axis # roles sorted by target x matched to robots sorted by
 chaser:
   distance_weight: 1.0
   bearing_dead_zone: 30deg
-  bearing_weight: 0.1719   # 3 mm per degree = 0.1719 m per radian
+  bearing_weight: 0.54 / pi  # 3 mm per degree, in metres per radian
   downfield_max: 0.8
   obstacle_penalty: 0.5
   obstacle_memory: 250ms

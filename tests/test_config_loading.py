@@ -172,7 +172,7 @@ BROKEN = [
     ("set_plays/s.yaml", """
         trigger: own_kickoff
         participants: [{role: chaser, action: {kick: dribble}}]
-        """, 2, None, "participants[0].action", "exactly one of 'heading', 'target' or 'pass_to'"),
+        """, 2, None, "participants[0].action", "needs 'heading', 'target' or 'pass_to'"),
     ("set_plays/s.yaml", """
         trigger: kickof
         participants: [{role: chaser, action: {kick: dribble, heading: 0}}]

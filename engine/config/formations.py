@@ -5,6 +5,7 @@ Paper Section V-A; the shipped values are the 2013 team's (spl-facts section 6).
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 from pydantic import Field, model_validator
@@ -83,7 +84,7 @@ class ChaserBid(ConfigModel):
     bearing_dead_zone: Angle = described("Bearing to the ball that costs nothing", "rad",
                                          default=0.5236, ge=0)
     bearing_weight: Number = described("Cost per radian of bearing beyond the dead zone", "m/rad",
-                                       default=0.1719, ge=0)
+                                       default=0.54 / math.pi, ge=0)
     downfield_max: Length = described("Cost of being downfield of the ball: own x - ball x, "
                                       "clamped to [0, this]", "m", default=0.8, ge=0)
     obstacle_penalty: Length = described("Cost when an obstacle was seen recently", "m",

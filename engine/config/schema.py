@@ -1,4 +1,4 @@
-"""JSON Schemas generated from the pydantic models, one per config family."""
+"""JSON Schemas generated from the pydantic models: one per config family, and world files."""
 
 from __future__ import annotations
 
@@ -9,12 +9,14 @@ from .tree import FAMILIES, ROOT_FILES
 
 def json_schemas() -> dict[str, dict]:
     """Family name -> JSON Schema (draft 2020-12) for its YAML files."""
+    from ..strategy.world import WORLD_ADAPTER  # world snapshots for `villa decide`
+
     out = {}
     for name, model in {**ROOT_FILES, **FAMILIES}.items():
-        schema = model.model_json_schema(mode="validation")
+        out[name] = model.model_json_schema(mode="validation")
+    out["world"] = WORLD_ADAPTER.json_schema(mode="validation")
+    for name, schema in out.items():
         schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
-        schema.setdefault("title", model.__name__)
-        out[name] = schema
     return out
 
 

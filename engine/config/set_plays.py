@@ -36,7 +36,8 @@ class Region(ConfigModel):
 
 
 class Precondition(ConfigModel):
-    """At least `min_count` (at most `max_count`) robots of a side inside a region."""
+    """At least `min_count` (at most `max_count`) robots of a side inside a region. Teammates
+    are counted without the kicker."""
 
     who: Literal["teammate", "opponent"] = Field(description="Which robots are counted")
     region: Region = Field(description="Where they are counted")
@@ -45,24 +46,30 @@ class Precondition(ConfigModel):
 
 
 class Action(ConfigModel):
-    """What one participant does. Exactly one of kick, pass_to or move_to."""
+    """What one participant does: a kick (aimed by heading, target or pass_to) or a walk."""
 
     kick: str | None = Field(default=None, description="Kick profile name to take")
-    heading: Angle | None = described("Kick heading in the field frame", "rad", default=None)
+    heading: Angle | None = described(
+        "Ball direction in the field frame; with pass_to, mirrored to the receiver's side", "rad",
+        default=None)
     target: tuple[Length, Length] | None = described("Kick towards this point", "m", default=None)
-    pass_to: str | None = Field(default=None, description="Role that receives a pass")
+    pass_to: str | None = Field(default=None, description="Role that receives the pass and walks "
+                                                          "to where it will land; alone, the kick "
+                                                          "aims at the receiver")
     move_to: tuple[Length, Length] | None = described("Walk to this point", "m", default=None)
 
     @model_validator(mode="after")
     def _one(self) -> "Action":
         if self.kick is None and self.move_to is None:
-            raise ValueError("an action needs 'kick' (optionally with heading, target or pass_to) "
-                             "or 'move_to'")
+            raise ValueError("an action needs 'kick' (with heading, target or pass_to) or 'move_to'")
         if self.kick is not None and self.move_to is not None:
             raise ValueError("an action has either 'kick' or 'move_to', not both")
-        aims = [x for x in (self.heading, self.target, self.pass_to) if x is not None]
-        if self.kick is not None and len(aims) != 1:
-            raise ValueError("a kick needs exactly one of 'heading', 'target' or 'pass_to'")
+        if self.kick is None and (self.heading, self.target, self.pass_to) != (None, None, None):
+            raise ValueError("'heading', 'target' and 'pass_to' go with 'kick'")
+        if self.kick is not None and (self.heading, self.target, self.pass_to) == (None, None, None):
+            raise ValueError("a kick needs 'heading', 'target' or 'pass_to' to aim it")
+        if self.heading is not None and self.target is not None:
+            raise ValueError("give 'heading' or 'target', not both")
         return self
 
 

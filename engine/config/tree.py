@@ -7,7 +7,9 @@ stem; `kicks/` files each hold named profiles and strategies).
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
+import functools
 import os
 import types
 import typing
@@ -15,7 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable
 
-from pydantic import BaseModel, Field, ValidationError
+from pydantic import BaseModel, Field, TypeAdapter, ValidationError
 
 from .base import ConfigModel
 from .detectors import FEATURES, DetectorConfig
@@ -98,8 +100,23 @@ def _unwrap(tp: Any) -> list[Any]:
     return [tp]
 
 
+def _fields(cls: Any) -> dict[str, Any] | None:
+    """Field name -> annotation of a pydantic model or a stdlib dataclass; None otherwise."""
+    if isinstance(cls, type) and issubclass(cls, BaseModel):
+        return {n: f.annotation for n, f in cls.model_fields.items()}
+    if isinstance(cls, type) and dataclasses.is_dataclass(cls):
+        hints = typing.get_type_hints(cls, include_extras=True)
+        return {f.name: hints[f.name] for f in dataclasses.fields(cls)}
+    return None
+
+
 def _descend(tp: Any, comp: Any) -> Any:
     for cand in _unwrap(tp):
+        fields = _fields(cand)
+        if fields is not None and not (isinstance(cand, type) and issubclass(cand, BaseModel)):
+            if isinstance(comp, str) and comp in fields:
+                return fields[comp]
+            continue
         if isinstance(cand, type) and issubclass(cand, BaseModel):
             if isinstance(comp, str) and comp in cand.model_fields:
                 return cand.model_fields[comp].annotation
@@ -123,8 +140,9 @@ def _allowed_keys(model: type[BaseModel], loc: tuple) -> list[str]:
         if tp is None:
             return []
     for cand in _unwrap(tp):
-        if isinstance(cand, type) and issubclass(cand, BaseModel):
-            return list(cand.model_fields)
+        fields = _fields(cand)
+        if fields is not None:
+            return list(fields)
     return []
 
 
@@ -143,6 +161,11 @@ def _is_tag(tp: Any, comp: Any) -> bool:
             if tag is not None and comp in typing.get_args(tag.annotation):
                 return True
     return False
+
+
+@functools.lru_cache(maxsize=None)
+def _adapter(cls: Any) -> TypeAdapter:
+    return TypeAdapter(cls)
 
 
 def _data_path(data: Any, loc: tuple, model: Any = None) -> tuple:
@@ -170,7 +193,7 @@ def _data_path(data: Any, loc: tuple, model: Any = None) -> tuple:
 def _message(err: dict, model: type[BaseModel], loc: tuple, data_loc: tuple) -> tuple[str, bool]:
     kind = err["type"]
     msg = err["msg"]
-    if kind == "extra_forbidden":
+    if kind in ("extra_forbidden", "unexpected_keyword_argument"):
         key = data_loc[-1] if data_loc else "?"
         return f"unknown key '{key}'; {did_you_mean(str(key), _allowed_keys(model, loc[:-1]))}", True
     if kind == "missing":
@@ -179,7 +202,7 @@ def _message(err: dict, model: type[BaseModel], loc: tuple, data_loc: tuple) -> 
         return f"missing required key '{loc[-1]}'", False
     if kind == "too_long":
         return f"too many items: expected at most {err.get('ctx', {}).get('max_length', '?')}", False
-    if kind == "model_type" or kind == "dict_type":
+    if kind in ("model_type", "dict_type", "dataclass_type", "dataclass_args_type"):
         return "expected a mapping of keys to values here", False
     for prefix in ("Value error, ", "Assertion failed, "):
         if msg.startswith(prefix):
@@ -193,14 +216,17 @@ def _message(err: dict, model: type[BaseModel], loc: tuple, data_loc: tuple) -> 
     return msg, False
 
 
-def validate_document(doc: Document, model: type[ConfigModel], context: dict | None = None
-                      ) -> tuple[ConfigModel | None, list[ConfigError]]:
-    """Validate a loaded document against a model; return the model or every error."""
+def validate_document(doc: Document, model: Any, context: dict | None = None
+                      ) -> tuple[Any, list[ConfigError]]:
+    """Validate a loaded document against a pydantic model or a stdlib dataclass; return the
+    validated object or every error."""
     if not isinstance(doc.data, dict):
         return None, [doc.error((), f"expected a mapping of keys at the top of the file, got "
                                     f"{type(doc.data).__name__}; see `villa schema`")]
     try:
-        return model.model_validate(doc.data, context=context), []
+        if isinstance(model, type) and issubclass(model, BaseModel):
+            return model.model_validate(doc.data, context=context), []
+        return _adapter(model).validate_python(doc.data, context=context), []
     except ValidationError as exc:
         errors = []
         for err in exc.errors(include_url=False):

@@ -1,0 +1,1 @@
+"""Top-down pictures of the field: formation sheets and simulator frames (Pillow)."""

@@ -1,0 +1,52 @@
+"""Chaser bids (paper Section V-A; weights from spl-facts section 6). A bid is a cost in metres:
+lower wins. Robots that may not chase bid `no_bid`."""
+
+from __future__ import annotations
+
+import math
+
+from ..config.formations import ChaserBid, Keeper
+from .world import RobotState, WorldSnapshot
+
+
+def may_chase(robot: RobotState, bid: ChaserBid, keeper: Keeper) -> bool:
+    if robot.fallen or robot.penalised or robot.last_heard > bid.not_heard_after:
+        return False
+    if robot.number == keeper.number and not keeper.may_chase:
+        return False
+    return robot.ball is not None and robot.ball_age <= bid.ball_lost_after
+
+
+def chaser_bid(robot: RobotState, bid: ChaserBid, keeper: Keeper) -> float:
+    """The robot's bid for the ball (m)."""
+    if not may_chase(robot, bid, keeper):
+        return bid.no_bid
+    x, y, theta = robot.pose
+    bx, by = robot.ball  # type: ignore[misc]
+    dx, dy = bx - x, by - y
+    to_ball = math.atan2(dy, dx) - theta
+    bearing = abs(math.atan2(math.sin(to_ball), math.cos(to_ball)))
+    cost = (bid.distance_weight * math.hypot(dx, dy)
+            + bid.bearing_weight * max(0.0, bearing - bid.bearing_dead_zone)
+            + min(max(x - bx, 0.0), bid.downfield_max))
+    if robot.obstacle_age is not None and robot.obstacle_age <= bid.obstacle_memory:
+        cost += bid.obstacle_penalty
+    if robot.number == keeper.number:
+        cost *= bid.keeper_multiplier
+    return min(cost, bid.no_bid)
+
+
+def elect_chaser(world: WorldSnapshot, bid: ChaserBid, keeper: Keeper,
+                 previous_chaser: int | None) -> tuple[int | None, dict[int, float], str | None]:
+    """The chaser (or None), every bid, and a note when hysteresis kept the previous chaser."""
+    bids = {r.number: chaser_bid(r, bid, keeper) for r in world.robots}
+    live = {n: b for n, b in bids.items() if b < bid.no_bid}
+    if not live:
+        return None, bids, None
+    best = min(live, key=lambda n: (live[n], n))
+    if previous_chaser in live and previous_chaser != best:
+        if live[best] > live[previous_chaser] - bid.hysteresis:
+            return previous_chaser, bids, (
+                f"chaser {previous_chaser} kept: {best} bids {live[best]:.2f} m, not "
+                f"{bid.hysteresis:.2f} m better than {live[previous_chaser]:.2f} m")
+    return best, bids, None

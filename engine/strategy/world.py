@@ -1,0 +1,143 @@
+"""What the team believes about the world (input) and what it decides (output). Field frame:
+origin at the centre, +x towards the opponent goal, +y left; metres, radians, seconds.
+
+These are frozen stdlib dataclasses, cheap enough to build ten times a second per team in the
+simulator; world files are validated by pydantic through the same classes (`WORLD_ADAPTER`), so
+the annotations below are the one description of their shape, units and limits.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Annotated, Literal
+
+from pydantic import ConfigDict, Field, TypeAdapter
+
+from ..config.formations import GameState
+from ..config.quantities import Angle, Duration, Length, described
+from ..config.set_plays import Trigger
+
+Point = tuple[Length, Length]
+Pose = tuple[Length, Length, Angle]
+_STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+
+@dataclass(frozen=True, slots=True)
+class RobotState:
+    """One of our robots as the team knows it."""
+
+    __pydantic_config__ = _STRICT
+    number: Annotated[int, Field(ge=1, le=20, description="Player number")]
+    pose: Annotated[Pose, described("Position and heading (x, y, theta), field frame", "m, m, rad")]
+    fallen: Annotated[bool, Field(description="The robot is on the ground")] = False
+    penalised: Annotated[bool, Field(description="The robot is penalised (off the field)")] = False
+    ball: Annotated[Point | None, described("This robot's own ball estimate, field frame; null if "
+                                            "it has none", "m")] = None
+    ball_age: Annotated[Duration, described("Time since this robot last saw the ball", "s",
+                                            ge=0)] = 0.0
+    last_heard: Annotated[Duration, described("Time since the team last heard from this robot",
+                                              "s", ge=0)] = 0.0
+    obstacle_age: Annotated[Duration | None, described(
+        "Time since this robot last saw an obstacle; null if never", "s")] = None
+
+
+@dataclass(frozen=True, slots=True)
+class GameInfo:
+    """The game as the GameController reports it."""
+
+    __pydantic_config__ = _STRICT
+    state: Annotated[GameState, Field(description="Game state")] = "playing"
+    half: Annotated[Literal[1, 2], Field(description="Half")] = 1
+    seconds_remaining: Annotated[Duration, described("Time left in the half", "s", ge=0)] = 600.0
+    score: Annotated[tuple[int, int], Field(description="Goals (own, opponent)")] = (0, 0)
+    kickoff: Annotated[Literal["own", "opponent", "drop_ball"] | None, Field(
+        description="Who kicks off (for the ready/set states)")] = None
+    set_play: Annotated[Trigger | None, Field(
+        description="A set play in progress, e.g. own_kickoff until the ball is played")] = None
+
+
+@dataclass(frozen=True, slots=True)
+class WorldSnapshot:
+    """Everything one team decision is made from."""
+
+    __pydantic_config__ = _STRICT
+    robots: Annotated[list[RobotState], Field(description="Own robots")] = field(
+        default_factory=list)
+    opponents: Annotated[list[Point], described("Opponent positions (x, y), field frame", "m")] = \
+        field(default_factory=list)
+    ball: Annotated[Point | None, described("The team's ball estimate; null if nobody knows",
+                                            "m")] = None
+    ball_velocity: Annotated[tuple[float, float], described("Ball velocity (vx, vy)", "m/s")] = \
+        (0.0, 0.0)
+    game: Annotated[GameInfo, Field(description="Game state")] = field(default_factory=GameInfo)
+    announced_set_play: Annotated[str | None, Field(
+        description="Set play the chaser announced; teammates follow it")] = None
+
+
+WORLD_ADAPTER = TypeAdapter(WorldSnapshot)
+
+
+@dataclass(frozen=True, slots=True)
+class KickPlan:
+    """The chaser's kick: which kick and where the ball goes (field frame, m and rad).
+    fallback: 'none' first valid unblocked kick, 'blocked' first valid blocked kick, 'default'
+    the strategy's default kick."""
+
+    kick: str
+    heading: float
+    robot_heading: float
+    landing: tuple[float, float]
+    blocked: bool
+    goal: bool
+    fallback: Literal["none", "blocked", "default"]
+
+
+@dataclass(frozen=True, slots=True)
+class PassIntention:
+    """A pass about to happen: the receiver walks to the expected destination (m)."""
+
+    passer: int
+    receiver: int
+    target: tuple[float, float]
+
+
+@dataclass(frozen=True, slots=True)
+class RobotDecision:
+    """What one robot does: its role and target (x, y, theta) in the field frame (m, rad)."""
+
+    number: int
+    role: str
+    target: tuple[float, float, float]
+    kick: KickPlan | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Decision:
+    """A whole team decision and the reasons behind it. Bids are in metres, lower wins."""
+
+    robots: list[RobotDecision]
+    chaser: int | None
+    bids: dict[int, float]
+    area: str
+    rules: list[str]
+    kick_strategy: str
+    set_play: str | None
+    set_play_scores: dict[str, float]
+    pass_intention: PassIntention | None
+    notes: list[str]
+
+    def robot(self, number: int) -> RobotDecision:
+        for r in self.robots:
+            if r.number == number:
+                return r
+        raise KeyError(f"no robot {number} in the decision")
+
+    def role_of(self, number: int) -> str:
+        return self.robot(number).role
+
+    def as_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+DECISION_ADAPTER = TypeAdapter(Decision)

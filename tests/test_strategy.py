@@ -1,0 +1,318 @@
+"""Strategy: bids, roles by team size and ball area, rules, kicks, set plays, passes."""
+
+import dataclasses
+import json
+import math
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from engine.config import load_tree
+from engine.strategy import GameInfo, RobotState, Strategy, WorldSnapshot, decide
+from engine.strategy.kicking import KickTable, choose_kick
+from engine.strategy.roles import assign
+from villa_cli.main import cli
+
+from conftest import REPO
+
+CONFIG = load_tree(REPO)
+# spl-facts section 6, field areas by ball x, roles in order of importance
+AREAS_2013 = [(2.25, ["defender", "supporter", "cautious_defender"]),
+              (0.5, ["defender", "forward", "cautious_defender"]),
+              (-1.0, ["defender", "forward", "cautious_defender"]),
+              (-3.0, ["cautious_defender", "forward", "defender"]),
+              (-99, ["cautious_defender", "forward", "supporter"])]
+
+
+def expected_roles(ball_x):
+    return next(roles for above, roles in AREAS_2013 if ball_x > above)
+
+
+def robot(n, x, y, theta=0.0, ball=None, **kw):
+    return RobotState(number=n, pose=(x, y, theta), ball=ball, **kw)
+
+
+def world(robots, ball, opponents=(), **game):
+    return WorldSnapshot(robots=list(robots), ball=ball, opponents=list(opponents),
+                         game=GameInfo(**game))
+
+
+def team(n, ball, spread=True):
+    """Players 1..n; the keeper (1) in goal; everyone sees the ball."""
+    poses = [(-4.2, 0.0), (-2.5, 1.2), (-1.5, -1.0), (0.5, 1.5), (2.0, -1.5)]
+    return [robot(i + 1, *poses[i], ball=ball) for i in range(n)]
+
+
+@pytest.mark.parametrize("ball_x", [3.0, 1.0, -0.5, -2.0, -3.5])
+@pytest.mark.parametrize("players", [1, 2, 3, 4, 5])
+def test_most_important_roles_are_filled_for_every_team_size(players, ball_x):
+    ball = (ball_x, 0.4)
+    d = decide(CONFIG, world(team(players, ball), ball))
+    roles = [r.role for r in d.robots]
+    assert len(roles) == players and roles.count("chaser") == (1 if d.chaser else 0)
+    support = [r for r in roles if r not in ("chaser", "keeper")]
+    # the area's roles in order of importance; a fourth field player (when the keeper chases)
+    # takes one of the formation's other roles
+    listed = expected_roles(ball_x)
+    spare = [r for r in CONFIG.formation.roles if r not in listed]
+    assert sorted(support) == sorted((listed + spare)[:len(support)])
+    if players >= 2:
+        assert d.chaser is not None
+        assert "keeper" in roles or d.chaser == 1
+
+
+def test_removed_robot_critical_role_refilled_next_decision():
+    ball = (1.0, 0.4)
+    robots = team(5, ball)
+    d1 = decide(CONFIG, world(robots, ball))
+    defender = next(r.number for r in d1.robots if r.role == "defender")
+    robots = [dataclasses.replace(r, penalised=True) if r.number == defender else r
+              for r in robots]
+    d2 = decide(CONFIG, world(robots, ball), d1)
+    roles = {r.number: r.role for r in d2.robots}
+    assert roles[defender] == "unavailable"
+    assert "defender" in roles.values()                      # the most important role stays
+    assert "cautious_defender" not in roles.values()          # the least important one goes
+
+
+def test_best_bid_chases_and_bids_follow_the_2013_formula():
+    ball = (0.0, 0.0)
+    robots = [robot(2, -1.0, 0.0, 0.0, ball),                 # 1 m, facing the ball
+              robot(3, 0.0, -0.9, 0.0, ball),                 # 0.9 m, ball 90 deg to the left
+              robot(4, 0.7, 0.0, math.pi, ball)]              # 0.7 m but downfield of the ball
+    d = decide(CONFIG, world(robots, ball))
+    w = 3e-3 * 180 / math.pi                                  # 3 mm per degree
+    assert d.bids[2] == pytest.approx(1.0)
+    assert d.bids[3] == pytest.approx(0.9 + w * math.radians(90 - 30))   # 1.08: nearer, slower
+    assert d.bids[4] == pytest.approx(0.7 + 0.7)
+    assert d.chaser == 2
+
+
+def test_robots_that_may_not_chase_bid_6000mm():
+    ball = (0.0, 0.0)
+    robots = [robot(2, -0.5, 0, ball=ball, fallen=True), robot(3, -0.6, 0, ball=ball, ball_age=3.5),
+              robot(4, -0.7, 0, ball=ball, last_heard=6.0), robot(5, -2.0, 0, ball=ball)]
+    d = decide(CONFIG, world(robots, ball))
+    assert [d.bids[n] for n in (2, 3, 4)] == [6.0, 6.0, 6.0]
+    assert d.chaser == 5
+    assert d.role_of(4) == "unavailable"
+
+
+def test_obstacle_and_keeper_multiplier():
+    ball = (-3.0, 0.0)
+    d = decide(CONFIG, world([robot(1, -4.0, 0, ball=ball), robot(2, -2.0, 0, math.pi, ball=ball,
+                                                                  obstacle_age=0.1)], ball))
+    assert d.bids[1] == pytest.approx(1.0 * 1.5)
+    assert d.bids[2] == pytest.approx(1.0 + 0.8 + 0.5)        # downfield clamp 0.8, obstacle 0.5
+
+
+def test_hysteresis_keeps_the_chaser_unless_beaten_by_the_margin():
+    ball = (0.0, 0.0)
+    a = [robot(2, -1.0, 0, ball=ball), robot(3, -1.1, 0.05, ball=ball)]
+    d1 = decide(CONFIG, world(a, ball))
+    assert d1.chaser == 2
+    b = [robot(2, -1.0, 0, ball=ball), robot(3, -0.9, 0, ball=ball)]   # 3 better by 0.1 < 0.15
+    assert decide(CONFIG, world(b, ball), d1).chaser == 2
+    c = [robot(2, -1.0, 0, ball=ball), robot(3, -0.8, 0, ball=ball)]   # better by 0.2
+    assert decide(CONFIG, world(c, ball), d1).chaser == 3
+
+
+def test_desperation_rule_switches_the_kick_strategy():
+    ball = (-0.5, 0.4)
+    robots = team(3, ball)
+    behind = decide(CONFIG, world(robots, ball, half=2, seconds_remaining=20, score=(0, 1)))
+    assert behind.rules == ["desperation"] and behind.kick_strategy == "desperation"
+    chaser = behind.robot(behind.chaser)
+    assert chaser.kick.kick == "super"
+    level = decide(CONFIG, world(robots, ball, half=2, seconds_remaining=20, score=(1, 1)))
+    early = decide(CONFIG, world(robots, ball, half=2, seconds_remaining=40, score=(0, 1)))
+    assert level.rules == [] == early.rules and level.kick_strategy == "default"
+
+
+def kick_for(ball, opponents, strategy="default", kicker=None):
+    table = KickTable.build(CONFIG.kick_strategies[strategy], CONFIG.kick_profiles)
+    kicker = kicker or (ball[0] - 0.15, ball[1], 0.0)   # behind the ball, facing the goal
+    return choose_kick(table, CONFIG.field, ball, np.array(opponents, float).reshape(-1, 2),
+                       kicker)
+
+
+def test_slow_kick_refused_with_an_opponent_in_front_allowed_behind():
+    ball = (1.0, 0.0)
+    clear, _ = kick_for(ball, [])
+    # medium_straight (2.4 m x 1.225 + 1.0 = 3.94 < 4.5) is the first kick that stays in
+    # the field or scores from here; super and long overshoot or miss the posts
+    assert clear.kick == "medium_straight" and CONFIG.kick_profiles[clear.kick].slow
+    # the kicker stands 0.15 m behind the ball facing the goal
+    front, notes = kick_for(ball, [(1.2, 0.0)])                 # 0.2 m in front of the ball
+    assert not CONFIG.kick_profiles[front.kick].slow
+    assert any("medium_straight: slow kick refused" in n for n in notes)
+    behind, _ = kick_for(ball, [(0.8, 0.02)])                   # 0.2 m from the ball, behind
+    assert behind.kick == "medium_straight" and behind.heading == pytest.approx(0.0)
+    beside, _ = kick_for(ball, [(0.9, 0.2)])                    # 0.22 m away, beside the robot
+    assert not CONFIG.kick_profiles[beside.kick].slow
+
+
+def test_goal_counts_only_between_the_posts():
+    plan, _ = kick_for((2.5, 0.0), [])
+    assert plan.goal and plan.kick == "super"                  # straight at the goal
+    # from the corner the posts are too narrow a target for the heading spread
+    plan, _ = kick_for((4.0, 2.2), [])
+    assert not plan.goal
+
+
+def test_blocked_kicks_fall_back_to_a_valid_blocked_one_then_the_default():
+    ring = [(1.0 + 0.3 * math.cos(a), 0.3 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 12)]
+    plan, notes = kick_for((1.0, 0.0), ring)
+    assert plan.fallback in ("blocked", "default")
+    assert plan.fallback == "blocked" and plan.blocked
+
+
+def test_goal_shadow_puts_the_defender_on_the_ball_goal_line():
+    ball = (-2.0, 1.2)
+    d = decide(CONFIG, world(team(5, ball), ball))
+    cd = next(r for r in d.robots if r.role == "cautious_defender")
+    gx = -4.5
+    # collinear with the ball and the own goal centre (-4.5, 0)
+    cross = (cd.target[0] - gx) * (ball[1] - 0) - (cd.target[1] - 0) * (ball[0] - gx)
+    assert cross == pytest.approx(0.0, abs=1e-9)
+
+
+def test_kickoff_set_play_pass_and_receiver_target():
+    ball = (0.0, 0.0)
+    robots = [robot(1, -4.2, 0, ball=ball), robot(2, -0.3, 0.0, ball=ball),
+              robot(3, -0.3, -1.2, ball=ball), robot(4, -2.0, 1.0, ball=ball)]
+    d = decide(CONFIG, world(robots, ball, state="set", kickoff="own"))
+    assert d.area == "kickoff" and d.set_play == "diagonal_pass"
+    p = d.pass_intention
+    receiver_role = d.role_of(p.receiver)
+    assert receiver_role == "forward" and p.passer == d.chaser == 2
+    # 45 deg towards the receiver's side (y < 0 here) with the 1.5 m front walk kick
+    assert p.target == pytest.approx((1.5 * math.cos(-math.pi / 4), 1.5 * math.sin(-math.pi / 4)))
+    # in the set state everyone but the kicker waits in the own half
+    assert all(r.target[0] <= 0 for r in d.robots)
+
+
+def test_set_play_precondition_blocks_the_pass():
+    ball = (0.0, 0.0)
+    robots = [robot(1, -4.2, 0, ball=ball), robot(2, -0.3, 0.0, ball=ball),
+              robot(3, -2.0, -1.2, ball=ball)]                # nobody near the centre line
+    d = decide(CONFIG, world(robots, ball, state="set", kickoff="own"))
+    assert d.set_play == "bury_deep"
+    assert any("precondition" in n for n in d.notes)
+
+
+def test_teammates_follow_the_announced_set_play_and_last_choice_is_preferred():
+    ball = (0.0, 0.0)
+    robots = [robot(1, -4.2, 0, ball=ball), robot(2, -0.3, 0.0, ball=ball),
+              robot(3, -0.3, 1.2, ball=ball)]
+    w = world(robots, ball, state="set", kickoff="own")
+    assert decide(CONFIG, w).set_play == "diagonal_pass"
+    followed = decide(CONFIG, dataclasses.replace(w, announced_set_play="bury_deep"))
+    assert followed.set_play == "bury_deep"
+    base = decide(CONFIG, w, seed=3)
+    again = decide(CONFIG, w, previous=base, seed=3)
+    s0, s1 = base.set_play_scores["diagonal_pass"], again.set_play_scores["diagonal_pass"]
+    assert s1 == pytest.approx(s0 * 1.1)
+
+
+def test_decisions_are_deterministic_for_a_seed():
+    ball = (0.0, 0.0)
+    w = world([robot(2, -0.3, 0, ball=ball), robot(3, -0.3, 1.2, ball=ball)], ball, state="set",
+              kickoff="own")
+    assert decide(CONFIG, w, seed=7) == decide(CONFIG, w, seed=7)
+    assert decide(CONFIG, w, seed=7).set_play_scores != decide(CONFIG, w, seed=8).set_play_scores
+
+
+def test_min_max_walk_assignment():
+    players = [(2, 0.0, 0.0), (3, 1.0, 0.0)]
+    targets = [("a", 1.0, 2.0), ("b", 0.0, 2.0)]
+    # by x: player 2 (x 0) takes b (x 0); min-max walk agrees (2.0 and 2.0 vs 2.24 and 2.24)
+    assert assign(players, targets, "dominant_axis") == {2: "b", 3: "a"}
+    assert assign(players, targets, "min_max_walk") == {2: "b", 3: "a"}
+    players = [(2, 0.0, 3.0), (3, 0.5, -3.0)]
+    targets = [("up", 0.2, 2.5), ("down", 0.3, -2.5)]
+    assert assign(players, targets, "dominant_axis") == {2: "up", 3: "down"}
+    targets = [("up", 0.6, 2.5), ("down", 0.1, -2.5)]
+    assert assign(players, targets, "dominant_axis") == {2: "down", 3: "up"}   # sorted by x
+    assert assign(players, targets, "min_max_walk") == {2: "up", 3: "down"}    # short walks
+
+
+coords = st.floats(-4.5, 4.5, allow_nan=False)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(coords, coords), min_size=1, max_size=5),
+       st.lists(st.tuples(coords, coords), min_size=5, max_size=5),
+       st.sampled_from(["dominant_axis", "min_max_walk"]))
+def test_assignment_is_one_to_one(player_xy, target_xy, method):
+    players = [(i + 1, x, y) for i, (x, y) in enumerate(player_xy)]
+    targets = [(f"r{i}", x, y) for i, (x, y) in enumerate(target_xy[:len(players)])]
+    result = assign(players, targets, method)
+    assert sorted(result) == [p[0] for p in players]
+    assert sorted(result.values()) == sorted(t[0] for t in targets)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(st.tuples(coords, st.floats(-2.9, 2.9), st.floats(-3.1, 3.1)), min_size=2,
+                max_size=5),
+       st.tuples(st.floats(-4, 4), st.floats(-2.5, 2.5)), st.randoms(use_true_random=False))
+def test_pose_noise_below_the_hysteresis_never_flips_the_chaser(poses, ball, rnd):
+    # bids change by at most ~2.4 x the position change (distance, bearing, downfield terms), so
+    # noise of hysteresis / 6 per robot moves any two bids apart by less than the margin
+    step = CONFIG.formation.chaser.hysteresis / 6
+    robots = [robot(i + 2, x, y, th, ball=ball) for i, (x, y, th) in enumerate(poses)]
+    robots = [r for r in robots if math.hypot(r.pose[0] - ball[0], r.pose[1] - ball[1]) > 0.5]
+    if not robots:
+        return
+    d0 = decide(CONFIG, world(robots, ball))
+    # bids within reach of the no-bid cap may legitimately drop out; the property is about
+    # robots that keep bidding
+    assume(d0.chaser is not None and d0.bids[d0.chaser] < CONFIG.formation.chaser.no_bid - 0.5)
+    noisy = []
+    for r in robots:
+        a = rnd.uniform(0, 2 * math.pi)
+        noisy.append(dataclasses.replace(r, pose=(r.pose[0] + step * math.cos(a),
+                                                  r.pose[1] + step * math.sin(a), r.pose[2])))
+    assert decide(CONFIG, world(noisy, ball), d0).chaser == d0.chaser
+
+
+def test_strategy_rejects_unknown_formation():
+    with pytest.raises(KeyError, match="known: default"):
+        Strategy(CONFIG, "nope")
+
+
+# -- CLI -----------------------------------------------------------------------------------
+
+
+def test_villa_decide_table_and_json():
+    r = CliRunner().invoke(cli, ["decide", str(REPO / "examples" / "world_kickoff.yaml")])
+    assert r.exit_code == 0, r.output
+    assert "set play diagonal_pass" in r.stdout and "pass: " in r.stdout
+    r = CliRunner().invoke(cli, ["decide", str(REPO / "examples" / "world_midfield.yaml"),
+                                 "--format", "json"])
+    out = json.loads(r.stdout)
+    assert out["chaser"] == 3 and out["area"] == "midfield_up"
+    assert {x["role"] for x in out["robots"]} >= {"keeper", "chaser", "defender"}
+
+
+def test_villa_decide_bad_world_file(tmp_path):
+    f = tmp_path / "w.yaml"
+    f.write_text("ball: [0, 0]\nrobots:\n  - {number: 2, pose: [0, 0], falen: true}\n")
+    r = CliRunner().invoke(cli, ["decide", str(f)])
+    assert r.exit_code == 1
+    assert "w.yaml:3:" in r.stderr and "robots[0].pose" in r.stderr
+    assert "did you mean 'fallen'" in r.stderr
+
+
+def test_static_formation_picture(tmp_path):
+    out = tmp_path / "f.png"
+    r = CliRunner().invoke(cli, ["simulate", "formation", "default", "--static", "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    from PIL import Image
+    img = Image.open(out)
+    assert img.format == "PNG" and img.width > 1000
+    r = CliRunner().invoke(cli, ["simulate", "formation", "nope", "--static", "--out", str(out)])
+    assert r.exit_code == 2 and "known: default" in r.output
