@@ -100,7 +100,7 @@ def main() -> None:
     print(f"machine: {machine()}")
     q, fsr = poses(N)
     for dtype in (np.float64, np.float32):
-        med, best = best_rate(lambda: base_poses(q, fsr, dtype=dtype), N)
+        med, best = best_rate(lambda dtype=dtype: base_poses(q, fsr, dtype=dtype), N)
         print(f"batch {np.dtype(dtype).name}: {med:,.0f} poses/s median, {best:,.0f} best "
               f"(target >= 1,000,000)")
     def one() -> None:

@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field
 
 from .base import ConfigModel, Range
 from .quantities import Angle, Duration, Length, Number, described

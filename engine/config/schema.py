@@ -15,7 +15,7 @@ def json_schemas() -> dict[str, dict]:
     for name, model in {**ROOT_FILES, **FAMILIES}.items():
         out[name] = model.model_json_schema(mode="validation")
     out["world"] = WORLD_ADAPTER.json_schema(mode="validation")
-    for name, schema in out.items():
+    for schema in out.values():
         schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     return out
 

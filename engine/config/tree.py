@@ -336,7 +336,7 @@ def check_tree(root: Path | str | None = None, only: Iterable[Path] | None = Non
         return None, errors
     m = ld.models
     kicks_profiles, kicks_strategies, sources = {}, {}, {}
-    for stem, p in files["kicks"].items():
+    for p in files["kicks"].values():
         kf: KicksFile = m[p]  # type: ignore[assignment]
         for n, prof in kf.profiles.items():
             kicks_profiles[n] = prof

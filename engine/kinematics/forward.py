@@ -221,17 +221,24 @@ class UnknownName(ValueError):
     pass
 
 
+def _named_values(values: Mapping[str, float], names: tuple[str, ...], what: str,
+                  unit: str) -> np.ndarray:
+    """A vector in `names` order from a name -> number mapping; missing names are 0."""
+    unknown = sorted(set(values) - set(names))
+    if unknown:
+        raise UnknownName(f"unknown {what} name(s) {', '.join(unknown)}; known: {', '.join(names)}")
+    out = np.zeros(len(names))
+    for name, value in values.items():
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise ValueError(f"{what} {name}: expected a finite number of {unit}, got {value!r}")
+        out[names.index(name)] = value
+    return out
+
+
 def joint_vector(joints: Mapping[str, float]) -> tuple[np.ndarray, list[str]]:
     """(24,) angles (rad) from a name -> angle mapping; missing joints are 0. Returns the vector
     and warnings for angles outside the joint limits (never clamped)."""
-    unknown = sorted(set(joints) - set(JOINTS))
-    if unknown:
-        raise UnknownName(f"unknown joint name(s) {', '.join(unknown)}; known: {', '.join(JOINTS)}")
-    q = np.zeros(len(JOINTS))
-    for name, value in joints.items():
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            raise ValueError(f"joint {name}: expected a finite number of radians, got {value!r}")
-        q[JOINT_INDEX[name]] = value
+    q = _named_values(joints, JOINTS, "joint", "radians")
     if "RHipYawPitch" in joints and "LHipYawPitch" not in joints:
         q[JOINT_INDEX["LHipYawPitch"]] = joints["RHipYawPitch"]
     elif "RHipYawPitch" in joints and joints["RHipYawPitch"] != joints["LHipYawPitch"]:
@@ -249,12 +256,4 @@ def joint_vector(joints: Mapping[str, float]) -> tuple[np.ndarray, list[str]]:
 
 def fsr_vector(fsr: Mapping[str, float]) -> np.ndarray:
     """(8,) FSR readings (N) in FSR_NAMES order; missing sensors read 0."""
-    unknown = sorted(set(fsr) - set(FSR_NAMES))
-    if unknown:
-        raise UnknownName(f"unknown FSR name(s) {', '.join(unknown)}; known: {', '.join(FSR_NAMES)}")
-    out = np.zeros(len(FSR_NAMES))
-    for name, value in fsr.items():
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            raise ValueError(f"FSR {name}: expected a finite number of newtons, got {value!r}")
-        out[FSR_NAMES.index(name)] = value
-    return out
+    return _named_values(fsr, FSR_NAMES, "FSR", "newtons")

@@ -8,7 +8,7 @@ import math
 from dataclasses import dataclass
 
 from ..config.field import FieldConfig
-from ..config.formations import Area, FormationConfig, Keeper, Role, Rule, RuleCondition
+from ..config.formations import Area, FormationConfig, Keeper, Role, RuleCondition
 from .world import GameInfo
 
 
