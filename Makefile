@@ -25,6 +25,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/bench_config.py
 	$(PY) benchmarks/bench_kinematics.py
 	$(PY) benchmarks/bench_strategy.py
+	$(PY) benchmarks/bench_vision.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -1,6 +1,7 @@
 # Gaussian fitness detectors, the 2013 team's tuned values (spl-facts section 5), SI units.
 # fitness = prod_i exp(-0.5 z_i^2), z_i = (x_i - mean_i) / sd_i; one_sided features are not
 # penalised beyond the mean on that side (paper III-A). sd_per_distance: sd = max(sd, k x distance).
+# Velocity is in m/s: the 2013 values, 0.1 m and 0.1 x distance per frame at 30 fps, times 30.
 #
 # Colour classes are Gaussians (or boxes) in YUV code values (BT.601, 0..255). The values here are
 # starting points for a hall; fit your own with `villa calibrate-colors`.
@@ -44,7 +45,7 @@ ball:
     - {name: world_height,               mean: 0.0, sd: 0.26}                     # m
     - {name: distance_discrepancy,       mean: 0.0, sd: 0.4,  one_sided: below}
     - {name: field_distance,             mean: 0.0, sd: 0.1,  sd_per_distance: 0.2, one_sided: below}
-    - {name: velocity,                   mean: 0.0, sd: 0.1,  sd_per_distance: 0.1, one_sided: below}
+    - {name: velocity,                   mean: 0.0, sd: 3.0,  sd_per_distance: 3.0, one_sided: below}  # m/s
 
 robot:
   color: blue

@@ -109,6 +109,8 @@ class CameraDefaults(ConfigModel):
     height: Length = described("Camera height above the ground when standing", "m", default=0.523,
                                gt=0)
     pitch: Angle = described("Camera pitch down from horizontal", "rad", default=0.0209)
+    fps: Number = described("Frame rate, for velocities between frames without time stamps",
+                            "Hz", default=30.0, gt=0)
 
 
 class DetectorConfig(ConfigModel):
@@ -119,6 +121,10 @@ class DetectorConfig(ConfigModel):
         default=None, gt=0)
     camera: CameraDefaults = Field(default_factory=CameraDefaults,
                                    description="Default camera for images without a sidecar")
+    own_feet: Length = described(
+        "Ground points closer than this in front of the robot are its own feet, not field: the "
+        "band below a ball stops there (the toe is about 0.10 m ahead of the ankle, plus up to "
+        "a 0.06 m step)", "m", default=0.16, ge=0)
     colors: dict[str, ColorClass] = Field(min_length=1, description="Colour classes by name")
     ball: ObjectDetector | None = Field(default=None, description="Ball detector")
     robot: ObjectDetector | None = Field(default=None, description="Robot (jersey) detector")

@@ -1,0 +1,59 @@
+"""Blobs: 8-connected components of one colour class (OpenCV; 2.8x faster than scipy.ndimage
+here, see docs/performance.md)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Blob:
+    """A connected component: pixel bbox (x0, y0, x1, y1), x1 and y1 exclusive."""
+
+    bbox: tuple[int, int, int, int]
+    count: int
+    centroid: tuple[float, float]
+    mask: np.ndarray          # (y1 - y0, x1 - x0) bool, this blob's pixels within its bbox
+
+    @property
+    def width(self) -> int:
+        return self.bbox[2] - self.bbox[0]
+
+    @property
+    def height(self) -> int:
+        return self.bbox[3] - self.bbox[1]
+
+    def edge_points(self, image_size: tuple[int, int]) -> np.ndarray:
+        """(N, 2) pixel centres (u, v) on the blob's outer contour (holes inside the blob do
+        not count), leaving out the image border, where a cut-off object has no real edge."""
+        import cv2
+        contours, _ = cv2.findContours(self.mask.astype(np.uint8), cv2.RETR_EXTERNAL,
+                                       cv2.CHAIN_APPROX_NONE)
+        if not contours:
+            return np.zeros((0, 2))
+        pts = np.concatenate([c.reshape(-1, 2) for c in contours]).astype(float)
+        u, v = pts[:, 0] + self.bbox[0], pts[:, 1] + self.bbox[1]
+        w, h = image_size
+        keep = (u > 0) & (v > 0) & (u < w - 1) & (v < h - 1)
+        return np.stack([u[keep] + 0.5, v[keep] + 0.5], -1)
+
+
+def find_blobs(class_map: np.ndarray, class_id: int, min_width: int = 1, min_height: int = 1,
+               max_blobs: int = 64) -> list[Blob]:
+    """Components of `class_id`, largest first, at most `max_blobs`, smaller than the minimum
+    size dropped."""
+    import cv2
+    mask = (class_map == class_id).astype(np.uint8)
+    n, labels, stats, cents = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    blobs = []
+    order = np.argsort(-stats[1:, cv2.CC_STAT_AREA]) + 1
+    for i in order[:max_blobs]:
+        x, y, w, h, area = (int(v) for v in stats[i])
+        if w < min_width or h < min_height:
+            continue
+        blobs.append(Blob((x, y, x + w, y + h), area, (float(cents[i][0]) + 0.5,
+                                                       float(cents[i][1]) + 0.5),
+                          labels[y:y + h, x:x + w] == i))
+    return blobs

@@ -1,0 +1,75 @@
+"""Colour classes compiled into a YUV lookup table (64 x 64 x 64 cells of 4 code values).
+
+Class ids are 1..n in the config's order; 0 is unclassified. Where classes overlap, a cell goes to
+the class it is most central in (Mahalanobis distance over the cut-off, or the box half-widths).
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..config.detectors import BoxColor, GaussianColor
+
+BITS = 6                      # bits per channel in the table
+SHIFT = 8 - BITS
+
+
+@dataclass(frozen=True)
+class ColorTable:
+    names: tuple[str, ...]
+    lut: np.ndarray           # (2**(3*BITS),) uint8 class ids
+
+    def id(self, name: str) -> int:
+        return self.names.index(name) + 1
+
+    def classify(self, yuv: np.ndarray) -> np.ndarray:
+        """(H, W, 3) uint8 YUV -> (H, W) uint8 class ids."""
+        y = (yuv[..., 0] >> SHIFT).astype(np.int32)
+        u = (yuv[..., 1] >> SHIFT).astype(np.int32)
+        v = (yuv[..., 2] >> SHIFT).astype(np.int32)
+        return self.lut[(y << (2 * BITS)) | (u << BITS) | v]
+
+
+def _centres() -> np.ndarray:
+    c = (np.arange(2 ** BITS) << SHIFT) + (2 ** SHIFT - 1) / 2
+    g = np.stack(np.meshgrid(c, c, c, indexing="ij"), -1)
+    return g.reshape(-1, 3)
+
+
+def _scores(model, pts: np.ndarray) -> np.ndarray:
+    """Normalised distance of each point (<= 1 inside the class)."""
+    if isinstance(model, GaussianColor):
+        inv = np.linalg.inv(np.asarray(model.covariance, dtype=float))
+        d = pts - np.asarray(model.mean, dtype=float)
+        return np.sqrt(np.einsum("ni,ij,nj->n", d, inv, d)) / model.max_mahalanobis
+    lo = np.array([model.y[0], model.u[0], model.v[0]], dtype=float)
+    hi = np.array([model.y[1], model.u[1], model.v[1]], dtype=float)
+    half = np.maximum((hi - lo) / 2, 1e-9)
+    # inside: within [lo, hi] on every axis (cell centres within a code value count)
+    out = np.abs(pts - (lo + hi) / 2) / (half + 2 ** SHIFT / 2)
+    return out.max(-1)
+
+
+def compile_colors(colors: dict[str, GaussianColor | BoxColor]) -> ColorTable:
+    """The lookup table for a detector config's colour classes (cached by content)."""
+    key = json.dumps([[n, c.model_dump()] for n, c in colors.items()])
+    return _compile(key)
+
+
+@functools.lru_cache(maxsize=16)
+def _compile(key: str) -> ColorTable:
+    models = {n: (GaussianColor if c["model"] == "gaussian" else BoxColor).model_validate(c)
+              for n, c in json.loads(key)}
+    pts = _centres()
+    best = np.full(len(pts), np.inf)
+    lut = np.zeros(len(pts), np.uint8)
+    for i, (name, model) in enumerate(models.items(), start=1):
+        s = _scores(model, pts)
+        take = (s <= 1.0) & (s < best)
+        lut[take] = i
+        best[take] = s[take]
+    return ColorTable(tuple(models), lut)

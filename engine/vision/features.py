@@ -1,0 +1,241 @@
+"""Measurements of blob candidates (paper Section III-A; definitions after spl-facts section 5).
+
+Each function returns a dict of feature name -> value, where None means *unavailable* for this
+image (no camera pose, the region lies off the image): such a feature is left out of the fitness
+product, never set to its mean. Values are fractions, ratios or metres as the feature's name says.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..config.field import FieldConfig
+from ..kinematics import CameraModel, Intrinsics
+from .blobs import Blob
+from .colors import ColorTable
+
+JERSEY_SIZE = 0.16  # m, the jersey band is 160 x 160 mm (spl-facts section 5)
+
+
+@dataclass
+class Scene:
+    """What a feature may look at: the classified image and the camera."""
+
+    class_map: np.ndarray
+    colors: ColorTable
+    intrinsics: Intrinsics
+    camera: CameraModel | None
+    field: FieldConfig
+    robot_pose: tuple[float, float, float] | None
+
+    @property
+    def size(self) -> tuple[int, int]:
+        return self.class_map.shape[1], self.class_map.shape[0]
+
+    def fraction(self, x0: float, y0: float, x1: float, y1: float, ids: tuple[int, ...],
+                 min_visible: float = 0.0, v_max: float = math.inf) -> float | None:
+        """Fraction of the pixels of a box (clipped to the image and to rows above v_max) whose
+        class is in `ids`; None when less than `min_visible` of the box remains (or none)."""
+        w, h = self.size
+        a, b = max(0, int(math.floor(x0))), max(0, int(math.floor(y0)))
+        c, d = min(w, int(math.ceil(x1))), min(h, int(math.ceil(min(y1, v_max))))
+        if c <= a or d <= b:
+            return None
+        if (c - a) * (d - b) < min_visible * max(x1 - x0, 1) * max(y1 - y0, 1):
+            return None
+        win = self.class_map[b:d, a:c]
+        return float(np.isin(win, ids).mean()) if len(ids) > 1 else float((win == ids[0]).mean())
+
+    def ids(self, *names: str) -> tuple[int, ...]:
+        return tuple(self.colors.id(n) for n in names if n in self.colors.names)
+
+    def to_field(self, p: np.ndarray) -> tuple[float, float] | None:
+        if self.robot_pose is None:
+            return None
+        x, y, th = self.robot_pose
+        c, s = math.cos(th), math.sin(th)
+        return x + c * p[0] - s * p[1], y + s * p[0] + c * p[1]
+
+
+@dataclass
+class Measured:
+    """A candidate's measurements: values, the distance used to scale sds (m, None if unknown),
+    and its ground position in the robot frame (m, None without a pose)."""
+
+    values: dict[str, float | list[float] | None]
+    distance: float | None
+    position: tuple[float, float] | None
+
+
+def fit_circle(points: np.ndarray) -> tuple[float, float, float, float] | None:
+    """Least-squares circle (Kasa) through (N, 2) points: centre, radius and the sd of the point
+    distances over the radius. None for fewer than 5 points or a degenerate fit."""
+    if len(points) < 5:
+        return None
+    x, y = points[:, 0], points[:, 1]
+    a = np.stack([x, y, np.ones_like(x)], -1)
+    sol, *_ = np.linalg.lstsq(a, x * x + y * y, rcond=None)
+    cx, cy = sol[0] / 2, sol[1] / 2
+    r2 = sol[2] + cx * cx + cy * cy
+    if not r2 > 0:
+        return None
+    r = math.sqrt(r2)
+    dev = float(np.std(np.hypot(x - cx, y - cy)) / r)
+    return float(cx), float(cy), r, dev
+
+
+def outside_carpet(p: tuple[float, float], field: FieldConfig) -> float:
+    """Distance (m) of a field point outside the carpet; 0 inside."""
+    dx = max(0.0, abs(p[0]) - (field.length / 2 + field.border_strip))
+    dy = max(0.0, abs(p[1]) - (field.width / 2 + field.border_strip))
+    return math.hypot(dx, dy)
+
+
+def ball_features(blob: Blob, scene: Scene, color: str, radius: float, own_feet: float
+                  ) -> Measured:
+    """Orange fraction, green/white below (the band 2 radii tall under the ball, stopping at the
+    robot's own feet; unavailable when under a quarter of it is on the field), circle deviation,
+    world height, distance discrepancy, distance outside the field. Velocity (m/s) needs the
+    previous frame and is filled in at selection."""
+    size = scene.size
+    fit = fit_circle(blob.edge_points(size))
+    if fit is None:
+        x0, y0, x1, y1 = blob.bbox
+        cx, cy, r, dev = (x0 + x1) / 2, (y0 + y1) / 2, max(blob.width, blob.height) / 2, None
+    else:
+        cx, cy, r, dev = fit
+        r += 0.5  # contour pixel centres lie half a pixel inside the blob's edge
+    side = r * math.sqrt(2.0)
+    feet_v = math.inf
+    if scene.camera is not None:
+        toe = scene.camera.project(np.array([own_feet, 0.0, 0.0]))
+        feet_v = float(toe[1]) if np.isfinite(toe[1]) else math.inf
+    v: dict[str, float | list[float] | None] = {
+        "orange_fraction": scene.fraction(cx - side / 2, cy - side / 2, cx + side / 2,
+                                          cy + side / 2, scene.ids(color)),
+        "below_green_white_fraction": scene.fraction(cx - r, cy + r, cx + r, cy + 3 * r,
+                                                     scene.ids("green", "white"), 0.25, feet_v),
+        "circle_deviation": dev,
+        "velocity": None,
+    }
+    f = (scene.intrinsics.fx + scene.intrinsics.fy) / 2
+    d_width = radius / math.sin(math.atan(r / f))            # camera to ball centre, from size
+    cam = scene.camera
+    distance, position = d_width, None
+    if cam is None:
+        v.update(world_height=None, distance_discrepancy=None, field_distance=None)
+        return Measured(v, distance, position)
+    ray = cam.pixel_to_ray(np.array([cx, cy]))
+    by_width = cam.position + ray * d_width
+    hit = cam.ground_point(np.array([cx, cy]), height=radius)
+    d_kin = float(np.linalg.norm(hit - cam.position)) if np.isfinite(hit[0]) else math.inf
+    v["world_height"] = float(by_width[2] - radius)
+    v["distance_discrepancy"] = (1.0 if math.isinf(d_kin)
+                                 else abs(d_kin - d_width) / (d_kin + d_width))
+    ground = hit if np.isfinite(hit[0]) else by_width
+    position = (float(ground[0]), float(ground[1]))
+    distance = math.hypot(*position)
+    on_field = scene.to_field(np.array(position))
+    v["field_distance"] = outside_carpet(on_field, scene.field) if on_field else None
+    return Measured(v, distance, position)
+
+
+def robot_features(blob: Blob, scene: Scene, color: str, chest_height: float) -> Measured:
+    """Jersey-band candidate: aspect ratios (capped at 1), kinematic over width- and height-based
+    distance, jersey fraction, green/white below, torso/feet discrepancy, white fraction, robot
+    colour fraction along the whole robot, and chest height (m)."""
+    x0, y0, x1, y1 = blob.bbox
+    w, h = blob.width, blob.height
+    jersey, white, green = scene.ids(color), scene.ids("white"), scene.ids("green")
+    v: dict[str, float | list[float] | None] = {
+        "width_over_height": min(w / h, 1.0),
+        "height_over_width": min(h / w, 1.0),
+        "jersey_fraction": blob.count / (w * h),
+        "below_green_white_fraction": scene.fraction(x0, y1, x1, y1 + 2 * h, green + white),
+    }
+    f = scene.intrinsics
+    d_w, d_h = f.fx * JERSEY_SIZE / w, f.fy * JERSEY_SIZE / h
+    cam = scene.camera
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    feet_v = y1 + 4 * h  # without a pose: about where the feet of an upright robot appear
+    distance, position = d_w, None
+    if cam is None:
+        v.update(kinematic_over_width_distance=None, kinematic_over_height_distance=None,
+                 chest_height=None, torso_feet_discrepancy=None)
+    else:
+        hit = cam.ground_point(np.array([cx, cy]), height=chest_height)
+        d_k = float(np.linalg.norm(hit - cam.position)) if np.isfinite(hit[0]) else math.inf
+        v["kinematic_over_width_distance"] = d_k / d_w
+        v["kinematic_over_height_distance"] = d_k / d_h
+        ray = cam.pixel_to_ray(np.array([cx, cy]))
+        chest = cam.position + ray * d_w
+        v["chest_height"] = float(chest[2])
+        feet = cam.project(np.array([chest[0], chest[1], 0.0]))
+        if np.isfinite(feet[1]):
+            feet_v = float(feet[1])
+        position = (float(chest[0]), float(chest[1]))
+        distance = math.hypot(*position)
+        v["torso_feet_discrepancy"] = _feet_discrepancy(blob, scene, white, position)
+    v["robot_color_fraction"] = scene.fraction(x0 - w / 4, y0 - h, x1 + w / 4, feet_v,
+                                               jersey + white + green)
+    v["white_fraction"] = scene.fraction(x0 - w / 4, y0 - h, x1 + w / 4, feet_v, white)
+    return Measured(v, distance, position)
+
+
+def _feet_discrepancy(blob: Blob, scene: Scene, white: tuple[int, ...],
+                      chest: tuple[float, float]) -> float | None:
+    """|torso distance - feet distance| / their sum, the feet being the lowest white row below
+    the jersey (on the ground)."""
+    x0, _, x1, y1 = blob.bbox
+    col = scene.class_map[y1:, x0:x1]
+    if col.size == 0 or not white:
+        return None
+    rows = np.flatnonzero(np.isin(col, white).any(axis=1))
+    if rows.size == 0:
+        return None
+    foot = scene.camera.ground_point(np.array([(x0 + x1) / 2, y1 + rows[-1] + 1.0]))
+    if not np.isfinite(foot[0]):
+        return None
+    d_t, d_f = math.hypot(*chest), math.hypot(foot[0], foot[1])
+    return abs(d_t - d_f) / (d_t + d_f)
+
+
+def cross_features(blob: Blob, scene: Scene) -> Measured:
+    """Penalty-cross candidate: green fraction in each of the 8 windows around the blob (0 for a
+    window holding white), distance to the nearest expected cross (m), world width and height
+    of the blob (m)."""
+    x0, y0, x1, y1 = blob.bbox
+    w, h = blob.width, blob.height
+    white, green = scene.ids("white"), scene.ids("green")
+    octants: list[float] = []
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            if dx == 0 and dy == 0:
+                continue
+            box = (x0 + dx * w, y0 + dy * h, x1 + dx * w, y1 + dy * h)
+            has_white = scene.fraction(*box, white)
+            if has_white is None:
+                continue
+            octants.append(0.0 if has_white > 0 else scene.fraction(*box, green) or 0.0)
+    v: dict[str, float | list[float] | None] = {"octant_green_fraction": octants or None}
+    cam = scene.camera
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    if cam is None:
+        v.update(cross_distance=None, world_width=None, world_height=None)
+        return Measured(v, None, None)
+    pts = cam.ground_point(np.array([[x0, cy], [x1, cy], [cx, y0], [cx, y1], [cx, cy]], float))
+    ok = np.isfinite(pts[:, 0])
+    v["world_width"] = float(np.linalg.norm(pts[0] - pts[1])) if ok[0] and ok[1] else None
+    v["world_height"] = float(np.linalg.norm(pts[2] - pts[3])) if ok[2] and ok[3] else None
+    position = (float(pts[4, 0]), float(pts[4, 1])) if ok[4] else None
+    on_field = scene.to_field(np.array(position)) if position else None
+    if on_field is not None:
+        cross_x = scene.field.length / 2 - scene.field.penalty_cross_distance
+        v["cross_distance"] = min(math.hypot(on_field[0] - sx * cross_x, on_field[1])
+                                  for sx in (-1, 1))
+    else:
+        v["cross_distance"] = None
+    return Measured(v, math.hypot(*position) if position else None, position)

@@ -1,0 +1,313 @@
+"""Vision: colour table, blobs, features, Gaussian fitness, selection, images and sidecars."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+from PIL import Image, ImageDraw
+
+from engine.config import load_tree
+from engine.config.detectors import DetectorConfig, Feature, ObjectDetector
+from engine.kinematics import CameraModel, Intrinsics
+from engine.vision.blobs import find_blobs
+from engine.vision.colors import compile_colors
+from engine.vision.detect import measure_frame, select
+from engine.vision.features import fit_circle
+from engine.vision.fitness import passes_sequential, score_features
+from engine.vision.images import (Frame, FrameError, decode_yuyv, encode_yuyv, load_frame,
+                                  rgb_to_yuv, sequence_order)
+
+from conftest import REPO
+
+CONFIG = load_tree(REPO)
+DET = CONFIG.detectors["default"]
+ORANGE, GREEN, WHITE = (255, 120, 0), (40, 140, 40), (250, 250, 250)
+K = Intrinsics.from_fov(math.radians(60.97), math.radians(47.64), 640, 480)
+R = 0.0325  # 2013 ball radius
+
+
+def camera(height=0.5, pitch=math.radians(25)):
+    c, s = math.cos(pitch), math.sin(pitch)
+    pose = np.eye(4)
+    pose[:3, :3] = [[c, 0, s], [0, 1, 0], [-s, 0, c]]
+    pose[2, 3] = height
+    return CameraModel(K, pose)
+
+
+def project(cam, p):
+    """Pinhole projection by hand: camera frame x forward, y left, z up."""
+    d = np.asarray(p, float) - cam.position
+    x, y, z = cam.rotation.T @ d
+    return K.cx - K.fx * y / x, K.cy - K.fy * z / x, x
+
+
+def draw_ball(d, cam, p, radius=R, colour=ORANGE):
+    u, v, depth = project(cam, p)
+    dist = np.linalg.norm(np.asarray(p) - cam.position)
+    rp = K.fx * math.tan(math.asin(radius / dist))
+    d.ellipse([u - rp, v - rp, u + rp, v + rp], fill=colour)
+    return u, v, rp
+
+
+def scene_image(balls=(), size=(640, 480), cam=None):
+    img = Image.new("RGB", size, GREEN)
+    d = ImageDraw.Draw(img)
+    out = [draw_ball(d, cam, p, r) for p, r in balls]
+    return np.asarray(img), out
+
+
+def frame_of(rgb, cam, name="x.png", **kw):
+    return Frame(name, rgb_to_yuv(rgb), K, cam, "test", **kw)
+
+
+# -- colours and blobs ----------------------------------------------------------------------
+
+
+def test_colour_table_classifies_pure_colours():
+    table = compile_colors(DET.colors)
+    yuv = rgb_to_yuv(np.array([[ORANGE, GREEN, WHITE, (128, 0, 200)]], np.uint8))
+    ids = table.classify(yuv)[0]
+    assert [table.names[i - 1] if i else None for i in ids] == ["orange", "green", "white", None]
+    assert compile_colors(DET.colors) is table          # compiled once, cached
+
+
+def test_blobs_boxes_and_circle_fit():
+    img = Image.new("RGB", (200, 120), GREEN)
+    ImageDraw.Draw(img).ellipse([40, 30, 80, 70], fill=ORANGE)       # 41 px circle at (60, 50)
+    ImageDraw.Draw(img).rectangle([150, 10, 159, 14], fill=ORANGE)
+    table = compile_colors(DET.colors)
+    blobs = find_blobs(table.classify(rgb_to_yuv(np.asarray(img))), table.id("orange"))
+    assert [b.bbox for b in blobs] == [(40, 30, 81, 71), (150, 10, 160, 15)]
+    cx, cy, r, dev = fit_circle(blobs[0].edge_points((200, 120)))
+    assert (cx, cy) == pytest.approx((60.5, 50.5), abs=0.3)
+    assert r + 0.5 == pytest.approx(20.5, abs=0.5) and dev < 0.05
+
+
+# -- features on a ball drawn where the camera model says it is -----------------------------
+
+
+def test_ball_features_of_a_true_ball():
+    cam = camera()
+    rgb, [(u, v, rp)] = scene_image([((1.2, 0.1, R), R)], cam=cam)
+    m = measure_frame(frame_of(rgb, cam), DET, CONFIG.field, ("ball",))
+    [c] = m.candidates["ball"]
+    vals = c.measured.values
+    assert vals["orange_fraction"] == pytest.approx(1.0, abs=0.02)
+    assert vals["below_green_white_fraction"] == pytest.approx(1.0, abs=0.02)
+    assert vals["circle_deviation"] < 0.05
+    assert vals["distance_discrepancy"] < 0.03
+    assert vals["world_height"] == pytest.approx(0.0, abs=0.02)
+    assert c.measured.position == pytest.approx((1.2, 0.1), abs=0.03)
+    assert vals["field_distance"] is None and vals["velocity"] is None   # no field pose, no past
+
+
+def test_a_raised_ball_has_height_and_discrepancy():
+    cam = camera()
+    rgb, _ = scene_image([((1.2, 0.0, R + 0.15), R)], cam=cam)            # 15 cm in the air
+    [c] = measure_frame(frame_of(rgb, cam), DET, CONFIG.field, ("ball",)).candidates["ball"]
+    assert c.measured.values["world_height"] == pytest.approx(0.15, abs=0.03)
+    assert c.measured.values["distance_discrepancy"] > 0.05
+
+
+def test_field_distance_with_a_field_pose():
+    cam = camera()
+    rgb, _ = scene_image([((1.5, 0.0, R), R)], cam=cam)
+    f = frame_of(rgb, cam, robot_pose=(5.0, 0.0, 0.0))                   # looking off the field
+    [c] = measure_frame(f, DET, CONFIG.field, ("ball",)).candidates["ball"]
+    # the ball is at field x = 6.5; the carpet ends at 4.5 + 0.7 = 5.2
+    assert c.measured.values["field_distance"] == pytest.approx(6.5 - 5.2, abs=0.05)
+
+
+def test_robot_features_on_a_drawn_robot():
+    cam = camera(pitch=math.radians(5))
+    img = Image.new("RGB", (640, 480), GREEN)
+    d = ImageDraw.Draw(img)
+    dist = 2.0
+    def px(z, y=0.0):
+        return project(cam, (dist, y, z))[:2]
+    (l0, top), (r0, bottom) = px(0.46, 0.08), px(0.30, -0.08)           # 16 cm jersey at 0.38 m
+    (bl, btop), (br, feet) = px(0.55, 0.12), px(0.0, -0.12)
+    d.rectangle([bl, btop, br, feet], fill=(70, 70, 70))                # grey joints and gaps
+    d.rectangle([bl, btop, br, bottom], fill=WHITE)                     # white torso and head
+    for y0, y1 in ((0.09, 0.05), (-0.05, -0.09)):                       # two white legs
+        (a, _), (b, _) = px(0.2, y0), px(0.2, y1)
+        d.rectangle([a, bottom, b, feet], fill=WHITE)
+    d.rectangle([l0, top, r0, bottom], fill=(0, 60, 200))
+    [c] = measure_frame(frame_of(np.asarray(img), cam), DET, CONFIG.field,
+                        ("robot",)).candidates["robot"]
+    v = c.measured.values
+    assert v["width_over_height"] == pytest.approx(1.0, abs=0.1)
+    assert v["kinematic_over_width_distance"] == pytest.approx(1.0, abs=0.1)
+    assert v["kinematic_over_height_distance"] == pytest.approx(1.0, abs=0.1)
+    assert v["chest_height"] == pytest.approx(0.38, abs=0.03)
+    assert v["jersey_fraction"] > 0.95
+    assert select([c], DET.robot, "gaussian") is c and c.fitness > DET.robot.threshold
+
+
+def test_penalty_cross_features():
+    cam = camera(pitch=math.radians(30))
+    img = Image.new("RGB", (640, 480), GREEN)
+    d = ImageDraw.Draw(img)
+    x = 1.2
+    pts = [project(cam, p)[:2] for p in ((x - 0.05, 0, 0), (x + 0.05, 0, 0), (x, 0.05, 0),
+                                         (x, -0.05, 0))]
+    d.line([pts[0], pts[1]], fill=WHITE, width=4)
+    d.line([pts[2], pts[3]], fill=WHITE, width=4)
+    [c] = measure_frame(frame_of(np.asarray(img), cam, robot_pose=(1.5, 0.0, 0.0)), DET,
+                        CONFIG.field, ("penalty_cross",)).candidates["penalty_cross"]
+    v = c.measured.values
+    assert len(v["octant_green_fraction"]) == 8 and min(v["octant_green_fraction"]) > 0.9
+    assert v["world_width"] == pytest.approx(0.1, abs=0.03)
+    assert v["world_height"] == pytest.approx(0.1, abs=0.03)
+    assert v["cross_distance"] == pytest.approx(0.0, abs=0.1)   # field x 2.7 = the cross
+
+
+# -- fitness ---------------------------------------------------------------------------------
+
+
+def feats(*specs):
+    return [Feature(**s) for s in specs]
+
+
+def test_fitness_is_the_normalised_gaussian():
+    fs = feats({"name": "a", "mean": 1.0, "sd": 0.5}, {"name": "b", "mean": 0.0, "sd": 2.0})
+    fit, scores = score_features({"a": 0.5, "b": 3.0}, None, fs)
+    # z = -1 and 1.5: G(x)/G(mu) for a diagonal covariance, by hand
+    assert fit == pytest.approx(math.exp(-0.5 * (1 + 2.25)))
+    assert [s.z for s in scores] == pytest.approx([-1.0, 1.5])
+
+
+def test_one_sided_distance_scaled_unavailable_and_nan():
+    fs = feats({"name": "frac", "mean": 1.0, "sd": 0.5, "one_sided": "above"},
+               {"name": "vel", "mean": 0.0, "sd": 0.1, "sd_per_distance": 0.2, "one_sided": "below"},
+               {"name": "h", "mean": 0.0, "sd": 0.26})
+    fit, s = score_features({"frac": 1.3, "vel": 0.4, "h": None}, 4.0, fs)
+    assert s[0].z == 0.0                        # above the mean of a bounded feature: no penalty
+    assert s[1].sd == pytest.approx(0.8)        # max(0.1, 0.2 x 4 m)
+    assert s[2].factor is None                  # unavailable: left out, not set to the mean
+    assert fit == pytest.approx(math.exp(-0.5 * 0.25))
+    fit, _ = score_features({"frac": math.nan, "vel": 0.0, "h": 0.0}, 1.0, fs)
+    assert fit == 0.0                           # not a number counts as 0
+
+
+def test_sequential_cutoffs():
+    fs = feats({"name": "a", "mean": 0.0, "sd": 1.0})
+    ok, _ = passes_sequential(score_features({"a": 1.4}, None, fs)[1], 1.5)
+    bad, name = passes_sequential(score_features({"a": 1.6}, None, fs)[1], 1.5)
+    assert ok and not bad and name == "a"
+
+
+def test_selection_prefers_the_ball_on_the_ground_and_the_threshold_holds():
+    cam = camera()
+    rgb, _ = scene_image([((1.2, 0.25, R), R), ((1.2, -0.25, R + 0.2), R)], cam=cam)
+    cands = measure_frame(frame_of(rgb, cam), DET, CONFIG.field, ("ball",)).candidates["ball"]
+    best = select(cands, DET.ball, "gaussian")
+    assert best.measured.position[1] > 0                              # the one on the ground
+    assert sum(c.selected for c in cands) == 1 and best.fitness > DET.ball.threshold
+
+
+def test_velocity_keeps_the_detector_on_one_of_two_equal_balls():
+    cam = camera()
+    rgb, _ = scene_image([((1.2, 0.3, R), R), ((1.2, -0.3, R), R)], cam=cam)
+    cands = measure_frame(frame_of(rgb, cam), DET, CONFIG.field, ("ball",)).candidates["ball"]
+    for previous in ((1.2, 0.3), (1.2, -0.3)):
+        best = select(cands, DET.ball, "gaussian", previous, dt=1 / 30)
+        assert best.measured.position == pytest.approx(previous, abs=0.03)
+        other = next(c for c in cands if c is not best)
+        assert other.fitness < 0.5 * best.fitness
+
+
+def test_no_pose_leaves_kinematic_features_out():
+    cam = camera()
+    rgb, _ = scene_image([((1.2, 0.0, R), R)], cam=cam)
+    f = Frame("x.png", rgb_to_yuv(rgb), K, None, "none")
+    [c] = measure_frame(f, DET, CONFIG.field, ("ball",)).candidates["ball"]
+    select([c], DET.ball, "gaussian")
+    missing = {s.name for s in c.scores if s.factor is None}
+    assert missing == {"world_height", "distance_discrepancy", "field_distance", "velocity"}
+    assert c.fitness > 0.9
+
+
+# -- images, sidecars, sequences -------------------------------------------------------------
+
+
+def test_yuyv_round_trip_and_errors(tmp_path):
+    rng = np.random.default_rng(0)
+    yuv = rng.integers(0, 256, (4, 6, 3), dtype=np.uint8)
+    yuv[:, 1::2, 1:] = yuv[:, 0::2, 1:]                              # chroma shared by pairs
+    assert np.array_equal(decode_yuyv(encode_yuyv(yuv), 6, 4), yuv)
+    p = tmp_path / "f.yuyv"
+    p.write_bytes(encode_yuyv(yuv))
+    with pytest.raises(FrameError, match="needs its size"):
+        load_frame(p, DET.camera)
+    assert load_frame(p, DET.camera, (6, 4)).yuv.shape == (4, 6, 3)
+    with pytest.raises(FrameError, match="expected 64 bytes for 8x4 YUYV, got 48"):
+        load_frame(p, DET.camera, (8, 4))
+
+
+def test_png_modes_and_bad_files(tmp_path):
+    for mode in ("RGB", "RGBA", "L"):
+        Image.new(mode, (8, 6)).save(tmp_path / f"{mode}.png")
+        assert load_frame(tmp_path / f"{mode}.png", DET.camera).yuv.shape == (6, 8, 3)
+    (tmp_path / "bad.png").write_bytes(b"not an image")
+    with pytest.raises(FrameError, match="bad.png: not a readable image"):
+        load_frame(tmp_path / "bad.png", DET.camera)
+    Image.new("RGB", (8, 6)).save(tmp_path / "side.png")
+    (tmp_path / "side.json").write_text('{"camera_pose": [[1, 0], [0, 1]]}')
+    with pytest.raises(FrameError, match="side.json.*4x4"):
+        load_frame(tmp_path / "side.png", DET.camera)
+    (tmp_path / "side.json").write_text('{"camera": "top",')
+    with pytest.raises(FrameError, match=r"side.json:1:\d+: sidecar is not valid JSON"):
+        load_frame(tmp_path / "side.png", DET.camera)
+
+
+def test_sequence_order_by_frame_then_time_then_natural_name(tmp_path):
+    for name, side in (("img10.png", None), ("img9.png", None), ("a.png", {"frame": 2}),
+                       ("b.png", {"frame": 1}), ("c.png", {"time": 0.5}), ("d.png", {"time": 0.1})):
+        Image.new("RGB", (4, 4)).save(tmp_path / name)
+        if side:
+            (tmp_path / name).with_suffix(".json").write_text(json.dumps(side))
+    order = [p.name for p in sequence_order(list(tmp_path.glob("*.png")))]
+    assert order == ["b.png", "a.png", "d.png", "c.png", "img9.png", "img10.png"]
+
+
+def test_sidecar_pose_from_joints(tmp_path):
+    Image.new("RGB", (320, 240), GREEN).save(tmp_path / "j.png")
+    (tmp_path / "j.json").write_text(json.dumps({"camera": "bottom", "joints": {"HeadPitch": 0.2},
+                                                 "intrinsics": {"fov_deg": [60.97, 47.64]}}))
+    f = load_frame(tmp_path / "j.png", DET.camera)
+    assert f.pose_source == "joints"
+    # bottom camera: 39.7 deg + head pitch down; z about 0.477 m above the ground
+    assert f.camera.position[2] == pytest.approx(0.47, abs=0.02)
+    assert f.camera.rotation[2, 0] == pytest.approx(-math.sin(math.radians(39.7) + 0.2), abs=1e-6)
+
+
+# -- the real 2009 frames --------------------------------------------------------------------
+
+
+def test_real_frames_ball_found_and_robot_parts_rejected(shared_data):
+    from engine.vision.run import evaluate, read_labels, score_directory
+    folder = shared_data / "nao2009"
+    det = CONFIG.detectors["nao2009"]
+    result = score_directory(folder, det, CONFIG.field, ("ball",), ("gaussian", "sequential"))
+    labels = read_labels(folder / "labels.jsonl")
+    assert result.errors == [] and result.images == 80
+    g = evaluate(result.selections, labels, "ball", "gaussian")
+    s = evaluate(result.selections, labels, "ball", "sequential")
+    assert g.precision == 1.0 and g.recall >= 0.75
+    assert s.precision == 1.0 and s.recall >= 0.8
+    # frames with red robot parts and no ball: nothing is selected
+    decoys = {json.loads(x)["image"] for x in (folder / "labels.jsonl").read_text().splitlines()
+              if json.loads(x)["decoys"] and json.loads(x)["bbox"] is None}
+    assert decoys and all(sel.selected is None for sel in result.selections
+                          if sel.image in decoys)
+
+
+def test_raw_hall_frame_has_no_ball(shared_data):
+    from engine.vision.images import decode_yuyv
+    raw = (shared_data / "raw" / "hall_640x480.yuyv").read_bytes()
+    yuv = decode_yuyv(raw, 640, 480)
+    f = Frame("hall", yuv, K, camera(height=0.52, pitch=math.radians(1.2)), "default")
+    cands = measure_frame(f, DET, CONFIG.field, ("ball",)).candidates["ball"]
+    assert select(cands, DET.ball, "gaussian") is None

@@ -1,0 +1,131 @@
+"""`villa score-detections`, `villa calibrate-colors`, `villa fit-detector` end to end."""
+
+import csv
+import json
+import math
+
+import numpy as np
+import pytest
+import yaml
+from click.testing import CliRunner
+from PIL import Image, ImageDraw
+
+from engine.config import check_paths
+from villa_cli.main import cli
+
+from test_vision import GREEN, ORANGE, R, WHITE, camera, draw_ball, project
+
+
+def write_scene(folder, name, ball_xy=None, frame=0):
+    """A 640x480 frame with its sidecar; a ball on the ground at ball_xy (robot frame)."""
+    cam = camera()
+    img = Image.new("RGB", (640, 480), GREEN)
+    d = ImageDraw.Draw(img)
+    box = None
+    if ball_xy is not None:
+        u, v, rp = draw_ball(d, cam, (ball_xy[0], ball_xy[1], R))
+        box = [math.floor(u - rp), math.floor(v - rp), math.ceil(u + rp), math.ceil(v + rp)]
+    img.save(folder / name)
+    (folder / name).with_suffix(".json").write_text(json.dumps(
+        {"camera": "top", "frame": frame, "time": frame / 30, "camera_pose": cam.pose.tolist(),
+         "intrinsics": {"fov_deg": [60.97, 47.64]}}))
+    return box
+
+
+@pytest.fixture
+def frames(tmp_path):
+    folder = tmp_path / "frames"
+    folder.mkdir()
+    labels = []
+    for i in range(6):
+        xy = (1.0 + 0.05 * i, 0.2) if i != 3 else None
+        box = write_scene(folder, f"f{i}.png", xy, frame=i)
+        labels.append({"image": f"f{i}.png", "bbox": box})
+    (tmp_path / "labels.jsonl").write_text("".join(json.dumps(x) + "\n" for x in labels))
+    return folder
+
+
+def run(*args):
+    return CliRunner().invoke(cli, [str(a) for a in args])
+
+
+def test_score_detections_jsonl_labels_and_annotations(frames, tmp_path):
+    out, ann = tmp_path / "out.jsonl", tmp_path / "ann"
+    r = run("score-detections", frames, "--method", "both", "--out", out, "--annotate", ann,
+            "--labels", tmp_path / "labels.jsonl")
+    assert r.exit_code == 0, r.output
+    lines = [json.loads(x) for x in out.read_text().splitlines()]
+    assert len(lines) == 12 and {x["method"] for x in lines} == {"gaussian", "sequential"}
+    g = [x for x in lines if x["method"] == "gaussian"]
+    assert [x["image"] for x in g] == [f"f{i}.png" for i in range(6)]
+    assert g[3]["selected"] is None and all(g[i]["selected"] for i in (0, 1, 2, 4, 5))
+    c = g[1]["candidates"][0]
+    assert c["selected"] and set(c["features"]) >= {"orange_fraction", "velocity"}
+    assert c["features"]["velocity"]["value"] == pytest.approx(0.05 * 30, abs=0.3)  # m/s
+    assert "1.000" in r.stdout.splitlines()[-1]                 # precision and recall
+    assert len(list(ann.glob("*.png"))) == 12
+
+
+def test_score_detections_csv_and_jobs_give_the_same_result(frames, tmp_path):
+    a, b = tmp_path / "a.csv", tmp_path / "b.csv"
+    assert run("score-detections", frames, "--out", a).exit_code == 0
+    assert run("score-detections", frames, "--out", b, "--jobs", "2").exit_code == 0
+    assert a.read_text() == b.read_text()
+    rows = list(csv.DictReader(a.open()))
+    assert rows and rows[0]["object"] == "ball" and "orange_fraction" in rows[0]
+
+
+def test_unreadable_image_is_reported_and_the_rest_processed(frames, tmp_path):
+    (frames / "zz_broken.png").write_bytes(b"garbage")
+    out = tmp_path / "o.jsonl"
+    r = run("score-detections", frames, "--out", out)
+    assert r.exit_code == 1
+    assert "zz_broken.png: not a readable image" in r.stderr
+    assert len(out.read_text().splitlines()) == 6
+    r = run("score-detections", frames, "--strict", "--out", out)
+    assert r.exit_code == 1
+
+
+def test_score_detections_usage_errors(frames, tmp_path):
+    assert run("score-detections", frames, "--out", tmp_path / "x.txt").exit_code == 2
+    assert run("score-detections", frames, "--detector", "nope").exit_code == 2
+    assert run("score-detections", frames, "--size", "big").exit_code == 2
+
+
+def test_calibrate_colors_recovers_the_colours(tmp_path):
+    imgs, masks = tmp_path / "i", tmp_path / "m"
+    imgs.mkdir()
+    masks.mkdir()
+    rng = np.random.default_rng(0)
+    for k in range(3):
+        rgb = np.zeros((40, 60, 3), np.uint8)
+        mask = np.zeros((40, 60), np.uint8)
+        for idx, (colour, rows) in enumerate(((ORANGE, slice(0, 10)), (GREEN, slice(10, 30)),
+                                              (WHITE, slice(30, 40))), start=1):
+            rgb[rows] = np.clip(np.array(colour) + rng.normal(0, 4, (rgb[rows].shape)), 0, 255)
+            mask[rows] = idx
+        Image.fromarray(rgb).save(imgs / f"{k}.png")
+        Image.fromarray(mask, mode="L").save(masks / f"{k}.png")
+    out = tmp_path / "colors.yaml"
+    r = run("calibrate-colors", imgs, masks, "--classes", "orange,green,white", "--out", out)
+    assert r.exit_code == 0, r.output
+    doc = yaml.safe_load(out.read_text())
+    from engine.vision.images import rgb_to_yuv
+    for name, colour in (("orange", ORANGE), ("green", GREEN)):
+        expect = rgb_to_yuv(np.array([[colour]], np.uint8))[0, 0]
+        assert doc["colors"][name]["mean"] == pytest.approx(expect.tolist(), abs=2.0)
+    assert check_paths([out], family="detectors") == []       # a valid detector file
+
+
+def test_fit_detector_writes_a_valid_detector(frames, tmp_path):
+    out = tmp_path / "fitted.yaml"
+    r = run("fit-detector", tmp_path / "labels.jsonl", "--images", frames, "--object", "ball",
+            "--out", out)
+    assert r.exit_code == 0, r.output
+    doc = yaml.safe_load(out.read_text())
+    f = {x["name"]: x for x in doc["ball"]["features"]}
+    assert f["orange_fraction"]["mean"] == 1.0 and f["orange_fraction"]["one_sided"] == "above"
+    assert f["world_height"]["sd"] < 0.05                      # drawn exactly where they are
+    assert f["distance_discrepancy"]["mean"] == 0.0
+    assert check_paths([out], family="detectors") == []
+    assert "5 detections" in r.stdout
