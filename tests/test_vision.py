@@ -8,7 +8,7 @@ import pytest
 from PIL import Image, ImageDraw
 
 from engine.config import load_tree
-from engine.config.detectors import DetectorConfig, Feature, ObjectDetector
+from engine.config.detectors import Feature
 from engine.kinematics import CameraModel, Intrinsics
 from engine.vision.blobs import find_blobs
 from engine.vision.colors import compile_colors

@@ -13,7 +13,7 @@ from PIL import Image, ImageDraw
 from engine.config import check_paths
 from villa_cli.main import cli
 
-from test_vision import GREEN, ORANGE, R, WHITE, camera, draw_ball, project
+from test_vision import GREEN, ORANGE, R, WHITE, camera, draw_ball
 
 
 def write_scene(folder, name, ball_xy=None, frame=0):

@@ -63,7 +63,7 @@ def score_detections(ctx, folder: Path, obj: str, method: str, detector: str | N
                      out: Path | None, annotate_dir: Path | None, labels: Path | None, jobs: int,
                      size: str | None, strict: bool) -> None:
     """Score blob candidates in a directory of camera frames and select the best per image."""
-    from engine.vision.run import evaluate, read_labels, score_directory
+    from engine.vision.run import read_labels, score_directory
     config = load_config(ctx)
     det_name, det = pick_detector(config, detector)
     wh = parse_size(size)

@@ -67,7 +67,7 @@ def _compile(key: str) -> ColorTable:
     pts = _centres()
     best = np.full(len(pts), np.inf)
     lut = np.zeros(len(pts), np.uint8)
-    for i, (name, model) in enumerate(models.items(), start=1):
+    for i, model in enumerate(models.values(), start=1):
         s = _scores(model, pts)
         take = (s <= 1.0) & (s < best)
         lut[take] = i

@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..config.detectors import Feature, ObjectDetector
+from ..config.detectors import Feature
 
 
 @dataclass(frozen=True)
