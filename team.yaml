@@ -3,3 +3,4 @@ name: villa
 number: 0
 formation: default
 detector: default
+sim: default

@@ -2,6 +2,7 @@
 description: UT Austin Villa 2013 roles, field areas and desperation rule
 kick_strategy: default
 decision_rate: 6          # role decisions per second
+kick_planning_range: 0.6  # the chaser chooses its kick on the final approach
 assignment: dominant_axis # roles sorted by target x matched to robots sorted by x
 
 chaser:

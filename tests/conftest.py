@@ -5,7 +5,7 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 SHARED = REPO.parent / "shared"
-CONFIG_ITEMS = ("team.yaml", "field.yaml", "detectors", "formations", "set_plays", "kicks")
+CONFIG_ITEMS = ("team.yaml", "field.yaml", "detectors", "formations", "set_plays", "kicks", "sim")
 
 
 @pytest.fixture

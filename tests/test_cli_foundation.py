@@ -46,7 +46,7 @@ def test_validate_json_format(tree):
 
 
 def test_env_var_points_at_another_tree(tree):
-    (tree / "team.yaml").write_text("name: testers\nformation: default\ndetector: default\n")
+    (tree / "team.yaml").write_text("name: testers\nformation: default\ndetector: default\nsim: default\n")
     r = run("summary", env={"VILLA_CONFIG_ROOT": str(tree)})
     assert r.exit_code == 0, r.output
     assert "team testers" in r.stdout
@@ -75,7 +75,7 @@ def test_schema_writes_one_file_per_family(tmp_path):
     assert r.exit_code == 0, r.output
     names = sorted(p.name for p in (tmp_path / "schema").iterdir())
     assert names == sorted(f"{n}.schema.json" for n in
-                           ("team", "field", "detectors", "formations", "set_plays", "kicks",
+                           ("team", "field", "detectors", "formations", "set_plays", "kicks", "sim",
                             "world"))
     formations = json.loads((tmp_path / "schema" / "formations.schema.json").read_text())
     assert formations["additionalProperties"] is False

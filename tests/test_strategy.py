@@ -78,6 +78,15 @@ def test_removed_robot_critical_role_refilled_next_decision():
     assert "cautious_defender" not in roles.values()          # the least important one goes
 
 
+def test_far_chaser_approaches_facing_the_goal_and_plans_the_kick_near():
+    ball = (1.0, 1.0)
+    far = decide(CONFIG, world([robot(2, -1.0, 1.0, ball=ball)], ball)).robot(2)
+    assert far.role == "chaser" and far.kick is None
+    assert far.target[2] == pytest.approx(math.atan2(-1.0, 4.5 - 1.0))   # facing the goal
+    near = decide(CONFIG, world([robot(2, 0.6, 1.0, ball=ball)], ball)).robot(2)
+    assert near.kick is not None                                          # within 0.6 m
+
+
 def test_best_bid_chases_and_bids_follow_the_2013_formula():
     ball = (0.0, 0.0)
     robots = [robot(2, -1.0, 0.0, 0.0, ball),                 # 1 m, facing the ball
@@ -122,11 +131,11 @@ def test_hysteresis_keeps_the_chaser_unless_beaten_by_the_margin():
 
 def test_desperation_rule_switches_the_kick_strategy():
     ball = (-0.5, 0.4)
-    robots = team(3, ball)
+    robots = team(3, ball)[:2] + [robot(3, -0.8, 0.4, ball=ball)]   # 3 at the ball: chooses a kick
     behind = decide(CONFIG, world(robots, ball, half=2, seconds_remaining=20, score=(0, 1)))
     assert behind.rules == ["desperation"] and behind.kick_strategy == "desperation"
     chaser = behind.robot(behind.chaser)
-    assert chaser.kick.kick == "super"
+    assert chaser.number == 3 and chaser.kick.kick == "super"
     level = decide(CONFIG, world(robots, ball, half=2, seconds_remaining=20, score=(1, 1)))
     early = decide(CONFIG, world(robots, ball, half=2, seconds_remaining=40, score=(0, 1)))
     assert level.rules == [] == early.rules and level.kick_strategy == "default"

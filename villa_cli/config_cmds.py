@@ -16,7 +16,7 @@ from villa_cli.main import cli, load_config, root_of
 @click.option("--format", "fmt", type=click.Choice(["text", "json"]), default="text",
               show_default=True, help="Output format.")
 @click.option("--family", type=click.Choice(["detectors", "formations", "set_plays", "kicks",
-                                             "field", "team"]),
+                                             "sim", "field", "team"]),
               help="Family of files outside a config tree.")
 @click.pass_context
 def validate(ctx: click.Context, paths: tuple[Path, ...], fmt: str, family: str | None) -> None:

@@ -117,6 +117,9 @@ class FormationConfig(ConfigModel):
     description: str = Field(default="", description="Free text for the coach")
     kick_strategy: str = Field(default="default", description="Kick strategy name from `kicks/`")
     decision_rate: Number = described("Role decisions per second", "Hz", default=6.0, gt=0, le=100)
+    kick_planning_range: Length = described(
+        "The chaser chooses its kick within this distance of the ball; farther away it "
+        "approaches facing the opponent goal", "m", default=0.6, ge=0)
     assignment: Literal["dominant_axis", "min_max_walk"] = Field(
         default="dominant_axis",
         description="dominant_axis: roles sorted by target x matched to robots sorted by x (paper); "

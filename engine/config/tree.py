@@ -26,6 +26,7 @@ from .field import FieldConfig
 from .formations import FormationConfig
 from .kicks import KickProfile, KicksFile, KickStrategy
 from .set_plays import SetPlayConfig
+from .sim import SimConfig
 from .yaml_loader import Document, YamlProblem, load_document
 
 FAMILIES: dict[str, type[ConfigModel]] = {
@@ -33,6 +34,7 @@ FAMILIES: dict[str, type[ConfigModel]] = {
     "formations": FormationConfig,
     "set_plays": SetPlayConfig,
     "kicks": KicksFile,
+    "sim": SimConfig,
 }
 YAML_SUFFIXES = (".yaml", ".yml")
 
@@ -43,7 +45,10 @@ class TeamFile(ConfigModel):
     name: str = Field(default="villa", description="Team name")
     number: int = Field(default=0, ge=0, le=255, description="SPL team number")
     formation: str = Field(default="default", description="Formation name from `formations/`")
-    detector: str = Field(default="default", description="Detector name from `detectors/`")
+    detector: str | None = Field(default="default", description="Detector name from "
+                                                                "`detectors/` (null: none)")
+    sim: str | None = Field(default="default", description="Simulation settings from `sim/` "
+                                                           "(null: the built-in defaults)")
 
 
 ROOT_FILES: dict[str, type[ConfigModel]] = {"team": TeamFile, "field": FieldConfig}
@@ -61,6 +66,7 @@ class TeamConfig:
     set_plays: dict[str, SetPlayConfig]
     kick_profiles: dict[str, KickProfile]
     kick_strategies: dict[str, KickStrategy]
+    sims: dict[str, SimConfig] = field(default_factory=dict)
     sources: dict[str, str] = field(default_factory=dict)
 
     @property
@@ -69,7 +75,13 @@ class TeamConfig:
 
     @property
     def detector(self) -> DetectorConfig:
+        if self.team.detector is None:
+            raise KeyError("team.yaml names no detector")
         return self.detectors[self.team.detector]
+
+    @property
+    def sim(self) -> SimConfig:
+        return self.sims[self.team.sim] if self.team.sim else SimConfig()
 
 
 def shipped_root() -> Path:
@@ -344,7 +356,7 @@ def check_tree(root: Path | str | None = None, only: Iterable[Path] | None = Non
         for n, strat in kf.strategies.items():
             kicks_strategies[n] = strat
             sources[f"kick_strategies/{n}"] = ld.display(p)
-    for fam in ("detectors", "formations", "set_plays"):
+    for fam in ("detectors", "formations", "set_plays", "sim"):
         for stem, p in files[fam].items():
             sources[f"{fam}/{stem}"] = ld.display(p)
     config = TeamConfig(
@@ -352,7 +364,8 @@ def check_tree(root: Path | str | None = None, only: Iterable[Path] | None = Non
         detectors={s: m[p] for s, p in files["detectors"].items()},  # type: ignore[misc]
         formations={s: m[p] for s, p in files["formations"].items()},  # type: ignore[misc]
         set_plays={s: m[p] for s, p in files["set_plays"].items()},  # type: ignore[misc]
-        kick_profiles=kicks_profiles, kick_strategies=kicks_strategies, sources=sources)
+        kick_profiles=kicks_profiles, kick_strategies=kicks_strategies,
+        sims={s: m[p] for s, p in files["sim"].items()}, sources=sources)  # type: ignore[misc]
     return config, errors
 
 
@@ -460,7 +473,10 @@ def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile
 
     if team is not None and team_path in docs:
         ref(docs[team_path], ("formation",), "formation", team.formation, files["formations"])
-        ref(docs[team_path], ("detector",), "detector", team.detector, files["detectors"])
+        if team.detector is not None:
+            ref(docs[team_path], ("detector",), "detector", team.detector, files["detectors"])
+        if team.sim is not None:
+            ref(docs[team_path], ("sim",), "sim config", team.sim, files["sim"])
 
 
 def _check_areas(doc: Document, areas: list, base: tuple, roles: dict, err, ref) -> None:

@@ -74,12 +74,18 @@ class Strategy:
 
         decided: dict[int, Any] = {}
         kick_plan = None
+        approach = None   # a chaser far from the ball heads for it facing the goal
         if chaser is not None:
-            opponents = np.array(world.opponents, dtype=float).reshape(-1, 2)
             kicker = next(r.pose for r in world.robots if r.number == chaser)
-            kick_plan, kick_notes = choose_kick(self.kick_tables[plan.kick_strategy], field, b,
-                                                opponents, kicker)
-            notes += kick_notes
+            if math.hypot(b[0] - kicker[0], b[1] - kicker[1]) <= f.kick_planning_range:
+                opponents = np.array(world.opponents, dtype=float).reshape(-1, 2)
+                kick_plan, kick_notes = choose_kick(self.kick_tables[plan.kick_strategy], field,
+                                                    b, opponents, kicker)
+                notes += kick_notes
+            else:
+                approach = math.atan2(-b[1], field.length / 2 - b[0])
+                notes.append(f"chaser {chaser} is {math.hypot(b[0] - kicker[0], b[1] - kicker[1]):.2f}"
+                             f" m from the ball: kick chosen within {f.kick_planning_range:.2f} m")
 
         set_play = None
         scores: dict[str, float] = {}
@@ -112,15 +118,14 @@ class Strategy:
                                                             target=(x, y, theta), kick=None))
                 continue
             if r.number == chaser:
-                assert kick_plan is not None
+                facing = kick_plan.robot_heading if kick_plan is not None else approach
                 cx, cy = b
                 if kickoff_hold:  # wait for the whistle behind the ball, or outside the circle
                     back = 0.15 if world.game.kickoff == "own" else field.center_circle_diameter / 2 + 0.1
-                    cx -= back * math.cos(kick_plan.robot_heading)
-                    cy -= back * math.sin(kick_plan.robot_heading)
-                robots.append(RobotDecision(
-                    number=r.number, role="chaser", target=(cx, cy, kick_plan.robot_heading),
-                    kick=kick_plan))
+                    cx -= back * math.cos(facing)
+                    cy -= back * math.sin(facing)
+                robots.append(RobotDecision(number=r.number, role="chaser",
+                                            target=(cx, cy, facing), kick=kick_plan))
                 continue
             if r is keeper:
                 role, (tx, ty) = "keeper", keeper_target(f.keeper, ball, field)

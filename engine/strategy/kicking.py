@@ -103,21 +103,21 @@ def choose_kick(table: KickTable, field: FieldConfig, ball: tuple[float, float],
     dir_cos, dir_sin = cg * _OFF_COS - sg * _OFF_SIN, sg * _OFF_COS + cg * _OFF_SIN
     nx = bx + table.distance[:, None] * dir_cos                         # nominal landing (K, D)
     ny = by + table.distance[:, None] * dir_sin
-    if len(opponents):
+    blocked = np.zeros(valid.shape, bool)
+    refused = np.zeros((len(table.names), 1), bool)
+    if len(opponents) and valid.any():
         path = _segment_distance(ball, nx, ny, opponents)               # (K, D, M)
         land = np.hypot(nx[..., None] - opponents[:, 0], ny[..., None] - opponents[:, 1])
-        blocked = np.any((path < st.path_block_width) | (land < st.landing_block_radius), -1)
-        # slow kicks: no opponent near the ball, except those in the ignored angle behind the
-        # kicker as it stands now (they cannot walk into the kick in time)
+        blocked = ((path < st.path_block_width) | (land < st.landing_block_radius)).any(-1)
         near = np.hypot(opponents[:, 0] - bx, opponents[:, 1] - by)
-        kx, ky, kth = kicker
-        to_opp = np.arctan2(opponents[:, 1] - ky, opponents[:, 0] - kx) - kth
-        behind = np.cos(to_opp) < -math.cos(st.ignore_behind / 2)
-        crowd = (near[None, :] < table.clearance[:, None]) & ~behind[None, :]   # (K, M)
-        refused = (table.slow & crowd.any(-1) & (not st.slow_kicks_always))[:, None]
-    else:
-        blocked = np.zeros(valid.shape, bool)
-        refused = np.zeros((len(table.names), 1), bool)
+        if not st.slow_kicks_always and near.min() < table.clearance.max():
+            # slow kicks: no opponent near the ball, except those in the ignored angle behind
+            # the kicker as it stands now (they cannot walk into the kick in time)
+            kx, ky, kth = kicker
+            to_opp = np.arctan2(opponents[:, 1] - ky, opponents[:, 0] - kx) - kth
+            behind = np.cos(to_opp) < -math.cos(st.ignore_behind / 2)
+            crowd = (near[None, :] < table.clearance[:, None]) & ~behind[None, :]   # (K, M)
+            refused = (table.slow & crowd.any(-1))[:, None]
 
     usable = valid & ~refused
     free, crowded = (usable & ~blocked).tolist(), (usable & blocked).tolist()

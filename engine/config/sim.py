@@ -1,0 +1,101 @@
+"""Simulation settings (`sim/`): the robot profile, the ball, perception, wireless, game flow and
+faults for the 2D match simulator."""
+
+from __future__ import annotations
+
+from pydantic import Field
+
+from .base import ConfigModel
+from .quantities import Angle, Duration, Length, Number, described
+
+
+class RobotProfile(ConfigModel):
+    """How a simulated Nao moves."""
+
+    radius: Length = described("Footprint radius (a Nao is about 0.3 x 0.2 m)", "m", default=0.12,
+                               gt=0)
+    mass: Number = described("Mass", "kg", default=5.3, gt=0)
+    forward_speed: Number = described("Top walking speed forwards", "m/s", default=0.25, gt=0)
+    backward_speed: Number = described("Top walking speed backwards", "m/s", default=0.12, gt=0)
+    side_speed: Number = described("Top walking speed sideways", "m/s", default=0.12, gt=0)
+    turn_rate: Number = described("Top turning rate", "rad/s", default=1.2, gt=0)
+    acceleration: Number = described("Walking acceleration", "m/s^2", default=0.5, gt=0)
+    kick_reach: Length = described("The ball must be this close to the front of the robot to be "
+                                   "kicked", "m", default=0.12, gt=0)
+    kick_alignment: Angle = described("Heading error allowed when a kick starts", "rad",
+                                      default=0.2, gt=0)
+    getup_time: Duration = described("Time a fallen robot needs to stand up", "s", default=5.0,
+                                     ge=0)
+
+
+class BallProfile(ConfigModel):
+    rolling_deceleration: Number = described("Constant deceleration of a rolling ball",
+                                             "m/s^2", default=0.4, gt=0)
+    elasticity: Number = described("Bounce off posts, walls and robots", "0..1", default=0.5,
+                                   ge=0, le=1)
+
+
+class Perception(ConfigModel):
+    """What a robot sees: the abstract perception model. Robots look just before each team
+    decision."""
+
+    ball_range: Length = described("The ball is seen up to this distance", "m", default=5.0, gt=0)
+    robot_range: Length = described("Robots are seen up to this distance", "m", default=3.5, gt=0)
+    field_of_view: Angle = described("Full angle seen with the head scanning", "rad",
+                                     default=3.1416, gt=0, le=6.2832)
+    miss_rate: Number = described("Chance of missing the ball when it is in view, per look",
+                                  "probability", default=0.1, ge=0, le=1)
+    ball_noise: Length = described("Ball position noise: sd = this + ball_noise_per_m x distance",
+                                   "m", default=0.03, ge=0)
+    ball_noise_per_m: Number = described("Growth of the ball noise with distance", "m per m",
+                                         default=0.05, ge=0)
+    pose_noise: Length = described("Self-localisation noise (sd of x and y)", "m", default=0.05,
+                                   ge=0)
+    heading_noise: Angle = described("Self-localisation heading noise (sd)", "rad", default=0.05,
+                                     ge=0)
+    opponent_memory: Duration = described("Opponents seen this recently are in the world", "s",
+                                          default=1.0, ge=0)
+
+
+class Wireless(ConfigModel):
+    enabled: bool = Field(default=True, description="False: no team messages at all (as in the "
+                                                    "2013 game against SPQR)")
+    drop_rate: Number = described("Chance a team message is lost", "probability", default=0.05,
+                                  ge=0, le=1)
+
+
+class GameFlow(ConfigModel):
+    half_minutes: Number = described("Length of a half", "min", default=10.0, gt=0)
+    players: int = Field(default=5, ge=1, le=11, description="Robots per team")
+    physics_rate: Number = described("Physics steps per second", "Hz", default=100.0, ge=20,
+                                     le=1000)
+    control_rate: Number = described("Walking control updates per second", "Hz", default=10.0,
+                                     gt=0, le=200)
+    kickoff_set_play_time: Duration = described(
+        "Own-kickoff set play lasts until the ball is played or this long", "s", default=10.0,
+        gt=0)
+
+
+class Faults(ConfigModel):
+    """Penalties, hardware failures and falls take robots out, so team size changes in a game."""
+
+    penalty_rate: Number = described("Penalties per robot per minute", "1/min", default=0.05,
+                                     ge=0)
+    penalty_time: Duration = described("Time a penalised robot is out", "s", default=30.0, ge=0)
+    failure_rate: Number = described("Hardware failures per robot per minute", "1/min",
+                                     default=0.01, ge=0)
+    failure_time: Duration = described("Time a failed robot is out (it stops sending messages)",
+                                       "s", default=90.0, ge=0)
+    fall_rate: Number = described("Falls per second of robot-robot contact", "1/s", default=0.1,
+                                  ge=0)
+
+
+class SimConfig(ConfigModel):
+    """One file under `sim/`."""
+
+    robot: RobotProfile = Field(default_factory=RobotProfile, description="Robot profile")
+    ball: BallProfile = Field(default_factory=BallProfile, description="Ball")
+    perception: Perception = Field(default_factory=Perception, description="Perception model")
+    wireless: Wireless = Field(default_factory=Wireless, description="Team messages")
+    game: GameFlow = Field(default_factory=GameFlow, description="Game flow")
+    faults: Faults = Field(default_factory=Faults, description="Penalties, failures and falls")

@@ -1,0 +1,148 @@
+"""The 2D physics of a match on pymunk: the carpet's walls, goal posts and nets as static bodies,
+the ball with rolling deceleration, and robots as bodies with the Nao's footprint.
+World frame = the field frame of the home team in the first half (metres, radians)."""
+
+from __future__ import annotations
+
+import math
+
+from ..config.field import FieldConfig
+from ..config.sim import SimConfig
+
+BALL, ROBOT, STATIC = 1, 2, 3
+OFF_FIELD = (0.0, 100.0)   # where removed robots wait, far away from everything
+
+
+class Physics:
+    """pymunk space with the field, the ball and 2 x n robots keyed (team, number)."""
+
+    def __init__(self, field: FieldConfig, sim: SimConfig, players: int):
+        import pymunk
+        self.pymunk = pymunk
+        self.field, self.sim = field, sim
+        space = pymunk.Space()
+        space.gravity = (0.0, 0.0)
+        space.damping = 1.0
+        self.space = space
+        self._statics(field, sim)
+        r = field.ball_diameter / 2
+        self.ball = pymunk.Body(field.ball_mass, pymunk.moment_for_circle(field.ball_mass, 0, r))
+        shape = pymunk.Circle(self.ball, r)
+        shape.elasticity, shape.friction, shape.collision_type = sim.ball.elasticity, 0.2, BALL
+        self.deceleration = sim.ball.rolling_deceleration
+        space.add(self.ball, shape)
+        self.robots = {}
+        rp = sim.robot
+        for team in ("home", "away"):
+            for n in range(1, players + 1):
+                body = pymunk.Body(rp.mass, float("inf"))
+                body.position = OFF_FIELD
+                s = pymunk.Circle(body, rp.radius)
+                s.elasticity, s.friction, s.collision_type = 0.1, 0.5, ROBOT
+                s.filter = pymunk.ShapeFilter(categories=1)
+                space.add(body, s)
+                self.robots[(team, n)] = body
+        self.touching: dict[tuple, int] = {}     # robot pairs in contact
+        self.last_touch: tuple[str, int] | None = None
+        self.touches = 0
+        owner = {id(b): k for k, b in self.robots.items()}
+
+        def pair(arb):
+            a, b = (owner.get(id(s.body)) for s in arb.shapes)
+            return None if a is None or b is None else tuple(sorted((a, b)))
+
+        def robots_begin(arb, space_, data):
+            key = pair(arb)
+            if key is not None:
+                self.touching[key] = self.touching.get(key, 0) + 1
+
+        def robots_separate(arb, space_, data):
+            key = pair(arb)   # also called while the space is torn down: unknown bodies
+            if key is None:
+                return
+            left = self.touching.get(key, 0) - 1
+            if left > 0:
+                self.touching[key] = left
+            else:
+                self.touching.pop(key, None)
+
+        def ball_touch(arb, space_, data):
+            robot_shape = arb.shapes[1] if arb.shapes[0].collision_type == BALL else arb.shapes[0]
+            who = owner.get(id(robot_shape.body))
+            if who is not None:
+                self.last_touch = who
+                self.touches += 1
+
+        space.on_collision(ROBOT, ROBOT, begin=robots_begin, separate=robots_separate)
+        space.on_collision(BALL, ROBOT, begin=ball_touch)
+
+    def _statics(self, field: FieldConfig, sim: SimConfig) -> None:
+        pm = self.pymunk
+        sb = self.space.static_body
+        hl, hw = field.length / 2, field.width / 2
+        cx, cy = hl + field.border_strip, hw + field.border_strip
+        gw, gd, pr = field.goal_width / 2, field.goal_depth, field.goal_post_diameter / 2
+        segs = [((-cx, -cy), (cx, -cy)), ((cx, -cy), (cx, cy)), ((cx, cy), (-cx, cy)),
+                ((-cx, cy), (-cx, -cy))]
+        for sx in (-1, 1):  # the goal net: back and both sides
+            segs += [((sx * hl, gw), (sx * (hl + gd), gw)), ((sx * (hl + gd), gw),
+                                                            (sx * (hl + gd), -gw)),
+                     ((sx * (hl + gd), -gw), (sx * hl, -gw))]
+        shapes = [pm.Segment(sb, a, b, 0.02) for a, b in segs]
+        shapes += [pm.Circle(sb, pr, (sx * hl, sy * gw)) for sx in (-1, 1) for sy in (-1, 1)]
+        for s in shapes:
+            s.elasticity, s.friction, s.collision_type = sim.ball.elasticity, 0.3, STATIC
+        self.space.add(*shapes)
+
+    # -- state ------------------------------------------------------------------------------
+
+    def step(self, dt: float) -> None:
+        self.space.step(dt)
+
+    def roll(self, interval: float) -> None:
+        """Rolling resistance: the ball's speed drops by deceleration x interval. Applied at the
+        control rate rather than in a per-step Python callback (pymunk's velocity callbacks cost
+        more than the step itself); `kick_speed` accounts for the discrete update."""
+        vx, vy = self.ball.velocity
+        speed = math.hypot(vx, vy)
+        if speed > 0.0:
+            k = max(0.0, speed - self.deceleration * interval) / speed
+            self.ball.velocity = (vx * k, vy * k)
+
+    def kick_speed(self, distance: float, interval: float) -> float:
+        """Launch speed (m/s) after which a free ball rolls `distance` m under `roll(interval)`
+        every interval: v^2 / (2 a) + v T / 2 = distance."""
+        a, t = self.deceleration, interval
+        return a * (-t / 2 + math.sqrt(t * t / 4 + 2 * distance / a))
+
+    def place_ball(self, x: float, y: float) -> None:
+        self.ball.position = (x, y)
+        self.ball.velocity = (0.0, 0.0)
+
+    def ball_xy(self) -> tuple[float, float]:
+        p = self.ball.position
+        return p.x, p.y
+
+    def pose(self, key) -> tuple[float, float, float]:
+        """Current pose; within a tick prefer `poses()`, which reads every body once."""
+        b = self.robots[key]
+        x, y = b.position
+        return x, y, b.angle
+
+    def poses(self) -> dict:
+        """(x, y, theta) of every robot, read once (pymunk's accessors are slow)."""
+        return {k: (*b.position, b.angle) for k, b in self.robots.items()}
+
+    def place_robot(self, key, x: float, y: float, theta: float) -> None:
+        b = self.robots[key]
+        b.position, b.angle, b.velocity = (x, y), theta, (0.0, 0.0)
+        self.space.reindex_shapes_for_body(b)
+
+    def remove_robot(self, key) -> None:
+        """Take a robot off the field (penalised or failed): park it far away."""
+        x = 3.0 * (key[1] + (0 if key[0] == "home" else 10))
+        self.place_robot(key, x, OFF_FIELD[1], 0.0)
+
+    def drive(self, key, vx: float, vy: float, theta: float) -> None:
+        b = self.robots[key]
+        b.velocity, b.angle = (vx, vy), theta
