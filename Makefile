@@ -16,7 +16,8 @@ setup: $(STAMP)
 
 run: $(STAMP)
 	$(VILLA) validate
-	$(VILLA) summary
+	$(VILLA) simulate formation default --games 4 --minutes 3 --jobs 2 --picture out/ball_heat.png
+	$(VILLA) simulate formation default --static --out out/formation.png
 
 test: $(STAMP)
 	$(PY) -m pytest -q
@@ -26,6 +27,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/bench_kinematics.py
 	$(PY) benchmarks/bench_strategy.py
 	$(PY) benchmarks/bench_vision.py
+	$(PY) benchmarks/bench_sim.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

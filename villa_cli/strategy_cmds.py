@@ -71,31 +71,3 @@ def decide(ctx: click.Context, world_file: Path, formation: str | None, fmt: str
                                                    for n, s in d.set_play_scores.items()))
     for note in d.notes:
         click.echo(f"  why: {note}")
-
-
-@cli.group()
-def simulate() -> None:
-    """Formation pictures and (with the simulator) games."""
-
-
-@simulate.command("formation")
-@click.argument("name")
-@click.option("--static", is_flag=True, help="Draw the role targets instead of playing games.")
-@click.option("--out", type=click.Path(dir_okay=False, path_type=Path), help="PNG file to write.")
-@click.pass_context
-def simulate_formation(ctx: click.Context, name: str, static: bool, out: Path | None) -> None:
-    """Role targets of formation NAME for a grid of ball positions and 1 to 5 players (--static)."""
-    config = load_config(ctx)
-    name = check_formation(config, name)
-    if not static:
-        fail("playing games needs the match simulator; use --static to draw the formation", 2)
-    if out is None:
-        raise click.UsageError("--static needs --out FILE.png")
-    import io
-
-    from engine.files import write_atomic
-    from engine.pictures.formation import formation_sheet
-    buf = io.BytesIO()
-    formation_sheet(config, name).save(buf, format="PNG")
-    write_atomic(out, buf.getvalue())
-    click.echo(f"wrote {out}")

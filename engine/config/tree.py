@@ -471,6 +471,10 @@ def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile
                     ref(docs[p], ("participants", j, "action", "kick"), "kick", part.action.kick,
                         profiles)
 
+    if not team_path.exists() and "default" not in files["formations"]:
+        ld.errors.append(ConfigError(str(ld.display(ld.root)), 0, 0, "",
+                                     "no formation 'default' (formations/default.yaml) and no "
+                                     "team.yaml naming another; is this a config tree?"))
     if team is not None and team_path in docs:
         ref(docs[team_path], ("formation",), "formation", team.formation, files["formations"])
         if team.detector is not None:

@@ -234,8 +234,7 @@ class Game:
                     wx, wy = team.to_world(tx, ty)
                     self.physics.place_robot((name, r.number), wx, wy, team.heading_to_world(tth))
             team.set_play = "own_kickoff" if own else None
-            team.inbox.clear()
-            team.heard_at.clear()
+            team.outbox = {}   # messages in flight before the kickoff are stale
         self._event("kickoff", team=kicking)
 
     def _home_spot(self, team: Team, n: int) -> tuple[float, float]:
@@ -351,8 +350,9 @@ class Game:
                 fresh[r.number] = self._robot_state(team, r)
         if messages:
             # what was sent at the last decision arrives now; some messages are lost
-            for n, msg in team.outbox.items():
-                if self.rng.random() >= w.drop_rate:
+            kept = (self.rng.random(len(team.outbox)) >= w.drop_rate).tolist()
+            for keep, (n, msg) in zip(kept, team.outbox.items()):
+                if keep:
                     team.inbox[n] = msg
                     team.heard_at[n] = self.t
             team.outbox = fresh
@@ -379,8 +379,9 @@ class Game:
                                             and "unavailable" not in (x.role, before[x.number]))
             self._refill(team, d)
         team.previous = d
-        for x in d.robots:
-            team.robots[x.number].decision = x
+        decided = {x.number: x for x in d.robots}
+        for n, r in team.robots.items():   # a robot the team has not heard from yet waits
+            r.decision = decided.get(n)
 
     def _refill(self, team: Team, d: Decision) -> None:
         """Time from a robot leaving until the area's most important role is filled again."""
@@ -536,8 +537,10 @@ class Game:
 
     def _faults(self, cdt: float) -> None:
         fl = self.sim.faults
+        draws = iter(self.rng.random(sum(len(t.robots) for t in self.teams.values())).tolist())
         for name, team in self.teams.items():
             for r in team.robots.values():
+                u = next(draws)
                 key = (name, r.number)
                 if r.out_until > self.t:
                     continue
@@ -549,7 +552,6 @@ class Game:
                         -math.pi / 2 if r.number % 2 else math.pi / 2))
                     self._event("returns", team=name, robot=r.number)
                     continue
-                u = self.rng.random()
                 if u < fl.penalty_rate / 60.0 * cdt:
                     self._take_out(team, r, "penalty", fl.penalty_time)
                 elif u < (fl.penalty_rate + fl.failure_rate) / 60.0 * cdt:

@@ -1,0 +1,134 @@
+"""Many games between two configs: sides swapped every other game, seeds derived from one seed,
+games spread over processes without changing results, means with 95% confidence intervals."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from ..config import TeamConfig
+from .game import Game
+
+# two-sided 97.5% quantiles of Student's t for 1..30 degrees of freedom
+_T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
+         2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+         2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+HEAT_BINS = (45, 30)   # 0.2 m cells over the 9 x 6 m field
+
+
+def t975(df: int) -> float:
+    return _T975[df - 1] if df <= len(_T975) else 1.96
+
+
+def mean_ci(values: list[float]) -> tuple[float, float]:
+    """Mean and half-width of its 95% confidence interval (Student's t); 0 for one value."""
+    a = np.asarray(values, dtype=float)
+    if len(a) == 0:
+        return math.nan, math.nan
+    if len(a) == 1:
+        return float(a[0]), 0.0
+    return float(a.mean()), float(t975(len(a) - 1) * a.std(ddof=1) / math.sqrt(len(a)))
+
+
+def game_seed(seed: int, index: int) -> int:
+    return int(np.random.SeedSequence([seed, index]).generate_state(1)[0])
+
+
+@dataclass
+class GameRecord:
+    """One game from the tested team's side ('us' plays formation NAME of the home config)."""
+
+    index: int
+    seed: int
+    us_home: bool
+    us: dict
+    them: dict
+    heat: np.ndarray = field(repr=False)     # ball positions, the tested team attacking +x
+
+    @property
+    def outcome(self) -> str:
+        g, a = self.us["goals"], self.them["goals"]
+        return "win" if g > a else "loss" if g < a else "draw"
+
+
+_JOB: dict = {}
+
+
+def _init(us: TeamConfig, them: TeamConfig, us_formation: str | None,
+          them_formation: str | None, minutes: float | None) -> None:
+    _JOB.update(us=us, them=them, uf=us_formation, tf=them_formation, minutes=minutes)
+
+
+def _play(args: tuple[int, int]) -> GameRecord:
+    index, seed = args
+    j = _JOB
+    us_home = index % 2 == 0
+    home, away = (j["us"], j["them"]) if us_home else (j["them"], j["us"])
+    hf, af = (j["uf"], j["tf"]) if us_home else (j["tf"], j["uf"])
+    game = Game(home, away, seed=seed, minutes=j["minutes"], home_formation=hf,
+                away_formation=af)
+    result = game.run()
+    us, them = ("home", "away") if us_home else ("away", "home")
+    heat = np.zeros(HEAT_BINS)
+    f = game.field
+    for e in game.events:
+        if e["type"] != "state":
+            continue
+        # the tested team attacks +x in half 1 when it is home, in half 2 when it is away
+        half1 = e["t"] < game.half_seconds
+        sign = 1.0 if half1 == us_home else -1.0
+        x, y = sign * e["ball"][0], sign * e["ball"][1]
+        i = int((x + f.length / 2) / f.length * HEAT_BINS[0])
+        k = int((y + f.width / 2) / f.width * HEAT_BINS[1])
+        if 0 <= i < HEAT_BINS[0] and 0 <= k < HEAT_BINS[1]:
+            heat[i, k] += 1
+    return GameRecord(index, seed, us_home, result[us], result[them], heat)
+
+
+def play_batch(us: TeamConfig, them: TeamConfig, games: int, seed: int = 0, jobs: int = 1,
+               minutes: float | None = None, us_formation: str | None = None,
+               them_formation: str | None = None,
+               on_game: Callable[[GameRecord], None] | None = None) -> list[GameRecord]:
+    """Play `games` games; the result does not depend on `jobs`."""
+    work = [(i, game_seed(seed, i)) for i in range(games)]
+    args = (us, them, us_formation, them_formation, minutes)
+    records: list[GameRecord] = []
+    if jobs <= 1 or games < 2:
+        _init(*args)
+        for w in work:
+            records.append(_play(w))
+            if on_game:
+                on_game(records[-1])
+        return records
+    import multiprocessing as mp
+    ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
+    with ctx.Pool(min(jobs, games), initializer=_init, initargs=args) as pool:
+        for rec in pool.imap(_play, work):
+            records.append(rec)
+            if on_game:
+                on_game(rec)
+    return records
+
+
+METRICS = (("goals for", lambda r: r.us["goals"]), ("goals against", lambda r: r.them["goals"]),
+           ("shots", lambda r: r.us["shots"]), ("passes", lambda r: r.us["passes"]),
+           ("possession", lambda r: r.us["possession"]),
+           ("role switches / min", lambda r: r.us["role_switches_per_min"]),
+           ("critical role re-filled after (s)", lambda r: r.us["refill_s"]),
+           ("penalties", lambda r: r.us["penalties"]), ("falls", lambda r: r.us["falls"]))
+
+
+def summarize(records: list[GameRecord]) -> dict:
+    """Means with 95% confidence intervals, and win/draw/loss counts."""
+    out = {"games": len(records),
+           "wins": sum(r.outcome == "win" for r in records),
+           "draws": sum(r.outcome == "draw" for r in records),
+           "losses": sum(r.outcome == "loss" for r in records), "metrics": {}}
+    for name, get in METRICS:
+        vals = [v for v in (get(r) for r in records) if v is not None]
+        m, ci = mean_ci(vals)
+        out["metrics"][name] = {"mean": m, "ci95": ci, "n": len(vals)}
+    return out

@@ -1,0 +1,182 @@
+"""The match simulator: physics, rules, perception, messages, determinism, batches, CLI."""
+
+import hashlib
+import json
+import math
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from engine.config import load_tree
+from engine.sim.batch import mean_ci, play_batch, summarize
+from engine.sim.game import Game, config_hash
+from engine.sim.physics import Physics
+from villa_cli.main import cli
+
+from conftest import REPO
+
+HOME = load_tree(REPO)
+BASELINE = load_tree(REPO / "baselines" / "simple")
+
+
+def short_game(seed=0, minutes=0.25, home=HOME, away=BASELINE, **kw):
+    return Game(home, away, seed=seed, minutes=minutes, **kw)
+
+
+def test_same_seed_same_log_other_seed_other_log():
+    texts = []
+    for s in (3, 3, 4):
+        g = short_game(seed=s)
+        g.run()
+        texts.append(hashlib.sha256(g.log_text().encode()).hexdigest())
+    assert texts[0] == texts[1] != texts[2]
+
+
+def test_log_header_records_config_hashes_and_seed():
+    g = short_game(seed=5)
+    g.run()
+    head = json.loads(g.log_text().splitlines()[0])
+    assert head["type"] == "header" and head["seed"] == 5
+    assert head["home"]["hash"] == config_hash(HOME) != head["away"]["hash"]
+
+
+def test_a_free_ball_rolls_the_kick_distance():
+    sim = HOME.sim
+    for distance in (1.5, 3.95, 8.0):
+        ph = Physics(HOME.field, sim, 1)
+        ph.place_ball(-4.4, 0.0) if distance > 5 else ph.place_ball(-2.0, 0.0)
+        x0 = ph.ball_xy()[0]
+        control = 1.0 / sim.game.control_rate
+        ph.ball.velocity = (ph.kick_speed(distance, control), 0.0)
+        every = round(sim.game.physics_rate / sim.game.control_rate)
+        for k in range(1, 3000):  # as in the game: launched right after a tick's roll
+            ph.step(1.0 / sim.game.physics_rate)
+            if k % every == 0:
+                ph.roll(control)
+        assert ph.ball_xy()[0] - x0 == pytest.approx(distance, rel=0.01)
+
+
+def test_ball_bounces_off_a_goal_post():
+    ph = Physics(HOME.field, HOME.sim, 1)
+    post_y = HOME.field.goal_width / 2
+    ph.place_ball(4.0, post_y)
+    ph.ball.velocity = (2.0, 0.0)
+    for _ in range(100):
+        ph.step(0.01)
+    assert ph.ball.velocity.x < 0          # came back off the post at (4.5, 0.8)
+
+
+def test_goal_between_the_posts_and_out_of_bounds_rules():
+    g = short_game()
+    g.teams["home"].side, g.teams["away"].side = 1.0, -1.0
+    g.physics.touches_at_kickoff = 0
+    g.kickoff_at = 0.0
+    g.physics.place_ball(4.6, 0.3)                  # past the line, between the posts
+    g._referee()
+    assert g.teams["home"].stats.goals == 1 and g.physics.ball_xy() == (0.0, 0.0)
+    g.physics.place_ball(4.6, 1.2)                  # past the line, outside the posts
+    g.physics.last_touch = ("home", 2)              # the attackers kicked it out
+    g._referee()
+    assert g.teams["home"].stats.goals == 1
+    assert g.physics.ball_xy() == pytest.approx((4.5 - 1.8, 0.0))   # defenders' penalty cross
+    g.physics.place_ball(1.0, 3.1)                  # over the sideline, home touched it last
+    g._referee()
+    assert g.physics.ball_xy() == pytest.approx((0.0, 3.0 - 0.3))   # 1 m back, 0.3 m inside
+
+
+def test_game_state_feeds_score_and_time_to_the_strategy():
+    g = short_game()
+    g.half, g.t = 2, 2 * g.half_seconds - 20.0
+    g.teams["away"].stats.goals = 1
+    info = g._game_info(g.teams["home"], "playing")
+    assert info.score == (0, 1) and info.seconds_remaining == pytest.approx(20.0)
+    assert info.half == 2
+
+
+def test_perception_sees_only_in_range_and_view():
+    g = short_game()
+    team = g.teams["home"]
+    team.side = 1.0
+    robots = [team.robots[1], team.robots[2]]
+    poses = {k: (0.0, 90.0 + i, 0.0) for i, k in enumerate(g.physics.robots)}   # all far away
+    poses[("home", 1)] = (0.0, 0.0, 0.0)            # facing the ball 2 m ahead
+    poses[("home", 2)] = (0.0, 0.0, math.pi)        # facing away from it
+    g.sim = g.sim.model_copy(update={"perception": g.sim.perception.model_copy(
+        update={"miss_rate": 0.0})})
+    g._look_all(robots, poses, (2.0, 0.0))
+    assert robots[0].ball_estimate == pytest.approx((2.0, 0.0), abs=0.5)
+    assert robots[1].ball_estimate is None
+
+
+def test_without_wireless_every_robot_decides_alone():
+    sim = HOME.sim.model_copy(update={"wireless": HOME.sim.wireless.model_copy(
+        update={"enabled": False})})
+    home = type(HOME)(**{**HOME.__dict__, "sims": {"default": sim}})
+    g = short_game(home=home, away=home, minutes=0.5, seed=1)
+    g.run()
+    states = [e for e in g.events if e["type"] == "state"]
+    most = max(sum(1 for row in e["home"] if row[3] == "chaser") for e in states)
+    assert most >= 2                                 # several robots chase at once
+    g = short_game(minutes=0.5, seed=1)
+    g.run()
+    states = [e for e in g.events if e["type"] == "state"]
+    assert max(sum(1 for row in e["home"] if row[3] == "chaser") for e in states) == 1
+
+
+def test_penalties_take_robots_out_and_bring_them_back():
+    sim = HOME.sim.model_copy(update={"faults": HOME.sim.faults.model_copy(
+        update={"penalty_rate": 30.0, "penalty_time": 5.0, "failure_rate": 0.0})})
+    home = type(HOME)(**{**HOME.__dict__, "sims": {"default": sim}})
+    g = short_game(home=home, minutes=0.5, seed=2)
+    result = g.run()
+    kinds = [e["type"] for e in g.events]
+    assert kinds.count("penalty") >= 3 and "returns" in kinds
+    assert result["home"]["refill_s"] is not None and result["home"]["refill_s"] < 5.0
+    outs = [sum(1 for row in e["home"] if row[3] == "out") for e in g.events
+            if e["type"] == "state"]
+    assert max(outs) >= 1                            # team size changed during the game
+
+
+def test_batch_results_do_not_depend_on_jobs_and_sides_alternate():
+    a = play_batch(HOME, BASELINE, 4, seed=9, jobs=1, minutes=0.2)
+    b = play_batch(HOME, BASELINE, 4, seed=9, jobs=2, minutes=0.2)
+    assert [(r.seed, r.us, r.them) for r in a] == [(r.seed, r.us, r.them) for r in b]
+    assert [r.us_home for r in a] == [True, False, True, False]
+    s = summarize(a)
+    assert s["wins"] + s["draws"] + s["losses"] == 4
+    assert s["metrics"]["goals for"]["n"] == 4
+
+
+def test_mean_ci_uses_students_t():
+    m, ci = mean_ci([1.0, 2.0, 3.0])
+    assert m == 2.0 and ci == pytest.approx(4.303 * 1.0 / math.sqrt(3))
+    assert mean_ci([5.0]) == (5.0, 0.0)
+
+
+def test_cli_simulate_game_log_gif_and_replay(tmp_path):
+    log, gif, again = tmp_path / "g.jsonl", tmp_path / "g.gif", tmp_path / "r.gif"
+    r = CliRunner().invoke(cli, ["simulate", "game", "--minutes", "0.2", "--seed", "1",
+                                 "--log", str(log), "--gif", str(gif)])
+    assert r.exit_code == 0, r.output
+    assert "home" in r.stdout and "possession" in r.stdout
+    from PIL import Image
+    assert Image.open(gif).n_frames > 5
+    r = CliRunner().invoke(cli, ["replay", str(log), "--gif", str(again)])
+    assert r.exit_code == 0 and again.read_bytes() == gif.read_bytes()
+    (tmp_path / "bad.jsonl").write_text("{}\n")
+    r = CliRunner().invoke(cli, ["replay", str(tmp_path / "bad.jsonl"), "--gif", str(again)])
+    assert r.exit_code == 1 and "not a villa game log" in r.stderr
+
+
+def test_cli_simulate_formation_batch(tmp_path):
+    pic = tmp_path / "heat.png"
+    r = CliRunner().invoke(cli, ["simulate", "formation", "default", "--games", "2",
+                                 "--minutes", "0.2", "--picture", str(pic), "--format", "json"])
+    assert r.exit_code == 0, r.output
+    out = json.loads(r.stdout[r.stdout.index("{"):])
+    assert out["games"] == 2 and len(out["results"]) == 2
+    assert pic.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    r = CliRunner().invoke(cli, ["simulate", "formation", "default", "--games", "1",
+                                 "--vs", str(tmp_path)])
+    assert r.exit_code == 1 and "no formation 'default'" in r.stderr
