@@ -8,7 +8,7 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import cli, load_config, root_of
+from villa_cli.main import cli, fail, load_config, profile_of, root_of
 
 
 @cli.command()
@@ -21,9 +21,13 @@ from villa_cli.main import cli, load_config, root_of
 @click.pass_context
 def validate(ctx: click.Context, paths: tuple[Path, ...], fmt: str, family: str | None) -> None:
     """Check config files (default: the whole tree). Exit 0 valid, 1 invalid, 2 usage error."""
-    from engine.config import check_paths, check_tree
+    from engine.config import check_paths, check_tree, default_root
+    from engine.config.profiles import profile_names, resolve
     root = root_of(ctx)
     errors = check_paths(paths, root=root, family=family) if paths else check_tree(root)[1]
+    if not paths and not errors:   # the whole tree: every profile, resolved, must be valid too
+        for name in profile_names(root or default_root()):
+            errors = sorted(set(errors) | set(resolve(root or default_root(), name)[1]))
     checked = [str(p) for p in paths] or [str(root) if root else "the shipped config"]
     if fmt == "json":
         click.echo(json.dumps({"valid": not errors, "checked": checked,
@@ -83,3 +87,142 @@ def summary(ctx: click.Context, fmt: str) -> None:
     for n, objs in s["detectors"].items():
         mark = " (active)" if n == s["detector"] else ""
         click.echo(f"detector {n}{mark}: " + ", ".join(f"{o} {c} features" for o, c in objs.items()))
+
+
+@cli.group("config")
+def config_group() -> None:
+    """Profiles: show, explain, diff, switch, roll back, bundle (tournament-time swaps)."""
+
+
+def _root(ctx: click.Context) -> Path:
+    from engine.config import default_root
+    return root_of(ctx) or default_root()
+
+
+def _profile_arg(name: str | None) -> str | None:
+    from engine.config.profiles import BASE
+    return None if name in (None, BASE) else name
+
+
+def _fail_invalid(exc) -> None:
+    for e in exc.errors:
+        click.echo(str(e), err=True)
+    fail(f"{len(exc.errors)} problem(s); nothing was changed")
+
+
+@config_group.command("list")
+@click.pass_context
+def config_list(ctx: click.Context) -> None:
+    """List the profiles and show which is active."""
+    from engine.config.profiles import profile_names, read_state
+    root = _root(ctx)
+    st = read_state(root)
+    click.echo(f"{'*' if st.active is None else ' '} base")
+    for name in profile_names(root):
+        click.echo(f"{'*' if st.active == name else ' '} {name}")
+    if st.previous is not None or st.changed_at is not None:
+        click.echo(f"previous: {st.previous or 'base'}")
+
+
+@config_group.command("show")
+@click.option("--profile", "profile", help="Profile to resolve (default: --profile or the active "
+                                           "one; 'base' for none).")
+@click.option("--explain", "key", help="Where a value comes from: FILE:dotted.key or dotted.key, "
+                                       "e.g. kicks/default.yaml:profiles.long_straight.distance.")
+@click.option("--format", "fmt", type=click.Choice(["yaml", "json"]), default="yaml",
+              show_default=True)
+@click.pass_context
+def config_show(ctx: click.Context, profile: str | None, key: str | None, fmt: str) -> None:
+    """Print the resolved config (every file, profile merged), or explain one value."""
+    import yaml
+
+    from engine.config import ConfigInvalid
+    from engine.config.profiles import explain, resolved_files
+    root = _root(ctx)
+    name = _profile_arg(profile) if profile is not None else profile_of(ctx)
+    try:
+        if key:
+            found = explain(root, name, key)
+            if not found:
+                fail(f"no value at '{key}' in the resolved config")
+            for f in found:
+                click.echo(f"{f['file']}: {f['key']} = {json.dumps(f['value'])}")
+                click.echo(f"  set by {f['set_by']}:{f['line']}")
+                if f["overrides"] is not None:
+                    o = f["overrides"]
+                    click.echo(f"  over {o['file']}:{o['line']} = {json.dumps(o['value'])}")
+            return
+        files, _ = resolved_files(root, name)
+    except ConfigInvalid as exc:
+        _fail_invalid(exc)
+    if fmt == "json":
+        click.echo(json.dumps({"profile": name or "base", "files": files}, indent=2))
+        return
+    click.echo(f"# resolved config: {root}, profile {name or 'base'}")
+    for rel, data in files.items():
+        click.echo(f"--- # {rel}")
+        click.echo(yaml.safe_dump(data, sort_keys=False).rstrip())
+
+
+@config_group.command("diff")
+@click.argument("a")
+@click.argument("b")
+@click.pass_context
+def config_diff(ctx: click.Context, a: str, b: str) -> None:
+    """What differs between two profiles ('base' is the tree without a profile)."""
+    from engine.config import ConfigInvalid
+    from engine.config.profiles import diff
+    try:
+        rows = diff(_root(ctx), _profile_arg(a), _profile_arg(b))
+    except ConfigInvalid as exc:
+        _fail_invalid(exc)
+    for rel, key, va, vb in rows:
+        click.echo(f"{rel}: {key}: {json.dumps(va)} -> {json.dumps(vb)}")
+    click.echo(f"{len(rows)} difference(s) between {a} and {b}", err=True)
+
+
+@config_group.command("use")
+@click.argument("profile")
+@click.pass_context
+def config_use(ctx: click.Context, profile: str) -> None:
+    """Make PROFILE active (validated first; 'base' for none). Running `villa run` loops switch at
+    their next tick."""
+    from engine.config import ConfigInvalid
+    from engine.config.profiles import use
+    try:
+        st = use(_root(ctx), profile)
+    except ConfigInvalid as exc:
+        _fail_invalid(exc)
+    click.echo(f"active profile: {st.active or 'base'} (previous: {st.previous or 'base'})")
+
+
+@config_group.command("rollback")
+@click.pass_context
+def config_rollback(ctx: click.Context) -> None:
+    """Switch back to the profile that was active before the last swap."""
+    from engine.config import ConfigInvalid
+    from engine.config.profiles import rollback
+    try:
+        st = rollback(_root(ctx))
+    except ConfigInvalid as exc:
+        _fail_invalid(exc)
+    click.echo(f"active profile: {st.active or 'base'} (previous: {st.previous or 'base'})")
+
+
+@config_group.command("bundle")
+@click.option("--out", type=click.Path(dir_okay=False, path_type=Path), required=True)
+@click.option("--profile", "profile", help="Profile to bundle (default: --profile or the active "
+                                           "one).")
+@click.pass_context
+def config_bundle(ctx: click.Context, out: Path, profile: str | None) -> None:
+    """Write the resolved config as one YAML file with a content hash, for copying to robots."""
+    from engine.config import ConfigInvalid
+    from engine.config.profiles import bundle_text
+    from engine.files import write_atomic
+    name = _profile_arg(profile) if profile is not None else profile_of(ctx)
+    try:
+        text = bundle_text(_root(ctx), name)
+    except ConfigInvalid as exc:
+        _fail_invalid(exc)
+    write_atomic(out, text)
+    click.echo(f"wrote {out} (profile {name or 'base'})")

@@ -38,11 +38,22 @@ def root_of(ctx: click.Context) -> Path | None:
     return ctx.find_root().params.get("root")
 
 
+def profile_of(ctx: click.Context) -> str | None:
+    """The profile to use: --profile / VILLA_PROFILE, else the tree's active profile."""
+    from engine.config import default_root
+    from engine.config.profiles import BASE, active_profile
+    chosen = ctx.find_root().params.get("profile")
+    if chosen is None:
+        return active_profile(root_of(ctx) or default_root())
+    return None if chosen == BASE else chosen
+
+
 def load_config(ctx: click.Context):
-    """Load the config tree or exit 1 with every problem listed."""
-    from engine.config import ConfigInvalid, load_tree
+    """Load the config tree (with its profile) or exit 1 with every problem listed."""
+    from engine.config import ConfigInvalid, default_root
+    from engine.config.profiles import load
     try:
-        return load_tree(root_of(ctx))
+        return load(root_of(ctx) or default_root(), profile_of(ctx))
     except ConfigInvalid as exc:
         for e in exc.errors:
             click.echo(str(e), err=True)
@@ -54,8 +65,11 @@ def load_config(ctx: click.Context):
 @click.group(cls=VillaGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.option("--root", type=click.Path(file_okay=False, path_type=Path), envvar="VILLA_CONFIG_ROOT",
               help="Config tree to use (default: the shipped one; env VILLA_CONFIG_ROOT).")
+@click.option("--profile", envvar="VILLA_PROFILE",
+              help="Profile to merge over the tree (default: the active one; 'base' for none; "
+                   "env VILLA_PROFILE).")
 @click.version_option("0.1.0", prog_name="villa")
-def cli(root: Path | None) -> None:
+def cli(root: Path | None, profile: str | None) -> None:
     """villa: a configuration-driven strategy engine for RoboCup SPL teams."""
 
 

@@ -7,6 +7,7 @@ stem; `kicks/` files each hold named profiles and strategies).
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import difflib
 import functools
@@ -275,27 +276,73 @@ def tree_files(root: Path) -> list[Path]:
     return files
 
 
-class _Loader:
-    """Collects documents, models and errors for one tree."""
+def display_path(path: Path) -> str:
+    """A path as users see it in messages: relative to the working directory when inside it."""
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
 
-    def __init__(self, root: Path):
+
+Layer = tuple[Document, tuple]   # a profile document and the path of its overrides for a file
+
+
+def merge_layer(doc: Document, layer: Layer) -> None:
+    """Deep-merge a profile's overrides into a document (mappings merge, anything else is
+    replaced), remembering where each replaced value came from."""
+    pdoc, prefix = layer
+    over = pdoc.data
+    for k in prefix:
+        over = over[k]
+
+    def walk(base: dict, over: dict, path: tuple) -> None:
+        for k, v in over.items():
+            p = path + (k,)
+            if isinstance(v, dict) and isinstance(base.get(k), dict):
+                walk(base[k], v, p)
+            else:
+                base[k] = copy.deepcopy(v)
+                doc.origin = {q: o for q, o in doc.origin.items() if q[:len(p)] != p}
+                doc.origin[p] = (pdoc, prefix + p)
+
+    if not isinstance(doc.data, dict) or not isinstance(over, dict):
+        return
+    walk(doc.data, over, ())
+
+
+class _Loader:
+    """Collects documents, models and errors for one tree, with optional profile layers."""
+
+    def __init__(self, root: Path, overlay: dict[str, list[Layer]] | None = None):
         self.root = root
+        self.overlay = overlay or {}
         self.errors: list[ConfigError] = []
         self.docs: dict[Path, Document] = {}
         self.models: dict[Path, ConfigModel] = {}
 
-    def display(self, path: Path) -> str:
+    def relpath(self, path: Path) -> str:
         try:
-            return str(path.resolve().relative_to(Path.cwd().resolve()))
+            return path.relative_to(self.root).as_posix()
         except ValueError:
-            return str(path)
+            return path.as_posix()
+
+    def display(self, path: Path) -> str:
+        return display_path(path)
 
     def load(self, path: Path, family: str, context: dict | None) -> ConfigModel | None:
-        try:
-            doc = load_document(path, display=self.display(path))
-        except YamlProblem as exc:
-            self.errors.append(exc.error)
-            return None
+        layers = self.overlay.get(self.relpath(path), [])
+        if not path.exists() and layers:   # a file that only a profile defines
+            first = layers[0]
+            doc = Document(first[0].file, {}, dict(first[0].marks), dict(first[0].key_marks))
+            doc.origin[()] = (first[0], first[1])
+        else:
+            try:
+                doc = load_document(path, display=self.display(path))
+            except YamlProblem as exc:
+                self.errors.append(exc.error)
+                return None
+        for layer in layers:
+            merge_layer(doc, layer)
         self.docs[path] = doc
         model_cls = FAMILIES.get(family) or ROOT_FILES[family]
         model, errors = validate_document(doc, model_cls, context)
@@ -315,24 +362,39 @@ def load_tree(root: Path | str | None = None) -> TeamConfig:
 
 
 def check_tree(root: Path | str | None = None, only: Iterable[Path] | None = None,
-               extra: dict[Path, str] | None = None) -> tuple[TeamConfig | None, list[ConfigError]]:
+               extra: dict[Path, str] | None = None, overlay: dict[str, list[Layer]] | None = None
+               ) -> tuple[TeamConfig | None, list[ConfigError]]:
     """Validate a tree. `only` limits reported errors to those files; `extra` adds files outside
-    the tree with their family. Returns the config (None when anything is wrong) and the errors."""
+    the tree with their family; `overlay` merges profile layers over files (by path in the tree).
+    Returns the config (None when anything is wrong) and the errors."""
+    config, errors, _ = check_tree_docs(root, only, extra, overlay)
+    return config, errors
+
+
+def check_tree_docs(root: Path | str | None = None, only: Iterable[Path] | None = None,
+                    extra: dict[Path, str] | None = None,
+                    overlay: dict[str, list[Layer]] | None = None
+                    ) -> tuple[TeamConfig | None, list[ConfigError], dict[Path, Document]]:
+    """`check_tree`, also returning the (merged) documents by path."""
     root = Path(root) if root is not None else default_root()
-    ld = _Loader(root)
+    ld = _Loader(root, overlay)
     if not root.is_dir():
         return None, [ConfigError(str(root), 0, 0, "", "config root is not a folder; pass --root "
-                                                       "DIR or set VILLA_CONFIG_ROOT")]
+                                                       "DIR or set VILLA_CONFIG_ROOT")], {}
     field_path = root / "field.yaml"
-    field_cfg = ld.load(field_path, "field", None) if field_path.exists() else FieldConfig()
+    field_cfg = (ld.load(field_path, "field", None)
+                 if field_path.exists() or "field.yaml" in ld.overlay else FieldConfig())
     names = (field_cfg or FieldConfig()).names()
     context = {"names": names}
     team_path = root / "team.yaml"
-    team = ld.load(team_path, "team", context) if team_path.exists() else TeamFile()
+    team = (ld.load(team_path, "team", context)
+            if team_path.exists() or "team.yaml" in ld.overlay else TeamFile())
 
     files: dict[str, dict[str, Path]] = {fam: {} for fam in FAMILIES}
     paths = [p for p in tree_files(root) if p.parent.name in FAMILIES]
     paths += [p for p, fam in (extra or {}).items() if fam in FAMILIES and p not in paths]
+    paths += [root / rel for rel in sorted(ld.overlay)
+              if "/" in rel and rel.split("/")[0] in FAMILIES and root / rel not in paths]
     fam_of = {p: (extra or {}).get(p) or p.parent.name for p in paths}
     for p in paths:
         files[fam_of[p]][p.stem] = p
@@ -345,7 +407,7 @@ def check_tree(root: Path | str | None = None, only: Iterable[Path] | None = Non
         wanted = {ld.display(Path(p)) for p in only}
         errors = [e for e in errors if e.file in wanted]
     if ld.errors:
-        return None, errors
+        return None, errors, ld.docs
     m = ld.models
     kicks_profiles, kicks_strategies, sources = {}, {}, {}
     for p in files["kicks"].values():
@@ -366,7 +428,7 @@ def check_tree(root: Path | str | None = None, only: Iterable[Path] | None = Non
         set_plays={s: m[p] for s, p in files["set_plays"].items()},  # type: ignore[misc]
         kick_profiles=kicks_profiles, kick_strategies=kicks_strategies,
         sims={s: m[p] for s, p in files["sim"].items()}, sources=sources)  # type: ignore[misc]
-    return config, errors
+    return config, errors, ld.docs
 
 
 def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile | None,
@@ -374,8 +436,14 @@ def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile
     m, docs = ld.models, ld.docs
     err = ld.errors.append
 
+    # references into a family are checked only when all its files loaded: otherwise a name
+    # defined in a broken file would be reported missing everywhere
+    loaded = {fam: all(p in m for p in paths.values()) for fam, paths in files.items()}
+
     def ref(doc: Document, path: tuple, kind: str, name: str, known: Iterable[str],
-            note: str = "") -> None:
+            note: str = "", family: str | None = None) -> None:
+        if family is not None and not loaded[family]:
+            return
         known = list(known)
         if name not in known:
             err(doc.error(path, f"unknown {kind} '{name}'{note}; {did_you_mean(name, known)}"))
@@ -402,10 +470,12 @@ def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile
         for sn, strat in kf.strategies.items():
             base = ("strategies", sn)
             for i, k in enumerate(strat.kicks):
-                ref(docs[p], base + ("kicks", i), "kick", k, profiles)
-            ref(docs[p], base + ("default_kick",), "kick", strat.default_kick, profiles)
+                ref(docs[p], base + ("kicks", i), "kick", k, profiles, family="kicks")
+            ref(docs[p], base + ("default_kick",), "kick", strat.default_kick, profiles,
+                family="kicks")
             for k in strat.clearance_overrides:
-                ref(docs[p], base + ("clearance_overrides", k), "kick", k, profiles)
+                ref(docs[p], base + ("clearance_overrides", k), "kick", k, profiles,
+                    family="kicks")
 
     # detectors
     for p in files["detectors"].values():
@@ -432,7 +502,7 @@ def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile
         if not isinstance(f, FormationConfig):
             continue
         d = docs[p]
-        ref(d, ("kick_strategy",), "kick strategy", f.kick_strategy, strategies)
+        ref(d, ("kick_strategy",), "kick strategy", f.kick_strategy, strategies, family="kicks")
         _check_areas(d, f.areas, ("areas",), f.roles, err, ref)
         for i, r in enumerate(f.kickoff_roles):
             ref(d, ("kickoff_roles", i), "role", r, f.roles)
@@ -449,9 +519,10 @@ def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile
             for rn in eff.offsets or {}:
                 ref(d, base + ("offsets", rn), "role", rn, f.roles)
             if eff.kick_strategy is not None:
-                ref(d, base + ("kick_strategy",), "kick strategy", eff.kick_strategy, strategies)
+                ref(d, base + ("kick_strategy",), "kick strategy", eff.kick_strategy, strategies,
+                    family="kicks")
         for i, sp in enumerate(f.set_plays):
-            ref(d, ("set_plays", i), "set play", sp, files["set_plays"])
+            ref(d, ("set_plays", i), "set play", sp, files["set_plays"], family="set_plays")
             sp_path = files["set_plays"].get(sp)
             play = m.get(sp_path) if sp_path else None
             if isinstance(play, SetPlayConfig):
@@ -469,18 +540,21 @@ def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile
             for j, part in enumerate(play.participants):
                 if part.action.kick is not None:
                     ref(docs[p], ("participants", j, "action", "kick"), "kick", part.action.kick,
-                        profiles)
+                        profiles, family="kicks")
 
-    if not team_path.exists() and "default" not in files["formations"]:
+    if not team_path.exists() and "team.yaml" not in ld.overlay \
+            and "default" not in files["formations"]:
         ld.errors.append(ConfigError(str(ld.display(ld.root)), 0, 0, "",
                                      "no formation 'default' (formations/default.yaml) and no "
                                      "team.yaml naming another; is this a config tree?"))
     if team is not None and team_path in docs:
-        ref(docs[team_path], ("formation",), "formation", team.formation, files["formations"])
+        ref(docs[team_path], ("formation",), "formation", team.formation, files["formations"],
+            family="formations")
         if team.detector is not None:
-            ref(docs[team_path], ("detector",), "detector", team.detector, files["detectors"])
+            ref(docs[team_path], ("detector",), "detector", team.detector, files["detectors"],
+                family="detectors")
         if team.sim is not None:
-            ref(docs[team_path], ("sim",), "sim config", team.sim, files["sim"])
+            ref(docs[team_path], ("sim",), "sim config", team.sim, files["sim"], family="sim")
 
 
 def _check_areas(doc: Document, areas: list, base: tuple, roles: dict, err, ref) -> None:

@@ -27,9 +27,30 @@ class Document:
     marks: dict[tuple, Mark] = field(default_factory=dict)
     key_marks: dict[tuple, Mark] = field(default_factory=dict)
     problems: list[ConfigError] = field(default_factory=list)  # e.g. duplicate keys
+    # values set by a profile: key path -> (the profile's Document, the path there)
+    origin: dict[tuple, tuple["Document", tuple]] = field(default_factory=dict)
+
+    def source(self, path: tuple) -> tuple["Document", tuple]:
+        """The document and path where the value at `path` was written."""
+        path = tuple(path)
+        for i in range(len(path), -1, -1):
+            o = self.origin.get(path[:i])
+            if o is not None:
+                return o[0], o[1] + path[i:]
+        return self, path
 
     def mark(self, path: tuple, key: bool = False) -> Mark:
-        """Position of the node at `path`, or of the nearest enclosing node that has one."""
+        """Position of the node at `path` (in the file that set it), or of the nearest
+        enclosing node that has one."""
+        doc, where = self.source(path)
+        return doc._own_mark(where, key)
+
+    def error(self, path: tuple, message: str, key: bool = False) -> ConfigError:
+        doc, where = self.source(path)
+        line, col = (doc._own_mark(where, key) if doc is not self else self._own_mark(path, key))
+        return ConfigError(doc.file, line, col, format_path(path), message)
+
+    def _own_mark(self, path: tuple, key: bool) -> Mark:
         table = self.key_marks if key else self.marks
         p = tuple(path)
         while p:
@@ -39,10 +60,6 @@ class Document:
                 return self.marks[p]
             p = p[:-1]
         return self.marks.get((), (1, 1))
-
-    def error(self, path: tuple, message: str, key: bool = False) -> ConfigError:
-        line, col = self.mark(path, key)
-        return ConfigError(self.file, line, col, format_path(path), message)
 
 
 class YamlProblem(Exception):

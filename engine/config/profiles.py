@@ -1,0 +1,323 @@
+"""Profiles: tournament-time overlays deep-merged over a config tree (`profiles/NAME.yaml`), the
+active profile (switched atomically under a lock, with the previous one kept for rollback), and
+resolved bundles for copying to robots.
+
+    # profiles/eindhoven.yaml
+    description: hall B - short carpet, warm light
+    base: null                  # or another profile to build on
+    overrides:
+      kicks/default.yaml:
+        profiles: {long_straight: {distance: 3.5}}
+      team.yaml: {formation: default}
+"""
+
+from __future__ import annotations
+
+import contextlib
+import copy
+import difflib
+import fcntl
+import hashlib
+import json
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Iterator
+
+import yaml
+from pydantic import Field
+
+from ..files import write_atomic
+from .base import ConfigModel
+from .errors import ConfigError, ConfigInvalid, format_path
+from .tree import (FAMILIES, ROOT_FILES, Layer, TeamConfig, check_tree_docs, did_you_mean,
+                   display_path, tree_files, validate_document)
+from .yaml_loader import Document, YamlProblem, load_document
+
+PROFILES = "profiles"
+STATE_DIR = ".villa"
+STATE_FILE = "active.json"
+BASE = "base"       # the name of "no profile" on the command line
+
+
+class ProfileFile(ConfigModel):
+    """One file under `profiles/`."""
+
+    description: str = Field(default="", description="What the profile is for")
+    base: str | None = Field(default=None, description="Another profile this one builds on")
+    overrides: dict[str, dict[str, Any]] = Field(
+        default_factory=dict, description="Tree file (e.g. 'kicks/default.yaml') -> values to "
+                                          "deep-merge over it; mappings merge, other values "
+                                          "replace")
+
+
+def profile_names(root: Path) -> list[str]:
+    folder = Path(root) / PROFILES
+    return sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
+
+
+def _valid_target(rel: str) -> bool:
+    if rel in (f"{n}.yaml" for n in ROOT_FILES):
+        return True
+    parts = rel.split("/")
+    return len(parts) == 2 and parts[0] in FAMILIES and parts[1].endswith((".yaml", ".yml"))
+
+
+def layers_for(root: Path, name: str | None) -> tuple[dict[str, list[Layer]], list[str]]:
+    """Profile layers by tree file, base-most first, and the chain of profile names; raises
+    ConfigInvalid for a missing, invalid or circular profile."""
+    root = Path(root)
+    if name is None or name == BASE:
+        return {}, []
+    chain: list[tuple[str, Document]] = []
+    seen: list[str] = []
+    current: str | None = name
+    while current is not None:
+        if current in seen:
+            raise ConfigInvalid([ConfigError(str(root / PROFILES / f"{current}.yaml"), 0, 0,
+                                             "base", "profiles build on each other in a circle: "
+                                                     + " -> ".join(seen + [current]))])
+        seen.append(current)
+        path = root / PROFILES / f"{current}.yaml"
+        if not path.exists():
+            known = profile_names(root)
+            raise ConfigInvalid([ConfigError(str(path), 0, 0, "", f"no profile '{current}'; "
+                                                                  f"{did_you_mean(current, known)}")])
+        try:
+            doc = load_document(path, display=display_path(path))
+        except YamlProblem as exc:
+            raise ConfigInvalid([exc.error]) from None
+        prof, errors = validate_document(doc, ProfileFile)
+        errors = doc.problems + errors
+        if prof is not None:
+            existing = [f.relative_to(root).as_posix() for f in tree_files(root)]
+            for rel in prof.overrides:
+                close = difflib.get_close_matches(rel, existing, n=1, cutoff=0.85)
+                if rel not in existing and close:
+                    errors.append(doc.error(("overrides", rel), f"'{rel}' is not in the tree; did "
+                                            f"you mean '{close[0]}'? (a profile that adds a file "
+                                            "must give all of it)", key=True))
+                elif not _valid_target(rel):
+                    errors.append(doc.error(("overrides", rel), f"'{rel}' is not a file of a "
+                                            "config tree (team.yaml, field.yaml or FAMILY/NAME.yaml"
+                                            f" with FAMILY one of {', '.join(FAMILIES)})", key=True))
+        if errors:
+            raise ConfigInvalid(errors)
+        chain.append((current, doc))
+        current = prof.base
+    overlay: dict[str, list[Layer]] = {}
+    for _, doc in reversed(chain):
+        for rel in doc.data.get("overrides", {}) or {}:
+            overlay.setdefault(rel, []).append((doc, ("overrides", rel)))
+    return overlay, [n for n, _ in reversed(chain)]
+
+
+def resolve(root: Path, profile: str | None) -> tuple[TeamConfig | None, list[ConfigError],
+                                                     dict[Path, Document]]:
+    """The tree with a profile merged over it, validated like the base tree."""
+    try:
+        overlay, _ = layers_for(root, profile)
+    except ConfigInvalid as exc:
+        return None, exc.errors, {}
+    return check_tree_docs(root, overlay=overlay)
+
+
+def load(root: Path, profile: str | None) -> TeamConfig:
+    config, errors, _ = resolve(root, profile)
+    if errors:
+        raise ConfigInvalid(errors)
+    return config  # type: ignore[return-value]
+
+
+# -- the active profile ---------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class State:
+    active: str | None = None
+    previous: str | None = None
+    changed_at: float | None = None
+
+    def as_dict(self) -> dict:
+        return {"active": self.active, "previous": self.previous, "changed_at": self.changed_at}
+
+
+def state_path(root: Path) -> Path:
+    return Path(root) / STATE_DIR / STATE_FILE
+
+
+def read_state(root: Path) -> State:
+    p = state_path(root)
+    try:
+        d = json.loads(p.read_text(encoding="utf-8"))
+        return State(d.get("active"), d.get("previous"), d.get("changed_at"))
+    except (OSError, ValueError, AttributeError):
+        return State()
+
+
+def active_profile(root: Path) -> str | None:
+    return read_state(root).active
+
+
+@contextlib.contextmanager
+def locked(root: Path) -> Iterator[None]:
+    """An exclusive lock on the tree's profile state (two swaps never interleave)."""
+    folder = Path(root) / STATE_DIR
+    folder.mkdir(exist_ok=True)
+    with open(folder / "lock", "a+") as fh:
+        fcntl.flock(fh.fileno(), fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_UN)
+
+
+def use(root: Path, name: str) -> State:
+    """Make `name` (or 'base') the active profile if the resolved config is valid; raises
+    ConfigInvalid (and changes nothing) otherwise."""
+    target = None if name == BASE else name
+    _, errors, _ = resolve(root, target)
+    if errors:
+        raise ConfigInvalid(errors)
+    with locked(root):
+        old = read_state(root)
+        new = State(target, old.active, time.time())
+        write_atomic(state_path(root), json.dumps(new.as_dict(), indent=2) + "\n")
+    return new
+
+
+def rollback(root: Path) -> State:
+    """Switch back to the previous profile (validated again first)."""
+    with locked(root):
+        old = read_state(root)
+    if old.changed_at is None:
+        raise ConfigInvalid([ConfigError(str(state_path(root)), 0, 0, "",
+                                         "no profile swap to roll back")])
+    return use(root, old.previous or BASE)
+
+
+# -- show, explain, diff, bundle ------------------------------------------------------------
+
+
+def resolved_files(root: Path, profile: str | None) -> tuple[dict[str, Any], dict[str, Document]]:
+    """Tree file -> resolved data, and the documents (for explaining), of a valid config."""
+    config, errors, docs = resolve(root, profile)
+    if errors:
+        raise ConfigInvalid(errors)
+    out, by_rel = {}, {}
+    for path, doc in sorted(docs.items()):
+        rel = Path(path).relative_to(root).as_posix()
+        out[rel] = copy.deepcopy(doc.data)
+        by_rel[rel] = doc
+    return out, by_rel
+
+
+def explain(root: Path, profile: str | None, key: str) -> list[dict]:
+    """Where a value comes from. `key` is 'FILE:dotted.path' (e.g.
+    'kicks/default.yaml:profiles.long_straight.distance') or a dotted path searched in every
+    file. Returns, for each match, the resolved value and the file and line that set it."""
+    files, docs = resolved_files(root, profile)
+    rel, _, dotted = key.rpartition(":") if ":" in key else ("", "", key)
+    out = []
+    for name, data in files.items():
+        if rel and name != rel:
+            continue
+        path = tuple(int(p) if p.isdigit() else p for p in dotted.split(".") if p)
+        node: Any = data
+        try:
+            for p in path:
+                node = node[p]
+        except (KeyError, IndexError, TypeError):
+            continue
+        doc = docs[name]
+        src, where = doc.source(path)
+        line, _ = src.mark(where)
+        base_doc = None
+        base_path = Path(root) / name
+        if src is not doc or doc.origin.get(()) is not None:
+            try:
+                base_doc = (load_document(base_path, display=display_path(base_path))
+                            if base_path.exists() else None)
+            except YamlProblem:
+                base_doc = None
+        under = None
+        if base_doc is not None:
+            node_b: Any = base_doc.data
+            try:
+                for p in path:
+                    node_b = node_b[p]
+                under = {"value": node_b, "file": base_doc.file, "line": base_doc.mark(path)[0]}
+            except (KeyError, IndexError, TypeError):
+                under = None
+        out.append({"file": name, "key": format_path(path), "value": node,
+                    "set_by": src.file, "line": line, "overrides": under})
+    return out
+
+
+def _flatten(data: Any, path: tuple = ()) -> dict[tuple, Any]:
+    if isinstance(data, dict):
+        out = {}
+        for k, v in data.items():
+            out.update(_flatten(v, path + (k,)))
+        return out or {path: {}}
+    return {path: data}
+
+
+def diff(root: Path, a: str | None, b: str | None) -> list[tuple[str, str, Any, Any]]:
+    """(file, key, value in a, value in b) for every resolved value that differs; a missing
+    value is None."""
+    fa, _ = resolved_files(root, a)
+    fb, _ = resolved_files(root, b)
+    out = []
+    for rel in sorted(set(fa) | set(fb)):
+        la, lb = _flatten(fa.get(rel, {})), _flatten(fb.get(rel, {}))
+        for path in sorted(set(la) | set(lb), key=lambda p: [str(x) for x in p]):
+            va, vb = la.get(path), lb.get(path)
+            if va != vb:
+                out.append((rel, format_path(path), va, vb))
+    return out
+
+
+def content_hash(files: dict[str, Any]) -> str:
+    return hashlib.sha256(json.dumps(files, sort_keys=True, separators=(",", ":"))
+                          .encode()).hexdigest()
+
+
+def bundle_text(root: Path, profile: str | None) -> str:
+    """The resolved config as one YAML file with a content hash."""
+    files, _ = resolved_files(root, profile)
+    doc = {"villa_bundle": 1, "profile": profile or BASE, "sha256": content_hash(files),
+           "files": files}
+    return yaml.safe_dump(doc, sort_keys=False, allow_unicode=True)
+
+
+def load_bundle(path: Path, workdir: Path) -> TeamConfig:
+    """A bundle checked against its hash, unpacked into `workdir` and loaded as a tree."""
+    from .tree import load_tree
+    try:
+        doc = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+        raise ConfigInvalid([ConfigError(str(path), 0, 0, "", f"not a readable bundle "
+                                                              f"({exc.__class__.__name__})")]) from None
+    if not isinstance(doc, dict) or doc.get("villa_bundle") != 1 or not isinstance(
+            doc.get("files"), dict):
+        raise ConfigInvalid([ConfigError(str(path), 0, 0, "", "not a villa bundle")])
+    if content_hash(doc["files"]) != doc.get("sha256"):
+        raise ConfigInvalid([ConfigError(str(path), 0, 0, "sha256", "content hash does not match: "
+                                                                    "the bundle was changed or "
+                                                                    "damaged")])
+    for rel, data in doc["files"].items():
+        if not _valid_target(rel):
+            raise ConfigInvalid([ConfigError(str(path), 0, 0, f"files.{rel}", "not a tree file")])
+        target = Path(workdir) / rel
+        target.parent.mkdir(parents=True, exist_ok=True)
+        write_atomic(target, yaml.safe_dump(data, sort_keys=False))
+    return load_tree(workdir)
+
+
+def state_mtime(root: Path) -> float | None:
+    try:
+        return os.stat(state_path(root)).st_mtime_ns
+    except OSError:
+        return None

@@ -1,0 +1,204 @@
+"""SPL GameController packets, version 7 (RoboCup 2013, 116 bytes) and version 18 (current,
+118 bytes), little-endian, into one game-state type (spl-facts section 7). Anything else is
+rejected with PacketError; `Receiver` counts and drops such packets and never raises."""
+
+from __future__ import annotations
+
+import socket
+import struct
+from dataclasses import dataclass, field
+
+HEADER = b"RGme"
+PORT = 3838
+STATES = ("initial", "ready", "set", "playing", "finished", "standby")
+SET_PLAYS = ("none", "goal_kick", "pushing_free_kick", "corner_kick", "kick_in", "penalty_kick")
+GAME_PHASES = ("normal", "penalty_shootout", "overtime", "timeout")
+V7_SIZE, V18_SIZE = 116, 118
+V7_PLAYERS, V18_PLAYERS = 11, 20
+
+
+class PacketError(ValueError):
+    """A datagram that is not a GameController packet villa understands."""
+
+
+@dataclass(frozen=True)
+class TeamInfo:
+    number: int
+    colour: int
+    score: int
+    penalties: tuple[tuple[int, int], ...]   # per player (penalty code, seconds till unpenalised)
+
+    def penalised(self, player: int) -> bool:
+        """Player numbers start at 1."""
+        return 0 < player <= len(self.penalties) and self.penalties[player - 1][0] != 0
+
+
+@dataclass(frozen=True)
+class GameState:
+    version: int
+    state: str
+    first_half: bool
+    secs_remaining: int
+    kicking_team: int | None       # team number; None for a drop ball / nobody
+    teams: tuple[TeamInfo, TeamInfo]
+    players_per_team: int
+    set_play: str = "none"
+    game_phase: str = "normal"
+    packet_number: int | None = None
+
+    @property
+    def half(self) -> int:
+        return 1 if self.first_half else 2
+
+    def team(self, number: int) -> TeamInfo | None:
+        return next((t for t in self.teams if t.number == number), None)
+
+    def opponent(self, number: int) -> TeamInfo | None:
+        return next((t for t in self.teams if t.number != number), None)
+
+    def summary(self) -> tuple:
+        """What a person watching would call a change (packet numbers aside)."""
+        return (self.state, self.first_half, self.secs_remaining, self.kicking_team,
+                self.set_play, tuple((t.number, t.score, t.penalties) for t in self.teams))
+
+
+def _pick(table: tuple[str, ...], value: int, what: str) -> str:
+    if value >= len(table):
+        raise PacketError(f"unknown {what} {value}")
+    return table[value]
+
+
+def parse(data: bytes) -> GameState:
+    """Decode one datagram; raise PacketError for anything that is not a v7 or v18 packet."""
+    if len(data) < 8:
+        raise PacketError(f"too short ({len(data)} bytes)")
+    if data[:4] != HEADER:
+        raise PacketError("wrong header")
+    if data[4] == 7 and data[5:8] == b"\x00\x00\x00":
+        return _parse_v7(data)
+    if data[4] == 18:
+        return _parse_v18(data)
+    raise PacketError(f"unknown version {data[4]}")
+
+
+def _parse_v7(data: bytes) -> GameState:
+    if len(data) != V7_SIZE:
+        raise PacketError(f"a version 7 packet has {V7_SIZE} bytes, got {len(data)}")
+    players, state, first_half, kickoff, secondary, _, _, secs = struct.unpack_from(
+        "<BBBBBBHI", data, 8)
+    teams = []
+    for off in (20, 68):
+        number, colour, _goal, score = struct.unpack_from("<BBBB", data, off)
+        pens = struct.unpack_from("<" + "HH" * V7_PLAYERS, data, off + 4)
+        teams.append(TeamInfo(number, colour, score,
+                              tuple(zip(pens[0::2], pens[1::2]))))
+    if kickoff in (0, 1):   # a team colour: 0 blue, 1 red
+        kicking = next((t.number for t in teams if t.colour == kickoff), None)
+    elif kickoff == 2:
+        kicking = None
+    else:
+        raise PacketError(f"unknown kickoff team {kickoff}")
+    return GameState(7, _pick(STATES[:5], state, "state"), first_half == 1, secs, kicking,
+                     (teams[0], teams[1]), players,
+                     game_phase=_pick(GAME_PHASES[:3], secondary, "secondary state"))
+
+
+def _parse_v18(data: bytes) -> GameState:
+    if len(data) != V18_SIZE:
+        raise PacketError(f"a version 18 packet has {V18_SIZE} bytes, got {len(data)}")
+    (_, packet, players, _phase, _ctype, game_phase, state, set_play, first_half, kicking,
+     secs, _secondary) = struct.unpack_from("<BBBBBBBBBBhh", data, 4)
+    teams = []
+    for off in (18, 68):
+        number, colour, _gk_colour, _keeper, score, _pshot, _single, _budget = \
+            struct.unpack_from("<BBBBBBHH", data, off)
+        pens = struct.unpack_from("<" + "BB" * V18_PLAYERS, data, off + 10)
+        teams.append(TeamInfo(number, colour, score, tuple(zip(pens[0::2], pens[1::2]))))
+    return GameState(18, _pick(STATES, state, "state"), first_half == 1, secs,
+                     None if kicking == 255 else kicking, (teams[0], teams[1]), players,
+                     set_play=_pick(SET_PLAYS, set_play, "set play"),
+                     game_phase=_pick(GAME_PHASES, game_phase, "game phase"),
+                     packet_number=packet)
+
+
+def build(version: int, state: str = "playing", first_half: bool = True, secs: int = 600,
+          kicking_team: int | None = None, teams: tuple[tuple[int, int], ...] = ((1, 0), (2, 0)),
+          penalised: dict[int, list[int]] | None = None, packet_number: int = 0,
+          players: int = 5) -> bytes:
+    """A packet for rehearsals (`villa gc send`). teams: (number, score) pairs; penalised:
+    team number -> player numbers (1-based) with a pushing penalty."""
+    penalised = penalised or {}
+    s = STATES.index(state)
+    if version == 7:
+        colours = {n: i for i, (n, _) in enumerate(teams)}
+        kick = colours.get(kicking_team, 2)
+        out = HEADER + struct.pack("<IBBBBBBHI", 7, players, s, int(first_half), kick, 0, 0, 0,
+                                   secs)
+        for i, (number, score) in enumerate(teams):
+            out += struct.pack("<BBBB", number, i, 1, score)
+            out += b"".join(struct.pack("<HH", 2 if p + 1 in penalised.get(number, ()) else 0,
+                                        30 if p + 1 in penalised.get(number, ()) else 0)
+                            for p in range(V7_PLAYERS))
+        return out
+    if version == 18:
+        out = HEADER + struct.pack("<BBBBBBBBBBhh", 18, packet_number & 0xFF, players, 0, 0, 0,
+                                   s, 0, int(first_half),
+                                   255 if kicking_team is None else kicking_team, secs, 0)
+        for i, (number, score) in enumerate(teams):
+            out += struct.pack("<BBBBBBHH", number, i, i + 2, 1, score, 0, 0, 1200)
+            out += b"".join(struct.pack("<BB", 5 if p + 1 in penalised.get(number, ()) else 0,
+                                        30 if p + 1 in penalised.get(number, ()) else 0)
+                            for p in range(V18_PLAYERS))
+        return out
+    raise ValueError("version must be 7 or 18")
+
+
+@dataclass
+class Receiver:
+    """A non-blocking UDP listener: `poll()` returns the newest valid state received since the
+    last call (or None) and counts the packets it dropped."""
+
+    port: int = PORT
+    bind: str = "0.0.0.0"
+    received: int = 0
+    dropped: int = 0
+    drop_reasons: dict[str, int] = field(default_factory=dict)
+    sock: socket.socket | None = None
+
+    def open(self) -> "Receiver":
+        s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        s.bind((self.bind, self.port))
+        s.setblocking(False)
+        self.sock = s
+        return self
+
+    def close(self) -> None:
+        if self.sock is not None:
+            self.sock.close()
+            self.sock = None
+
+    def feed(self, data: bytes) -> GameState | None:
+        """Decode one datagram; count and drop it if it is not a packet."""
+        try:
+            state = parse(data)
+        except PacketError as exc:
+            self.dropped += 1
+            reason = str(exc).split(" (")[0]
+            self.drop_reasons[reason] = self.drop_reasons.get(reason, 0) + 1
+            return None
+        self.received += 1
+        return state
+
+    def poll(self) -> GameState | None:
+        latest = None
+        while self.sock is not None:
+            try:
+                data, _ = self.sock.recvfrom(2048)
+            except (BlockingIOError, InterruptedError):
+                break
+            except OSError:
+                self.dropped += 1
+                break
+            latest = self.feed(data) or latest
+        return latest
