@@ -19,7 +19,7 @@ import hashlib
 import json
 import math
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Callable, Iterator
 
 import numpy as np
 
@@ -102,6 +102,7 @@ class Team:
         self.waiting_refill: list[float] = []       # times a robot left, critical role unfilled
         self.kickoff: str | None = None
         self.set_play: str | None = None
+        self.last_world: WorldSnapshot | None = None
 
     # team frame <-> world frame
     def to_team(self, x: float, y: float) -> tuple[float, float]:
@@ -170,6 +171,15 @@ class Game:
     # -- game flow --------------------------------------------------------------------------
 
     def run(self, on_progress: Callable[[float], None] | None = None) -> dict:
+        """Play the whole game; returns the result (the event log is in `events`)."""
+        for _ in self.play(on_progress):
+            pass
+        return self.result()
+
+    def play(self, on_progress: Callable[[float], None] | None = None
+             ) -> Iterator[tuple[str, WorldSnapshot]]:
+        """Play the game, yielding (team, world snapshot) after each team decision made on a
+        shared snapshot (a source of realistic worlds for `villa run --sim`)."""
         g = self.sim.game
         dt = 1.0 / g.physics_rate
         control_every = max(1, round(g.physics_rate / g.control_rate))
@@ -192,6 +202,8 @@ class Game:
                                    self.physics.ball_xy())
                     for team in due:
                         self._decide(team, look=False)
+                        if team.last_world is not None:
+                            yield team.name, team.last_world
                 if k % control_every == 0:
                     cdt = control_every * dt
                     self.physics.roll(cdt)
@@ -207,7 +219,6 @@ class Game:
                 self._poses_t = -1.0
         self.t = 2 * self.half_seconds
         self._state()
-        return self.result()
 
     def _kickoff(self, kicking: str) -> None:
         """Place both teams for a kickoff and the ball on the centre spot."""
@@ -333,6 +344,7 @@ class Game:
         game = self._game_info(team, state)
         seed = int(self.rng.integers(2 ** 31))
         w = self.sim.wireless
+        team.last_world = None
         if messages and not w.enabled:
             for r in team.robots.values():
                 if r.out_until > self.t:
@@ -371,6 +383,7 @@ class Game:
         balls = [s for s in robots if s.ball is not None and not s.penalised]
         ball = min(balls, key=lambda s: s.ball_age).ball if balls else None
         world = WorldSnapshot(robots=robots, opponents=seen, ball=ball, game=game)
+        team.last_world = world
         d = team.strategy.decide(world, team.previous, seed)
         if team.previous is not None and state == "playing":
             before = {x.number: x.role for x in team.previous.robots}
