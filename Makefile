@@ -28,6 +28,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/bench_strategy.py
 	$(PY) benchmarks/bench_vision.py
 	$(PY) benchmarks/bench_sim.py
+	$(PY) benchmarks/bench_render.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

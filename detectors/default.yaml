@@ -3,8 +3,9 @@
 # penalised beyond the mean on that side (paper III-A). sd_per_distance: sd = max(sd, k x distance).
 # Velocity is in m/s: the 2013 values, 0.1 m and 0.1 x distance per frame at 30 fps, times 30.
 #
-# Colour classes are Gaussians (or boxes) in YUV code values (BT.601, 0..255). The values here are
-# starting points for a hall; fit your own with `villa calibrate-colors`.
+# Colour classes are Gaussians in YUV code values (BT.601, 0..255), fitted to villa's rendered hall
+# by scripts/calibrate_render.py (`villa calibrate-colors` on the renderer's exact masks). For a
+# real hall fit your own with `villa calibrate-colors` (detectors/nao2009.yaml is such a fit).
 camera:
   name: top
   fov: [60.97deg, 47.64deg]
@@ -14,24 +15,28 @@ camera:
 colors:
   orange:
     model: gaussian
-    mean: [147, 45, 205]
-    covariance: [[900, 0, 0], [0, 250, 0], [0, 0, 250]]
+    mean: [104.83, 69.4, 188.55]
+    covariance: [[244.082, -136.82, 134.154], [-136.82, 78.899, -75.736], [134.154, -75.736, 81.752]]
     max_mahalanobis: 3.0
   green:
     model: gaussian
-    mean: [100, 95, 86]
-    covariance: [[600, 0, 0], [0, 80, 0], [0, 0, 80]]
+    mean: [100.42, 94.12, 85.23]
+    covariance: [[47.484, -15.991, -18.717], [-15.991, 9.437, 6.105], [-18.717, 6.105, 12.349]]
     max_mahalanobis: 3.0
-  white: {model: box, y: [180, 255], u: [108, 148], v: [108, 148]}
+  white:
+    model: gaussian
+    mean: [173.84, 128.0, 127.99]
+    covariance: [[1331.408, -1.43, -0.877], [-1.43, 4.291, 0.153], [-0.877, 0.153, 4.572]]
+    max_mahalanobis: 3.0
   blue:
     model: gaussian
-    mean: [58, 208, 87]
-    covariance: [[500, 0, 0], [0, 200, 0], [0, 0, 200]]
+    mean: [39.5, 182.36, 100.46]
+    covariance: [[9.259, 4.732, -5.394], [4.732, 12.98, -3.755], [-5.394, -3.755, 5.869]]
     max_mahalanobis: 3.0
   red:
     model: gaussian
-    mean: [82, 104, 212]
-    covariance: [[500, 0, 0], [0, 200, 0], [0, 0, 200]]
+    mean: [56.61, 111.54, 196.4]
+    covariance: [[16.716, -5.14, 12.914], [-5.14, 5.578, -3.904], [12.914, -3.904, 21.878]]
     max_mahalanobis: 3.0
 
 ball:

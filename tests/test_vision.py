@@ -22,7 +22,10 @@ from conftest import REPO
 
 CONFIG = load_tree(REPO)
 DET = CONFIG.detectors["default"]
-ORANGE, GREEN, WHITE = (255, 120, 0), (40, 140, 40), (250, 250, 250)
+# the shipped colour classes are fitted to villa's rendered hall: draw in its palette (the ball and
+# carpet colours of engine.config.scene, a jersey on a vertical face shaded to 70%)
+ORANGE, GREEN, WHITE = (255, 110, 0), (40, 140, 40), (250, 250, 250)
+JERSEY = (0, 42, 140)
 K = Intrinsics.from_fov(math.radians(60.97), math.radians(47.64), 640, 480)
 R = 0.0325  # 2013 ball radius
 
@@ -133,7 +136,7 @@ def test_robot_features_on_a_drawn_robot():
     for y0, y1 in ((0.09, 0.05), (-0.05, -0.09)):                       # two white legs
         (a, _), (b, _) = px(0.2, y0), px(0.2, y1)
         d.rectangle([a, bottom, b, feet], fill=WHITE)
-    d.rectangle([l0, top, r0, bottom], fill=(0, 60, 200))
+    d.rectangle([l0, top, r0, bottom], fill=JERSEY)
     [c] = measure_frame(frame_of(np.asarray(img), cam), DET, CONFIG.field,
                         ("robot",)).candidates["robot"]
     v = c.measured.values

@@ -100,5 +100,5 @@ def main() -> None:  # pragma: no cover
 
 
 # the commands register themselves on `cli`
-from villa_cli import (config_cmds, kinematics_cmds, run_cmds, sim_cmds,  # noqa: E402,F401
-                       strategy_cmds, vision_cmds)
+from villa_cli import (config_cmds, kinematics_cmds, run_cmds, scene_cmds,  # noqa: E402,F401
+                       sim_cmds, strategy_cmds, vision_cmds)

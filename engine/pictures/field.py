@@ -33,26 +33,29 @@ class FieldCanvas:
         return (self.left + (x + f.length / 2 + f.border_strip) * self.scale,
                 self.top + (f.width / 2 + f.border_strip - y) * self.scale)
 
-    def draw(self, d) -> None:
-        """Carpet, lines, penalty areas, centre circle, penalty crosses and goals."""
+    def draw(self, d, carpet=GREEN, line=LINE, goals: bool = True) -> None:
+        """Carpet, lines, penalty areas, centre circle, penalty crosses and (seen from above)
+        the goals."""
         f, s = self.field, self.scale
         w, h = self.size
-        d.rectangle([self.left, self.top, self.left + w, self.top + h], fill=GREEN)
+        d.rectangle([self.left, self.top, self.left + w, self.top + h], fill=carpet)
         hl, hw = f.length / 2, f.width / 2
         lw = max(1, round(f.line_width * s))
-        d.rectangle([*self.px(-hl, hw), *self.px(hl, -hw)], outline=LINE, width=lw)
-        d.line([self.px(0, hw), self.px(0, -hw)], fill=LINE, width=lw)
+        d.rectangle([*self.px(-hl, hw), *self.px(hl, -hw)], outline=line, width=lw)
+        d.line([self.px(0, hw), self.px(0, -hw)], fill=line, width=lw)
         r = f.center_circle_diameter / 2
-        d.ellipse([*self.px(-r, r), *self.px(r, -r)], outline=LINE, width=lw)
+        d.ellipse([*self.px(-r, r), *self.px(r, -r)], outline=line, width=lw)
         pw = f.penalty_area_width / 2
         for sign in (-1, 1):
             x0, x1 = sign * hl, sign * (hl - f.penalty_area_depth)
-            d.rectangle([*self.px(min(x0, x1), pw), *self.px(max(x0, x1), -pw)], outline=LINE,
+            d.rectangle([*self.px(min(x0, x1), pw), *self.px(max(x0, x1), -pw)], outline=line,
                         width=lw)
             cx = sign * (hl - f.penalty_cross_distance)
             c = f.penalty_cross_size / 2
-            d.line([self.px(cx - c, 0), self.px(cx + c, 0)], fill=LINE, width=lw)
-            d.line([self.px(cx, c), self.px(cx, -c)], fill=LINE, width=lw)
+            d.line([self.px(cx - c, 0), self.px(cx + c, 0)], fill=line, width=lw)
+            d.line([self.px(cx, c), self.px(cx, -c)], fill=line, width=lw)
+            if not goals:
+                continue
             gw = f.goal_width / 2
             gx = sign * (hl + f.goal_depth)
             d.line([self.px(sign * hl, gw), self.px(gx, gw), self.px(gx, -gw),

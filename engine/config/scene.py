@@ -1,0 +1,106 @@
+"""Synthetic camera scenes (`villa render`): where the robot stands, what it looks at, the venue
+and the per-frame variation. Field frame, metres and radians; colours are sRGB 0..255."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal, Union
+
+from pydantic import Field
+
+from .base import ConfigModel
+from .quantities import Angle, Length, Number, described
+
+RGB = tuple[int, int, int]
+
+
+class SceneCamera(ConfigModel):
+    robot_pose: tuple[Length, Length, Angle] = described(
+        "Robot (virtual base) pose on the field (x, y, heading)", "m, m, rad", default=(0, 0, 0))
+    camera: Literal["top", "bottom"] = Field(default="top", description="Which Nao camera")
+    joints: dict[str, float] = Field(default_factory=dict,
+                                     description="Joint angles for the camera pose [rad]")
+    camera_pose: list[list[float]] | None = Field(
+        default=None, description="4x4 camera pose in the robot frame instead of joints [m]")
+    fov: tuple[Angle, Angle] = described("Horizontal and vertical field of view", "rad",
+                                         default=(1.0641, 0.8315))
+    size: tuple[int, int] = Field(default=(640, 480), description="Image size (W, H) [px]")
+    fps: Number = described("Frame rate (time stamps of the rendered sequence)", "Hz",
+                            default=30.0, gt=0)
+
+
+class Variation(ConfigModel):
+    """Per-frame changes, all drawn from the seed."""
+
+    gain_sd: Number = described("Sd of the lighting gain around 1", "fraction", default=0.03, ge=0)
+    noise_sd: Number = described("Sd of the sensor noise per pixel and channel", "0..255",
+                                 default=3.0, ge=0)
+    position_jitter: Length = described("Sd of the camera position jitter", "m", default=0.003,
+                                        ge=0)
+    angle_jitter: Angle = described("Sd of the camera roll/pitch/yaw jitter", "rad",
+                                    default=0.004, ge=0)
+
+
+class Venue(ConfigModel):
+    carpet: RGB = Field(default=(40, 140, 40), description="Carpet colour")
+    lines: RGB = Field(default=(250, 250, 250), description="Line colour")
+    floor: RGB = Field(default=(120, 110, 100), description="Hall floor beyond the carpet")
+    wall: RGB = Field(default=(200, 200, 195), description="Wall colour")
+    goal: RGB = Field(default=(230, 200, 40), description="Goal colour (yellow in 2013)")
+    wall_distance: Length = described("Walls stand this far beyond the carpet edge", "m",
+                                      default=3.0, gt=0)
+    wall_height: Length = described("Wall height", "m", default=3.0, gt=0)
+
+
+class BallObject(ConfigModel):
+    kind: Literal["ball"] = "ball"
+    name: str = Field(default="ball", description="Name in the labels")
+    position: tuple[Length, Length] = described("Ball position on the field (x, y)", "m")
+    radius: Length | None = described("Radius (default: the field's ball)", "m", default=None,
+                                      gt=0)
+    lift: Length = described("Height of the ball's bottom above the carpet", "m", default=0.0,
+                             ge=0)
+    colour: RGB = Field(default=(255, 110, 0), description="Colour")
+    velocity: tuple[Number, Number] = described("Rolling velocity (vx, vy)", "m/s",
+                                                default=(0.0, 0.0))
+    label: bool = Field(default=False, description="This ball is the labelled target")
+
+
+class SoccerBallObject(BallObject):
+    """A larger ball with black patches (the paper's size decoy)."""
+
+    kind: Literal["soccer_ball"] = "soccer_ball"  # type: ignore[assignment]
+    radius: Length | None = described("Radius", "m", default=0.11, gt=0)
+    patches: RGB = Field(default=(20, 20, 20), description="Patch colour")
+
+
+class BoxObject(ConfigModel):
+    """A box standing on the floor: clutter beyond the border, a plinth under a ball."""
+
+    kind: Literal["box"] = "box"
+    name: str = Field(default="box", description="Name in the labels")
+    position: tuple[Length, Length] = described("Centre on the floor (x, y)", "m")
+    size: tuple[Length, Length, Length] = described("Size (x, y, z)", "m")
+    yaw: Angle = described("Rotation about z", "rad", default=0.0)
+    colour: RGB = Field(description="Colour")
+
+
+class RobotObject(ConfigModel):
+    kind: Literal["robot"] = "robot"
+    name: str = Field(default="robot", description="Name in the labels")
+    position: tuple[Length, Length] = described("Position (x, y)", "m")
+    heading: Angle = described("Heading", "rad", default=0.0)
+    jersey: RGB = Field(default=(0, 60, 200), description="Jersey band colour")
+
+
+SceneObject = Annotated[Union[BallObject, SoccerBallObject, BoxObject, RobotObject],
+                        Field(discriminator="kind")]
+
+
+class SceneConfig(ConfigModel):
+    """A `villa render` scene file."""
+
+    description: str = Field(default="", description="Free text")
+    camera: SceneCamera = Field(default_factory=SceneCamera, description="The viewing robot")
+    variation: Variation = Field(default_factory=Variation, description="Per-frame variation")
+    venue: Venue = Field(default_factory=Venue, description="Colours and walls")
+    objects: list[SceneObject] = Field(default_factory=list, description="What is in view")

@@ -1,0 +1,1 @@
+"""Synthetic camera images of the field through the Nao camera model."""
