@@ -52,7 +52,7 @@ class Venue(ConfigModel):
 
 
 class BallObject(ConfigModel):
-    kind: Literal["ball"] = "ball"
+    kind: Literal["ball"] = Field(default="ball", description="Object kind")
     name: str = Field(default="ball", description="Name in the labels")
     position: tuple[Length, Length] = described("Ball position on the field (x, y)", "m")
     radius: Length | None = described("Radius (default: the field's ball)", "m", default=None,
@@ -68,7 +68,8 @@ class BallObject(ConfigModel):
 class SoccerBallObject(BallObject):
     """A larger ball with black patches (the paper's size decoy)."""
 
-    kind: Literal["soccer_ball"] = "soccer_ball"  # type: ignore[assignment]
+    kind: Literal["soccer_ball"] = Field(default="soccer_ball",  # type: ignore[assignment]
+                                         description="Object kind")
     radius: Length | None = described("Radius", "m", default=0.11, gt=0)
     patches: RGB = Field(default=(20, 20, 20), description="Patch colour")
 
@@ -76,7 +77,7 @@ class SoccerBallObject(BallObject):
 class BoxObject(ConfigModel):
     """A box standing on the floor: clutter beyond the border, a plinth under a ball."""
 
-    kind: Literal["box"] = "box"
+    kind: Literal["box"] = Field(default="box", description="Object kind")
     name: str = Field(default="box", description="Name in the labels")
     position: tuple[Length, Length] = described("Centre on the floor (x, y)", "m")
     size: tuple[Length, Length, Length] = described("Size (x, y, z)", "m")
@@ -85,7 +86,7 @@ class BoxObject(ConfigModel):
 
 
 class RobotObject(ConfigModel):
-    kind: Literal["robot"] = "robot"
+    kind: Literal["robot"] = Field(default="robot", description="Object kind")
     name: str = Field(default="robot", description="Name in the labels")
     position: tuple[Length, Length] = described("Position (x, y)", "m")
     heading: Angle = described("Heading", "rad", default=0.0)

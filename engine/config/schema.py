@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+from .scene import SceneConfig
 from .tree import FAMILIES, ROOT_FILES
 
 
@@ -15,6 +16,7 @@ def json_schemas() -> dict[str, dict]:
     for name, model in {**ROOT_FILES, **FAMILIES}.items():
         out[name] = model.model_json_schema(mode="validation")
     out["world"] = WORLD_ADAPTER.json_schema(mode="validation")
+    out["scene"] = SceneConfig.model_json_schema(mode="validation")
     for schema in out.values():
         schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     return out
