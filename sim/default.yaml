@@ -38,3 +38,13 @@ faults:
   failure_rate: 0.01
   failure_time: 90s
   fall_rate: 0.1              # per second of robot-robot contact
+vision:                       # --perception vision: rendered cameras and the team's detector
+  rate: 5                     # looks per second per robot
+  size: [320, 240]
+  camera: alternate           # top, bottom, top, ...
+  head_yaw_amplitude: 0.9     # rad: the head scans +- 52 deg
+  head_scan_period: 3s
+  head_pitch: 0.25
+  venue: clean                # from venues/
+  jerseys: {home: [0, 60, 200], away: [220, 20, 40]}
+  jersey_classes: {home: blue, away: red}

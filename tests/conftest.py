@@ -5,7 +5,8 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 SHARED = REPO.parent / "shared"
-CONFIG_ITEMS = ("team.yaml", "field.yaml", "detectors", "formations", "set_plays", "kicks", "sim")
+CONFIG_ITEMS = ("team.yaml", "field.yaml", "detectors", "formations", "set_plays", "kicks", "sim",
+                "venues")
 
 
 @pytest.fixture

@@ -76,7 +76,7 @@ def test_schema_writes_one_file_per_family(tmp_path):
     names = sorted(p.name for p in (tmp_path / "schema").iterdir())
     assert names == sorted(f"{n}.schema.json" for n in
                            ("team", "field", "detectors", "formations", "set_plays", "kicks", "sim",
-                            "world", "scene"))
+                            "venues", "world", "scene"))
     formations = json.loads((tmp_path / "schema" / "formations.schema.json").read_text())
     assert formations["additionalProperties"] is False
     assert "roles" in formations["required"]

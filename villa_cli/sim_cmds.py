@@ -37,6 +37,34 @@ def progress(length: float, label: str):
                              hidden=not sys.stderr.isatty())
 
 
+def perception_options(f):
+    f = click.option("--venue", help="Venue from venues/ for --perception vision (default: the "
+                                     "sim config's).")(f)
+    f = click.option("--perception", type=click.Choice(["abstract", "vision"]), default="abstract",
+                     show_default=True, help="abstract: the noise-and-misses model; vision: "
+                                             "rendered cameras scored by the detector config.")(f)
+    return f
+
+
+def detector_of(config, name: str | None, what: str):
+    if name is None:
+        return None
+    if name not in config.detectors:
+        raise click.BadParameter(f"unknown detector '{name}'; known: "
+                                 f"{', '.join(sorted(config.detectors))}", param_hint=what)
+    return config.detectors[name]
+
+
+def wdl(summary: dict) -> str:
+    return f"{summary['wins']} / {summary['draws']} / {summary['losses']}"
+
+
+def check_venue(config, venue: str | None, perception: str) -> None:
+    if perception == "vision" and venue is not None and venue not in config.venues:
+        raise click.BadParameter(f"unknown venue '{venue}'; known: "
+                                 f"{', '.join(sorted(config.venues))}", param_hint="--venue")
+
+
 @cli.group()
 def simulate() -> None:
     """Play simulated games between team configs, or draw a formation."""
@@ -56,13 +84,26 @@ def simulate() -> None:
               help="Write an animated GIF of the game.")
 @click.option("--format", "fmt", type=click.Choice(["table", "json"]), default="table",
               show_default=True)
+@perception_options
+@click.option("--detectors", "home_det", help="Home team's detector (vision; default: its own).")
+@click.option("--vs-detectors", "away_det",
+              help="Away team's detector, from the home tree (vision; default: its own).")
 @click.pass_context
-def simulate_game(ctx, home_root, away_root, seed, minutes, log_file, gif_file, fmt) -> None:
+def simulate_game(ctx, home_root, away_root, seed, minutes, log_file, gif_file, fmt, perception,
+                  venue, home_det, away_det) -> None:
     """Play one game and print its summary."""
     from engine.sim.game import Game
     home = load_other(home_root) if home_root else load_config(ctx)
     away = load_other(away_root)
-    game = Game(home, away, seed=seed, minutes=minutes)
+    check_venue(home, venue, perception)
+    dets = {k: v for k, v in (("home", detector_of(home, home_det, "--detectors")),
+                              ("away", detector_of(home, away_det, "--vs-detectors")))
+            if v is not None}
+    try:
+        game = Game(home, away, seed=seed, minutes=minutes, perception=perception, venue=venue,
+                    detectors=dets)
+    except KeyError as exc:
+        fail(str(exc).strip("'\""))
     with progress(2 * game.half_seconds, "playing") as bar:
         done = [0.0]
 
@@ -90,6 +131,15 @@ def simulate_game(ctx, home_root, away_root, seed, minutes, log_file, gif_file, 
     for label, key, spec in rows:
         cells = ["-" if x[key] is None else spec.format(x[key]) for x in (h, a)]
         click.echo(f"{label:<36}{cells[0]:>10}{cells[1]:>10}")
+    if "vision" in h:
+        for label, key, spec in (("camera looks", "looks", "{:d}"),
+                                 ("ball found when in view", "recall", "{:.0%}"),
+                                 ("false ball detections / min", "false_per_min", "{:.1f}"),
+                                 ("s chasing what is not the ball", "chasing_not_ball_s",
+                                  "{:.1f}")):
+            cells = ["-" if x["vision"][key] is None else spec.format(x["vision"][key])
+                     for x in (h, a)]
+            click.echo(f"{label:<36}{cells[0]:>10}{cells[1]:>10}")
 
 
 @simulate.command("formation")
@@ -109,9 +159,14 @@ def simulate_game(ctx, home_root, away_root, seed, minutes, log_file, gif_file, 
 @click.option("--static", is_flag=True, help="Draw the role targets instead of playing games.")
 @click.option("--out", type=click.Path(dir_okay=False, path_type=Path),
               help="With --static: the PNG to write.")
+@perception_options
+@click.option("--detectors", "det_a", help="Our detector (vision; default: the team's).")
+@click.option("--vs-detectors", "det_b",
+              help="A second detector for us: the batch is played again with it on the same "
+                   "seeds, and the two are compared.")
 @click.pass_context
 def simulate_formation(ctx, name, games, vs_root, vs_formation, jobs, seed, minutes, picture,
-                       fmt, static, out) -> None:
+                       fmt, static, out, perception, venue, det_a, det_b) -> None:
     """Play formation NAME in a batch of games against an opponent (sides swapped every other
     game), or, with --static, draw its role targets for a grid of ball positions."""
     config = load_config(ctx)
@@ -130,52 +185,95 @@ def simulate_formation(ctx, name, games, vs_root, vs_formation, jobs, seed, minu
     them = load_other(vs_root)
     if vs_formation is not None:
         check_formation(them, vs_formation)
-    with progress(games, f"{games} games") as bar:
-        records = play_batch(config, them, games, seed, jobs, minutes, name, vs_formation,
-                             on_game=lambda r: bar.update(1))
-    s = summarize(records)
+    check_venue(config, venue, perception)
+    if (det_a or det_b) and perception != "vision":
+        raise click.UsageError("--detectors and --vs-detectors need --perception vision")
+    variants = [(det_a or config.team.detector or "team", detector_of(config, det_a,
+                                                                       "--detectors"))]
+    if det_b is not None:
+        variants.append((det_b, detector_of(config, det_b, "--vs-detectors")))
+    summaries = []
+    for label, det in variants:
+        with progress(games, f"{games} games" + (f" ({label})" if det_b else "")) as bar:
+            try:
+                records = play_batch(config, them, games, seed, jobs, minutes, name,
+                                     vs_formation, on_game=lambda r: bar.update(1),
+                                     perception=perception, venue=venue, us_detector=det)
+            except KeyError as exc:
+                fail(str(exc).strip("'\""))
+        summaries.append((label, summarize(records), records))
+    s0 = summaries[0][1]
     if picture:
         import numpy as np
 
         from engine.sim.replay import heat_map_png
-        heat = np.sum([r.heat for r in records], axis=0)
+        heat = np.sum([r.heat for r in summaries[0][2]], axis=0)
         title = (f"formation {name}: where the ball was over {games} games "
-                 f"(attacking right)  W {s['wins']} D {s['draws']} L {s['losses']}")
+                 f"(attacking right)  W {s0['wins']} D {s0['draws']} L {s0['losses']}")
         write_bytes(picture, heat_map_png(heat, config.field, title))
     if fmt == "json":
-        click.echo(json.dumps({**s, "results": [
+        click.echo(json.dumps({**s0, "results": [
             {"index": r.index, "seed": r.seed, "us_home": r.us_home, "us": r.us, "them": r.them}
-            for r in records]}, indent=2))
+            for r in summaries[0][2]],
+            "compared": {label: sm for label, sm, _ in summaries[1:]}}, indent=2))
         return
     click.echo(f"formation {name} vs {them.team.name} ({them.root}): {games} games, "
-               f"seed {seed}")
-    click.echo(f"wins {s['wins']}  draws {s['draws']}  losses {s['losses']}")
-    click.echo(f"{'per game (mean +- 95% CI)':<36}{'mean':>9}{'+-':>8}")
-    for metric, v in s["metrics"].items():
-        if v["n"] == 0:
-            click.echo(f"{metric:<36}{'-':>9}")
-            continue
-        fmt_ = "{:.0%}" if metric == "possession" else "{:.2f}"
-        click.echo(f"{metric:<36}{fmt_.format(v['mean']):>9}{fmt_.format(v['ci95']):>8}"
-                   f"{'' if v['n'] == games else f'  ({v[chr(110)]} games)'}")
+               f"seed {seed}, perception {perception}")
+    head = "".join(f"{label[:18]:>20}" for label, _, _ in summaries)
+    click.echo(f"{'':<36}{head}")
+    click.echo(f"{'wins / draws / losses':<36}" + "".join(f"{wdl(sm):>20}"
+                                                          for _, sm, _ in summaries))
+    click.echo("per game: mean +- 95% CI")
+    for metric in s0["metrics"]:
+        cells = []
+        for _, sm, _ in summaries:
+            v = sm["metrics"][metric]
+            if v["n"] == 0:
+                cells.append(f"{'-':>20}")
+                continue
+            f_ = "{:.0%}" if metric in ("possession", "ball found when in view") else "{:.2f}"
+            cells.append(f"{f_.format(v['mean']) + ' +- ' + f_.format(v['ci95']):>20}")
+        click.echo(f"{metric:<36}{''.join(cells)}")
 
 
 @cli.command()
 @click.argument("log_file", metavar="FILE.jsonl",
                 type=click.Path(exists=True, dir_okay=False, path_type=Path))
 @click.option("--gif", "gif_file", type=click.Path(dir_okay=False, path_type=Path),
-              required=True, help="The GIF to write.")
+              help="Write the game from above as an animated GIF.")
 @click.option("--every", type=click.FloatRange(min=0.5), default=2.0, show_default=True,
-              help="Seconds of game time between frames.")
+              help="GIF: seconds of game time between frames.")
+@click.option("--camera", "robot", metavar="TEAM:N",
+              help="Write robot N's camera frames (home:3, away:1) with its candidates boxed; "
+                   "needs a log of --perception vision.")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
+              help="Folder for the --camera frames.")
+@click.option("--max-frames", type=click.IntRange(min=1), default=200, show_default=True)
 @click.pass_context
-def replay(ctx, log_file: Path, gif_file: Path, every: float) -> None:
-    """Draw a logged game again as an animated GIF."""
-    from engine.config.field import FieldConfig
-    from engine.sim.replay import game_gif, read_log
+def replay(ctx, log_file: Path, gif_file: Path | None, every: float, robot: str | None,
+           out_dir: Path | None, max_frames: int) -> None:
+    """Draw a logged game again: from above (--gif), or through one robot's camera (--camera)."""
+    from engine.sim.replay import camera_frames, game_gif, read_log
+    if gif_file is None and robot is None:
+        raise click.UsageError("give --gif OUT.gif and/or --camera TEAM:N --out DIR")
+    if robot is not None and out_dir is None:
+        raise click.UsageError("--camera needs --out DIR")
     try:
         events = read_log(log_file)
-        length, width = events[0].get("field", [9.0, 6.0])
-        write_bytes(gif_file, game_gif(events, load_config(ctx).field.model_copy(
-            update={"length": length, "width": width}) if events else FieldConfig(), every))
+        config = load_config(ctx)
+        if gif_file is not None:
+            length, width = events[0].get("field", [9.0, 6.0])
+            write_bytes(gif_file, game_gif(events, config.field.model_copy(
+                update={"length": length, "width": width}), every))
+        if robot is not None:
+            team, _, num = robot.partition(":")
+            if team not in ("home", "away") or not num.isdigit():
+                raise click.BadParameter("use TEAM:N, e.g. home:3", param_hint="--camera")
+            from engine.files import write_atomic
+            n = 0
+            for t, png in camera_frames(events, config, team, int(num), limit=max_frames):
+                write_atomic(out_dir / f"{team}{num}_{t:08.2f}.png", png)
+                n += 1
+            click.echo(f"wrote {n} camera frame(s) of {team}:{num} to {out_dir}")
     except (ValueError, OSError, UnicodeDecodeError) as exc:
         fail(str(exc))

@@ -105,3 +105,12 @@ class SceneConfig(ConfigModel):
     variation: Variation = Field(default_factory=Variation, description="Per-frame variation")
     venue: Venue = Field(default_factory=Venue, description="Colours and walls")
     objects: list[SceneObject] = Field(default_factory=list, description="What is in view")
+
+
+class VenueFile(ConfigModel):
+    """One file under `venues/`: a hall's colours and what stands around the field."""
+
+    description: str = Field(default="", description="Free text")
+    venue: Venue = Field(default_factory=Venue, description="Colours and walls")
+    objects: list[SceneObject] = Field(default_factory=list,
+                                       description="Clutter: balls, boxes, robots off the field")

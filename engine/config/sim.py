@@ -3,6 +3,8 @@ faults for the 2D match simulator."""
 
 from __future__ import annotations
 
+from typing import Literal
+
 from pydantic import Field
 
 from .base import ConfigModel
@@ -90,6 +92,32 @@ class Faults(ConfigModel):
                                   ge=0)
 
 
+class VisionSettings(ConfigModel):
+    """`--perception vision`: what each robot's camera sees, rendered and scored by its team's
+    detector config."""
+
+    rate: Number = described("Camera looks per second per robot", "Hz", default=5.0, gt=0,
+                             le=30)
+    size: tuple[int, int] = Field(default=(320, 240), description="Camera image size (W, H) [px]")
+    camera: Literal["top", "bottom", "alternate"] = Field(
+        default="alternate", description="Which camera each look uses ('alternate': top, bottom, "
+                                         "top, ...)")
+    head_yaw_amplitude: Angle = described("Head scan: HeadYaw swings +- this", "rad", default=0.9,
+                                          ge=0, le=2.08)
+    head_scan_period: Duration = described("Head scan: time for one full swing", "s", default=3.0,
+                                           gt=0)
+    head_pitch: Angle = described("HeadPitch during the scan", "rad", default=0.25, ge=-0.67,
+                                  le=0.51)
+    venue: str = Field(default="clean", description="Venue from `venues/`: hall colours and "
+                                                    "off-field clutter")
+    jerseys: dict[str, tuple[int, int, int]] = Field(
+        default_factory=lambda: {"home": (0, 60, 200), "away": (220, 20, 40)},
+        description="Jersey colours (RGB) of the home and away team")
+    jersey_classes: dict[str, str] = Field(
+        default_factory=lambda: {"home": "blue", "away": "red"},
+        description="Detector colour class of each team's jersey (a team looks for the other's)")
+
+
 class SimConfig(ConfigModel):
     """One file under `sim/`."""
 
@@ -99,3 +127,5 @@ class SimConfig(ConfigModel):
     wireless: Wireless = Field(default_factory=Wireless, description="Team messages")
     game: GameFlow = Field(default_factory=GameFlow, description="Game flow")
     faults: Faults = Field(default_factory=Faults, description="Penalties, failures and falls")
+    vision: VisionSettings = Field(default_factory=VisionSettings,
+                                   description="Rendered-camera perception (--perception vision)")

@@ -27,6 +27,7 @@ from .field import FieldConfig
 from .formations import FormationConfig
 from .kicks import KickProfile, KicksFile, KickStrategy
 from .set_plays import SetPlayConfig
+from .scene import VenueFile
 from .sim import SimConfig
 from .yaml_loader import Document, YamlProblem, load_document
 
@@ -36,6 +37,7 @@ FAMILIES: dict[str, type[ConfigModel]] = {
     "set_plays": SetPlayConfig,
     "kicks": KicksFile,
     "sim": SimConfig,
+    "venues": VenueFile,
 }
 YAML_SUFFIXES = (".yaml", ".yml")
 
@@ -68,6 +70,7 @@ class TeamConfig:
     kick_profiles: dict[str, KickProfile]
     kick_strategies: dict[str, KickStrategy]
     sims: dict[str, SimConfig] = field(default_factory=dict)
+    venues: dict[str, VenueFile] = field(default_factory=dict)
     sources: dict[str, str] = field(default_factory=dict)
 
     @property
@@ -418,7 +421,7 @@ def check_tree_docs(root: Path | str | None = None, only: Iterable[Path] | None 
         for n, strat in kf.strategies.items():
             kicks_strategies[n] = strat
             sources[f"kick_strategies/{n}"] = ld.display(p)
-    for fam in ("detectors", "formations", "set_plays", "sim"):
+    for fam in ("detectors", "formations", "set_plays", "sim", "venues"):
         for stem, p in files[fam].items():
             sources[f"{fam}/{stem}"] = ld.display(p)
     config = TeamConfig(
@@ -427,7 +430,8 @@ def check_tree_docs(root: Path | str | None = None, only: Iterable[Path] | None 
         formations={s: m[p] for s, p in files["formations"].items()},  # type: ignore[misc]
         set_plays={s: m[p] for s, p in files["set_plays"].items()},  # type: ignore[misc]
         kick_profiles=kicks_profiles, kick_strategies=kicks_strategies,
-        sims={s: m[p] for s, p in files["sim"].items()}, sources=sources)  # type: ignore[misc]
+        sims={s: m[p] for s, p in files["sim"].items()},  # type: ignore[misc]
+        venues={s: m[p] for s, p in files["venues"].items()}, sources=sources)  # type: ignore[misc]
     return config, errors, ld.docs
 
 
@@ -541,6 +545,16 @@ def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile
                 if part.action.kick is not None:
                     ref(docs[p], ("participants", j, "action", "kick"), "kick", part.action.kick,
                         profiles, family="kicks")
+
+    for p in files["sim"].values():
+        sc = m.get(p)
+        if isinstance(sc, SimConfig):
+            ref(docs[p], ("vision", "venue"), "venue", sc.vision.venue, files["venues"],
+                family="venues")
+            for side in ("home", "away"):
+                if side not in sc.vision.jerseys or side not in sc.vision.jersey_classes:
+                    err(docs[p].error(("vision",), f"vision.jerseys and vision.jersey_classes "
+                                                   f"need an entry for '{side}'"))
 
     if not team_path.exists() and "team.yaml" not in ld.overlay \
             and "default" not in files["formations"]:

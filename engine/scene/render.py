@@ -71,6 +71,44 @@ def field_texture(field_json: str, carpet: tuple, line: tuple) -> np.ndarray:
     return np.asarray(img)
 
 
+_CORNERS = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)], float)
+_EDGES = np.array([(i, j) for i in range(8) for j in range(i + 1, 8)
+                   if bin(i ^ j).count("1") == 1])                   # the 12 edges of a box
+
+
+def _yaw_matrix(yaw: float) -> np.ndarray:
+    """Columns: the box's axes in the field frame (for the point-in-box test)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def robot_shapes(obj: int, x: float, y: float, heading: float, jersey: tuple) -> list[Shape]:
+    """A Nao as boxes: white legs, head and shoulders, a 160 mm jersey band at chest height."""
+    out = []
+    for dz, size, colour, mat in (
+            (0.15, (0.10, 0.16, 0.30), (235, 235, 235), "robot"),     # legs
+            (0.38, (0.16, 0.16, 0.16), jersey, "jersey"),             # jersey band
+            (0.52, (0.12, 0.12, 0.12), (235, 235, 235), "robot"),     # head
+            (0.36, (0.08, 0.30, 0.10), (225, 225, 225), "robot")):    # shoulders
+        out.append(Shape(obj, "box", np.array([x, y, dz]), colour, half=np.array(size) / 2,
+                         yaw=heading, material=mat))
+    return out
+
+
+def goal_shapes(field: FieldConfig, colour: tuple) -> list[Shape]:
+    f, out = field, []
+    for sx in (-1, 1):   # posts and crossbar (the venue)
+        for sy in (-1, 1):
+            out.append(Shape(-2, "box", np.array([sx * f.length / 2, sy * f.goal_width / 2,
+                                                  f.goal_height / 2]), colour,
+                             half=np.array([f.goal_post_diameter / 2] * 2 + [f.goal_height / 2]),
+                             material="goal"))
+        out.append(Shape(-2, "box", np.array([sx * f.length / 2, 0.0, f.goal_height]), colour,
+                         half=np.array([f.goal_post_diameter / 2, f.goal_width / 2,
+                                        f.goal_post_diameter / 2]), material="goal"))
+    return out
+
+
 def _rot(roll: float, pitch: float, yaw: float) -> np.ndarray:
     cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch),
                               math.cos(yaw), math.sin(yaw))
@@ -102,10 +140,26 @@ class Renderer:
             nominal = nao_camera(cam.camera, cam.joints, intrinsics=self.k).pose
         self.camera = CameraModel(self.k, nominal)
         u, v = np.meshgrid(np.arange(w) + 0.5, np.arange(h) + 0.5)
-        self.rays_cam = self.camera.pixel_to_camera_ray(np.stack([u, v], -1).reshape(-1, 2))
+        # float32 rays: half the memory traffic; 10 um at 10 m is far below a pixel
+        self.rays_cam = self.camera.pixel_to_camera_ray(
+            np.stack([u, v], -1).reshape(-1, 2)).astype(np.float32)
         self.texture = field_texture(field.model_dump_json(), scene.venue.carpet,
                                      scene.venue.lines)
+        v = scene.venue
+        # the carpet as materials (carpet or line), and one colour per venue material
+        self.texture_material = np.where((self.texture == v.lines).all(-1), MATERIALS["line"],
+                                         MATERIALS["carpet"]).astype(np.uint8).ravel()
+        self.palette = np.zeros((len(MATERIALS), 3), np.float32)
+        self.palette[MATERIALS["none"]] = CEILING
+        for name, colour in (("carpet", v.carpet), ("line", v.lines), ("floor", v.floor),
+                             ("wall", v.wall)):
+            self.palette[MATERIALS[name]] = colour
         self.radius = field.ball_diameter / 2
+        self.goals = goal_shapes(field, scene.venue.goal)
+        # sensor noise: a bank drawn once, read at a random offset per frame (cheaper than
+        # drawing 3 x W x H normals per frame; frames still differ and follow the seed)
+        bank_rng = np.random.default_rng(12345)
+        self.noise_bank = bank_rng.standard_normal(6 * w * h, dtype=np.float32)
 
     # -- the scene at time t --------------------------------------------------------------
 
@@ -128,173 +182,233 @@ class Renderer:
                 info.append({"kind": "box", "name": o.name, "world": c.round(4).tolist(),
                              "label": False})
             elif isinstance(o, RobotObject):
-                for (dx, dz, size, colour, mat) in (
-                        (0.0, 0.15, (0.10, 0.16, 0.30), (235, 235, 235), "robot"),   # legs
-                        (0.0, 0.38, (0.16, 0.16, 0.16), o.jersey, "jersey"),         # jersey
-                        (0.0, 0.52, (0.12, 0.12, 0.12), (235, 235, 235), "robot"),   # head
-                        (0.0, 0.36, (0.08, 0.30, 0.10), (225, 225, 225), "robot")):  # shoulders
-                    c = np.array([o.position[0] + dx * math.cos(o.heading),
-                                  o.position[1] + dx * math.sin(o.heading), dz])
-                    shapes.append(Shape(i, "box", c, colour, half=np.array(size) / 2,
-                                        yaw=o.heading, material=mat))
+                shapes += robot_shapes(i, o.position[0], o.position[1], o.heading, o.jersey)
                 info.append({"kind": "robot", "name": o.name,
                              "world": [o.position[0], o.position[1], 0.38], "label": False})
-        f = self.field
-        for sx in (-1, 1):   # goal posts and crossbar (the venue)
-            for sy in (-1, 1):
-                shapes.append(Shape(-2, "box", np.array([sx * f.length / 2, sy * f.goal_width / 2,
-                                                         f.goal_height / 2]),
-                                    self.scene.venue.goal, half=np.array(
-                                        [f.goal_post_diameter / 2] * 2 + [f.goal_height / 2]),
-                                    material="goal"))
-            shapes.append(Shape(-2, "box", np.array([sx * f.length / 2, 0.0, f.goal_height]),
-                                self.scene.venue.goal, half=np.array(
-                                    [f.goal_post_diameter / 2, f.goal_width / 2,
-                                     f.goal_post_diameter / 2]), material="goal"))
-        return shapes, info
+        return shapes + self.goals, info
 
     # -- rendering ----------------------------------------------------------------------------
 
     def render(self, rng: np.random.Generator, t: float = 0.0) -> Frame:
-        var = self.scene.variation
+        """The scene at time t, seen with this frame's pose jitter, gain and noise."""
         cam = self.scene.camera
-        jitter = np.eye(4)
-        jitter[:3, :3] = _rot(*rng.normal(0.0, var.angle_jitter, 3))
-        jitter[:3, 3] = rng.normal(0.0, var.position_jitter, 3)
-        true_pose = _pose(*cam.robot_pose) @ self.camera.pose @ jitter
-        o = true_pose[:3, 3]
-        d = self.rays_cam @ true_pose[:3, :3].T
-        n = len(d)
-        depth = np.full(n, np.inf)
-        colour = np.empty((n, 3))
-        colour[:] = CEILING
-        ids = np.full(n, -1, np.int16)
-        material = np.zeros(n, np.uint8)
-        self._venue(o, d, depth, colour, material)
+        true_pose = _pose(*cam.robot_pose) @ self.camera.pose @ self.jitter(rng)
         shapes, info = self.shapes(t)
-        for s in shapes:
-            self._shape(s, o, d, true_pose, depth, colour, ids, material)
-        gain = 1.0 + rng.normal(0.0, var.gain_sd)
-        noise = rng.standard_normal(colour.shape, dtype=np.float32)
-        img = colour * gain + noise * np.float32(var.noise_sd)
-        w, h = self.size
-        rgb = np.clip(img, 0, 255).astype(np.uint8).reshape(h, w, 3)
-        ids2 = ids.reshape(h, w)
+        rgb, ids, material = self.draw(true_pose, shapes, rng)
         for i, item in enumerate(info):
-            mask = ids2 == i
+            mask = ids == i
             rows, cols = np.flatnonzero(mask.any(1)), np.flatnonzero(mask.any(0))
             item["bbox"] = (None if rows.size == 0 else
                             [int(cols[0]), int(rows[0]), int(cols[-1]) + 1, int(rows[-1]) + 1])
-        return Frame(rgb, ids2, material.reshape(h, w), self.camera, info)
+        return Frame(rgb, ids, material, self.camera, info)
 
-    def _venue(self, o, d, depth, colour, material) -> None:
+    def jitter(self, rng: np.random.Generator) -> np.ndarray:
+        """A small random camera pose error (the scene's variation)."""
+        var = self.scene.variation
+        m = np.eye(4)
+        m[:3, :3] = _rot(*rng.normal(0.0, var.angle_jitter, 3))
+        m[:3, 3] = rng.normal(0.0, var.position_jitter, 3)
+        return m
+
+    def draw(self, true_pose: np.ndarray, shapes: list[Shape], rng: np.random.Generator
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Render shapes (and the venue) from a camera at `true_pose` (4x4, field frame):
+        (rgb (H, W, 3) uint8, object ids (H, W) int16, materials (H, W) uint8)."""
+        var = self.scene.variation
+        o = true_pose[:3, 3]
+        import cv2   # cv2.transform: 3x faster than a matmul here, and no BLAS threads
+        d = cv2.transform(self.rays_cam.reshape(-1, 1, 3),
+                          true_pose[:3, :3].astype(np.float32)).reshape(-1, 3)
+        n = len(d)
+        depth = np.full(n, np.inf, np.float32)
+        ids = np.full(n, -1, np.int16)
+        material = np.zeros(n, np.uint8)
+        self._venue(o, d, depth, material)
+        painted = []   # objects' (pixels, colours), applied over the venue in drawing order
+        for s, idx in zip(shapes, self._pixels(shapes, true_pose)):
+            if idx is not None and idx.size == 0:
+                continue
+            hit = self._shape(s, o, d, true_pose, depth, ids, material, idx)
+            if hit is not None:
+                painted.append(hit)
+        colour = self.palette.take(material, axis=0)   # take: ~6x faster than fancy indexing
+        for where, cols in painted:
+            colour[where] = cols
+        gain = np.float32(1.0 + rng.normal(0.0, var.gain_sd))
+        off = int(rng.integers(0, len(self.noise_bank) - 3 * n))
+        noise = self.noise_bank[off:off + 3 * n].reshape(n, 3)
+        img = colour * gain + noise * np.float32(var.noise_sd)
+        w, h = self.size
+        rgb = np.clip(img, 0, 255).astype(np.uint8).reshape(h, w, 3)
+        return rgb, ids.reshape(h, w), material.reshape(h, w)
+
+    def _venue(self, o, d, depth, material) -> None:
+        """Carpet (its lines from the texture), hall floor, and the walls (where a ray leaves
+        the hall): depth and material per pixel; colours come from the palette."""
         f, v = self.field, self.scene.venue
-        down = d[:, 2] < -1e-9
-        t = np.where(down, -o[2] / np.where(down, d[:, 2], -1.0), np.inf)
-        x, y = o[0] + t * d[:, 0], o[1] + t * d[:, 1]
         ex, ey = f.length / 2 + f.border_strip, f.width / 2 + f.border_strip
         wx, wy = ex + v.wall_distance, ey + v.wall_distance
-        inside = down & (np.abs(x) < wx) & (np.abs(y) < wy)
-        depth[inside] = t[inside]
-        colour[inside] = v.floor
-        material[inside] = MATERIALS["floor"]
-        tex = inside & (np.abs(x) < ex) & (np.abs(y) < ey)
+        dz = d[:, 2]
+        down = dz < -1e-9
+        gi = np.flatnonzero(down)
+        t = np.float32(-o[2]) / dz[gi]
+        x, y = o[0] + t * d[gi, 0], o[1] + t * d[gi, 1]
+        inside = (np.abs(x) < wx) & (np.abs(y) < wy)
+        if not inside.all():
+            gi, t, x, y = gi[inside], t[inside], x[inside], y[inside]
+            down[:] = False
+            down[gi] = True
+        depth[gi] = t
+        tex = (np.abs(x) < ex) & (np.abs(y) < ey)
         th, tw = self.texture.shape[:2]
-        ix = np.clip(((x[tex] + ex) * TEXTURE_SCALE).astype(np.int64), 0, tw - 1)
-        iy = np.clip(((ey - y[tex]) * TEXTURE_SCALE).astype(np.int64), 0, th - 1)
-        texel = self.texture[iy, ix]
-        colour[tex] = texel
-        material[tex] = np.where((texel == v.lines).all(-1), MATERIALS["line"], MATERIALS["carpet"])
-        # the four walls of the hall, for the rays that do not come down on the floor first
-        up = np.flatnonzero(~inside)
-        du = d[up]
-        for axis, lim in ((0, wx), (1, wy)):
-            for sign in (-1.0, 1.0):
-                comp = du[:, axis] * sign
-                ok = comp > 1e-9
-                tw_ = np.where(ok, (lim - sign * o[axis]) / np.where(ok, comp, 1.0), np.inf)
-                z = o[2] + tw_ * du[:, 2]
-                hit = ok & (tw_ < depth[up]) & (z >= 0) & (z <= v.wall_height)
-                depth[up[hit]] = tw_[hit]
-                colour[up[hit]] = v.wall
-                material[up[hit]] = MATERIALS["wall"]
+        ix = np.clip(((x + ex) * TEXTURE_SCALE).astype(np.int32), 0, tw - 1)
+        iy = np.clip(((ey - y) * TEXTURE_SCALE).astype(np.int32), 0, th - 1)
+        material[gi] = np.where(tex, self.texture_material.take(iy * tw + ix), MATERIALS["floor"])
+        # the other rays leave the hall's floor rectangle through a wall (or over it)
+        ui = np.flatnonzero(~down)
+        if not ui.size:
+            return
+        du = d[ui]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tx = (np.copysign(wx, du[:, 0]) - o[0]) / du[:, 0]
+            ty = (np.copysign(wy, du[:, 1]) - o[1]) / du[:, 1]
+        tw_ = np.fmin(np.where(tx > 0, tx, np.inf), np.where(ty > 0, ty, np.inf))
+        z = o[2] + tw_ * du[:, 2]
+        hit = np.isfinite(tw_) & (z >= 0) & (z <= v.wall_height)
+        wi = ui[hit]
+        depth[wi] = tw_[hit]
+        material[wi] = MATERIALS["wall"]
+
+    def _pixels(self, shapes: list[Shape], pose: np.ndarray) -> list[np.ndarray | None]:
+        """For every shape, the indices of the pixels that may show it (None: all), from one
+        vectorised projection of all the shapes' corners; shapes that straddle the camera plane
+        get the exact clipped box of `_bbox`."""
+        if not shapes:
+            return []
+        half = np.array([(s.radius,) * 3 if s.kind == "sphere" else s.half for s in shapes])
+        cy = np.cos([0.0 if s.kind == "sphere" else s.yaw for s in shapes])[:, None]
+        sy = np.sin([0.0 if s.kind == "sphere" else s.yaw for s in shapes])[:, None]
+        local = _CORNERS[None, :, :] * half[:, None, :]
+        x = cy * local[..., 0] - sy * local[..., 1]
+        y = sy * local[..., 0] + cy * local[..., 1]
+        world = np.stack([x, y, local[..., 2]], -1) + np.array([s.centre for s in shapes])[:, None]
+        rel = (world - pose[:3, 3]) @ pose[:3, :3]
+        front = rel[..., 0] > 0.01
+        k, (w, h) = self.k, self.size
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u = k.cx - k.fx * rel[..., 1] / rel[..., 0]
+            v = k.cy - k.fy * rel[..., 2] / rel[..., 0]
+        allf, nonef = front.all(1), ~front.any(1)
+        u0 = np.floor(u.min(1)).astype(int) - 1
+        u1 = np.ceil(u.max(1)).astype(int) + 2
+        v0 = np.floor(v.min(1)).astype(int) - 1
+        v1 = np.ceil(v.max(1)).astype(int) + 2
+        out: list[np.ndarray | None] = []
+        empty = np.zeros(0, np.int64)
+        for i, s in enumerate(shapes):
+            if nonef[i]:
+                out.append(empty)
+            elif not allf[i]:
+                out.append(self._bbox(s, pose))
+            else:
+                a, b = max(0, u0[i]), min(w, u1[i])
+                c, d = max(0, v0[i]), min(h, v1[i])
+                out.append(empty if a >= b or c >= d else
+                           (np.arange(c, d)[:, None] * w + np.arange(a, b)[None, :]).ravel())
+        return out
 
     def _bbox(self, s: Shape, pose: np.ndarray) -> np.ndarray | None:
-        """Indices of the pixels that may show the shape (None: all of them)."""
-        if s.kind == "sphere":
-            pts = s.centre[None, :] + np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1)
-                                                for c in (-1, 1)]) * s.radius
-        else:
+        """Indices of the pixels that may show the shape (None: all of them). The box (or the
+        cube around a sphere) is clipped at the camera's near plane, so a shape beside or
+        around the camera costs only what it covers."""
+        half = np.full(3, s.radius) if s.kind == "sphere" else s.half
+        local = _CORNERS * half
+        if s.kind == "box" and s.yaw:
             cy, sy = math.cos(s.yaw), math.sin(s.yaw)
-            corners = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)])
-            local = corners * s.half
-            pts = s.centre + np.stack([cy * local[:, 0] - sy * local[:, 1],
-                                       sy * local[:, 0] + cy * local[:, 1], local[:, 2]], -1)
-        rel = (pts - pose[:3, 3]) @ pose[:3, :3]
-        if np.all(rel[:, 0] <= 0.02):
-            return np.zeros(0, np.int64)          # wholly behind the camera
-        if np.any(rel[:, 0] <= 0.02):
-            return None                           # around the camera: test every pixel
+            local = np.stack([cy * local[:, 0] - sy * local[:, 1],
+                              sy * local[:, 0] + cy * local[:, 1], local[:, 2]], -1)
+        rel = (s.centre + local - pose[:3, 3]) @ pose[:3, :3]        # camera frame, x forward
+        near = 0.01
+        front = rel[:, 0] > near
+        if front.all():
+            pts = rel
+        elif not front.any():
+            return np.zeros(0, np.int64)                            # wholly behind the camera
+        else:
+            a, b = rel[_EDGES[:, 0]], rel[_EDGES[:, 1]]
+            fa, fb = a[:, 0] > near, b[:, 0] > near
+            cross = fa != fb
+            t = (near - a[cross, 0]) / (b[cross, 0] - a[cross, 0])
+            pts = np.concatenate([rel[front], a[cross] + t[:, None] * (b[cross] - a[cross])])
+            inside = np.all(np.abs((pose[:3, 3] - s.centre) @ (
+                np.eye(3) if s.kind == "sphere" else _yaw_matrix(s.yaw))) <= half)
+            if inside:
+                return None                                        # the camera is in the box
         k = self.k
-        u = k.cx - k.fx * rel[:, 1] / rel[:, 0]
-        v = k.cy - k.fy * rel[:, 2] / rel[:, 0]
+        u = k.cx - k.fx * pts[:, 1] / pts[:, 0]
+        v = k.cy - k.fy * pts[:, 2] / pts[:, 0]
         w, h = self.size
-        u0, u1 = max(0, int(u.min()) - 2), min(w, int(u.max()) + 3)
-        v0, v1 = max(0, int(v.min()) - 2), min(h, int(v.max()) + 3)
+        u0, u1 = max(0, int(np.floor(u.min())) - 1), min(w, int(np.ceil(u.max())) + 2)
+        v0, v1 = max(0, int(np.floor(v.min())) - 1), min(h, int(np.ceil(v.max())) + 2)
         if u0 >= u1 or v0 >= v1:
             return np.zeros(0, np.int64)
         cols, rows = np.arange(u0, u1), np.arange(v0, v1)
         return (rows[:, None] * w + cols[None, :]).ravel()
 
-    def _shape(self, s, o, d, pose, depth, colour, ids, material) -> None:
-        idx = self._bbox(s, pose)
-        dd = d if idx is None else d[idx]
+    def _shape(self, s, o, d, pose, depth, ids, material, idx=False):
+        """Intersect one shape within pixels `idx` (None: all; default: its own box): updates
+        depth, ids and materials; returns the (pixels, shaded colours) it won, or None."""
+        if idx is False:
+            idx = self._bbox(s, pose)
         if idx is not None and idx.size == 0:
-            return
+            return None
+        dd = d if idx is None else d[idx]
+        current = depth if idx is None else depth[idx]
         if s.kind == "sphere":
-            oc = o - s.centre                      # |d|^2 t^2 + 2 (d.oc) t + |oc|^2 - r^2 = 0
+            oc = (o - s.centre).astype(np.float32)  # |d|^2 t^2 + 2 (d.oc) t + |oc|^2 - r^2 = 0
             a = np.einsum("ij,ij->i", dd, dd)
             b = dd @ oc
-            disc = b * b - a * (oc @ oc - s.radius ** 2)
+            disc = b * b - a * np.float32(oc @ oc - s.radius ** 2)
             ok = disc >= 0
-            t = np.where(ok, (-b - np.sqrt(np.where(ok, disc, 0.0))) / a, np.inf)
-            ok &= t > 0
-            normal = (o + t[:, None] * dd - s.centre) / s.radius
+            t = (-b - np.sqrt(np.maximum(disc, 0.0))) / a
+            sel = np.flatnonzero(ok & (t > 0) & (t < current))
+            if not sel.size:
+                return None
+            t = t[sel]
+            nrm = (o + t[:, None] * dd[sel] - s.centre) / s.radius
         else:
             cy, sy = math.cos(s.yaw), math.sin(s.yaw)
-            rot = np.array([[cy, sy, 0], [-sy, cy, 0], [0, 0, 1.0]])
-            lo = rot @ (o - s.centre)
+            rot = np.array([[cy, sy, 0], [-sy, cy, 0], [0, 0, 1.0]], np.float32)
+            lo = rot @ (o - s.centre).astype(np.float32)
             ld = dd @ rot.T
-            with np.errstate(divide="ignore", invalid="ignore"):
-                t1 = (-s.half - lo) / ld
-                t2 = (s.half - lo) / ld
-            tmin, tmax = np.minimum(t1, t2), np.maximum(t1, t2)
-            tmin = np.where(np.isnan(tmin), -np.inf, tmin)
-            tmax = np.where(np.isnan(tmax), np.inf, tmax)
-            near, far = tmin.max(1), tmax.min(1)
-            ok = (near <= far) & (far > 0) & (near > 0)
-            t = np.where(ok, near, np.inf)
-            face = tmin.argmax(1)
-            normal = np.zeros_like(dd)
-            normal[np.arange(len(dd)), face] = -np.sign(ld[np.arange(len(dd)), face])
-            normal = normal @ rot
-        sel = ok & (t < (depth if idx is None else depth[idx]))
-        if not sel.any():
-            return
-        where = np.flatnonzero(sel) if idx is None else idx[sel]
-        nrm = normal[sel]
+            ld[ld == 0] = np.float32(1e-12)
+            inv = np.float32(1.0) / ld
+            t1 = (-s.half.astype(np.float32) - lo) * inv
+            t2 = (s.half.astype(np.float32) - lo) * inv
+            tmin = np.minimum(t1, t2)
+            near = tmin.max(1)
+            far = np.maximum(t1, t2).min(1)
+            sel = np.flatnonzero((near <= far) & (near > 0) & (near < current))
+            if not sel.size:
+                return None
+            t = near[sel]
+            face = tmin[sel].argmax(1)
+            nrm = np.zeros((len(sel), 3), np.float32)
+            nrm[np.arange(len(sel)), face] = -np.sign(ld[sel, face])
+            nrm = nrm @ rot
+        where = sel if idx is None else idx[sel]
         shade = 0.65 + 0.35 * np.clip(nrm @ LIGHT, 0.0, 1.0)
-        base = np.empty((len(where), 3))
+        base = np.empty((len(where), 3), np.float32)
         base[:] = s.colour
         mat = np.full(len(where), MATERIALS[s.material], np.uint8)
         if s.patches is not None:
             patch = (nrm @ _ICO.T).max(1) > math.cos(0.33)
             base[patch] = s.patches
             mat[patch] = MATERIALS["none"]
-        depth[where] = t[sel]
-        colour[where] = base * shade[:, None]
+        depth[where] = t
         ids[where] = s.obj
         material[where] = mat
+        return where, base * shade[:, None].astype(np.float32)
 
 
 def render_sequence(scene: SceneConfig, field: FieldConfig, frames: int, seed: int = 0,

@@ -58,8 +58,10 @@ _JOB: dict = {}
 
 
 def _init(us: TeamConfig, them: TeamConfig, us_formation: str | None,
-          them_formation: str | None, minutes: float | None) -> None:
-    _JOB.update(us=us, them=them, uf=us_formation, tf=them_formation, minutes=minutes)
+          them_formation: str | None, minutes: float | None, perception: str = "abstract",
+          venue: str | None = None, us_detector=None, them_detector=None) -> None:
+    _JOB.update(us=us, them=them, uf=us_formation, tf=them_formation, minutes=minutes,
+                perception=perception, venue=venue, ud=us_detector, td=them_detector)
 
 
 def _play(args: tuple[int, int]) -> GameRecord:
@@ -68,8 +70,11 @@ def _play(args: tuple[int, int]) -> GameRecord:
     us_home = index % 2 == 0
     home, away = (j["us"], j["them"]) if us_home else (j["them"], j["us"])
     hf, af = (j["uf"], j["tf"]) if us_home else (j["tf"], j["uf"])
+    hd, ad = (j["ud"], j["td"]) if us_home else (j["td"], j["ud"])
     game = Game(home, away, seed=seed, minutes=j["minutes"], home_formation=hf,
-                away_formation=af)
+                away_formation=af, perception=j["perception"], venue=j["venue"],
+                detectors={k: v for k, v in (("home", hd), ("away", ad)) if v is not None},
+                match=j["us"])
     result = game.run()
     us, them = ("home", "away") if us_home else ("away", "home")
     heat = np.zeros(HEAT_BINS)
@@ -91,10 +96,13 @@ def _play(args: tuple[int, int]) -> GameRecord:
 def play_batch(us: TeamConfig, them: TeamConfig, games: int, seed: int = 0, jobs: int = 1,
                minutes: float | None = None, us_formation: str | None = None,
                them_formation: str | None = None,
-               on_game: Callable[[GameRecord], None] | None = None) -> list[GameRecord]:
+               on_game: Callable[[GameRecord], None] | None = None,
+               perception: str = "abstract", venue: str | None = None,
+               us_detector=None, them_detector=None) -> list[GameRecord]:
     """Play `games` games; the result does not depend on `jobs`."""
     work = [(i, game_seed(seed, i)) for i in range(games)]
-    args = (us, them, us_formation, them_formation, minutes)
+    args = (us, them, us_formation, them_formation, minutes, perception, venue, us_detector,
+            them_detector)
     records: list[GameRecord] = []
     if jobs <= 1 or games < 2:
         _init(*args)
@@ -119,6 +127,10 @@ METRICS = (("goals for", lambda r: r.us["goals"]), ("goals against", lambda r: r
            ("role switches / min", lambda r: r.us["role_switches_per_min"]),
            ("critical role re-filled after (s)", lambda r: r.us["refill_s"]),
            ("penalties", lambda r: r.us["penalties"]), ("falls", lambda r: r.us["falls"]))
+VISION_METRICS = (
+    ("ball found when in view", lambda r: r.us.get("vision", {}).get("recall")),
+    ("false ball detections / min", lambda r: r.us.get("vision", {}).get("false_per_min")),
+    ("s chasing what is not the ball", lambda r: r.us.get("vision", {}).get("chasing_not_ball_s")))
 
 
 def summarize(records: list[GameRecord]) -> dict:
@@ -127,7 +139,8 @@ def summarize(records: list[GameRecord]) -> dict:
            "wins": sum(r.outcome == "win" for r in records),
            "draws": sum(r.outcome == "draw" for r in records),
            "losses": sum(r.outcome == "loss" for r in records), "metrics": {}}
-    for name, get in METRICS:
+    metrics = METRICS + (VISION_METRICS if any("vision" in r.us for r in records) else ())
+    for name, get in metrics:
         vals = [v for v in (get(r) for r in records) if v is not None]
         m, ci = mean_ci(vals)
         out["metrics"][name] = {"mean": m, "ci95": ci, "n": len(vals)}

@@ -70,6 +70,9 @@ class Robot:
     seen_opponents: dict = field(default_factory=dict)  # robot key -> (time, (x, y)) team frame
     pose_estimate: tuple[float, float, float] = (0.0, 0.0, 0.0)
     velocity: tuple[float, float] = (0.0, 0.0)          # commanded, world frame
+    ball_false: bool = False          # the ball estimate came from a false detection (vision)
+    last_selection: tuple[float, float] | None = None   # world frame, vision velocity
+    last_look: float | None = None
 
 
 @dataclass
@@ -122,9 +125,14 @@ class Game:
 
     def __init__(self, home: TeamConfig, away: TeamConfig, seed: int = 0,
                  minutes: float | None = None, home_formation: str | None = None,
-                 away_formation: str | None = None, log: bool = True):
-        self.sim: SimConfig = home.sim
-        self.field = home.field
+                 away_formation: str | None = None, log: bool = True,
+                 perception: str = "abstract", venue: str | None = None,
+                 detectors: dict | None = None, match: TeamConfig | None = None):
+        # the match's settings (sim, venues, field, fallback detector) come from one tree: the
+        # home team's unless `match` says otherwise (a batch passes the tested team's)
+        match = match or home
+        self.sim: SimConfig = match.sim
+        self.field = match.field
         g = self.sim.game
         self.half_seconds = 60.0 * (minutes if minutes is not None else g.half_minutes)
         self.rng = np.random.default_rng(seed)
@@ -135,6 +143,11 @@ class Game:
         self.profiles = {"home": home.sim.robot, "away": away.sim.robot}
         self.t = 0.0            # game time, s
         self._poses_t, self._poses_cache = -1.0, {}
+        if perception not in ("abstract", "vision"):
+            raise ValueError("perception must be 'abstract' or 'vision'")
+        self.vision = None
+        if perception == "vision":
+            self.vision = self._vision(home, away, match, venue, detectors or {})
         self.half = 1
         self.events: list[dict] = []
         self.log_enabled = log
@@ -144,7 +157,31 @@ class Game:
                    "away": {"root": str(away.root), "hash": config_hash(away),
                             "formation": self.teams["away"].strategy.name},
                    "half_seconds": self.half_seconds, "players": g.players,
-                   "field": [self.field.length, self.field.width]})
+                   "field": [self.field.length, self.field.width],
+                   "perception": perception,
+                   "venue": getattr(self, "venue_name", None)})
+
+    def _vision(self, home: TeamConfig, away: TeamConfig, match: TeamConfig, venue: str | None,
+                detectors: dict):
+        from ..config.scene import VenueFile
+        from .vision import VisionPerception
+        vs = self.sim.vision
+        name = venue or vs.venue
+        if name not in match.venues and name != "clean":
+            raise KeyError(f"unknown venue '{name}'; known: {', '.join(sorted(match.venues))}")
+        venue_file = match.venues.get(name, VenueFile())
+        fallback = match.detector if match.team.detector else None
+        dets = {}
+        for side, cfg in (("home", home), ("away", away)):
+            det = detectors.get(side)
+            if det is None:
+                det = cfg.detector if cfg.team.detector else fallback
+            if det is None or det.ball is None:
+                raise KeyError(f"the {side} team has no detector with a ball section for "
+                               "--perception vision")
+            dets[side] = det
+        self.venue_name = name
+        return VisionPerception(self.field, vs, venue_file, dets)
 
     # -- logging ----------------------------------------------------------------------------
 
@@ -185,6 +222,9 @@ class Game:
         control_every = max(1, round(g.physics_rate / g.control_rate))
         decide_every = {n: max(1, round(g.physics_rate / t.formation.decision_rate))
                         for n, t in self.teams.items()}
+        look_every = (max(1, round(g.control_rate / self.sim.vision.rate))
+                      if self.vision is not None else 0)
+        control_ticks = 0
         state_every = max(1, round(g.physics_rate * STATE_EVERY))
         steps = round(self.half_seconds * g.physics_rate)
         for half in (1, 2):
@@ -199,13 +239,16 @@ class Game:
                 if due:   # all robots of the deciding teams look at once, then each team decides
                     self._look_all([r for t in due for r in t.robots.values()
                                     if r.out_until <= self.t], self._poses(),
-                                   self.physics.ball_xy())
+                                   self.physics.ball_xy(), objects=self.vision is None)
                     for team in due:
                         self._decide(team, look=False)
                         if team.last_world is not None:
                             yield team.name, team.last_world
                 if k % control_every == 0:
                     cdt = control_every * dt
+                    if look_every:
+                        self._vision_looks(control_ticks, look_every)
+                    control_ticks += 1
                     self.physics.roll(cdt)
                     self._control(cdt)
                     self._faults(cdt)
@@ -258,9 +301,11 @@ class Game:
 
     # -- perception and messages ------------------------------------------------------------
 
-    def _look_all(self, robots: list[Robot], poses: dict, ball: tuple[float, float]) -> None:
+    def _look_all(self, robots: list[Robot], poses: dict, ball: tuple[float, float],
+                  objects: bool = True) -> None:
         """These robots look once, vectorised over observers and observed robots: their own
-        pose, the ball, robots in view (obstacles, opponent sightings), in team frames."""
+        pose, and (the abstract model; `objects` False in vision mode) the ball and robots in
+        view (obstacles, opponent sightings), in team frames."""
         if not robots:
             return
         p, rng, t = self.sim.perception, self.rng, self.t
@@ -268,6 +313,12 @@ class Game:
         me = np.array([poses[(r.team, r.number)] for r in robots])          # (n, 3)
         side = np.array([self.teams[r.team].side for r in robots])
         est = me + rng.normal(0.0, 1.0, (n, 3)) * (p.pose_noise, p.pose_noise, p.heading_noise)
+        if not objects:
+            for i, r in enumerate(robots):
+                sg = side[i]
+                r.pose_estimate = (sg * est[i, 0], sg * est[i, 1],
+                                   est[i, 2] if sg > 0 else est[i, 2] + math.pi)
+            return
         half_fov = p.field_of_view / 2
         dx, dy = ball[0] - me[:, 0], ball[1] - me[:, 1]
         d = np.hypot(dx, dy)
@@ -307,6 +358,46 @@ class Game:
             if r.seen_opponents:
                 r.seen_opponents = {k: v for k, v in r.seen_opponents.items()
                                     if t - v[0] <= memory}
+
+    def _vision_looks(self, tick: int, every: int) -> None:
+        """Robots whose turn it is look through their cameras (staggered over ticks)."""
+        poses, ball = self._poses(), self.physics.ball_xy()
+        field_robots = {k: v for k, v in poses.items()
+                        if self.teams[k[0]].robots[k[1]].out_until <= self.t}
+        for name, team in self.teams.items():
+            for r in team.robots.values():
+                key = (name, r.number)
+                if key not in field_robots or (tick + r.number) % every:
+                    continue
+                pose = poses[key]
+                prev, dt = None, None
+                if r.last_selection is not None and r.last_look is not None:
+                    c, s_ = math.cos(pose[2]), math.sin(pose[2])
+                    dx, dy = r.last_selection[0] - pose[0], r.last_selection[1] - pose[1]
+                    prev, dt = (c * dx + s_ * dy, -s_ * dx + c * dy), self.t - r.last_look
+                look = self.vision.look(name, key, pose, self.t, ball, field_robots, self.rng,
+                                        prev, dt)
+                r.last_look = self.t
+                r.last_selection = look.ball
+                if look.ball is not None:
+                    r.ball_estimate = team.to_team(*look.ball)
+                    r.ball_seen_at = self.t
+                    r.ball_false = look.false
+                for i, q in enumerate(look.opponents):
+                    r.seen_opponents[("vision", i)] = (self.t, team.to_team(*q))
+                    if math.hypot(q[0] - pose[0], q[1] - pose[1]) < 0.5:
+                        r.obstacle_seen_at = self.t
+                if r.seen_opponents:
+                    r.seen_opponents = {k: v for k, v in r.seen_opponents.items()
+                                        if self.t - v[0] <= self.sim.perception.opponent_memory}
+                if self.log_enabled:
+                    self._event("look", team=name, robot=r.number, camera=look.camera,
+                                head=list(look.head), pose=[round(v, 3) for v in pose],
+                                ball=[round(ball[0], 3), round(ball[1], 3)],
+                                robots=[[k[0], k[1], round(v[0], 3), round(v[1], 3),
+                                         round(v[2], 3)] for k, v in sorted(field_robots.items())
+                                        if k != key],
+                                cands=look.candidates, found=look.correct, false=look.false)
 
     def _sightings(self, robots: list[Robot]) -> list:
         """Opponent sightings of these robots, newest first, fused into one per cluster."""
@@ -432,6 +523,8 @@ class Game:
                 if r.kick is not None:
                     self._continue_kick(team, r, key, poses[key], ball)
                     continue
+                if self.vision is not None and r.ball_false and r.decision.role == "chaser":
+                    self.vision.stats[name].chasing_not_ball += cdt
                 self._walk(team, r, key, prof, cdt, poses[key], ball)
 
     def _walk(self, team: Team, r: Robot, key, prof, cdt: float, pose, ball) -> None:
@@ -608,6 +701,13 @@ class Game:
                          "refill_s": (sum(s.refill_times) / len(s.refill_times)
                                       if s.refill_times else None),
                          "penalties": s.penalties, "failures": s.failures, "falls": s.falls}
+            if self.vision is not None:
+                v = self.vision.stats[name]
+                out[name]["vision"] = {
+                    "looks": v.looks, "ball_in_view": v.in_view,
+                    "recall": v.found / v.in_view if v.in_view else None,
+                    "false_per_min": v.false / minutes,
+                    "chasing_not_ball_s": round(v.chasing_not_ball, 2)}
         return out
 
     def log_text(self) -> str:

@@ -102,3 +102,50 @@ def heat_map_png(heat: np.ndarray, field: FieldConfig, title: str, scale: float 
     buf = io.BytesIO()
     img.save(buf, format="PNG")
     return buf.getvalue()
+
+
+def camera_frames(events: list[dict], config, team: str, number: int, every: int = 1,
+                  limit: int = 200):
+    """(time, PNG bytes) of one robot's logged camera looks, re-rendered from the logged poses,
+    with the candidates it scored boxed: selected green, others labelled with their fitness."""
+    from PIL import Image, ImageDraw, ImageFont
+
+    from ..config.scene import VenueFile
+    from ..scene.render import Shape, _pose, robot_shapes
+    from .vision import BALL_ID, ROBOT_ID0, VisionPerception
+    header = events[0]
+    if header.get("perception") != "vision":
+        raise ValueError("the log was not recorded with --perception vision: it holds no looks")
+    venue = config.venues.get(header.get("venue") or "", VenueFile())
+    sim = config.sim
+    det = config.detector if config.team.detector else None
+    if det is None:
+        raise ValueError("the config tree has no detector to re-render with")
+    vp = VisionPerception(config.field, sim.vision, venue, {"home": det, "away": det})
+    looks = [e for e in events if e["type"] == "look" and e["team"] == team
+             and e["robot"] == number][::every][:limit]
+    if not looks:
+        raise ValueError(f"no looks of {team}:{number} in the log")
+    rng = np.random.default_rng(0)
+    font = ImageFont.load_default()
+    for e in looks:
+        cam = vp._camera(e["camera"], e["head"][0], e["head"][1])
+        pose = _pose(*e["pose"]) @ cam.pose
+        shapes: list[Shape] = list(vp.static_shapes)
+        shapes.append(Shape(BALL_ID, "sphere", np.array([e["ball"][0], e["ball"][1], vp.radius]),
+                            (255, 110, 0), radius=vp.radius, material="ball"))
+        for i, (side, n, x, y, th) in enumerate(e["robots"]):
+            shapes += robot_shapes(ROBOT_ID0 + i, x, y, th, sim.vision.jerseys[side])
+        rgb, _, _ = vp.renderer.draw(pose, shapes, rng)
+        img = Image.fromarray(rgb)
+        d = ImageDraw.Draw(img)
+        for x0, y0, x1, y1, fit, sel in e["cands"]:
+            colour = (40, 230, 40) if sel else (240, 220, 0) if fit > 0.3 else (230, 40, 40)
+            d.rectangle([x0, y0, x1 - 1, y1 - 1], outline=colour, width=2 if sel else 1)
+            d.text((x0, max(0, y0 - 11)), f"{fit:.2f}", fill=colour, font=font)
+        tag = "found" if e["found"] else "FALSE BALL" if e["false"] else ""
+        d.text((3, 3), f"{team}:{number} t={e['t']:.1f}s {e['camera']} {tag}",
+               fill=(255, 255, 255), font=font)
+        buf = io.BytesIO()
+        img.save(buf, format="PNG")
+        yield e["t"], buf.getvalue()

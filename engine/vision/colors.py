@@ -31,7 +31,7 @@ class ColorTable:
         y = (yuv[..., 0] >> SHIFT).astype(np.int32)
         u = (yuv[..., 1] >> SHIFT).astype(np.int32)
         v = (yuv[..., 2] >> SHIFT).astype(np.int32)
-        return self.lut[(y << (2 * BITS)) | (u << BITS) | v]
+        return self.lut.take((y << (2 * BITS)) | (u << BITS) | v)
 
 
 def _centres() -> np.ndarray:

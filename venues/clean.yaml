@@ -1,0 +1,2 @@
+# A clean venue: the field, the hall floor and plain walls; nothing orange in sight.
+description: Clean hall - nothing around the field
