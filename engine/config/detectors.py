@@ -71,11 +71,17 @@ class GaussianColor(ConfigModel):
 
     @model_validator(mode="after")
     def _positive_definite(self) -> "GaussianColor":
-        import numpy as np
-        c = np.asarray(self.covariance, dtype=float)
-        if not np.allclose(c, c.T):
+        c = self.covariance
+        if any(abs(c[i][j] - c[j][i]) > 1e-9 * max(1.0, abs(c[i][j])) for i in range(3)
+               for j in range(i)):
             raise ValueError("covariance must be symmetric")
-        if np.any(np.linalg.eigvalsh(c) <= 0):
+        # Sylvester's criterion: a symmetric matrix is positive definite iff its leading
+        # principal minors are positive (plain Python: validation needs no numpy)
+        m2 = c[0][0] * c[1][1] - c[0][1] * c[1][0]
+        m3 = (c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1])
+              - c[0][1] * (c[1][0] * c[2][2] - c[1][2] * c[2][0])
+              + c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0]))
+        if not (c[0][0] > 0 and m2 > 0 and m3 > 0):
             raise ValueError("covariance must be positive definite (all eigenvalues > 0)")
         return self
 

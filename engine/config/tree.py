@@ -287,6 +287,25 @@ def display_path(path: Path) -> str:
         return str(path)
 
 
+_DOCS: dict[tuple, Document] = {}
+
+
+def cached_document(path: Path, display: str) -> Document:
+    """A parsed file, parsed once per (path, modification time, size) in this process; a copy,
+    so profile layers can merge into it."""
+    st = path.stat() if path.is_file() else None
+    key = (str(path.resolve()), display, st.st_mtime_ns if st else None, st.st_size if st else None)
+    doc = _DOCS.get(key) if st else None
+    if doc is None:
+        doc = load_document(path, display=display)   # raises YamlProblem
+        if st:
+            if len(_DOCS) > 512:
+                _DOCS.clear()
+            _DOCS[key] = doc
+    return Document(doc.file, copy.deepcopy(doc.data), doc.marks, doc.key_marks,
+                    list(doc.problems))
+
+
 Layer = tuple[Document, tuple]   # a profile document and the path of its overrides for a file
 
 
@@ -340,7 +359,7 @@ class _Loader:
             doc.origin[()] = (first[0], first[1])
         else:
             try:
-                doc = load_document(path, display=self.display(path))
+                doc = cached_document(path, self.display(path))
             except YamlProblem as exc:
                 self.errors.append(exc.error)
                 return None

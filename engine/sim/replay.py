@@ -134,7 +134,7 @@ def camera_frames(events: list[dict], config, team: str, number: int, every: int
         shapes: list[Shape] = list(vp.static_shapes)
         shapes.append(Shape(BALL_ID, "sphere", np.array([e["ball"][0], e["ball"][1], vp.radius]),
                             (255, 110, 0), radius=vp.radius, material="ball"))
-        for i, (side, n, x, y, th) in enumerate(e["robots"]):
+        for i, (side, _n, x, y, th) in enumerate(e["robots"]):
             shapes += robot_shapes(ROBOT_ID0 + i, x, y, th, sim.vision.jerseys[side])
         rgb, _, _ = vp.renderer.draw(pose, shapes, rng)
         img = Image.fromarray(rgb)
