@@ -38,14 +38,6 @@ class FieldConfig(ConfigModel):
             raise ValueError("penalty_cross_distance must be less than half the field length")
         return self
 
-    @property
-    def half_length(self) -> float:
-        return self.length / 2
-
-    @property
-    def half_width(self) -> float:
-        return self.width / 2
-
     def names(self) -> dict[str, float]:
         """Names usable in length expressions elsewhere in the config (metres)."""
         return field_names(self)
@@ -64,5 +56,3 @@ def field_names(f: FieldConfig) -> dict[str, float]:
     )
     return names
 
-
-FIELD_NAMES = tuple(sorted(field_names(FieldConfig())))

@@ -39,7 +39,6 @@ LIMITS: dict[str, tuple[float, float]] = {name: (lo * DEG, hi * DEG) for name, (
 
 FSR_NAMES: tuple[str, ...] = ("LFsrFL", "LFsrFR", "LFsrRL", "LFsrRR",
                               "RFsrFL", "RFsrFR", "RFsrRL", "RFsrRR")
-FSR_MAX_N = 25.0
 
 _S = math.sqrt(0.5)
 
@@ -97,6 +96,3 @@ LINKS: tuple[Link, ...] = tuple(
     + _arm("L", 1.0) + _arm("R", -1.0) + _leg("L", 1.0) + _leg("R", -1.0))
 
 PARTS: tuple[str, ...] = ("Torso",) + tuple(link.name for link in LINKS)
-
-# Sole to torso at the zero pose (m): hip offset + thigh + tibia + foot height.
-ZERO_POSE_SOLE_DEPTH = (85.0 + 100.0 + 102.9 + 45.19) * MM

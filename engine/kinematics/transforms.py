@@ -68,18 +68,6 @@ def to_matrix(t: Tf, out: np.ndarray | None = None) -> np.ndarray:
     return m
 
 
-def from_matrix(m: np.ndarray) -> Tf:
-    """Components of a 4x4 (or (N, 4, 4)) matrix; scalars for a single matrix."""
-    m = np.asarray(m, dtype=float)
-    if m.shape[-2:] != (4, 4):
-        raise ValueError(f"expected a 4x4 matrix, got shape {m.shape}")
-    if m.ndim == 2:
-        return tuple(float(m[i, j]) for i in range(3) for j in range(3)) + tuple(
-            float(m[i, 3]) for i in range(3))
-    return tuple(np.ascontiguousarray(m[..., i, j]) for i in range(3) for j in range(3)) + tuple(
-        np.ascontiguousarray(m[..., i, 3]) for i in range(3))
-
-
 def rpy(r: np.ndarray) -> np.ndarray:
     """Roll, pitch, yaw (rad; R = Rz(yaw) Ry(pitch) Rx(roll)) of (..., 3, 3) rotations."""
     r = np.asarray(r, dtype=float)

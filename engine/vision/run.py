@@ -14,7 +14,6 @@ from ..config.field import FieldConfig
 from .detect import OBJECTS, Candidate, FrameMeasurement, measure_frame, select
 from .images import FrameError, image_files, load_frame, sequence_order
 
-METHODS = ("gaussian", "sequential")
 
 
 @dataclass
