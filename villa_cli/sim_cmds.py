@@ -188,8 +188,8 @@ def simulate_formation(ctx, name, games, vs_root, vs_formation, jobs, seed, minu
     check_venue(config, venue, perception)
     if (det_a or det_b) and perception != "vision":
         raise click.UsageError("--detectors and --vs-detectors need --perception vision")
-    variants = [(det_a or config.team.detector or "team", detector_of(config, det_a,
-                                                                       "--detectors"))]
+    first = (det_a or config.team.detector or "team") if perception == "vision" else name
+    variants = [(first, detector_of(config, det_a, "--detectors"))]
     if det_b is not None:
         variants.append((det_b, detector_of(config, det_b, "--vs-detectors")))
     summaries = []
