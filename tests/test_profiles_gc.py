@@ -81,6 +81,13 @@ def test_invalid_profile_errors_point_at_the_profile(ptree):
     assert e.path == "profiles.long_straight.distance"
 
 
+def test_validate_a_profile_file(ptree):
+    from engine.config import check_paths
+    assert check_paths([ptree / "profiles" / "short.yaml"]) == []
+    [e] = check_paths([ptree / "profiles" / "broken.yaml"])
+    assert e.file.endswith("profiles/broken.yaml") and e.line == 4
+
+
 def test_unknown_and_circular_profiles(ptree):
     with pytest.raises(ConfigInvalid, match="did you mean 'short'"):
         prof.load(ptree, "shrt")

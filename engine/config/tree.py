@@ -639,10 +639,15 @@ def check_paths(paths: Iterable[Path | str], root: Path | str | None = None,
         if not p.exists():
             errors.append(ConfigError(str(p), 0, 0, "", "no such file; check the path"))
             continue
+        if fam is None and p.parent.name == "profiles":   # a profile: resolved over its tree
+            from .profiles import resolve
+            errors += resolve(p.parent.parent, p.stem)[1]
+            continue
         if fam is None:
             errors.append(ConfigError(str(p), 0, 0, "", "cannot tell which config family this file "
-                                                        "is; put it under detectors/, formations/, "
-                                                        "set_plays/ or kicks/, or pass --family"))
+                                                        "is; put it under a family folder "
+                                                        f"({', '.join(f + '/' for f in FAMILIES)}) "
+                                                        "or profiles/, or pass --family"))
             continue
         in_tree = (p.parent.name == fam and fam in FAMILIES) or (fam in ROOT_FILES and
                                                                  p.stem == fam)
