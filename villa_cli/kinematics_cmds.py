@@ -23,13 +23,16 @@ from villa_cli.main import cli, fail, read_json_object
               help="Stance foot when both feet read the same pressure.")
 def kinematics(joints_file: Path, fsr_file: Path | None, fmt: str, frame: str, tie: str) -> None:
     """Nao forward kinematics: every body part, the stance foot and both cameras."""
-    from engine.kinematics import body_report
+    from engine.kinematics import body_report, fsr_vector, joint_vector
     joints = read_json_object(joints_file, "joint")
     fsr = read_json_object(fsr_file, "FSR") if fsr_file else None
-    try:
-        report, warnings = body_report(joints, fsr, frame, tie)
-    except ValueError as exc:
-        fail(f"{fsr_file if fsr_file and 'FSR' in str(exc) else joints_file}: {exc}")
+    for path, data, check in ((joints_file, joints, joint_vector), (fsr_file, fsr, fsr_vector)):
+        try:
+            if data is not None:
+                check(data)
+        except ValueError as exc:
+            fail(f"{path}: {exc}")
+    report, warnings = body_report(joints, fsr, frame, tie)
     for w in warnings:
         click.echo(f"villa: warning: {joints_file}: {w}", err=True)
     if fmt == "json":
