@@ -115,7 +115,7 @@ class Strategy:
             x, y, theta = r.pose
             if r.penalised or r.last_heard > bid.not_heard_after:
                 robots.append(RobotDecision(number=r.number, role="unavailable",
-                                                            target=(x, y, theta), kick=None))
+                                            target=(x, y, theta), kick=None))
                 continue
             if r.number == chaser:
                 facing = kick_plan.robot_heading if kick_plan is not None else approach
