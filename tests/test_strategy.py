@@ -288,6 +288,27 @@ def test_pose_noise_below_the_hysteresis_never_flips_the_chaser(poses, ball, rnd
     assert decide(CONFIG, world(noisy, ball), d0).chaser == d0.chaser
 
 
+def test_role_hysteresis_keeps_roles_through_small_changes():
+    ball = (0.0, 0.0)
+    robots = [robot(2, -1.0, 0.0, ball=ball), robot(3, -1.6, 0.6, ball=ball),
+              robot(4, -1.58, 0.4, ball=ball), robot(5, 1.0, 0.5, ball=ball)]
+    d0 = decide(CONFIG, world(robots, ball))
+    # robots 3 and 4 trade places along x by a few centimetres: sorted by x, their roles swap,
+    # though the new assignment saves only 0.28 m of walking (by hand: 3.14 m against 2.86 m)
+    moved = [robots[0], robot(3, -1.57, 0.6, ball=ball), robot(4, -1.61, 0.4, ball=ball),
+             robots[3]]
+    plain = decide(CONFIG, world(moved, ball), d0)
+    assert plain.role_of(3) == d0.role_of(4) and plain.role_of(4) == d0.role_of(3)
+    sticky_cfg = dataclasses.replace(CONFIG, formations={"default": CONFIG.formation.model_copy(
+        update={"role_hysteresis": 0.5})})
+    sticky = decide(sticky_cfg, world(moved, ball), d0)
+    assert sticky.role_of(3) == d0.role_of(3) and sticky.role_of(4) == d0.role_of(4)
+    # a clearly better assignment still wins: robot 4 now stands at the cautious defender's spot
+    far = [robots[0], robot(3, -1.6, 1.4, ball=ball), robot(4, -3.4, 0.0, ball=ball), robots[3]]
+    d = decide(sticky_cfg, world(far, ball), d0)
+    assert d.role_of(4) == "cautious_defender" and d.role_of(3) == "defender"
+
+
 def test_strategy_rejects_unknown_formation():
     with pytest.raises(KeyError, match="known: default"):
         Strategy(CONFIG, "nope")

@@ -124,6 +124,10 @@ class FormationConfig(ConfigModel):
         default="dominant_axis",
         description="dominant_axis: roles sorted by target x matched to robots sorted by x (paper); "
                     "min_max_walk: minimise the longest walk, then the next longest")
+    role_hysteresis: Length = described(
+        "Keep the previous decision's role assignment unless the new one shortens the robots' "
+        "total walk by more than this (0: re-assign every decision, as the 2013 team did)", "m",
+        default=0.0, ge=0)
     chaser: ChaserBid = Field(default_factory=ChaserBid, description="Chaser bid weights")
     keeper: Keeper = Field(default_factory=Keeper, description="Goalkeeper")
     roles: dict[str, Role] = Field(min_length=1, description="Supporting roles by name")

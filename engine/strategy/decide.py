@@ -71,6 +71,8 @@ class Strategy:
         players = [(r.number, r.pose[0], r.pose[1]) for r in support[:len(targets)]]
         role_of = assign(players, targets, f.assignment)
         target_of = {name: (x, y) for name, x, y in targets}
+        if f.role_hysteresis > 0 and previous is not None:
+            role_of = _keep_roles(role_of, previous, players, target_of, f.role_hysteresis)
 
         decided: dict[int, Any] = {}
         kick_plan = None
@@ -145,6 +147,22 @@ class Strategy:
             robots=robots, chaser=chaser, bids=bids, area=area_name, rules=plan.rules,
             kick_strategy=plan.kick_strategy, set_play=set_play, set_play_scores=scores,
             pass_intention=pass_intention, notes=notes)
+
+
+def _keep_roles(new: dict[int, str], previous: Decision, players: list, target_of: dict,
+                margin: float) -> dict[int, str]:
+    """The previous assignment when it covers the same robots and roles and its total walk is
+    within `margin` of the new one's (role hysteresis)."""
+    before = {r.number: r.role for r in previous.robots if r.number in new}
+    if sorted(before) != sorted(new) or sorted(before.values()) != sorted(new.values()):
+        return new
+    pos = {n: (x, y) for n, x, y in players}
+
+    def walk(mapping: dict[int, str]) -> float:
+        return sum(math.hypot(pos[n][0] - target_of[r][0], pos[n][1] - target_of[r][1])
+                   for n, r in mapping.items())
+
+    return before if walk(before) <= walk(new) + margin else new
 
 
 def kickoff_position(x: float, y: float, own_kickoff: bool, field) -> tuple[float, float]:
