@@ -12,11 +12,10 @@ from typing import Iterator
 
 from .config import ConfigInvalid, TeamConfig
 from .config import profiles as prof
-from .config.tree import validate_document
-from .config.yaml_loader import YamlProblem, load_document
 from .gamecontroller import GameState, Receiver
 from .sim.game import config_hash
 from .strategy import GameInfo, Strategy, WorldSnapshot
+from .strategy.io import load_world
 from .strategy.world import DECISION_ADAPTER
 
 
@@ -39,14 +38,9 @@ class FileWorld:
             return self.world
         self.mtime = mtime
         try:
-            doc = load_document(self.path)
-            world, errors = validate_document(doc, WorldSnapshot,
-                                              {"names": self.config.field.names()})
-            errors = doc.problems + errors
-        except YamlProblem as exc:
-            world, errors = None, [exc.error]
-        if errors:
-            self.error = "; ".join(str(e) for e in errors[:3])
+            world = load_world(self.path, self.config)
+        except ConfigInvalid as exc:
+            self.error = "; ".join(str(e) for e in exc.errors[:3])
             return self.world
         self.world, self.error = world, None
         return world

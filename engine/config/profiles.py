@@ -32,7 +32,7 @@ from ..files import write_atomic
 from .base import ConfigModel
 from .errors import ConfigError, ConfigInvalid, format_path
 from .tree import (FAMILIES, ROOT_FILES, Layer, TeamConfig, check_tree_docs, did_you_mean,
-                   display_path, tree_files, validate_document)
+                   display_path, load_validated, tree_files)
 from .yaml_loader import Document, YamlProblem, load_document
 
 PROFILES = "profiles"
@@ -84,24 +84,19 @@ def layers_for(root: Path, name: str | None) -> tuple[dict[str, list[Layer]], li
             known = profile_names(root)
             raise ConfigInvalid([ConfigError(str(path), 0, 0, "", f"no profile '{current}'; "
                                                                   f"{did_you_mean(current, known)}")])
-        try:
-            doc = load_document(path, display=display_path(path))
-        except YamlProblem as exc:
-            raise ConfigInvalid([exc.error]) from None
-        prof, errors = validate_document(doc, ProfileFile)
-        errors = doc.problems + errors
-        if prof is not None:
-            existing = [f.relative_to(root).as_posix() for f in tree_files(root)]
-            for rel in prof.overrides:
-                close = difflib.get_close_matches(rel, existing, n=1, cutoff=0.85)
-                if rel not in existing and close:
-                    errors.append(doc.error(("overrides", rel), f"'{rel}' is not in the tree; did "
-                                            f"you mean '{close[0]}'? (a profile that adds a file "
-                                            "must give all of it)", key=True))
-                elif not _valid_target(rel):
-                    errors.append(doc.error(("overrides", rel), f"'{rel}' is not a file of a "
-                                            "config tree (team.yaml, field.yaml or FAMILY/NAME.yaml"
-                                            f" with FAMILY one of {', '.join(FAMILIES)})", key=True))
+        prof, doc = load_validated(path, ProfileFile)
+        errors = []
+        existing = [f.relative_to(root).as_posix() for f in tree_files(root)]
+        for rel in prof.overrides:
+            close = difflib.get_close_matches(rel, existing, n=1, cutoff=0.85)
+            if rel not in existing and close:
+                errors.append(doc.error(("overrides", rel), f"'{rel}' is not in the tree; did "
+                                        f"you mean '{close[0]}'? (a profile that adds a file "
+                                        "must give all of it)", key=True))
+            elif not _valid_target(rel):
+                errors.append(doc.error(("overrides", rel), f"'{rel}' is not a file of a "
+                                        "config tree (team.yaml, field.yaml or FAMILY/NAME.yaml"
+                                        f" with FAMILY one of {', '.join(FAMILIES)})", key=True))
         if errors:
             raise ConfigInvalid(errors)
         chain.append((current, doc))

@@ -126,19 +126,24 @@ def _fields(cls: Any) -> dict[str, Any] | None:
     return None
 
 
+def _is_tag_of(fields: dict[str, Any], comp: Any) -> bool:
+    """True when `comp` is a value of one of the fields' Literal types: a discriminated union's
+    tag, which pydantic puts into error locations ('gaussian' of `model`, 'ball' of `kind`)."""
+    for ann in fields.values():
+        for t in _unwrap(ann):
+            if typing.get_origin(t) is typing.Literal and comp in typing.get_args(t):
+                return True
+    return False
+
+
 def _descend(tp: Any, comp: Any) -> Any:
     for cand in _unwrap(tp):
         fields = _fields(cand)
-        if fields is not None and not (isinstance(cand, type) and issubclass(cand, BaseModel)):
+        if fields is not None:
             if isinstance(comp, str) and comp in fields:
                 return fields[comp]
-            continue
-        if isinstance(cand, type) and issubclass(cand, BaseModel):
-            if isinstance(comp, str) and comp in cand.model_fields:
-                return cand.model_fields[comp].annotation
-            tag = cand.model_fields.get("model")
-            if tag is not None and comp in typing.get_args(tag.annotation):
-                return cand  # a discriminated union's tag in the error location
+            if _is_tag_of(fields, comp):
+                return cand
             continue
         origin, args = typing.get_origin(cand), typing.get_args(cand)
         if origin in (list, tuple) and isinstance(comp, int) and args:
@@ -172,10 +177,10 @@ def did_you_mean(name: str, known: Iterable[str]) -> str:
 def _is_tag(tp: Any, comp: Any) -> bool:
     """True when `comp` is a discriminated union's tag at type `tp` (pydantic puts it in `loc`)."""
     for cand in _unwrap(tp):
-        if isinstance(cand, type) and issubclass(cand, BaseModel):
-            tag = cand.model_fields.get("model")
-            if tag is not None and comp in typing.get_args(tag.annotation):
-                return True
+        fields = _fields(cand)
+        if fields is not None and not (isinstance(comp, str) and comp in fields) \
+                and _is_tag_of(fields, comp):
+            return True
     return False
 
 
@@ -259,6 +264,21 @@ def validate_document(doc: Document, model: Any, context: dict | None = None
 
 # ---------------------------------------------------------------------------------------------
 # tree
+
+
+def load_validated(path: Path | str, model: Any, context: dict | None = None
+                   ) -> tuple[Any, Document]:
+    """Parse one YAML file and validate it against a model (pydantic or stdlib dataclass);
+    raise ConfigInvalid with every problem, duplicate keys included."""
+    try:
+        doc = load_document(path, display=display_path(Path(path)))
+    except YamlProblem as exc:
+        raise ConfigInvalid([exc.error]) from None
+    obj, errors = validate_document(doc, model, context)
+    errors = doc.problems + errors
+    if errors:
+        raise ConfigInvalid(errors)
+    return obj, doc
 
 
 def family_of(path: Path) -> str | None:

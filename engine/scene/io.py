@@ -5,26 +5,16 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from ..config import ConfigInvalid
 from ..config.field import FieldConfig
 from ..config.scene import SceneConfig
-from ..config.tree import validate_document
-from ..config.yaml_loader import YamlProblem, load_document
+from ..config.tree import load_validated
 from ..files import write_atomic
 from .render import label_line, render_sequence, sidecar
 
 
 def load_scene(path: Path | str, field: FieldConfig) -> SceneConfig:
     """A scene from YAML, validated like the config (file:line errors)."""
-    try:
-        doc = load_document(path)
-    except YamlProblem as exc:
-        raise ConfigInvalid([exc.error]) from None
-    scene, errors = validate_document(doc, SceneConfig, {"names": field.names()})
-    errors = doc.problems + errors
-    if errors:
-        raise ConfigInvalid(errors)
-    return scene
+    return load_validated(path, SceneConfig, {"names": field.names()})[0]
 
 
 def write_sequence(scene: SceneConfig, field: FieldConfig, frames: int, out: Path, seed: int = 0,
