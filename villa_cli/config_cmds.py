@@ -8,7 +8,7 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import cli, fail, load_config, profile_of, root_of
+from villa_cli.main import cli, fail, fail_invalid, load_config, profile_of, root_of
 
 
 @cli.command()
@@ -104,12 +104,6 @@ def _profile_arg(name: str | None) -> str | None:
     return None if name in (None, BASE) else name
 
 
-def _fail_invalid(exc) -> None:
-    for e in exc.errors:
-        click.echo(str(e), err=True)
-    fail(f"{len(exc.errors)} problem(s); nothing was changed")
-
-
 @config_group.command("list")
 @click.pass_context
 def config_list(ctx: click.Context) -> None:
@@ -154,7 +148,7 @@ def config_show(ctx: click.Context, profile: str | None, key: str | None, fmt: s
             return
         files, _ = resolved_files(root, name)
     except ConfigInvalid as exc:
-        _fail_invalid(exc)
+        fail_invalid(exc, "found; nothing was changed")
     if fmt == "json":
         click.echo(json.dumps({"profile": name or "base", "files": files}, indent=2))
         return
@@ -175,7 +169,7 @@ def config_diff(ctx: click.Context, a: str, b: str) -> None:
     try:
         rows = diff(_root(ctx), _profile_arg(a), _profile_arg(b))
     except ConfigInvalid as exc:
-        _fail_invalid(exc)
+        fail_invalid(exc, "found; nothing was changed")
     for rel, key, va, vb in rows:
         click.echo(f"{rel}: {key}: {json.dumps(va)} -> {json.dumps(vb)}")
     click.echo(f"{len(rows)} difference(s) between {a} and {b}", err=True)
@@ -192,7 +186,7 @@ def config_use(ctx: click.Context, profile: str) -> None:
     try:
         st = use(_root(ctx), profile)
     except ConfigInvalid as exc:
-        _fail_invalid(exc)
+        fail_invalid(exc, "found; nothing was changed")
     click.echo(f"active profile: {st.active or 'base'} (previous: {st.previous or 'base'})")
 
 
@@ -205,7 +199,7 @@ def config_rollback(ctx: click.Context) -> None:
     try:
         st = rollback(_root(ctx))
     except ConfigInvalid as exc:
-        _fail_invalid(exc)
+        fail_invalid(exc, "found; nothing was changed")
     click.echo(f"active profile: {st.active or 'base'} (previous: {st.previous or 'base'})")
 
 
@@ -223,6 +217,6 @@ def config_bundle(ctx: click.Context, out: Path, profile: str | None) -> None:
     try:
         text = bundle_text(_root(ctx), name)
     except ConfigInvalid as exc:
-        _fail_invalid(exc)
+        fail_invalid(exc, "found; nothing was changed")
     write_atomic(out, text)
     click.echo(f"wrote {out} (profile {name or 'base'})")

@@ -48,6 +48,22 @@ def profile_of(ctx: click.Context) -> str | None:
     return None if chosen == BASE else chosen
 
 
+def fail_invalid(exc, what: str) -> None:
+    """Every problem of a ConfigInvalid on its own line, then one summary line; exit 1."""
+    for e in exc.errors:
+        click.echo(str(e), err=True)
+    fail(f"{len(exc.errors)} problem(s) {what}")
+
+
+def choose(name: str, table, kind: str, hint: str) -> str:
+    """`name` if `table` has it, else a usage error naming the known ones (exit 2)."""
+    if name not in table:
+        from engine.config.tree import did_you_mean
+        raise click.BadParameter(f"unknown {kind} '{name}'; {did_you_mean(name, table)}",
+                                 param_hint=hint)
+    return name
+
+
 def load_config(ctx: click.Context):
     """Load the config tree (with its profile) or exit 1 with every problem listed."""
     from engine.config import ConfigInvalid, default_root
@@ -55,11 +71,7 @@ def load_config(ctx: click.Context):
     try:
         return load(root_of(ctx) or default_root(), profile_of(ctx))
     except ConfigInvalid as exc:
-        for e in exc.errors:
-            click.echo(str(e), err=True)
-        click.echo(f"villa: {len(exc.errors)} problem(s) in the config; fix them and run "
-                   "`villa validate`", err=True)
-        sys.exit(1)
+        fail_invalid(exc, "in the config; fix them and run `villa validate`")
 
 
 @click.group(cls=VillaGroup, context_settings={"help_option_names": ["-h", "--help"]})

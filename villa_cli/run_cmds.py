@@ -11,7 +11,7 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import cli, fail, profile_of, root_of
+from villa_cli.main import cli, fail, fail_invalid, profile_of, root_of
 
 STATE_CHOICES = ["initial", "ready", "set", "playing", "finished"]
 
@@ -50,9 +50,7 @@ def run_cmd(ctx, world_file, use_sim, gc_port, gc_bind, no_gc, team_number, form
         loop = RunLoop(root, profile_of(ctx), follow_active=chosen is None, formation=formation,
                        team_number=team_number)
     except ConfigInvalid as exc:
-        for e in exc.errors:
-            click.echo(str(e), err=True)
-        fail(f"{len(exc.errors)} problem(s) in the config")
+        fail_invalid(exc, "in the config")
     except KeyError as exc:
         raise click.BadParameter(str(exc).strip("'\""), param_hint="--formation") from None
     if use_sim:

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import cli, fail, load_config
+from villa_cli.main import cli, fail, fail_invalid, load_config
 from villa_cli.vision_cmds import parse_size, pick_detector
 
 
@@ -28,9 +28,7 @@ def render_cmd(ctx, scene_file: Path, frames: int, out: Path, seed: int, size: s
     try:
         scene = load_scene(scene_file, config.field)
     except ConfigInvalid as exc:
-        for e in exc.errors:
-            click.echo(str(e), err=True)
-        fail(f"{len(exc.errors)} problem(s) in the scene {scene_file}")
+        fail_invalid(exc, f"in the scene {scene_file}")
     with click.progressbar(length=frames, label="rendering", file=sys.stderr,
                            hidden=not sys.stderr.isatty()) as bar:
         labels = write_sequence(scene, config.field, frames, out, seed, parse_size(size),

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import cli, fail, load_config
+from villa_cli.main import choose, cli, fail, fail_invalid, load_config
 from villa_cli.strategy_cmds import check_formation
 
 BASELINE = Path(__file__).resolve().parents[1] / "baselines" / "simple"
@@ -21,9 +21,7 @@ def load_other(path: Path | None):
     try:
         return load_tree(root)
     except ConfigInvalid as exc:
-        for e in exc.errors:
-            click.echo(str(e), err=True)
-        fail(f"{len(exc.errors)} problem(s) in the config tree {root}")
+        fail_invalid(exc, f"in the config tree {root}")
 
 
 def write_bytes(path: Path, data: bytes | str) -> None:
@@ -47,12 +45,9 @@ def perception_options(f):
 
 
 def detector_of(config, name: str | None, what: str):
-    if name is None:
-        return None
-    if name not in config.detectors:
-        raise click.BadParameter(f"unknown detector '{name}'; known: "
-                                 f"{', '.join(sorted(config.detectors))}", param_hint=what)
-    return config.detectors[name]
+    """The named detector, or None for no name."""
+    return None if name is None else config.detectors[choose(name, config.detectors, "detector",
+                                                             what)]
 
 
 def wdl(summary: dict) -> str:
@@ -60,9 +55,8 @@ def wdl(summary: dict) -> str:
 
 
 def check_venue(config, venue: str | None, perception: str) -> None:
-    if perception == "vision" and venue is not None and venue not in config.venues:
-        raise click.BadParameter(f"unknown venue '{venue}'; known: "
-                                 f"{', '.join(sorted(config.venues))}", param_hint="--venue")
+    if perception == "vision" and venue is not None:
+        choose(venue, config.venues, "venue", "--venue")
 
 
 @cli.group()

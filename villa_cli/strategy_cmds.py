@@ -8,7 +8,7 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import cli, fail, load_config
+from villa_cli.main import choose, cli, fail_invalid, load_config
 
 
 def load_world_or_exit(path: Path, config):
@@ -17,17 +17,11 @@ def load_world_or_exit(path: Path, config):
     try:
         return load_world(path, config)
     except ConfigInvalid as exc:
-        for e in exc.errors:
-            click.echo(str(e), err=True)
-        fail(f"{len(exc.errors)} problem(s) in the world file {path}")
+        fail_invalid(exc, f"in the world file {path}")
 
 
 def check_formation(config, name: str | None) -> str:
-    name = name or config.team.formation
-    if name not in config.formations:
-        raise click.BadParameter(f"unknown formation '{name}'; known: "
-                                 f"{', '.join(sorted(config.formations))}", param_hint="formation")
-    return name
+    return choose(name or config.team.formation, config.formations, "formation", "formation")
 
 
 @cli.command()

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import cli, fail, load_config
+from villa_cli.main import choose, cli, fail, load_config
 
 OBJECT_CHOICES = {"ball": ("ball",), "robot": ("robot",), "cross": ("penalty_cross",),
                   "all": ("ball", "robot", "penalty_cross")}
@@ -29,10 +29,8 @@ def parse_size(value: str | None) -> tuple[int, int] | None:
 
 
 def pick_detector(config, name: str | None):
-    name = name or config.team.detector
-    if name not in config.detectors:
-        raise click.BadParameter(f"unknown detector '{name}'; known: "
-                                 f"{', '.join(sorted(config.detectors))}", param_hint="--detector")
+    """(name, config) of the named detector, or of the team's."""
+    name = choose(name or config.team.detector or "", config.detectors, "detector", "--detector")
     return name, config.detectors[name]
 
 
