@@ -72,6 +72,8 @@ def field_texture(field_json: str, carpet: tuple, line: tuple) -> np.ndarray:
 
 
 _CORNERS = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)], float)
+_NEAR = 0.01                                                         # m, the near plane
+_EMPTY = np.zeros(0, np.int64)
 _EDGES = np.array([(i, j) for i in range(8) for j in range(i + 1, 8)
                    if bin(i ^ j).count("1") == 1])                   # the 12 edges of a box
 
@@ -107,6 +109,14 @@ def goal_shapes(field: FieldConfig, colour: tuple) -> list[Shape]:
                          half=np.array([f.goal_post_diameter / 2, f.goal_width / 2,
                                         f.goal_post_diameter / 2]), material="goal"))
     return out
+
+
+def visible_box(mask: np.ndarray) -> tuple[int, int, int, int] | None:
+    """Pixel box (x0, y0, x1, y1; x1 and y1 exclusive) of a mask's pixels, or None."""
+    rows, cols = np.flatnonzero(mask.any(1)), np.flatnonzero(mask.any(0))
+    if rows.size == 0:
+        return None
+    return int(cols[0]), int(rows[0]), int(cols[-1]) + 1, int(rows[-1]) + 1
 
 
 def _rot(roll: float, pitch: float, yaw: float) -> np.ndarray:
@@ -196,10 +206,8 @@ class Renderer:
         shapes, info = self.shapes(t)
         rgb, ids, material = self.draw(true_pose, shapes, rng)
         for i, item in enumerate(info):
-            mask = ids == i
-            rows, cols = np.flatnonzero(mask.any(1)), np.flatnonzero(mask.any(0))
-            item["bbox"] = (None if rows.size == 0 else
-                            [int(cols[0]), int(rows[0]), int(cols[-1]) + 1, int(rows[-1]) + 1])
+            box = visible_box(ids == i)
+            item["bbox"] = None if box is None else list(box)
         return Frame(rgb, ids, material, self.camera, info)
 
     def jitter(self, rng: np.random.Generator) -> np.ndarray:
@@ -282,7 +290,7 @@ class Renderer:
     def _pixels(self, shapes: list[Shape], pose: np.ndarray) -> list[np.ndarray | None]:
         """For every shape, the indices of the pixels that may show it (None: all), from one
         vectorised projection of all the shapes' corners; shapes that straddle the camera plane
-        get the exact clipped box of `_bbox`."""
+        get the exact clipped box of `_clipped`."""
         if not shapes:
             return []
         half = np.array([(s.radius,) * 3 if s.kind == "sphere" else s.half for s in shapes])
@@ -292,76 +300,56 @@ class Renderer:
         x = cy * local[..., 0] - sy * local[..., 1]
         y = sy * local[..., 0] + cy * local[..., 1]
         world = np.stack([x, y, local[..., 2]], -1) + np.array([s.centre for s in shapes])[:, None]
-        rel = (world - pose[:3, 3]) @ pose[:3, :3]
-        front = rel[..., 0] > 0.01
-        k, (w, h) = self.k, self.size
+        rel = (world - pose[:3, 3]) @ pose[:3, :3]              # camera frame, x forward
+        front = rel[..., 0] > _NEAR
+        k = self.k
         with np.errstate(divide="ignore", invalid="ignore"):
             u = k.cx - k.fx * rel[..., 1] / rel[..., 0]
             v = k.cy - k.fy * rel[..., 2] / rel[..., 0]
         allf, nonef = front.all(1), ~front.any(1)
-        u0 = np.floor(u.min(1)).astype(int) - 1
-        u1 = np.ceil(u.max(1)).astype(int) + 2
-        v0 = np.floor(v.min(1)).astype(int) - 1
-        v1 = np.ceil(v.max(1)).astype(int) + 2
+        u0, u1 = np.floor(u.min(1)).astype(int), np.ceil(u.max(1)).astype(int)
+        v0, v1 = np.floor(v.min(1)).astype(int), np.ceil(v.max(1)).astype(int)
         out: list[np.ndarray | None] = []
-        empty = np.zeros(0, np.int64)
         for i, s in enumerate(shapes):
             if nonef[i]:
-                out.append(empty)
-            elif not allf[i]:
-                out.append(self._bbox(s, pose))
+                out.append(_EMPTY)                                # wholly behind the camera
+            elif allf[i]:
+                out.append(self._rect(u0[i], u1[i], v0[i], v1[i]))
             else:
-                a, b = max(0, u0[i]), min(w, u1[i])
-                c, d = max(0, v0[i]), min(h, v1[i])
-                out.append(empty if a >= b or c >= d else
-                           (np.arange(c, d)[:, None] * w + np.arange(a, b)[None, :]).ravel())
+                out.append(self._clipped(s, rel[i], pose))
         return out
 
-    def _bbox(self, s: Shape, pose: np.ndarray) -> np.ndarray | None:
-        """Indices of the pixels that may show the shape (None: all of them). The box (or the
-        cube around a sphere) is clipped at the camera's near plane, so a shape beside or
-        around the camera costs only what it covers."""
+    def _clipped(self, s: Shape, rel: np.ndarray, pose: np.ndarray) -> np.ndarray | None:
+        """Pixels of a shape straddling the camera plane: its edges (`rel`, its 8 corners in
+        the camera frame) clipped at the near plane, so a shape beside the camera costs only
+        what it covers; None (all pixels) when the camera is inside it."""
         half = np.full(3, s.radius) if s.kind == "sphere" else s.half
-        local = _CORNERS * half
-        if s.kind == "box" and s.yaw:
-            cy, sy = math.cos(s.yaw), math.sin(s.yaw)
-            local = np.stack([cy * local[:, 0] - sy * local[:, 1],
-                              sy * local[:, 0] + cy * local[:, 1], local[:, 2]], -1)
-        rel = (s.centre + local - pose[:3, 3]) @ pose[:3, :3]        # camera frame, x forward
-        near = 0.01
-        front = rel[:, 0] > near
-        if front.all():
-            pts = rel
-        elif not front.any():
-            return np.zeros(0, np.int64)                            # wholly behind the camera
-        else:
-            a, b = rel[_EDGES[:, 0]], rel[_EDGES[:, 1]]
-            fa, fb = a[:, 0] > near, b[:, 0] > near
-            cross = fa != fb
-            t = (near - a[cross, 0]) / (b[cross, 0] - a[cross, 0])
-            pts = np.concatenate([rel[front], a[cross] + t[:, None] * (b[cross] - a[cross])])
-            inside = np.all(np.abs((pose[:3, 3] - s.centre) @ (
-                np.eye(3) if s.kind == "sphere" else _yaw_matrix(s.yaw))) <= half)
-            if inside:
-                return None                                        # the camera is in the box
+        axes = np.eye(3) if s.kind == "sphere" else _yaw_matrix(s.yaw)
+        if np.all(np.abs((pose[:3, 3] - s.centre) @ axes) <= half):
+            return None
+        front = rel[:, 0] > _NEAR
+        a, b = rel[_EDGES[:, 0]], rel[_EDGES[:, 1]]
+        cross = (a[:, 0] > _NEAR) != (b[:, 0] > _NEAR)
+        t = (_NEAR - a[cross, 0]) / (b[cross, 0] - a[cross, 0])
+        pts = np.concatenate([rel[front], a[cross] + t[:, None] * (b[cross] - a[cross])])
         k = self.k
         u = k.cx - k.fx * pts[:, 1] / pts[:, 0]
         v = k.cy - k.fy * pts[:, 2] / pts[:, 0]
-        w, h = self.size
-        u0, u1 = max(0, int(np.floor(u.min())) - 1), min(w, int(np.ceil(u.max())) + 2)
-        v0, v1 = max(0, int(np.floor(v.min())) - 1), min(h, int(np.ceil(v.max())) + 2)
-        if u0 >= u1 or v0 >= v1:
-            return np.zeros(0, np.int64)
-        cols, rows = np.arange(u0, u1), np.arange(v0, v1)
-        return (rows[:, None] * w + cols[None, :]).ravel()
+        return self._rect(int(np.floor(u.min())), int(np.ceil(u.max())),
+                          int(np.floor(v.min())), int(np.ceil(v.max())))
 
-    def _shape(self, s, o, d, pose, depth, ids, material, idx=False):
-        """Intersect one shape within pixels `idx` (None: all; default: its own box): updates
-        depth, ids and materials; returns the (pixels, shaded colours) it won, or None."""
-        if idx is False:
-            idx = self._bbox(s, pose)
-        if idx is not None and idx.size == 0:
-            return None
+    def _rect(self, u0: int, u1: int, v0: int, v1: int) -> np.ndarray:
+        """Pixel indices of a rectangle (with a margin), clipped to the image."""
+        w, h = self.size
+        a, b = max(0, u0 - 1), min(w, u1 + 2)
+        c, d = max(0, v0 - 1), min(h, v1 + 2)
+        if a >= b or c >= d:
+            return _EMPTY
+        return (np.arange(c, d)[:, None] * w + np.arange(a, b)[None, :]).ravel()
+
+    def _shape(self, s, o, d, pose, depth, ids, material, idx):
+        """Intersect one shape within pixels `idx` (None: all): updates depth, ids and
+        materials; returns the (pixels, shaded colours) it won, or None."""
         dd = d if idx is None else d[idx]
         current = depth if idx is None else depth[idx]
         if s.kind == "sphere":

@@ -74,6 +74,12 @@ class Robot:
     last_selection: tuple[float, float] | None = None   # world frame, vision velocity
     last_look: float | None = None
 
+    def forget_sightings(self, t: float, memory: float) -> None:
+        """Drop opponent sightings older than `memory` seconds."""
+        if self.seen_opponents:
+            self.seen_opponents = {k: v for k, v in self.seen_opponents.items()
+                                   if t - v[0] <= memory}
+
 
 @dataclass
 class TeamStats:
@@ -353,11 +359,8 @@ class Game:
                 r.obstacle_seen_at = t
         for i, j in pairs:
             robots[i].seen_opponents[okeys[j]] = (t, (ox[i][j], oy[i][j]))
-        memory = p.opponent_memory
         for r in robots:
-            if r.seen_opponents:
-                r.seen_opponents = {k: v for k, v in r.seen_opponents.items()
-                                    if t - v[0] <= memory}
+            r.forget_sightings(t, p.opponent_memory)
 
     def _vision_looks(self, tick: int, every: int) -> None:
         """Robots whose turn it is look through their cameras (staggered over ticks)."""
@@ -387,9 +390,7 @@ class Game:
                     r.seen_opponents[("vision", i)] = (self.t, team.to_team(*q))
                     if math.hypot(q[0] - pose[0], q[1] - pose[1]) < 0.5:
                         r.obstacle_seen_at = self.t
-                if r.seen_opponents:
-                    r.seen_opponents = {k: v for k, v in r.seen_opponents.items()
-                                        if self.t - v[0] <= self.sim.perception.opponent_memory}
+                r.forget_sightings(self.t, self.sim.perception.opponent_memory)
                 if self.log_enabled:
                     self._event("look", team=name, robot=r.number, camera=look.camera,
                                 head=list(look.head), pose=[round(v, 3) for v in pose],

@@ -19,7 +19,7 @@ from ..config.field import FieldConfig
 from ..config.scene import SceneCamera, SceneConfig, VenueFile
 from ..config.sim import VisionSettings
 from ..kinematics import nao_camera
-from ..scene.render import Renderer, Shape, _pose, robot_shapes
+from ..scene.render import Renderer, Shape, _pose, robot_shapes, visible_box
 from ..vision.detect import measure_frame, select
 from ..vision.images import Frame, rgb_to_yuv
 from ..vision.run import iou
@@ -117,10 +117,7 @@ class VisionPerception:
         best = select(cands, det.ball, "gaussian", previous, dt)
         mask = ids == BALL_ID
         in_view = int(mask.sum()) >= 4
-        truth = None
-        if in_view:
-            rows, cols = np.flatnonzero(mask.any(1)), np.flatnonzero(mask.any(0))
-            truth = (int(cols[0]), int(rows[0]), int(cols[-1]) + 1, int(rows[-1]) + 1)
+        truth = visible_box(mask) if in_view else None
         c, sn = math.cos(pose[2]), math.sin(pose[2])
         world_ball = None
         if best is not None and best.measured.position is not None:
