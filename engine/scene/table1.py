@@ -19,7 +19,7 @@ from ..config.detectors import DetectorConfig
 from ..config.field import FieldConfig
 from ..config.scene import BallObject, BoxObject, SceneCamera, SceneConfig, SoccerBallObject
 from ..kinematics import Intrinsics
-from ..vision.detect import Candidate, measure_frame, select
+from ..vision.detect import Candidate, measure_frame, select, unscored
 from ..vision.images import Frame as VisionFrame
 from ..vision.images import rgb_to_yuv
 from ..vision.run import iou
@@ -131,8 +131,7 @@ def run_experiment(experiment: str, detector: DetectorConfig, field: FieldConfig
                          robot_pose=ROBOT, frame=i, time=i * dt)
         cands = measure_frame(vf, det, field, ("ball",)).candidates["ball"]
         for method in ("gaussian", "sequential"):
-            mine = cands if method == "gaussian" else [Candidate(c.bbox, c.pixels, c.measured)
-                                                        for c in cands]
+            mine = cands if method == "gaussian" else unscored(cands)
             best = select(mine, od, method, previous[method] if use_velocity else None, dt)
             if best is not None and best.measured.position is not None:
                 previous[method] = best.measured.position

@@ -10,6 +10,7 @@ from typing import Callable
 import numpy as np
 
 from ..config import TeamConfig
+from ..parallel import ordered_map
 from .game import Game
 
 # two-sided 97.5% quantiles of Student's t for 1..30 degrees of freedom
@@ -104,20 +105,10 @@ def play_batch(us: TeamConfig, them: TeamConfig, games: int, seed: int = 0, jobs
     args = (us, them, us_formation, them_formation, minutes, perception, venue, us_detector,
             them_detector)
     records: list[GameRecord] = []
-    if jobs <= 1 or games < 2:
-        _init(*args)
-        for w in work:
-            records.append(_play(w))
-            if on_game:
-                on_game(records[-1])
-        return records
-    import multiprocessing as mp
-    ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
-    with ctx.Pool(min(jobs, games), initializer=_init, initargs=args) as pool:
-        for rec in pool.imap(_play, work):
-            records.append(rec)
-            if on_game:
-                on_game(rec)
+    for rec in ordered_map(_play, work, jobs, _init, args):
+        records.append(rec)
+        if on_game:
+            on_game(rec)
     return records
 
 

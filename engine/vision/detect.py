@@ -79,6 +79,11 @@ def measure_frame(frame: Frame, detector: DetectorConfig, field_cfg: FieldConfig
                             out)
 
 
+def unscored(cands: list[Candidate]) -> list[Candidate]:
+    """Fresh candidates over the same measurements, for scoring by another method."""
+    return [Candidate(c.bbox, c.pixels, c.measured) for c in cands]
+
+
 def select(cands: list[Candidate], od: ObjectDetector, method: str,
            previous: tuple[float, float] | None = None, dt: float | None = None
            ) -> Candidate | None:

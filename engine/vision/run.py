@@ -11,7 +11,8 @@ from typing import Callable, Iterator
 
 from ..config.detectors import DetectorConfig
 from ..config.field import FieldConfig
-from .detect import OBJECTS, Candidate, FrameMeasurement, measure_frame, select
+from ..parallel import ordered_map
+from .detect import OBJECTS, Candidate, FrameMeasurement, measure_frame, select, unscored
 from .images import FrameError, image_files, load_frame, sequence_order
 
 
@@ -76,14 +77,8 @@ def measure_all(paths: list[Path], detector: DetectorConfig, field_cfg: FieldCon
                 objects: tuple[str, ...], size: tuple[int, int] | None, jobs: int
                 ) -> Iterator[FrameMeasurement | str]:
     """Measurements (or one-line error strings) in the order of `paths`."""
-    if jobs <= 1 or len(paths) < 2:
-        _init(detector, field_cfg, objects, size)
-        yield from map(_measure, paths)
-        return
-    import multiprocessing as mp
-    ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
-    with ctx.Pool(jobs, initializer=_init, initargs=(detector, field_cfg, objects, size)) as pool:
-        yield from pool.imap(_measure, paths, chunksize=8)
+    yield from ordered_map(_measure, paths, jobs, _init, (detector, field_cfg, objects, size),
+                           chunksize=8)
 
 
 @dataclass
@@ -118,7 +113,7 @@ def score_directory(folder: Path, detector: DetectorConfig, field_cfg: FieldConf
             for method in methods:
                 cands = m.candidates.get(obj, [])
                 if method != methods[0]:  # each method gets its own copy of the scores
-                    cands = [Candidate(c.bbox, c.pixels, c.measured) for c in cands]
+                    cands = unscored(cands)
                 best = select(cands, od, method, previous.get((obj, method)), dt)
                 if best is not None and best.measured.position is not None:
                     previous[(obj, method)] = best.measured.position
