@@ -48,6 +48,13 @@ def profile_of(ctx: click.Context) -> str | None:
     return None if chosen == BASE else chosen
 
 
+def write_out(path: Path, data: bytes | str) -> None:
+    """Write a result file atomically and say so."""
+    from engine.files import write_atomic
+    write_atomic(path, data)
+    click.echo(f"wrote {path}")
+
+
 def fail_invalid(exc, what: str) -> None:
     """Every problem of a ConfigInvalid on its own line, then one summary line; exit 1."""
     for e in exc.errors:

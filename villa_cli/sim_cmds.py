@@ -8,7 +8,7 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import choose, cli, fail, fail_invalid, load_config
+from villa_cli.main import choose, cli, fail, fail_invalid, load_config, write_out
 from villa_cli.strategy_cmds import check_formation
 
 BASELINE = Path(__file__).resolve().parents[1] / "baselines" / "simple"
@@ -22,12 +22,6 @@ def load_other(path: Path | None):
         return load_tree(root)
     except ConfigInvalid as exc:
         fail_invalid(exc, f"in the config tree {root}")
-
-
-def write_bytes(path: Path, data: bytes | str) -> None:
-    from engine.files import write_atomic
-    write_atomic(path, data)
-    click.echo(f"wrote {path}")
 
 
 def progress(length: float, label: str):
@@ -106,10 +100,10 @@ def simulate_game(ctx, home_root, away_root, seed, minutes, log_file, gif_file, 
             done[0] = int(t)
         result = game.run(tick)
     if log_file:
-        write_bytes(log_file, game.log_text())
+        write_out(log_file, game.log_text())
     if gif_file:
         from engine.sim.replay import game_gif
-        write_bytes(gif_file, game_gif(game.events, game.field))
+        write_out(gif_file, game_gif(game.events, game.field))
     if fmt == "json":
         click.echo(json.dumps(result, indent=2))
         return
@@ -173,7 +167,7 @@ def simulate_formation(ctx, name, games, vs_root, vs_formation, jobs, seed, minu
         from engine.pictures.formation import formation_sheet
         buf = io.BytesIO()
         formation_sheet(config, name).save(buf, format="PNG")
-        write_bytes(out, buf.getvalue())
+        write_out(out, buf.getvalue())
         return
     from engine.sim.batch import play_batch, summarize
     them = load_other(vs_root)
@@ -204,7 +198,7 @@ def simulate_formation(ctx, name, games, vs_root, vs_formation, jobs, seed, minu
         heat = np.sum([r.heat for r in summaries[0][2]], axis=0)
         title = (f"formation {name}: where the ball was over {games} games "
                  f"(attacking right)  W {s0['wins']} D {s0['draws']} L {s0['losses']}")
-        write_bytes(picture, heat_map_png(heat, config.field, title))
+        write_out(picture, heat_map_png(heat, config.field, title))
     if fmt == "json":
         click.echo(json.dumps({**s0, "results": [
             {"index": r.index, "seed": r.seed, "us_home": r.us_home, "us": r.us, "them": r.them}
@@ -257,7 +251,7 @@ def replay(ctx, log_file: Path, gif_file: Path | None, every: float, robot: str 
         config = load_config(ctx)
         if gif_file is not None:
             length, width = events[0].get("field", [9.0, 6.0])
-            write_bytes(gif_file, game_gif(events, config.field.model_copy(
+            write_out(gif_file, game_gif(events, config.field.model_copy(
                 update={"length": length, "width": width}), every))
         if robot is not None:
             team, _, num = robot.partition(":")

@@ -10,7 +10,8 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import choose, cli, fail, load_config
+from engine.files import write_atomic  # standard library only: keeps start-up light
+from villa_cli.main import choose, cli, fail, load_config, write_out
 
 OBJECT_CHOICES = {"ball": ("ball",), "robot": ("robot",), "cross": ("penalty_cross",),
                   "all": ("ball", "robot", "penalty_cross")}
@@ -32,11 +33,6 @@ def pick_detector(config, name: str | None):
     """(name, config) of the named detector, or of the team's."""
     name = choose(name or config.team.detector or "", config.detectors, "detector", "--detector")
     return name, config.detectors[name]
-
-
-def write_text(path: Path, text: str) -> None:
-    from engine.files import write_atomic
-    write_atomic(path, text)
 
 
 @cli.command("score-detections")
@@ -90,7 +86,7 @@ def score_detections(ctx, folder: Path, obj: str, method: str, detector: str | N
     for e in result.errors:
         click.echo(f"villa: {e}", err=True)
     if out is not None:
-        write_text(out, _jsonl(result.selections) if out.suffix.lower() == ".jsonl"
+        write_atomic(out, _jsonl(result.selections) if out.suffix.lower() == ".jsonl"
                    else _csv(result.selections))
     if annotate_dir is not None:
         _annotate(folder, annotate_dir, result.selections, det, wh)
@@ -128,7 +124,6 @@ def _csv(selections) -> str:
 
 
 def _annotate(folder: Path, outdir: Path, selections, det, wh) -> None:
-    from engine.files import write_atomic
     from engine.vision.images import load_frame
     from engine.vision.run import annotate
     by_image: dict[tuple[str, str], list] = {}
@@ -209,8 +204,7 @@ def calibrate_colors(images: Path, masks: Path, classes: str, out: Path,
     text = ("# Colour classes fitted by `villa calibrate-colors` from "
             f"{len(pairs)} image(s) in {images}\n" + yaml.safe_dump({"colors": colors},
                                                                   sort_keys=False))
-    write_text(out, text)
-    click.echo(f"wrote {out}")
+    write_out(out, text)
 
 
 @cli.command("fit-detector")
@@ -248,7 +242,7 @@ def fit_detector(ctx, labels: Path, folder: Path, obj: str, detector: str | None
     doc = {"colors": {n: c.model_dump() for n, c in det.colors.items()}, target: fitted}
     if det.ball_diameter is not None:
         doc = {"ball_diameter": det.ball_diameter, **doc}
-    write_text(out, f"# Fitted by `villa fit-detector` from {used} labelled detections in "
+    write_atomic(out, f"# Fitted by `villa fit-detector` from {used} labelled detections in "
                     f"{folder}\n" + yaml.safe_dump(doc, sort_keys=False))
     for f in fitted["features"]:
         click.echo(f"{f['name']:<32} mean {f['mean']:>8.4f}  sd {f['sd']:>8.4f}  "
