@@ -26,6 +26,7 @@ import numpy as np
 from ..config import TeamConfig
 from ..config.sim import SimConfig
 from ..strategy import GameInfo, RobotState, Strategy, WorldSnapshot
+from ..strategy.kicking import wrap
 from ..strategy.world import Decision, RobotDecision
 from .physics import Physics
 
@@ -121,7 +122,7 @@ class Team:
         return self.side * x, self.side * y
 
     def heading_to_team(self, th: float) -> float:
-        return th if self.side > 0 else math.atan2(-math.sin(th), -math.cos(th))
+        return th if self.side > 0 else wrap(th + math.pi)
 
     heading_to_world = heading_to_team
 
@@ -547,14 +548,14 @@ class Game:
                 ax, ay = bx - 0.3 * ux - side * 0.35 * uy, by - 0.3 * uy + side * 0.35 * ux
             tx, ty = ax, ay
             dist_ball = math.hypot(bx - x, by - y)
-            err = math.atan2(math.sin(tth - th), math.cos(tth - th))
+            err = wrap(tth - th)
             if d.kick is not None and dist_ball <= reach + prof.kick_reach and \
                     abs(err) <= prof.kick_alignment and math.hypot(ax - x, ay - y) < 0.08:
                 self._start_kick(team, r, d)
         dx, dy = tx - x, ty - y
         dist = math.hypot(dx, dy)
         face = tth if dist < 0.4 else math.atan2(dy, dx)
-        err = math.atan2(math.sin(face - th), math.cos(face - th))
+        err = wrap(face - th)
         turn = max(-prof.turn_rate * cdt, min(prof.turn_rate * cdt, err))
         nth = th + turn
         # desired velocity in the robot frame, limited to the walk's speed ellipse
@@ -607,7 +608,7 @@ class Game:
         st.shots += kick["goal"]
         st.passes += kick["pass"]
         self._event("kick", team=team.name, robot=r.number, kick=kick["name"],
-                    heading=round(math.atan2(math.sin(heading), math.cos(heading)), 3), distance=round(dist, 3), shot=kick["goal"],
+                    heading=round(wrap(heading), 3), distance=round(dist, 3), shot=kick["goal"],
                     pass_=kick["pass"])
 
     # -- referee and faults -----------------------------------------------------------------

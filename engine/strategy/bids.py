@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 from ..config.formations import ChaserBid, Keeper
+from .kicking import wrap
 from .world import RobotState, WorldSnapshot
 
 
@@ -24,8 +25,7 @@ def chaser_bid(robot: RobotState, bid: ChaserBid, keeper: Keeper) -> float:
     x, y, theta = robot.pose
     bx, by = robot.ball  # type: ignore[misc]
     dx, dy = bx - x, by - y
-    to_ball = math.atan2(dy, dx) - theta
-    bearing = abs(math.atan2(math.sin(to_ball), math.cos(to_ball)))
+    bearing = abs(wrap(math.atan2(dy, dx) - theta))
     cost = (bid.distance_weight * math.hypot(dx, dy)
             + bid.bearing_weight * max(0.0, bearing - bid.bearing_dead_zone)
             + min(max(x - bx, 0.0), bid.downfield_max))

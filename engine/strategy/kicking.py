@@ -65,7 +65,7 @@ class KickTable:
 _OFF_COS, _OFF_SIN = np.cos(DIRECTION_OFFSETS), np.sin(DIRECTION_OFFSETS)
 
 
-def _segment_distance(a: tuple[float, float], bx: np.ndarray, by: np.ndarray,
+def segment_distance(a: tuple[float, float], bx: np.ndarray, by: np.ndarray,
                       p: np.ndarray) -> np.ndarray:
     """Distance from points p (M, 2) to the segments from a to (bx, by) (shape S); result S+(M,)."""
     abx, aby = (bx - a[0])[..., None], (by - a[1])[..., None]
@@ -106,7 +106,7 @@ def choose_kick(table: KickTable, field: FieldConfig, ball: tuple[float, float],
     blocked = np.zeros(valid.shape, bool)
     refused = np.zeros((len(table.names), 1), bool)
     if len(opponents) and valid.any():
-        path = _segment_distance(ball, nx, ny, opponents)               # (K, D, M)
+        path = segment_distance(ball, nx, ny, opponents)               # (K, D, M)
         land = np.hypot(nx[..., None] - opponents[:, 0], ny[..., None] - opponents[:, 1])
         blocked = ((path < st.path_block_width) | (land < st.landing_block_radius)).any(-1)
         near = np.hypot(opponents[:, 0] - bx, opponents[:, 1] - by)

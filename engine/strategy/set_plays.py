@@ -7,8 +7,11 @@ import math
 import random
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..config.kicks import KickProfile
 from ..config.set_plays import SetPlayConfig
+from .kicking import segment_distance
 from .world import GameInfo, WorldSnapshot
 
 
@@ -33,13 +36,6 @@ class PlannedPlay:
     landing: tuple[float, float]
     receiver: int | None
     moves: dict[int, tuple[float, float]]
-
-
-def _near_segment(p: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
-    ax, ay = a
-    dx, dy = b[0] - ax, b[1] - ay
-    t = max(0.0, min(1.0, ((p[0] - ax) * dx + (p[1] - ay) * dy) / max(dx * dx + dy * dy, 1e-12)))
-    return math.hypot(p[0] - ax - t * dx, p[1] - ay - t * dy)
 
 
 def plan_set_play(name: str, play: SetPlayConfig, world: WorldSnapshot, ball: tuple[float, float],
@@ -83,7 +79,8 @@ def plan_set_play(name: str, play: SetPlayConfig, world: WorldSnapshot, ball: tu
         kick = act.kick
         d = profiles[kick].distance
         landing = (ball[0] + d * math.cos(heading), ball[1] + d * math.sin(heading))
-        if any(_near_segment(o, ball, landing) < sc.block_radius for o in world.opponents):
+        if world.opponents and segment_distance(ball, np.float64(landing[0]), np.float64(
+                landing[1]), np.asarray(world.opponents, float)).min() < sc.block_radius:
             score -= sc.blocked_kick_penalty
         if receiver is not None and any(math.hypot(o[0] - landing[0], o[1] - landing[1])
                                         < sc.block_radius for o in world.opponents):
