@@ -31,9 +31,9 @@ from pydantic import Field
 from ..files import write_atomic
 from .base import ConfigModel
 from .errors import ConfigError, ConfigInvalid, format_path
-from .tree import (FAMILIES, ROOT_FILES, Layer, TeamConfig, check_tree_docs, did_you_mean,
-                   display_path, load_validated, tree_files)
-from .yaml_loader import Document, YamlProblem, load_document
+from .tree import (FAMILIES, ROOT_FILES, Layer, TeamConfig, cached_document, check_tree_docs,
+                   did_you_mean, display_path, load_validated, tree_files)
+from .yaml_loader import Document, YamlProblem
 
 PROFILES = "profiles"
 STATE_DIR = ".villa"
@@ -232,7 +232,7 @@ def explain(root: Path, profile: str | None, key: str) -> list[dict]:
         base_path = Path(root) / name
         if src is not doc or doc.origin.get(()) is not None:
             try:
-                base_doc = (load_document(base_path, display=display_path(base_path))
+                base_doc = (cached_document(base_path, display_path(base_path))
                             if base_path.exists() else None)
             except YamlProblem:
                 base_doc = None
