@@ -24,6 +24,19 @@ strategies:
     ignore_behind: 60deg
     landing_block_radius: 0.65
     path_block_width: 0.3
+    # villa's reading of "preferred passing to teammates" (paper V-A): an unblocked shot first,
+    # then a pass to an open teammate ahead, then the first valid kick
+    order: [shot, pass, kick]
+    # directions nearest the goal first: the published rule (kicks first) kicks the ball 4 m
+    # backwards from in front of the goal when the keeper blocks the straight kick
+    search: direction
+    passing:
+      kicks: [long_straight, medium_straight, walk_kick_front, walk_kick_angled_left,
+              walk_kick_angled_right, short_straight]
+      min_gain: 0.5         # the receiver stands at least this far upfield of the ball (assumed)
+      lead: 0.75            # also aim this far ahead of it (assumed)
+      receive_radius: 0.6   # the landing within this of the aim point (assumed)
+      open_margin: 0.5      # the receiver this much nearer the landing than any opponent (assumed)
   desperation:
     # behind with under 30 s left: only the longest kick, slow kicks always allowed
     kicks: [super]

@@ -9,6 +9,7 @@ robot:            # a Nao H25 walking on carpet
   acceleration: 0.5     # m/s^2
   kick_reach: 0.12
   kick_alignment: 0.2
+  avoid_distance: 0.5   # walk around robots ahead (sonar obstacle avoidance; assumed range)
   getup_time: 5s
 ball:
   rolling_deceleration: 0.4   # m/s^2: a ball kicked at 2.5 m/s rolls about 8 m

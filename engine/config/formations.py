@@ -42,6 +42,10 @@ class Area(ConfigModel):
     ball_x: Range = Field(default_factory=Range, description="Ball x interval for this area [m]")
     ball_y: Range = Field(default_factory=Range, description="Ball y interval for this area [m]")
     roles: list[str] = Field(min_length=1, description="Role names, most important first")
+    offsets: dict[str, tuple[Length, Length]] = Field(
+        default_factory=dict,
+        description="Role offsets from the ball used in this area instead of the role's own "
+                    "(role -> (x, y) m): the paper's role locations adjusted by the ball's region")
 
 
 class RuleCondition(ConfigModel):
@@ -92,7 +96,9 @@ class ChaserBid(ConfigModel):
     obstacle_memory: Duration = described("How recent the obstacle must be", "s", default=0.25, ge=0)
     keeper_multiplier: Number = described("The keeper's bid is multiplied by this", "factor",
                                           default=1.5, gt=0)
-    no_bid: Length = described("Bid of a robot that may not chase", "m", default=6.0, gt=0)
+    no_bid: Length = described("Bid shown for a robot that may not chase (fallen, penalised, "
+                                "unheard, ball lost); such a robot is never elected", "m",
+                                default=6.0, gt=0)
     ball_lost_after: Duration = described("No bid when the ball was last seen longer ago", "s",
                                           default=3.0, gt=0)
     not_heard_after: Duration = described("No bid when the robot was last heard longer ago", "s",
@@ -109,6 +115,17 @@ class Keeper(ConfigModel):
                                             default=(-4.2, 0.0))
     goal_shadow: bool = Field(default=True, description="Stand on the ball-to-goal line")
     may_chase: bool = Field(default=True, description="The keeper bids for the ball (x multiplier)")
+
+
+class KickoffPlacement(ConfigModel):
+    """Where robots wait for a kickoff (ready and set states; simplified SPL rules)."""
+
+    own_half_margin: Length = described("Robots other than the kicker wait at least this far inside "
+                                        "the own half", "m", default=0.25, ge=0)
+    behind_ball: Length = described("At the own kickoff the kicker waits this far behind the ball",
+                                     "m", default=0.15, ge=0)
+    circle_margin: Length = described("At the opponent kickoff robots wait this far outside the "
+                                      "centre circle", "m", default=0.1, ge=0)
 
 
 class FormationConfig(ConfigModel):
@@ -128,6 +145,15 @@ class FormationConfig(ConfigModel):
         "Keep the previous decision's role assignment unless the new one shortens the robots' "
         "total walk by more than this (0: re-assign every decision, as the 2013 team did)", "m",
         default=0.0, ge=0)
+    area_hysteresis: Length = described(
+        "The ball must leave the previous decision's field area by this much before the area "
+        "changes (0: the area follows the ball exactly, as the 2013 team's did)", "m",
+        default=0.0, ge=0)
+    min_separation: Length = described(
+        "No two robots' targets of one decision lie closer than this; later roles in order of "
+        "importance step aside (a Nao is about 0.3 m wide)", "m", default=0.3, ge=0.3)
+    kickoff: KickoffPlacement = Field(default_factory=KickoffPlacement,
+                                      description="Where robots wait for a kickoff")
     chaser: ChaserBid = Field(default_factory=ChaserBid, description="Chaser bid weights")
     keeper: Keeper = Field(default_factory=Keeper, description="Goalkeeper")
     roles: dict[str, Role] = Field(min_length=1, description="Supporting roles by name")

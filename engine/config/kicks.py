@@ -39,6 +39,22 @@ class FieldMargins(ConfigModel):
                                   default=0.22, ge=0)
 
 
+class Passing(ConfigModel):
+    """Passes in open play: kicks aimed at a teammate ahead of the ball, or ahead of it."""
+
+    kicks: list[str] = Field(default_factory=list,
+                             description="Kick names that may be used for a pass (empty: any "
+                                         "kick of the strategy)")
+    min_gain: Length = described("A receiver must stand at least this far upfield of the ball",
+                                 "m", default=0.5)
+    lead: Length = described("Also aim this far ahead of the receiver, towards the opponent goal "
+                             "(0: only at the receiver)", "m", default=0.75, ge=0)
+    receive_radius: Length = described("The nominal landing point must lie within this distance "
+                                       "of the aim point", "m", default=0.6, gt=0)
+    open_margin: Length = described("The receiver must be nearer the landing point than any "
+                                    "opponent by this", "m", default=0.5)
+
+
 class KickStrategy(ConfigModel):
     """An ordered list of usable kicks and the rules for choosing among them."""
 
@@ -58,6 +74,21 @@ class KickStrategy(ConfigModel):
         "An opponent within this distance of a landing point blocks the kick", "m", default=0.65, ge=0)
     path_block_width: Length = described(
         "An opponent within this distance of the kick's path blocks it", "m", default=0.3, ge=0)
+    order: list[Literal["shot", "pass", "kick"]] = Field(
+        default_factory=lambda: ["kick"], min_length=1,
+        description="What is taken first among unblocked options: 'shot' a kick whose four "
+                    "landing points all score, 'pass' a pass to an open teammate ahead (the one "
+                    "gaining most ground), 'kick' the first valid kick in the listed order "
+                    "(the 2013 rule); then a valid blocked kick; then the default kick")
+    search: Literal["kick", "direction"] = Field(
+        default="kick",
+        description="How the first valid kick is found: 'kick' tries each kick in the listed "
+                    "order in every direction, nearest the goal direction first (the 2013 rule as "
+                    "published; a long kick backwards then beats a walk kick forwards); "
+                    "'direction' tries each direction, nearest the goal direction first, with "
+                    "every kick in the listed order")
+    passing: Passing = Field(default_factory=Passing, description="Passes in open play (used "
+                                                                   "when `order` has 'pass')")
     slow_kicks_always: bool = Field(
         default=False, description="Allow slow kicks whatever the opponents (desperation)")
 

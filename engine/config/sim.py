@@ -26,6 +26,10 @@ class RobotProfile(ConfigModel):
                                    "kicked", "m", default=0.12, gt=0)
     kick_alignment: Angle = described("Heading error allowed when a kick starts", "rad",
                                       default=0.2, gt=0)
+    avoid_distance: Length = described(
+        "Robots within this distance ahead on the walking path are walked around (sonar "
+        "obstacle avoidance; 0: none). The chaser does not avoid within twice this of the ball",
+        "m", default=0.0, ge=0)
     getup_time: Duration = described("Time a fallen robot needs to stand up", "s", default=5.0,
                                      ge=0)
 

@@ -519,6 +519,9 @@ def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile
             for k in strat.clearance_overrides:
                 ref(docs[p], base + ("clearance_overrides", k), "kick", k, profiles,
                     family="kicks")
+            for i, k in enumerate(strat.passing.kicks):
+                ref(docs[p], base + ("passing", "kicks", i), "kick", k, profiles,
+                    family="kicks")
 
     # detectors
     for p in files["detectors"].values():

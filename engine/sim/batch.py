@@ -114,6 +114,8 @@ def play_batch(us: TeamConfig, them: TeamConfig, games: int, seed: int = 0, jobs
 
 METRICS = (("goals for", lambda r: r.us["goals"]), ("goals against", lambda r: r.them["goals"]),
            ("shots", lambda r: r.us["shots"]), ("passes", lambda r: r.us["passes"]),
+           ("passes completed", lambda r: r.us["passes_completed"]),
+           ("passes intercepted", lambda r: r.us["passes_intercepted"]),
            ("possession", lambda r: r.us["possession"]),
            ("role switches / min", lambda r: r.us["role_switches_per_min"]),
            ("critical role re-filled after (s)", lambda r: r.us["refill_s"]),

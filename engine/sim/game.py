@@ -26,11 +26,12 @@ import numpy as np
 from ..config import TeamConfig
 from ..config.sim import SimConfig
 from ..strategy import GameInfo, RobotState, Strategy, WorldSnapshot
-from ..strategy.kicking import wrap
+from ..geometry import wrap
 from ..strategy.world import Decision, RobotDecision
 from .physics import Physics
 
 STATE_EVERY = 0.5   # s between logged states (replays, GIFs)
+PASS_TIMEOUT = 8.0  # s: a pass nobody else has touched by then counts neither way
 
 
 def fuse(points: list, radius: float = 0.4) -> list:
@@ -87,6 +88,8 @@ class TeamStats:
     goals: int = 0
     shots: int = 0
     passes: int = 0
+    passes_completed: int = 0
+    passes_intercepted: int = 0
     kicks: int = 0
     possession_time: float = 0.0
     role_switches: int = 0
@@ -156,6 +159,7 @@ class Game:
         if perception == "vision":
             self.vision = self._vision(home, away, match, venue, detectors or {})
         self.half = 1
+        self.pass_in_flight: tuple[str, int, int, float] | None = None  # team, passer, touches, t
         self.events: list[dict] = []
         self.log_enabled = log
         self._log({"type": "header", "version": 1, "seed": seed,
@@ -274,6 +278,7 @@ class Game:
         """Place both teams for a kickoff and the ball on the centre spot."""
         self.physics.place_ball(0.0, 0.0)
         self.physics.touches_at_kickoff = self.physics.touches
+        self.pass_in_flight = None
         self.kickoff_at = self.t
         for name, team in self.teams.items():
             own = name == kicking
@@ -535,6 +540,7 @@ class Game:
         tx, ty = team.to_world(d.target[0], d.target[1])
         tth = team.heading_to_world(d.target[2])
         reach = prof.radius + self.field.ball_diameter / 2 + 0.02
+        dist_ball = math.hypot(ball[0] - x, ball[1] - y)
         if d.role == "chaser":
             bx, by = ball                         # the robot walks to what it sees: the ball
             ex, ey = team.to_world(*(r.ball_estimate or d.target[:2]))
@@ -547,13 +553,15 @@ class Game:
                 side = 1.0 if (x - bx) * -uy + (y - by) * ux > 0 else -1.0
                 ax, ay = bx - 0.3 * ux - side * 0.35 * uy, by - 0.3 * uy + side * 0.35 * ux
             tx, ty = ax, ay
-            dist_ball = math.hypot(bx - x, by - y)
             err = wrap(tth - th)
             if d.kick is not None and dist_ball <= reach + prof.kick_reach and \
                     abs(err) <= prof.kick_alignment and math.hypot(ax - x, ay - y) < 0.08:
                 self._start_kick(team, r, d)
         dx, dy = tx - x, ty - y
         dist = math.hypot(dx, dy)
+        avoid = self.sim.robot.avoid_distance
+        if avoid > 0 and dist > 0.05 and not (d.role == "chaser" and dist_ball < 2 * avoid):
+            dx, dy = self._steer_around(key, x, y, dx, dy, dist, avoid)
         face = tth if dist < 0.4 else math.atan2(dy, dx)
         err = wrap(face - th)
         turn = max(-prof.turn_rate * cdt, min(prof.turn_rate * cdt, err))
@@ -576,12 +584,33 @@ class Game:
         r.velocity = (wx, wy)
         self.physics.drive(key, wx, wy, nth)
 
+    def _steer_around(self, key, x: float, y: float, dx: float, dy: float, dist: float,
+                      avoid: float) -> tuple[float, float]:
+        """The walk direction bent sideways around robots ahead within `avoid` m (the sonar
+        obstacle avoidance of a Nao's walking behaviour)."""
+        ux, uy = dx / dist, dy / dist
+        sx = sy = 0.0
+        for k, (ox, oy, _) in self._poses().items():
+            if k == key:
+                continue
+            rx, ry = ox - x, oy - y
+            ahead = rx * ux + ry * uy
+            if ahead <= 0 or ahead > min(avoid, dist) + 0.3:
+                continue
+            side = -rx * uy + ry * ux        # > 0: the robot is to the left of the path
+            if abs(side) > 0.35:
+                continue
+            w = 1.0 - ahead / (avoid + 0.3)
+            sgn = -1.0 if side >= 0 else 1.0
+            sx, sy = sx + sgn * w * -uy, sy + sgn * w * ux
+        if sx == 0.0 and sy == 0.0:
+            return dx, dy
+        return (ux + sx) * dist, (uy + sy) * dist
+
     def _start_kick(self, team: Team, r: Robot, d: RobotDecision) -> None:
         prof = team.config.kick_profiles[d.kick.kick]
         r.kick = {"name": d.kick.kick, "contact": self.t + prof.time, "slow": prof.slow,
-                  "goal": d.kick.goal, "pass": bool(team.previous and team.previous.pass_intention
-                                                    and team.previous.pass_intention.passer
-                                                    == r.number)}
+                  "goal": d.kick.goal, "pass": d.kick.receiver is not None}
 
     def _continue_kick(self, team: Team, r: Robot, key, pose, ball) -> None:
         x, y, th = pose
@@ -607,6 +636,8 @@ class Game:
         st.kicks += 1
         st.shots += kick["goal"]
         st.passes += kick["pass"]
+        self.pass_in_flight = (team.name, r.number, self.physics.touches, self.t) \
+            if kick["pass"] else None
         self._event("kick", team=team.name, robot=r.number, kick=kick["name"],
                     heading=round(wrap(heading), 3), distance=round(dist, 3), shot=kick["goal"],
                     pass_=kick["pass"])
@@ -686,8 +717,24 @@ class Game:
         self._event(kind, team=team.name, robot=r.number, until=round(r.out_until, 2))
 
     def _possession(self, cdt: float) -> None:
-        if self.physics.last_touch is not None:
-            self.teams[self.physics.last_touch[0]].stats.possession_time += cdt
+        touch = self.physics.last_touch
+        if touch is not None:
+            self.teams[touch[0]].stats.possession_time += cdt
+        flight = self.pass_in_flight
+        if flight is None:
+            return
+        team, passer, touches, t0 = flight
+        if self.physics.touches > touches and touch is not None and touch != (team, passer):
+            st = self.teams[team].stats
+            if touch[0] == team:
+                st.passes_completed += 1
+            else:
+                st.passes_intercepted += 1
+            self._event("pass_end", team=team, passer=passer, by=list(touch),
+                        completed=touch[0] == team)
+            self.pass_in_flight = None
+        elif self.t - t0 > PASS_TIMEOUT:
+            self.pass_in_flight = None
 
     # -- result -----------------------------------------------------------------------------
 
@@ -697,7 +744,9 @@ class Game:
         out = {"seed": self.seed, "minutes": minutes}
         for name, t in self.teams.items():
             s = t.stats
-            out[name] = {"goals": s.goals, "shots": s.shots, "passes": s.passes, "kicks": s.kicks,
+            out[name] = {"goals": s.goals, "shots": s.shots, "passes": s.passes,
+                         "passes_completed": s.passes_completed,
+                         "passes_intercepted": s.passes_intercepted, "kicks": s.kicks,
                          "possession": s.possession_time / total_poss,
                          "role_switches_per_min": s.role_switches / minutes,
                          "refill_s": (sum(s.refill_times) / len(s.refill_times)

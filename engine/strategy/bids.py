@@ -1,12 +1,13 @@
 """Chaser bids (paper Section V-A; weights from spl-facts section 6). A bid is a cost in metres:
-lower wins. Robots that may not chase bid `no_bid`."""
+lower wins. Robots that may not chase (fallen, penalised, unheard, ball lost) bid `no_bid` and
+are never elected; any other robot may be elected however far it is from the ball."""
 
 from __future__ import annotations
 
 import math
 
 from ..config.formations import ChaserBid, Keeper
-from .kicking import wrap
+from ..geometry import wrap
 from .world import RobotState, WorldSnapshot
 
 
@@ -19,7 +20,8 @@ def may_chase(robot: RobotState, bid: ChaserBid, keeper: Keeper) -> bool:
 
 
 def chaser_bid(robot: RobotState, bid: ChaserBid, keeper: Keeper) -> float:
-    """The robot's bid for the ball (m)."""
+    """The robot's bid for the ball (m); `no_bid` for a robot that may not chase. A bid is not
+    capped: a ball far from everyone still has its best bidder."""
     if not may_chase(robot, bid, keeper):
         return bid.no_bid
     x, y, theta = robot.pose
@@ -33,14 +35,14 @@ def chaser_bid(robot: RobotState, bid: ChaserBid, keeper: Keeper) -> float:
         cost += bid.obstacle_penalty
     if robot.number == keeper.number:
         cost *= bid.keeper_multiplier
-    return min(cost, bid.no_bid)
+    return cost
 
 
 def elect_chaser(world: WorldSnapshot, bid: ChaserBid, keeper: Keeper,
                  previous_chaser: int | None) -> tuple[int | None, dict[int, float], str | None]:
     """The chaser (or None), every bid, and a note when hysteresis kept the previous chaser."""
-    bids = {r.number: chaser_bid(r, bid, keeper) for r in world.robots}
-    live = {n: b for n, b in bids.items() if b < bid.no_bid}
+    live = {r.number: chaser_bid(r, bid, keeper) for r in world.robots if may_chase(r, bid, keeper)}
+    bids = {r.number: live.get(r.number, bid.no_bid) for r in world.robots}
     if not live:
         return None, bids, None
     best = min(live, key=lambda n: (live[n], n))

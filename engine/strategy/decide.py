@@ -1,24 +1,64 @@
 """`decide(config, world, previous, seed) -> Decision`: one whole team decision, a pure function.
 
-Bids pick the chaser; the rules for score and time adjust the formation; the ball's area picks the
-support roles in order of importance, cut to the players there are; robots are matched to role
-targets; the chaser's kick is chosen; at a set play the best candidate play runs.
+A pipeline of named stages, each a pure function with a small typed result:
+`elect_chaser` (bids) -> `plan_support` (the rules for score and time, the ball's area, roles cut
+to the players there are, robots matched to role targets) -> `plan_kick` (the chaser's kick or
+pass) -> `plan_set_play` (the best candidate play at a set piece) -> `place_robots` (targets for
+the game state, kept apart by the formation's minimum separation).
 """
 
 from __future__ import annotations
 
 import math
 import random
-from typing import Any
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..config import TeamConfig
+from ..config.formations import FormationConfig
+from ..geometry import wrap
 from .bids import elect_chaser
-from .kicking import KickTable, choose_kick, wrap
-from .roles import apply_rules, assign, keeper_target, pick_area, role_target
+from .kicking import KickTable, choose_kick
+from .placement import kickoff_position, separate
+from .roles import Plan, apply_rules, assign, keeper_target, pick_area, role_target
 from .set_plays import choose_set_play, current_trigger
-from .world import Decision, KickPlan, PassIntention, RobotDecision, WorldSnapshot
+from .world import (Decision, KickPlan, PassIntention, PreviousDecision, RobotDecision,
+                    RobotState, WorldSnapshot)
+
+
+@dataclass(frozen=True)
+class Support:
+    """Stage 2: the support roles. role_of: player -> role; target_of: role -> (x, y) m."""
+
+    area: str
+    keeper: int | None
+    role_of: dict[int, str]
+    target_of: dict[str, tuple[float, float]]
+    priority: list[str]             # the roles in order of importance
+
+
+@dataclass(frozen=True)
+class KickChoice:
+    """Stage 3: the chaser's kick (None while it is out of planning range, walking to the ball
+    facing `approach`, rad) and the pass it announces."""
+
+    plan: KickPlan | None
+    approach: float | None
+    pass_intention: PassIntention | None
+    notes: list[str]
+
+
+@dataclass(frozen=True)
+class SetPlayChoice:
+    """Stage 4: the set play run now (None: none), every candidate's score, the robots it
+    moves (player -> (x, y) m)."""
+
+    name: str | None
+    scores: dict[str, float]
+    kick: KickChoice | None
+    moves: dict[int, tuple[float, float]]
+    notes: list[str]
 
 
 class Strategy:
@@ -35,125 +75,165 @@ class Strategy:
         self.kick_tables = {n: KickTable.build(s, config.kick_profiles)
                             for n, s in config.kick_strategies.items()}
 
-    def decide(self, world: WorldSnapshot, previous: Decision | None = None,
+    def decide(self, world: WorldSnapshot, previous: Decision | PreviousDecision | None = None,
                seed: int = 0) -> Decision:
-        f, field = self.formation, self.field
-        rng = random.Random(seed)
+        f = self.formation
+        prev = previous.summary() if isinstance(previous, Decision) else (
+            previous or world.previous)
         notes: list[str] = []
         plan = apply_rules(f, world.game)
         ball = world.ball or _freshest_ball(world)
         if ball is None:
             notes.append("ball unknown: roles placed for a ball at the centre")
         b = ball or (0.0, 0.0)
-
-        prev_chaser = previous.chaser if previous is not None else None
-        chaser, bids, note = elect_chaser(world, f.chaser, f.keeper, prev_chaser)
-        if note:
-            notes.append(note)
-
-        bid = f.chaser
-        available = [r for r in world.robots
-                     if not r.penalised and r.last_heard <= bid.not_heard_after]
-        keeper = next((r for r in available if r.number == f.keeper.number and
-                       r.number != chaser), None)
-        support = [r for r in available if r.number != chaser and r is not keeper]
-
-        trigger = current_trigger(world.game)
-        kickoff_hold = world.game.state in ("ready", "set")
-        if trigger == "own_kickoff" and f.kickoff_roles:
-            area_name, role_list = "kickoff", list(f.kickoff_roles)
-        else:
-            area = pick_area(plan.areas, b)
-            area_name, role_list = area.name, list(area.roles)
-        spare = [r for r in plan.roles if r not in role_list]
-        wanted = (role_list + spare)[:len(support)]
-        targets = [(name, *role_target(plan.roles[name], b, field)) for name in wanted]
-        players = [(r.number, r.pose[0], r.pose[1]) for r in support[:len(targets)]]
-        role_of = assign(players, targets, f.assignment)
-        target_of = {name: (x, y) for name, x, y in targets}
-        if f.role_hysteresis > 0 and previous is not None:
-            role_of = _keep_roles(role_of, previous, players, target_of, f.role_hysteresis)
-
-        decided: dict[int, Any] = {}
-        kick_plan = None
-        approach = None   # a chaser far from the ball heads for it facing the goal
-        if chaser is not None:
-            kicker = next(r.pose for r in world.robots if r.number == chaser)
-            if math.hypot(b[0] - kicker[0], b[1] - kicker[1]) <= f.kick_planning_range:
-                opponents = np.array(world.opponents, dtype=float).reshape(-1, 2)
-                kick_plan, kick_notes = choose_kick(self.kick_tables[plan.kick_strategy], field,
-                                                    b, opponents, kicker)
-                notes += kick_notes
-            else:
-                approach = math.atan2(-b[1], field.length / 2 - b[0])
-                notes.append(f"chaser {chaser} is {math.hypot(b[0] - kicker[0], b[1] - kicker[1]):.2f}"
-                             f" m from the ball: kick chosen within {f.kick_planning_range:.2f} m")
-
-        set_play = None
-        scores: dict[str, float] = {}
-        pass_intention = None
-        if trigger is not None and chaser is not None:
-            prev_play = previous.set_play if previous is not None else None
-            play, scores, play_notes = choose_set_play(
-                f.set_plays, self.config.set_plays, trigger, world, b, role_of, chaser,
-                self.config.kick_profiles, prev_play, rng)
-            notes += play_notes
-            if play is not None:
-                set_play = play.name
-                prof = self.config.kick_profiles[play.kicker_kick]
-                kick_plan = KickPlan(
-                    kick=play.kicker_kick, heading=wrap(play.heading),
-                    robot_heading=wrap(play.heading - prof.heading), landing=play.landing,
-                    blocked=False, goal=False, fallback="none")
-                for n, point in play.moves.items():
-                    decided[n] = point
-                if play.receiver is not None:
-                    pass_intention = PassIntention(
-                        passer=chaser, receiver=play.receiver, target=play.landing)
-                    decided[play.receiver] = play.landing
-
-        robots = []
-        for r in world.robots:
-            x, y, theta = r.pose
-            if r.penalised or r.last_heard > bid.not_heard_after:
-                robots.append(RobotDecision(number=r.number, role="unavailable",
-                                            target=(x, y, theta), kick=None))
-                continue
-            if r.number == chaser:
-                facing = kick_plan.robot_heading if kick_plan is not None else approach
-                cx, cy = b
-                if kickoff_hold:  # wait for the whistle behind the ball, or outside the circle
-                    back = 0.15 if world.game.kickoff == "own" else field.center_circle_diameter / 2 + 0.1
-                    cx -= back * math.cos(facing)
-                    cy -= back * math.sin(facing)
-                robots.append(RobotDecision(number=r.number, role="chaser",
-                                            target=(cx, cy, facing), kick=kick_plan))
-                continue
-            if r is keeper:
-                role, (tx, ty) = "keeper", keeper_target(f.keeper, ball, field)
-            elif r.number in role_of:
-                role = role_of[r.number]
-                tx, ty = target_of[role]
-            else:
-                role, tx, ty = "unassigned", x, y
-            if r.number in decided:
-                tx, ty = decided[r.number]
-            if kickoff_hold:
-                tx, ty = kickoff_position(tx, ty, world.game.kickoff == "own", field)
-            robots.append(RobotDecision(
-                number=r.number, role=role, target=(tx, ty, math.atan2(b[1] - ty, b[0] - tx)),
-                kick=None))
+        chaser, bids, note = elect_chaser(world, f.chaser, f.keeper,
+                                          prev.chaser if prev else None)
+        notes += [note] if note else []
+        support = plan_support(f, plan, world, b, chaser, prev, self.field)
+        kick = plan_kick(self, plan, world, b, chaser, support, prev)
+        notes += kick.notes
+        play = plan_set_play(self, world, b, chaser, support, prev, random.Random(seed))
+        notes += play.notes
+        if play.kick is not None:
+            kick = play.kick
+        robots = place_robots(f, self.field, world, b, ball, chaser, support, kick, play.moves)
         return Decision(
-            robots=robots, chaser=chaser, bids=bids, area=area_name, rules=plan.rules,
-            kick_strategy=plan.kick_strategy, set_play=set_play, set_play_scores=scores,
-            pass_intention=pass_intention, notes=notes)
+            robots=robots, chaser=chaser, bids=bids, area=support.area, rules=plan.rules,
+            kick_strategy=plan.kick_strategy, set_play=play.name, set_play_scores=play.scores,
+            pass_intention=kick.pass_intention, notes=notes)
 
 
-def _keep_roles(new: dict[int, str], previous: Decision, players: list, target_of: dict,
+def available(world: WorldSnapshot, f: FormationConfig) -> list[RobotState]:
+    """Robots on the field that the team has heard from recently."""
+    return [r for r in world.robots
+            if not r.penalised and r.last_heard <= f.chaser.not_heard_after]
+
+
+def plan_support(f: FormationConfig, plan: Plan, world: WorldSnapshot, ball: tuple[float, float],
+                 chaser: int | None, prev: PreviousDecision | None, field) -> Support:
+    """The keeper, the area's roles cut to the supporters there are, and who takes which."""
+    live = available(world, f)
+    keeper = next((r for r in live if r.number == f.keeper.number and r.number != chaser), None)
+    support = [r for r in live if r.number != chaser and r is not keeper]
+    offsets: dict[str, tuple[float, float]] = {}
+    if current_trigger(world.game) == "own_kickoff" and f.kickoff_roles:
+        area_name, role_list = "kickoff", list(f.kickoff_roles)
+    else:
+        area = pick_area(plan.areas, ball, prev.area if prev else None, f.area_hysteresis)
+        area_name, role_list, offsets = area.name, list(area.roles), dict(area.offsets)
+    spare = [r for r in plan.roles if r not in role_list]
+    wanted = (role_list + spare)[:len(support)]
+    targets = [(name, *role_target(plan.roles[name], ball, field, offsets.get(name)))
+               for name in wanted]
+    players = [(r.number, r.pose[0], r.pose[1]) for r in support[:len(targets)]]
+    role_of = assign(players, targets, f.assignment)
+    target_of = {name: (x, y) for name, x, y in targets}
+    if f.role_hysteresis > 0 and prev is not None:
+        role_of = _keep_roles(role_of, prev, players, target_of, f.role_hysteresis)
+    return Support(area_name, keeper.number if keeper else None, role_of, target_of, wanted)
+
+
+def plan_kick(s: Strategy, plan: Plan, world: WorldSnapshot, ball: tuple[float, float],
+              chaser: int | None, support: Support, prev: PreviousDecision | None) -> KickChoice:
+    """The chaser's kick within planning range (committed to its previous kick while that stays
+    good), passes aimed at the supporters where they stand."""
+    if chaser is None:
+        return KickChoice(None, None, None, [])
+    f = s.formation
+    kicker = next(r.pose for r in world.robots if r.number == chaser)
+    dist = math.hypot(ball[0] - kicker[0], ball[1] - kicker[1])
+    if dist > f.kick_planning_range:
+        return KickChoice(None, math.atan2(-ball[1], s.field.length / 2 - ball[0]), None, [
+            f"chaser {chaser} is {dist:.2f} m from the ball: kick chosen within "
+            f"{f.kick_planning_range:.2f} m"])
+    keep = prev.kick if prev is not None and prev.chaser == chaser else None
+    mates = [(r.number, r.pose[0], r.pose[1]) for r in world.robots
+             if r.number in support.role_of and not r.fallen]
+    opponents = np.array(world.opponents, dtype=float).reshape(-1, 2)
+    kp, notes = choose_kick(s.kick_tables[plan.kick_strategy], s.field, ball, opponents, kicker,
+                            keep, mates)
+    intent = None if kp.receiver is None else PassIntention(chaser, kp.receiver, kp.landing)
+    return KickChoice(kp, None, intent, notes)
+
+
+def plan_set_play(s: Strategy, world: WorldSnapshot, ball: tuple[float, float],
+                  chaser: int | None, support: Support, prev: PreviousDecision | None,
+                  rng: random.Random) -> SetPlayChoice:
+    """At a set piece, the best valid play of the formation and the kick it starts with."""
+    trigger = current_trigger(world.game)
+    if trigger is None or chaser is None:
+        return SetPlayChoice(None, {}, None, {}, [])
+    play, scores, notes = choose_set_play(
+        s.formation.set_plays, s.config.set_plays, trigger, world, ball, support.role_of, chaser,
+        s.config.kick_profiles, prev.set_play if prev else None, rng)
+    if play is None:
+        return SetPlayChoice(None, scores, None, {}, notes)
+    prof = s.config.kick_profiles[play.kicker_kick]
+    kp = KickPlan(kick=play.kicker_kick, heading=wrap(play.heading),
+                  robot_heading=wrap(play.heading - prof.heading), landing=play.landing,
+                  blocked=False, goal=False, fallback="none", receiver=play.receiver)
+    intent = None if play.receiver is None else PassIntention(chaser, play.receiver, play.landing)
+    return SetPlayChoice(play.name, scores, KickChoice(kp, None, intent, []), dict(play.moves),
+                         notes)
+
+
+def place_robots(f: FormationConfig, field, world: WorldSnapshot, b: tuple[float, float],
+                 ball: tuple[float, float] | None, chaser: int | None, support: Support,
+                 kick: KickChoice, moves: dict[int, tuple[float, float]]) -> list[RobotDecision]:
+    """Every robot's role and target (x, y, theta) for the game state: the chaser at the ball,
+    a pass receiver at the landing point, robots waiting for a kickoff in legal places; no two
+    targets closer than the formation's `min_separation`, in order of importance."""
+    hold = world.game.state in ("ready", "set")
+    own = world.game.kickoff == "own"
+    ko = f.kickoff
+    facing = kick.plan.robot_heading if kick.plan is not None else kick.approach
+    if kick.pass_intention is not None:
+        moves = {**moves, kick.pass_intention.receiver: kick.pass_intention.target}
+    roles: dict[int, str] = {}
+    goals: dict[int, tuple[float, float]] = {}
+    for r in available(world, f):
+        n = r.number
+        if n == chaser:
+            roles[n], (tx, ty) = "chaser", b
+            if hold:  # wait for the whistle behind the ball, or outside the circle
+                back = ko.behind_ball if own else field.center_circle_diameter / 2 + ko.circle_margin
+                tx, ty = tx - back * math.cos(facing or 0.0), ty - back * math.sin(facing or 0.0)
+        elif n == support.keeper:
+            roles[n], (tx, ty) = "keeper", keeper_target(f.keeper, ball, field)
+        elif n in support.role_of:
+            roles[n] = support.role_of[n]
+            tx, ty = moves.get(n, support.target_of[roles[n]])
+        else:
+            roles[n], (tx, ty) = "unassigned", r.pose[:2]
+        if hold and n != chaser:
+            tx, ty = kickoff_position(tx, ty, own, field, ko)
+        goals[n] = (tx, ty)
+    rank = {name: i for i, name in enumerate(support.priority)}
+    receiver = kick.pass_intention.receiver if kick.pass_intention else None
+    order = sorted(goals, key=lambda n: (n != chaser, n != support.keeper, n != receiver,
+                                         rank.get(roles[n], len(rank)), n))
+    placed = separate([goals[n] for n in order], f.min_separation, field,
+                      opponent_kickoff=hold and not own, kickoff=ko if hold else None)
+    where = dict(zip(order, placed))
+    robots = []
+    for r in world.robots:
+        if r.number not in where:
+            robots.append(RobotDecision(r.number, "unavailable", tuple(r.pose), None))
+            continue
+        tx, ty = where[r.number]
+        if r.number == chaser:
+            robots.append(RobotDecision(r.number, "chaser", (tx, ty, facing), kick.plan))
+        else:
+            robots.append(RobotDecision(r.number, roles[r.number],
+                                        (tx, ty, math.atan2(b[1] - ty, b[0] - tx)), None))
+    return robots
+
+
+def _keep_roles(new: dict[int, str], prev: PreviousDecision, players: list, target_of: dict,
                 margin: float) -> dict[int, str]:
     """The previous assignment when it covers the same robots and roles and its total walk is
     within `margin` of the new one's (role hysteresis)."""
-    before = {r.number: r.role for r in previous.robots if r.number in new}
+    before = {n: r for n, r in prev.roles.items() if n in new}
     if sorted(before) != sorted(new) or sorted(before.values()) != sorted(new.values()):
         return new
     pos = {n: (x, y) for n, x, y in players}
@@ -163,17 +243,6 @@ def _keep_roles(new: dict[int, str], previous: Decision, players: list, target_o
                    for n, r in mapping.items())
 
     return before if walk(before) <= walk(new) + margin else new
-
-
-def kickoff_position(x: float, y: float, own_kickoff: bool, field) -> tuple[float, float]:
-    """A legal place to wait for a kickoff: in the own half and, when the opponent kicks off,
-    outside the centre circle (simplified SPL rules)."""
-    x = min(x, -0.25)
-    r = field.center_circle_diameter / 2 + 0.1
-    if not own_kickoff and math.hypot(x, y) < r:
-        scale = r / max(math.hypot(x, y), 1e-9)
-        x, y = x * scale, y * scale
-    return x, y
 
 
 def _freshest_ball(world: WorldSnapshot) -> tuple[float, float] | None:
@@ -186,9 +255,11 @@ def _freshest_ball(world: WorldSnapshot) -> tuple[float, float] | None:
 _CACHE: dict[tuple[int, str | None], tuple[TeamConfig, Strategy]] = {}
 
 
-def decide(config: TeamConfig, world: WorldSnapshot, previous: Decision | None = None,
-           seed: int = 0, formation: str | None = None) -> Decision:
-    """One team decision: a pure function of its arguments (the compiled formation is cached)."""
+def decide(config: TeamConfig, world: WorldSnapshot,
+           previous: Decision | PreviousDecision | None = None, seed: int = 0,
+           formation: str | None = None) -> Decision:
+    """One team decision: a pure function of its arguments (the compiled formation is cached).
+    Without `previous`, the world's own `previous` (from a world file) is used."""
     key = (id(config), formation)
     hit = _CACHE.get(key)
     if hit is None or hit[0] is not config:

@@ -3,8 +3,16 @@
 A kick in a direction is *valid* when its four landing points (heading +- heading sd, distance
 x (1 +- distance sd)) all land in a valid region: in the field away from the sidelines and the own
 goal, or in the opponent goal between the posts less a margin. It is *blocked* when an opponent is
-near its path or its landing point. Slow kicks are *refused* when an opponent is near the ball,
-except opponents in the ignored angle behind the robot.
+ahead on its path or near its landing point. Slow kicks are *refused* when an opponent is near the
+ball, except opponents in the ignored angle behind the robot.
+
+Candidates are the directions relative to the goal (`DIRECTION_OFFSETS`) and, when the strategy
+passes, the directions to each teammate ahead of the ball and to a point ahead of it. The
+strategy's `order` ranks what is taken first: `shot` (a kick whose four points all score),
+`pass` (a pass that reaches an open teammate, the one gaining most ground) and `kick` (the first
+valid unblocked kick; `search` says whether kicks (the 2013 rule: the first kick in the listed
+order, straight at the goal first) or directions (the direction nearest the goal first, then the
+first kick in order) come first); then the first valid blocked kick; then the default kick.
 """
 
 from __future__ import annotations
@@ -16,32 +24,34 @@ import numpy as np
 
 from ..config.field import FieldConfig
 from ..config.kicks import KickProfile, KickStrategy
+from ..geometry import path_distance, wrap
 from .world import KickPlan
 
 # Candidate ball directions relative to the direction of the opponent goal centre, in order of
 # preference: straight at the goal first, then wider and wider.
 DIRECTION_OFFSETS = np.radians([0, 15, -15, 30, -30, 45, -45, 60, -60, 90, -90, 135, -135, 180])
-
-
-def wrap(a: float) -> float:
-    """Angle wrapped to (-pi, pi]."""
-    return math.atan2(math.sin(a), math.cos(a))
+_OFF_COS, _OFF_SIN = np.cos(DIRECTION_OFFSETS), np.sin(DIRECTION_OFFSETS)
+# Shots also aim at these points across the goal mouth, as fractions of the half-width between
+# the posts less the margin (the centre is DIRECTION_OFFSETS[0])
+SHOT_AIMS = np.array([0.5, -0.5, 0.9, -0.9])
+_D0, _DS = len(DIRECTION_OFFSETS), len(DIRECTION_OFFSETS) + len(SHOT_AIMS)
+_RANK = {"shot": 0, "pass": 1, "kick": 2}
 
 
 @dataclass(frozen=True)
 class KickTable:
-    """A kick strategy compiled to arrays: one row per kick in the strategy's order, one column
-    per candidate direction (DIRECTION_OFFSETS), four landing points each. Directions are stored
-    relative to the goal direction and rotated per call, so a decision pays for no trig arrays."""
+    """A kick strategy compiled to arrays: one row per kick in the strategy's order, four landing
+    points each (distance x (1 -+ sd), heading -+ sd)."""
 
     names: tuple[str, ...]
     distance: np.ndarray          # (K,) m
     heading: np.ndarray           # (K,) rad, kick direction relative to the robot
     slow: np.ndarray              # (K,) bool
     clearance: np.ndarray         # (K,) m
-    land_dist: np.ndarray         # (K, 1, 4) m: distance x (1 -+ sd) for the four points
-    land_cos: np.ndarray          # (K, D, 4): cos/sin of offset +- heading sd
-    land_sin: np.ndarray
+    passes: np.ndarray            # (K,) bool: the kick may be used for a pass
+    land_dist: np.ndarray         # (K, 1, 4) m
+    spread_cos: np.ndarray        # (K, 1, 4) cos/sin of the heading spread of the four points
+    spread_sin: np.ndarray
     strategy: KickStrategy
     default: KickProfile
 
@@ -51,62 +61,88 @@ class KickTable:
         dist = np.array([k.distance for k in ks])
         dsd = np.array([k.distance_sd for k in ks])
         hsd = np.array([k.heading_sd for k in ks])
-        heading = np.array([k.heading for k in ks])
-        dh = np.stack([-hsd, -hsd, hsd, hsd], -1)                      # (K, 4)
-        dd = np.stack([1 - dsd, 1 + dsd, 1 - dsd, 1 + dsd], -1)
-        phi = DIRECTION_OFFSETS[None, :, None] + dh[:, None, :]
+        dh = np.stack([-hsd, -hsd, hsd, hsd], -1)[:, None, :]            # (K, 1, 4)
+        dd = np.stack([1 - dsd, 1 + dsd, 1 - dsd, 1 + dsd], -1)[:, None, :]
         clear = [strategy.clearance_overrides.get(n, strategy.slow_kick_clearance)
                  for n in strategy.kicks]
-        return cls(tuple(strategy.kicks), dist, heading, np.array([k.slow for k in ks]),
-                   np.array(clear), (dist[:, None] * dd)[:, None, :], np.cos(phi), np.sin(phi),
-                   strategy, profiles[strategy.default_kick])
+        p = strategy.passing
+        passes = [n in p.kicks if p.kicks else True for n in strategy.kicks]
+        return cls(tuple(strategy.kicks), dist, np.array([k.heading for k in ks]),
+                   np.array([k.slow for k in ks]), np.array(clear), np.array(passes),
+                   dist[:, None, None] * dd, np.cos(dh), np.sin(dh), strategy,
+                   profiles[strategy.default_kick])
 
 
-_OFF_COS, _OFF_SIN = np.cos(DIRECTION_OFFSETS), np.sin(DIRECTION_OFFSETS)
+@dataclass(frozen=True)
+class _Options:
+    """Every kick in every candidate direction: (K, D) arrays, D = goal directions + passes."""
+
+    heading: np.ndarray      # (D,) ball direction, field frame
+    receiver: np.ndarray     # (D,) receiving player number, 0 for none
+    nx: np.ndarray           # (K, D) nominal landing point
+    ny: np.ndarray
+    valid: np.ndarray
+    goal: np.ndarray
+    blocked: np.ndarray
+    usable: np.ndarray       # valid and not refused
+    reaches: np.ndarray      # a pass that lands near an open receiver (False elsewhere)
 
 
-def segment_distance(a: tuple[float, float], bx: np.ndarray, by: np.ndarray,
-                      p: np.ndarray) -> np.ndarray:
-    """Distance from points p (M, 2) to the segments from a to (bx, by) (shape S); result S+(M,)."""
-    abx, aby = (bx - a[0])[..., None], (by - a[1])[..., None]
-    apx, apy = p[:, 0] - a[0], p[:, 1] - a[1]
-    t = np.clip((apx * abx + apy * aby) / np.maximum(abx * abx + aby * aby, 1e-12), 0.0, 1.0)
-    return np.hypot(apx - t * abx, apy - t * aby)
+def _pass_directions(st: KickStrategy, ball: tuple[float, float],
+                     teammates: list[tuple[int, float, float]]) -> list[tuple[float, int, float, float]]:
+    """(direction, receiver, aim x, aim y) for each teammate ahead of the ball: at the teammate
+    and `lead` ahead of it."""
+    p = st.passing
+    bx, by = ball
+    out = []
+    for n, tx, ty in teammates:
+        if tx < bx + p.min_gain:
+            continue
+        for ax in (tx, tx + p.lead) if p.lead > 0 else (tx,):
+            out.append((math.atan2(ty - by, ax - bx), n, ax, ty))
+    return out
 
 
-def choose_kick(table: KickTable, field: FieldConfig, ball: tuple[float, float],
-                opponents: np.ndarray, kicker: tuple[float, float, float]
-                ) -> tuple[KickPlan, list[str]]:
-    """The kick for the chaser at pose `kicker` (x, y, theta): first valid unblocked kick in
-    order, then the first valid blocked one, then the default kick towards the goal. Returns the
-    plan and the reasons each rejected kick was passed over."""
+def _options(table: KickTable, field: FieldConfig, ball: tuple[float, float],
+             opponents: np.ndarray, kicker: tuple[float, float, float],
+             teammates: list[tuple[int, float, float]]) -> _Options:
     st = table.strategy
     m = st.margins
     half_l, half_w = field.length / 2, field.width / 2
     bx, by = ball
     goal_dir = math.atan2(-by, half_l - bx)
     cg, sg = math.cos(goal_dir), math.sin(goal_dir)
+    dcos, dsin = cg * _OFF_COS - sg * _OFF_SIN, sg * _OFF_COS + cg * _OFF_SIN
+    heading = goal_dir + DIRECTION_OFFSETS
+    # shots also aim across the goal mouth, not only at its centre (where the keeper stands)
+    post = field.goal_width / 2 - m.goal_post
+    shots = np.arctan2(SHOT_AIMS * post - by, half_l - bx)
+    dcos, dsin = np.concatenate([dcos, np.cos(shots)]), np.concatenate([dsin, np.sin(shots)])
+    heading = np.concatenate([heading, shots])
+    receiver = np.zeros(len(heading), int)
+    aims = _pass_directions(st, ball, teammates) if "pass" in st.order else []
+    if aims:
+        a = np.array([x[0] for x in aims])
+        dcos, dsin = np.concatenate([dcos, np.cos(a)]), np.concatenate([dsin, np.sin(a)])
+        heading = np.concatenate([heading, a])
+        receiver = np.concatenate([receiver, [x[1] for x in aims]])
 
     # the four landing points of every kick in every direction: (K, D, 4)
-    ux = cg * table.land_cos - sg * table.land_sin
-    uy = sg * table.land_cos + cg * table.land_sin
+    ux = dcos[None, :, None] * table.spread_cos - dsin[None, :, None] * table.spread_sin
+    uy = dsin[None, :, None] * table.spread_cos + dcos[None, :, None] * table.spread_sin
     px, py = bx + table.land_dist * ux, by + table.land_dist * uy
-    post = field.goal_width / 2 - m.goal_post
     # through the goal: beyond the goal line, crossing it (y = by + (L/2 - bx) uy/ux) between
     # the posts less the margin; written without the division, for ux > 0
     goal = (px >= half_l) & (np.abs(by * ux + (half_l - bx) * uy) < post * ux)
     in_field = ((np.abs(py) <= half_w - m.sideline) & (px < half_l) & (px > -half_l)
                 & ((px + half_l) ** 2 + py ** 2 >= m.own_goal ** 2))
     valid = (goal | in_field).all(-1)                                   # (K, D)
-    scores = goal.all(-1)
-
-    dir_cos, dir_sin = cg * _OFF_COS - sg * _OFF_SIN, sg * _OFF_COS + cg * _OFF_SIN
-    nx = bx + table.distance[:, None] * dir_cos                         # nominal landing (K, D)
-    ny = by + table.distance[:, None] * dir_sin
+    nx = bx + table.distance[:, None] * dcos[None, :]                  # nominal landing (K, D)
+    ny = by + table.distance[:, None] * dsin[None, :]
     blocked = np.zeros(valid.shape, bool)
     refused = np.zeros((len(table.names), 1), bool)
     if len(opponents) and valid.any():
-        path = segment_distance(ball, nx, ny, opponents)               # (K, D, M)
+        path = path_distance(ball, nx, ny, opponents)                  # (K, D, M)
         land = np.hypot(nx[..., None] - opponents[:, 0], ny[..., None] - opponents[:, 1])
         blocked = ((path < st.path_block_width) | (land < st.landing_block_radius)).any(-1)
         near = np.hypot(opponents[:, 0] - bx, opponents[:, 1] - by)
@@ -118,28 +154,106 @@ def choose_kick(table: KickTable, field: FieldConfig, ball: tuple[float, float],
             behind = np.cos(to_opp) < -math.cos(st.ignore_behind / 2)
             crowd = (near[None, :] < table.clearance[:, None]) & ~behind[None, :]   # (K, M)
             refused = (table.slow & crowd.any(-1))[:, None]
+    reaches = np.zeros(valid.shape, bool)
+    if aims:
+        reaches[:, _DS:] = _reaches(table, ball, aims, nx, ny, opponents)
+    return _Options(heading, receiver, nx, ny, valid, goal.all(-1), blocked,
+                    valid & ~refused, reaches)
 
-    usable = valid & ~refused
-    free, crowded = (usable & ~blocked).tolist(), (usable & blocked).tolist()
-    notes: list[str] = []
-    for rows, fallback in ((free, "none"), (crowded, "blocked")):
-        for i, row in enumerate(rows):
-            if True in row:
-                j = row.index(True)
-                heading = wrap(goal_dir + float(DIRECTION_OFFSETS[j]))
-                return KickPlan(kick=table.names[i], heading=heading,
-                                robot_heading=wrap(heading - float(table.heading[i])),
-                                landing=(float(nx[i, j]), float(ny[i, j])),
-                                blocked=fallback == "blocked", goal=bool(scores[i, j]),
-                                fallback=fallback), notes
-            if fallback == "none":
-                notes.append(f"kick {table.names[i]}: " + _why(valid[i].tolist(),
-                                                                    bool(refused[i, 0])))
+
+def _reaches(table: KickTable, ball: tuple[float, float], aims: list, nx: np.ndarray,
+             ny: np.ndarray, opponents: np.ndarray) -> np.ndarray:
+    """(K, P): the pass kick lands within reach of its aim point, the receiver nearer to the
+    landing than any opponent by the open margin."""
+    p = table.strategy.passing
+    ax = np.array([a[2] for a in aims])
+    ay = np.array([a[3] for a in aims])
+    lx, ly = nx[:, _DS:], ny[:, _DS:]
+    reach = np.hypot(lx - ax, ly - ay) <= p.receive_radius
+    if len(opponents):
+        opp = np.hypot(lx[..., None] - opponents[:, 0], ly[..., None] - opponents[:, 1]).min(-1)
+        reach &= opp - np.hypot(lx - ax, ly - ay) >= p.open_margin
+    return reach & table.passes[:, None]
+
+
+def choose_kick(table: KickTable, field: FieldConfig, ball: tuple[float, float],
+                opponents: np.ndarray, kicker: tuple[float, float, float],
+                keep: KickPlan | None = None,
+                teammates: list[tuple[int, float, float]] | None = None
+                ) -> tuple[KickPlan, list[str]]:
+    """The kick for the chaser at pose `kicker` (x, y, theta), ranked by the strategy's `order`
+    (module docstring), passes aimed at `teammates` (number, x, y). Returns the plan and the
+    reasons each rejected kick was passed over.
+
+    `keep` is the chaser's kick from the previous decision: while that kick in that direction is
+    still usable and unblocked, and nothing of a better rank (shot before pass before kick) is,
+    the chaser stays committed to it rather than turning to line up for a marginally better kick
+    every decision."""
+    o = _options(table, field, ball, opponents, kicker, teammates or [])
+    st = table.strategy
+    free = o.usable & ~o.blocked
+    column = np.arange(free.shape[1])[None, :]
+    kinds = {"shot": free & o.goal & (column < _DS), "pass": free & o.reaches,
+             "kick": free & (column < _D0)}
+
+    def plan(i: int, j: int, fallback: str) -> KickPlan:
+        heading = wrap(float(o.heading[j]))
+        return KickPlan(kick=table.names[i], heading=heading,
+                        robot_heading=wrap(heading - float(table.heading[i])),
+                        landing=(float(o.nx[i, j]), float(o.ny[i, j])),
+                        blocked=fallback == "blocked", goal=bool(o.goal[i, j]),
+                        fallback=fallback,  # type: ignore[arg-type]
+                        receiver=int(o.receiver[j]) or None)
+
+    best = None
+    for kind in st.order:
+        mask = kinds[kind]
+        if mask.any():
+            best = (kind, _pick(mask, o.nx) if kind == "pass" else _first(mask, st.search))
+            break
+    if keep is not None and keep.kick in table.names and keep.fallback == "none":
+        i = table.names.index(keep.kick)
+        rows = np.flatnonzero(o.receiver == (keep.receiver or 0))
+        if len(rows):
+            j = int(rows[np.argmin(np.abs(np.angle(np.exp(1j * (o.heading[rows]
+                                                                - keep.heading)))))])
+            # a kept kick may keep a shot's aim after it stopped scoring
+            kept = {**kinds, "kick": free & (column < _DS)}
+            kind = next((k for k in st.order if kept[k][i, j]), None)
+            if kind is not None and (best is None or _RANK[kind] <= _RANK[best[0]]):
+                return plan(i, j, "none"), [f"kick {keep.kick} kept from the previous decision"]
+    upto = best[1][0] if best is not None else len(table.names)
+    notes = [f"kick {name}: " + _why(o.valid[i, :_D0].tolist(), bool((o.valid[i] & ~o.usable[i])
+                                                                      .any()))
+             for i, name in enumerate(table.names[:upto]) if not kinds["kick"][i].any()]
+    if best is not None:
+        return plan(*best[1], "none"), notes
+    crowded = o.usable[:, :_D0] & o.blocked[:, :_D0]
+    if crowded.any():
+        return plan(*_first(crowded, st.search), "blocked"), notes
     d = table.default
-    heading = wrap(goal_dir)
+    bx, by = ball
+    heading = math.atan2(-by, field.length / 2 - bx)
     return KickPlan(kick=st.default_kick, heading=heading, robot_heading=wrap(heading - d.heading),
                     landing=(bx + d.distance * math.cos(heading), by + d.distance * math.sin(heading)),
                     blocked=False, goal=False, fallback="default"), notes
+
+
+def _first(mask: np.ndarray, search: str) -> tuple[int, int]:
+    """Where mask holds: the first kick in order, then its first direction in order (search
+    'kick'); or the first direction in order, then its first kick (search 'direction')."""
+    if search == "direction":
+        j = int(np.flatnonzero(mask.any(0))[0])
+        return int(np.flatnonzero(mask[:, j])[0]), j
+    i = int(np.flatnonzero(mask.any(1))[0])
+    return i, int(np.flatnonzero(mask[i])[0])
+
+
+def _pick(mask: np.ndarray, nx: np.ndarray) -> tuple[int, int]:
+    """The pass gaining most ground (largest landing x); ties to the earlier kick."""
+    gain = np.where(mask, nx, -np.inf)
+    i, j = np.unravel_index(int(np.argmax(gain)), gain.shape)
+    return int(i), int(j)
 
 
 def _why(valid: list[bool], refused: bool) -> str:

@@ -52,17 +52,29 @@ def apply_rules(formation: FormationConfig, game: GameInfo) -> Plan:
     return Plan(areas, roles, strategy, fired)
 
 
-def pick_area(areas: list[Area], ball: tuple[float, float]) -> Area:
+def pick_area(areas: list[Area], ball: tuple[float, float], previous: str | None = None,
+              hysteresis: float = 0.0) -> Area:
+    """The first area containing the ball; the previous decision's area while the ball is
+    within `hysteresis` (m, along x or y) of where that area would be picked."""
+    if previous is not None and hysteresis > 0:
+        bx, by = ball
+        for near in ((bx - hysteresis, by), (bx + hysteresis, by), (bx, by - hysteresis),
+                     (bx, by + hysteresis)):
+            area = pick_area(areas, near)
+            if area.name == previous:
+                return area
     for area in areas:
         if area.ball_x.contains(ball[0]) and area.ball_y.contains(ball[1]):
             return area
     return areas[-1]  # validation guarantees the last area matches any ball; kept for safety
 
 
-def role_target(role: Role, ball: tuple[float, float], field: FieldConfig) -> tuple[float, float]:
-    """Where a role stands for a ball position (field frame, m)."""
+def role_target(role: Role, ball: tuple[float, float], field: FieldConfig,
+                offset: tuple[float, float] | None = None) -> tuple[float, float]:
+    """Where a role stands for a ball position (field frame, m); `offset` replaces the role's
+    own offset (an area's)."""
     bx, by = ball
-    ox, oy = role.offset
+    ox, oy = offset or role.offset
     x = bx + ox
     if role.max_upfield is not None:
         x = min(x, bx + role.max_upfield)

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..config.kicks import KickProfile
 from ..config.set_plays import SetPlayConfig
-from .kicking import segment_distance
+from ..geometry import path_distance
 from .world import GameInfo, WorldSnapshot
 
 
@@ -79,7 +79,7 @@ def plan_set_play(name: str, play: SetPlayConfig, world: WorldSnapshot, ball: tu
         kick = act.kick
         d = profiles[kick].distance
         landing = (ball[0] + d * math.cos(heading), ball[1] + d * math.sin(heading))
-        if world.opponents and segment_distance(ball, np.float64(landing[0]), np.float64(
+        if world.opponents and path_distance(ball, np.float64(landing[0]), np.float64(
                 landing[1]), np.asarray(world.opponents, float)).min() < sc.block_radius:
             score -= sc.blocked_kick_penalty
         if receiver is not None and any(math.hypot(o[0] - landing[0], o[1] - landing[1])

@@ -58,6 +58,39 @@ class GameInfo:
 
 
 @dataclass(frozen=True, slots=True)
+class KickPlan:
+    """The chaser's kick: which kick and where the ball goes (field frame, m and rad); a pass
+    names its receiver. fallback: 'none' a kick ranked by the strategy's order, 'blocked' the
+    first valid blocked kick, 'default' the strategy's default kick."""
+
+    __pydantic_config__ = _STRICT
+    kick: Annotated[str, Field(description="Kick profile name")]
+    heading: Annotated[Angle, described("Ball direction, field frame", "rad")]
+    robot_heading: Annotated[Angle, described("Robot heading for the kick, field frame", "rad")]
+    landing: Annotated[Point, described("Nominal landing point, field frame", "m")]
+    blocked: Annotated[bool, Field(description="An opponent is on the path or near the landing")]
+    goal: Annotated[bool, Field(description="All four landing points score")]
+    fallback: Annotated[Literal["none", "blocked", "default"], Field(
+        description="Why this kick: 'none' ranked first, 'blocked' the first valid blocked one, "
+                    "'default' the default kick")]
+    receiver: Annotated[int | None, Field(description="A pass: the teammate it is aimed at")] = None
+
+
+@dataclass(frozen=True, slots=True)
+class PreviousDecision:
+    """What the team decided last time, as far as the next decision depends on it (chaser and
+    role hysteresis, kick commitment, the set-play repeat bonus, area hysteresis)."""
+
+    __pydantic_config__ = _STRICT
+    chaser: Annotated[int | None, Field(description="Player number of the chaser")] = None
+    roles: Annotated[dict[int, str], Field(description="Player number -> role")] = field(
+        default_factory=dict)
+    set_play: Annotated[str | None, Field(description="Set play being run")] = None
+    area: Annotated[str | None, Field(description="Field area of the decision")] = None
+    kick: Annotated[KickPlan | None, Field(description="The chaser's kick")] = None
+
+
+@dataclass(frozen=True, slots=True)
 class WorldSnapshot:
     """Everything one team decision is made from."""
 
@@ -73,24 +106,11 @@ class WorldSnapshot:
     game: Annotated[GameInfo, Field(description="Game state")] = field(default_factory=GameInfo)
     announced_set_play: Annotated[str | None, Field(
         description="Set play the chaser announced; teammates follow it")] = None
+    previous: Annotated[PreviousDecision | None, Field(
+        description="The team's previous decision (null: decide as if there were none)")] = None
 
 
 WORLD_ADAPTER = TypeAdapter(WorldSnapshot)
-
-
-@dataclass(frozen=True, slots=True)
-class KickPlan:
-    """The chaser's kick: which kick and where the ball goes (field frame, m and rad).
-    fallback: 'none' first valid unblocked kick, 'blocked' first valid blocked kick, 'default'
-    the strategy's default kick."""
-
-    kick: str
-    heading: float
-    robot_heading: float
-    landing: tuple[float, float]
-    blocked: bool
-    goal: bool
-    fallback: Literal["none", "blocked", "default"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -138,6 +158,12 @@ class Decision:
 
     def as_dict(self) -> dict:
         return dataclasses.asdict(self)
+
+    def summary(self) -> PreviousDecision:
+        """What the next decision needs to know of this one."""
+        kick = self.robot(self.chaser).kick if self.chaser is not None else None
+        return PreviousDecision(chaser=self.chaser, roles={r.number: r.role for r in self.robots},
+                                set_play=self.set_play, area=self.area, kick=kick)
 
 
 DECISION_ADAPTER = TypeAdapter(Decision)

@@ -1,0 +1,50 @@
+"""Where robots may stand: legal kickoff places and a minimum separation between the targets of
+one decision (field frame, metres)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..config.field import FieldConfig
+from ..config.formations import KickoffPlacement
+
+
+def kickoff_position(x: float, y: float, own_kickoff: bool, field: FieldConfig,
+                     ko: KickoffPlacement) -> tuple[float, float]:
+    """A legal place to wait for a kickoff: in the own half and, when the opponent kicks off,
+    outside the centre circle (simplified SPL rules)."""
+    x = min(x, -ko.own_half_margin)
+    r = field.center_circle_diameter / 2 + ko.circle_margin
+    if not own_kickoff and math.hypot(x, y) < r:
+        scale = r / max(math.hypot(x, y), 1e-9)
+        x, y = x * scale, y * scale
+    return x, y
+
+
+def separate(points: list[tuple[float, float]], min_separation: float, field: FieldConfig,
+             opponent_kickoff: bool = False, kickoff: KickoffPlacement | None = None
+             ) -> list[tuple[float, float]]:
+    """The points in order of importance, each later one moved as little as it takes to stand at
+    least `min_separation` from every earlier one, inside the field and, while waiting for a
+    kickoff, in a legal kickoff place. The first point never moves."""
+    half_l, half_w = field.length / 2, field.width / 2
+    gap = min_separation * (1 + 1e-6)
+    ring = [(math.cos(a), math.sin(a)) for a in np.linspace(0, 2 * math.pi, 24, endpoint=False)]
+
+    def legal(x: float, y: float) -> tuple[float, float]:
+        if kickoff is not None:
+            x, y = kickoff_position(x, y, not opponent_kickoff, field, kickoff)
+        return min(max(x, -half_l), half_l), min(max(y, -half_w), half_w)
+
+    out: list[tuple[float, float]] = []
+    for i, p in enumerate(points):
+        if i == 0 or all(math.dist(p, q) >= min_separation for q in out):
+            out.append(tuple(p))  # type: ignore[arg-type]
+            continue
+        candidates = [legal(q[0] + r * c, q[1] + r * s_) for q in out for c, s_ in ring
+                      for r in (gap, 2 * gap)]
+        fits = [c for c in candidates if all(math.dist(c, q) >= min_separation for q in out)]
+        out.append(min(fits, key=lambda c: math.dist(c, p)) if fits else tuple(p))  # type: ignore
+    return out
