@@ -68,6 +68,15 @@ class SimWorld:
         return self.world
 
 
+def gc_set_play(world: WorldSnapshot, gc: GameState, team_number: int) -> str | None:
+    """The set play in force: the GameController's (goal kick, corner, kick-in, pushing free kick,
+    penalty kick) when it is ours; none while it is the opponent's; otherwise the world's own
+    kickoff set play (villa's, which the GameController does not name)."""
+    if gc.set_play != "none":
+        return gc.set_play if gc.kicking_team == team_number else None
+    return world.game.set_play if world.game.set_play == "own_kickoff" else None
+
+
 def apply_gc(world: WorldSnapshot, gc: GameState, team_number: int) -> WorldSnapshot:
     """The world with the GameController's state, half, time, score, kickoff and penalties."""
     us, them = gc.team(team_number), gc.opponent(team_number)
@@ -78,7 +87,7 @@ def apply_gc(world: WorldSnapshot, gc: GameState, team_number: int) -> WorldSnap
     state = gc.state if gc.state != "standby" else "initial"
     game = GameInfo(state=state, half=gc.half, seconds_remaining=max(0, gc.secs_remaining),
                     score=(us.score if us else 0, them.score if them else 0), kickoff=kickoff,
-                    set_play=world.game.set_play)
+                    set_play=gc_set_play(world, gc, team_number))
     robots = [dataclasses.replace(r, penalised=bool(us and us.penalised(r.number)))
               for r in world.robots]
     return dataclasses.replace(world, robots=robots, game=game)

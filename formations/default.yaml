@@ -4,6 +4,10 @@ kick_strategy: default
 decision_rate: 6          # role decisions per second
 kick_planning_range: 0.6  # the chaser chooses its kick on the final approach
 assignment: dominant_axis # roles sorted by target x matched to robots sorted by x
+area_hysteresis: 0.3      # m the ball must leave an area by before it changes (assumed)
+role_hysteresis: 0.5      # m of total walk a new assignment must save (assumed)
+min_separation: 0.5       # m between any two robots' targets (a Nao is about 0.3 m wide)
+kickoff: {own_half_margin: 0.25, behind_ball: 0.15, circle_margin: 0.1}
 
 chaser:
   distance_weight: 1.0

@@ -224,6 +224,30 @@ def test_gamecontroller_state_reaches_the_world():
     assert [r.number for r in w.robots if r.penalised] == [4]
 
 
+def test_gamecontroller_set_play_reaches_the_strategy():
+    import dataclasses as dc
+
+    from engine.config import load_tree
+
+    from engine.strategy import decide
+    world = load_world(REPO / "examples" / "world_midfield.yaml")
+    gc = parse(build(18, "playing", True, 300, kicking_team=7, teams=((7, 0), (9, 0))))
+    corner = dc.replace(gc, set_play="corner_kick")
+    assert apply_gc(world, corner, 7).game.set_play == "corner_kick"      # ours
+    assert apply_gc(world, corner, 9).game.set_play is None               # the opponent's
+    assert apply_gc(world, gc, 7).game.set_play is None                   # none in force
+    # the world file's own set play gives way to the GameController's
+    kicking = dc.replace(world, game=dc.replace(world.game, set_play="goal_kick"))
+    assert apply_gc(kicking, gc, 7).game.set_play is None
+    # the strategy runs the formation's play for that trigger
+    config = load_tree(REPO)
+    plays = dict(config.set_plays)
+    plays["bury_deep"] = plays["bury_deep"].model_copy(update={"trigger": "corner_kick"})
+    config = dc.replace(config, set_plays=plays)
+    assert decide(config, apply_gc(world, corner, 7)).set_play == "bury_deep"
+    assert decide(config, apply_gc(world, corner, 9)).set_play is None
+
+
 # -- GameController packets ---------------------------------------------------------------
 
 

@@ -11,6 +11,7 @@ from engine.config import load_tree
 from engine.sim.batch import mean_ci, play_batch, summarize
 from engine.sim.game import Game, config_hash
 from engine.sim.physics import Physics
+from engine.sim import perception, referee
 from villa_cli.main import cli
 
 from conftest import REPO
@@ -72,15 +73,15 @@ def test_goal_between_the_posts_and_out_of_bounds_rules():
     g.physics.touches_at_kickoff = 0
     g.kickoff_at = 0.0
     g.physics.place_ball(4.6, 0.3)                  # past the line, between the posts
-    g._referee()
+    referee.referee(g)
     assert g.teams["home"].stats.goals == 1 and g.physics.ball_xy() == (0.0, 0.0)
     g.physics.place_ball(4.6, 1.2)                  # past the line, outside the posts
     g.physics.last_touch = ("home", 2)              # the attackers kicked it out
-    g._referee()
+    referee.referee(g)
     assert g.teams["home"].stats.goals == 1
     assert g.physics.ball_xy() == pytest.approx((4.5 - 1.8, 0.0))   # defenders' penalty cross
     g.physics.place_ball(1.0, 3.1)                  # over the sideline, home touched it last
-    g._referee()
+    referee.referee(g)
     assert g.physics.ball_xy() == pytest.approx((0.0, 3.0 - 0.3))   # 1 m back, 0.3 m inside
 
 
@@ -88,7 +89,7 @@ def test_game_state_feeds_score_and_time_to_the_strategy():
     g = short_game()
     g.half, g.t = 2, 2 * g.half_seconds - 20.0
     g.teams["away"].stats.goals = 1
-    info = g._game_info(g.teams["home"], "playing")
+    info = referee.game_info(g, g.teams["home"], "playing")
     assert info.score == (0, 1) and info.seconds_remaining == pytest.approx(20.0)
     assert info.half == 2
 
@@ -103,7 +104,7 @@ def test_perception_sees_only_in_range_and_view():
     poses[("home", 2)] = (0.0, 0.0, math.pi)        # facing away from it
     g.sim = g.sim.model_copy(update={"perception": g.sim.perception.model_copy(
         update={"miss_rate": 0.0})})
-    g._look_all(robots, poses, (2.0, 0.0))
+    perception.look(g, robots, poses, (2.0, 0.0))
     assert robots[0].ball_estimate == pytest.approx((2.0, 0.0), abs=0.5)
     assert robots[1].ball_estimate is None
 

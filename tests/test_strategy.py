@@ -292,12 +292,14 @@ def test_role_hysteresis_keeps_roles_through_small_changes():
     ball = (0.0, 0.0)
     robots = [robot(2, -1.0, 0.0, ball=ball), robot(3, -1.6, 0.6, ball=ball),
               robot(4, -1.58, 0.4, ball=ball), robot(5, 1.0, 0.5, ball=ball)]
-    d0 = decide(CONFIG, world(robots, ball))
+    plain_cfg = dataclasses.replace(CONFIG, formations={"default": CONFIG.formation.model_copy(
+        update={"role_hysteresis": 0.0})})
+    d0 = decide(plain_cfg, world(robots, ball))
     # robots 3 and 4 trade places along x by a few centimetres: sorted by x, their roles swap,
     # though the new assignment saves only 0.28 m of walking (by hand: 3.14 m against 2.86 m)
     moved = [robots[0], robot(3, -1.57, 0.6, ball=ball), robot(4, -1.61, 0.4, ball=ball),
              robots[3]]
-    plain = decide(CONFIG, world(moved, ball), d0)
+    plain = decide(plain_cfg, world(moved, ball), d0)
     assert plain.role_of(3) == d0.role_of(4) and plain.role_of(4) == d0.role_of(3)
     sticky_cfg = dataclasses.replace(CONFIG, formations={"default": CONFIG.formation.model_copy(
         update={"role_hysteresis": 0.5})})

@@ -197,6 +197,7 @@ def test_area_offsets_move_role_targets(config):
 
 def test_area_hysteresis_keeps_the_area_near_its_boundary(config):
     sticky = with_formation(config, area_hysteresis=0.3)
+    config = with_formation(config, area_hysteresis=0.0)
     ball = (0.6, 0.0)                          # midfield_up starts at 0.5
     robots = [robot(1, -4.2, 0, ball=ball), robot(2, 0.3, 0, ball=ball),
               robot(3, -1.0, 1.0, ball=ball)]
@@ -245,3 +246,15 @@ def test_strategy_stages_are_pure_functions(config):
     b = plan_support(s.formation, plan, w, ball, 2, None, config.field)
     assert a == b and a.area == "midfield_up" and a.keeper == 1
     assert sorted(a.role_of.values()) == sorted(["defender", "forward"])
+
+
+def test_readme_decide_example_matches_the_command():
+    readme = (REPO / "README.md").read_text()
+    start = readme.index("```\nformation default   area defence")
+    shown = readme[start + 4:readme.index("```", start + 4)]
+    r = CliRunner().invoke(cli, ["decide", str(REPO / "examples" / "world_pass.yaml")])
+    assert r.exit_code == 0, r.output
+
+    def norm(text):
+        return [line.rstrip() for line in text.strip().splitlines()]
+    assert norm(r.stdout) == norm(shown)

@@ -57,6 +57,11 @@ class Perception(ConfigModel):
                                          default=0.05, ge=0)
     pose_noise: Length = described("Self-localisation noise (sd of x and y)", "m", default=0.05,
                                    ge=0)
+    pose_bias: Length = described(
+        "Slowly drifting self-localisation error: sd of an Ornstein-Uhlenbeck offset of x and y "
+        "(0: none)", "m", default=0.0, ge=0)
+    pose_bias_time: Duration = described("Correlation time of the drifting error", "s",
+                                         default=3.0, gt=0)
     heading_noise: Angle = described("Self-localisation heading noise (sd)", "rad", default=0.05,
                                      ge=0)
     opponent_memory: Duration = described("Opponents seen this recently are in the world", "s",

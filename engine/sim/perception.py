@@ -1,0 +1,146 @@
+"""Perception in the simulator: what each robot believes (its pose, the ball, robots in view) from
+the abstract noise-and-misses model or its rendered cameras, and the state it sends its team.
+Parameters: `sim.perception` (and `sim.vision` for rendered cameras)."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..strategy import RobotState
+from .teams import Robot, Team
+
+if TYPE_CHECKING:
+    from .game import Game
+
+def fuse(points: list, radius: float = 0.4) -> list:
+    """One estimate per cluster of sightings (the first sighting of each cluster wins; pass the
+    newest first): several robots seeing the same opponent give one obstacle."""
+    out: list = []
+    r2 = radius * radius
+    for p in points:
+        if all((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2 > r2 for q in out):
+            out.append(p)
+    return out
+
+
+
+def look(game: Game, robots: list[Robot], poses: dict, ball: tuple[float, float],
+              objects: bool = True) -> None:
+    """These robots look once, vectorised over observers and observed robots: their own
+    pose, and (the abstract model; `objects` False in vision mode) the ball and robots in
+    view (obstacles, opponent sightings), in team frames."""
+    if not robots:
+        return
+    p, rng, t = game.sim.perception, game.rng, game.t
+    n = len(robots)
+    me = np.array([poses[(r.team, r.number)] for r in robots])          # (n, 3)
+    side = np.array([game.teams[r.team].side for r in robots])
+    est = me + rng.normal(0.0, 1.0, (n, 3)) * (p.pose_noise, p.pose_noise, p.heading_noise)
+    if p.pose_bias > 0:     # slowly drifting localisation error (Ornstein-Uhlenbeck)
+        bias = np.array([r.pose_bias for r in robots])
+        dt = np.array([t - r.bias_at for r in robots])[:, None]
+        keep = np.exp(-dt / p.pose_bias_time)
+        bias = bias * keep + rng.normal(0.0, 1.0, (n, 2)) * p.pose_bias * np.sqrt(
+            1.0 - keep * keep)
+        est[:, :2] += bias
+        for i, r in enumerate(robots):
+            r.pose_bias, r.bias_at = (float(bias[i, 0]), float(bias[i, 1])), t
+    if not objects:
+        for i, r in enumerate(robots):
+            sg = side[i]
+            r.pose_estimate = (sg * est[i, 0], sg * est[i, 1],
+                               est[i, 2] if sg > 0 else est[i, 2] + math.pi)
+        return
+    half_fov = p.field_of_view / 2
+    dx, dy = ball[0] - me[:, 0], ball[1] - me[:, 1]
+    d = np.hypot(dx, dy)
+    bearing = (np.arctan2(dy, dx) - me[:, 2] + math.pi) % (2 * math.pi) - math.pi
+    seen_ball = ((d <= p.ball_range) & (np.abs(bearing) <= half_fov)
+                 & (rng.random(n) >= p.miss_rate)).tolist()
+    sd = p.ball_noise + p.ball_noise_per_m * d
+    bxy = (side[:, None] * (np.array(ball) + rng.normal(0.0, 1.0, (n, 2)) * sd[:, None])
+           ).tolist()
+    others = [(k, v) for k, v in poses.items() if game.teams[k[0]].robots[k[1]].out_until <= t]
+    okeys = [k for k, _ in others]
+    opos = np.array([v[:2] for _, v in others]).reshape(-1, 2)
+    rx, ry = opos[None, :, 0] - me[:, None, 0], opos[None, :, 1] - me[:, None, 1]
+    od = np.hypot(rx, ry)
+    ob = np.abs((np.arctan2(ry, rx) - me[:, None, 2] + math.pi) % (2 * math.pi) - math.pi)
+    visible = (od <= p.robot_range) & (ob <= half_fov) & (od > 1e-6)
+    near = (visible & (od < 0.5) & (ob < math.pi / 4)).any(axis=1).tolist()
+    opponent = np.array([[k[0] != r.team for k in okeys] for r in robots], bool)
+    sd_o = 0.05 + 0.05 * od
+    ox = (side[:, None] * (opos[None, :, 0] + rng.normal(0.0, 1.0, od.shape) * sd_o)).tolist()
+    oy = (side[:, None] * (opos[None, :, 1] + rng.normal(0.0, 1.0, od.shape) * sd_o)).tolist()
+    pairs = np.argwhere(visible & opponent).tolist()
+    est_l, side_l = est.tolist(), side.tolist()
+    for i, r in enumerate(robots):
+        ex, ey, eth = est_l[i]
+        sg = side_l[i]
+        r.pose_estimate = (sg * ex, sg * ey, eth if sg > 0 else eth + math.pi)
+        if seen_ball[i]:
+            r.ball_estimate = (bxy[i][0], bxy[i][1])
+            r.ball_seen_at = t
+        if near[i]:
+            r.obstacle_seen_at = t
+    for i, j in pairs:
+        robots[i].seen_opponents[okeys[j]] = (t, (ox[i][j], oy[i][j]))
+    for r in robots:
+        r.forget_sightings(t, p.opponent_memory)
+
+
+def vision_looks(game: Game, tick: int, every: int) -> None:
+    """Robots whose turn it is look through their cameras (staggered over ticks)."""
+    poses, ball = game.poses(), game.physics.ball_xy()
+    field_robots = {k: v for k, v in poses.items()
+                    if game.teams[k[0]].robots[k[1]].out_until <= game.t}
+    for name, team in game.teams.items():
+        for r in team.robots.values():
+            key = (name, r.number)
+            if key not in field_robots or (tick + r.number) % every:
+                continue
+            pose = poses[key]
+            prev, dt = None, None
+            if r.last_selection is not None and r.last_look is not None:
+                c, s_ = math.cos(pose[2]), math.sin(pose[2])
+                dx, dy = r.last_selection[0] - pose[0], r.last_selection[1] - pose[1]
+                prev, dt = (c * dx + s_ * dy, -s_ * dx + c * dy), game.t - r.last_look
+            look = game.vision.look(name, key, pose, game.t, ball, field_robots, game.rng,
+                                    prev, dt)
+            r.last_look = game.t
+            r.last_selection = look.ball
+            if look.ball is not None:
+                r.ball_estimate = team.to_team(*look.ball)
+                r.ball_seen_at = game.t
+                r.ball_false = look.false
+            for i, q in enumerate(look.opponents):
+                r.seen_opponents[("vision", i)] = (game.t, team.to_team(*q))
+                if math.hypot(q[0] - pose[0], q[1] - pose[1]) < 0.5:
+                    r.obstacle_seen_at = game.t
+            r.forget_sightings(game.t, game.sim.perception.opponent_memory)
+            if game.log_enabled:
+                game.event("look", team=name, robot=r.number, camera=look.camera,
+                            head=list(look.head), pose=[round(v, 3) for v in pose],
+                            ball=[round(ball[0], 3), round(ball[1], 3)],
+                            robots=[[k[0], k[1], round(v[0], 3), round(v[1], 3),
+                                     round(v[2], 3)] for k, v in sorted(field_robots.items())
+                                    if k != key],
+                            cands=look.candidates, found=look.correct, false=look.false)
+
+
+def sightings(game: Game, robots: list[Robot]) -> list:
+    """Opponent sightings of these robots, newest first, fused into one per cluster."""
+    pts = sorted((v for r in robots for v in r.seen_opponents.values()), key=lambda v: -v[0])
+    return fuse([q for _, q in pts])
+
+
+def robot_state(game: Game, team: Team, r: Robot) -> RobotState:
+    return RobotState(
+        number=r.number, pose=r.pose_estimate, fallen=r.fallen_until > game.t,
+        penalised=r.out_until > game.t and r.out_kind == "penalty",
+        ball=r.ball_estimate, ball_age=max(0.0, game.t - r.ball_seen_at),
+        last_heard=0.0,
+        obstacle_age=None if r.obstacle_seen_at is None else game.t - r.obstacle_seen_at)

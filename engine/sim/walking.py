@@ -1,0 +1,147 @@
+"""Walking control and kicking in the simulator: each robot walks to its decision's target within
+its walk's speed ellipse and acceleration, walks around robots ahead, lines up behind the ball and
+kicks; slow kicks stand still until contact, and a kick whose ball has left the foot is lost.
+Parameters: `sim.robot` (the team's own robot profile) and the kick profiles in `kicks/`."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+from ..geometry import wrap
+from ..strategy.world import RobotDecision
+from .teams import Robot, Team
+
+if TYPE_CHECKING:
+    from .game import Game
+
+def control(game: Game, cdt: float) -> None:
+    poses, ball = game.poses(), game.physics.ball_xy()
+    for name, team in game.teams.items():
+        prof = game.profiles[name]
+        for r in team.robots.values():
+            key = (name, r.number)
+            if r.out_until > game.t:
+                continue
+            if r.fallen_until > game.t or r.decision is None:
+                game.physics.drive(key, 0.0, 0.0, poses[key][2])
+                r.velocity = (0.0, 0.0)
+                continue
+            if r.kick is not None:
+                continue_kick(game, team, r, key, poses[key], ball)
+                continue
+            if game.vision is not None and r.ball_false and r.decision.role == "chaser":
+                game.vision.stats[name].chasing_not_ball += cdt
+            walk(game, team, r, key, prof, cdt, poses[key], ball)
+
+
+def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) -> None:
+    x, y, th = pose
+    d = r.decision
+    tx, ty = team.to_world(d.target[0], d.target[1])
+    tth = team.heading_to_world(d.target[2])
+    reach = prof.radius + game.field.ball_diameter / 2 + 0.02
+    dist_ball = math.hypot(ball[0] - x, ball[1] - y)
+    if d.role == "chaser":
+        bx, by = ball                         # the robot walks to what it sees: the ball
+        ex, ey = team.to_world(*(r.ball_estimate or d.target[:2]))
+        if math.hypot(ex - bx, ey - by) > 0.5:
+            bx, by = ex, ey
+        ux, uy = math.cos(tth), math.sin(tth)
+        ax, ay = bx - reach * ux, by - reach * uy             # stand behind the ball
+        # in front of the ball: walk around it first
+        if (x - bx) * ux + (y - by) * uy > -0.05 and math.hypot(x - bx, y - by) < 0.6:
+            side = 1.0 if (x - bx) * -uy + (y - by) * ux > 0 else -1.0
+            ax, ay = bx - 0.3 * ux - side * 0.35 * uy, by - 0.3 * uy + side * 0.35 * ux
+        tx, ty = ax, ay
+        err = wrap(tth - th)
+        if d.kick is not None and dist_ball <= reach + prof.kick_reach and \
+                abs(err) <= prof.kick_alignment and math.hypot(ax - x, ay - y) < 0.08:
+            start_kick(game, team, r, d)
+    dx, dy = tx - x, ty - y
+    dist = math.hypot(dx, dy)
+    avoid = game.sim.robot.avoid_distance
+    if avoid > 0 and dist > 0.05 and not (d.role == "chaser" and dist_ball < 2 * avoid):
+        dx, dy = steer_around(game, key, x, y, dx, dy, dist, avoid)
+    face = tth if dist < 0.4 else math.atan2(dy, dx)
+    err = wrap(face - th)
+    turn = max(-prof.turn_rate * cdt, min(prof.turn_rate * cdt, err))
+    nth = th + turn
+    # desired velocity in the robot frame, limited to the walk's speed ellipse
+    c, s = math.cos(th), math.sin(th)
+    speed = min(prof.forward_speed, 1.5 * dist)
+    vfx, vfy = (c * dx + s * dy) / max(dist, 1e-9) * speed, (-s * dx + c * dy) / max(
+        dist, 1e-9) * speed
+    fmax = prof.forward_speed if vfx >= 0 else prof.backward_speed
+    scale = math.hypot(vfx / fmax, vfy / prof.side_speed)
+    if scale > 1.0:
+        vfx, vfy = vfx / scale, vfy / scale
+    wx, wy = c * vfx - s * vfy, s * vfx + c * vfy
+    ox, oy = r.velocity
+    dv = math.hypot(wx - ox, wy - oy)
+    lim = prof.acceleration * cdt
+    if dv > lim:
+        wx, wy = ox + (wx - ox) * lim / dv, oy + (wy - oy) * lim / dv
+    r.velocity = (wx, wy)
+    game.physics.drive(key, wx, wy, nth)
+
+
+def steer_around(game: Game, key, x: float, y: float, dx: float, dy: float, dist: float,
+                  avoid: float) -> tuple[float, float]:
+    """The walk direction bent sideways around robots ahead within `avoid` m (the sonar
+    obstacle avoidance of a Nao's walking behaviour)."""
+    ux, uy = dx / dist, dy / dist
+    sx = sy = 0.0
+    for k, (ox, oy, _) in game.poses().items():
+        if k == key:
+            continue
+        rx, ry = ox - x, oy - y
+        ahead = rx * ux + ry * uy
+        if ahead <= 0 or ahead > min(avoid, dist) + 0.3:
+            continue
+        side = -rx * uy + ry * ux        # > 0: the robot is to the left of the path
+        if abs(side) > 0.35:
+            continue
+        w = 1.0 - ahead / (avoid + 0.3)
+        sgn = -1.0 if side >= 0 else 1.0
+        sx, sy = sx + sgn * w * -uy, sy + sgn * w * ux
+    if sx == 0.0 and sy == 0.0:
+        return dx, dy
+    return (ux + sx) * dist, (uy + sy) * dist
+
+
+def start_kick(game: Game, team: Team, r: Robot, d: RobotDecision) -> None:
+    prof = team.config.kick_profiles[d.kick.kick]
+    r.kick = {"name": d.kick.kick, "contact": game.t + prof.time, "slow": prof.slow,
+              "goal": d.kick.goal, "pass": d.kick.receiver is not None}
+
+
+def continue_kick(game: Game, team: Team, r: Robot, key, pose, ball) -> None:
+    x, y, th = pose
+    if r.kick["slow"]:
+        game.physics.drive(key, 0.0, 0.0, th)
+        r.velocity = (0.0, 0.0)
+    if game.t < r.kick["contact"]:
+        return
+    kick, r.kick = r.kick, None
+    prof = team.config.kick_profiles[kick["name"]]
+    rp = game.profiles[team.name]
+    bx, by = ball
+    fx, fy = x + rp.radius * math.cos(th), y + rp.radius * math.sin(th)
+    if math.hypot(bx - fx, by - fy) > rp.kick_reach + game.field.ball_diameter:
+        game.event("kick_missed", team=team.name, robot=r.number, kick=kick["name"])
+        return
+    dist = max(0.05, prof.distance * (1.0 + game.rng.normal(0, prof.distance_sd)))
+    heading = th + prof.heading + game.rng.normal(0, prof.heading_sd)
+    v0 = game.physics.kick_speed(dist, 1.0 / game.sim.game.control_rate)
+    game.physics.ball.velocity = (v0 * math.cos(heading), v0 * math.sin(heading))
+    game.physics.last_touch = (team.name, r.number)
+    st = team.stats
+    st.kicks += 1
+    st.shots += kick["goal"]
+    st.passes += kick["pass"]
+    game.pass_in_flight = (team.name, r.number, game.physics.touches, game.t) \
+        if kick["pass"] else None
+    game.event("kick", team=team.name, robot=r.number, kick=kick["name"],
+                heading=round(wrap(heading), 3), distance=round(dist, 3), shot=kick["goal"],
+                pass_=kick["pass"])
