@@ -1,6 +1,6 @@
 """The games evidence table of the README: the shipped config against baselines/simple, with and
-without wireless, with passing off, with the published kick search, without obstacle avoidance;
-means with 95% confidence intervals on the same seeds.
+without wireless (both teams), with passing off, with the published kick search, without
+obstacle avoidance, with a drifting localisation error (both teams); means with 95% confidence intervals on the same seeds.
 
     .venv/bin/python scripts/games_evidence.py [--games 24] [--minutes 5] [--seed 1] [--jobs 2]
 """
@@ -16,7 +16,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from engine.config import load_tree  # noqa: E402
-from engine.sim.batch import play_batch, summarize  # noqa: E402
+from engine.sim.batch import mean_ci, play_batch, summarize  # noqa: E402
 
 
 def strategy(cfg, **update):
@@ -45,19 +45,23 @@ def main() -> None:
              ("passing off (order: shot, kick)", strategy(us, order=["shot", "kick"])),
              ("published kick search (order: kick; search: kick)",
               strategy(us, order=["kick"], search="kick")),
-             ("no obstacle avoidance", sim(us, "robot", avoid_distance=0.0))]
+             ("no obstacle avoidance", sim(us, "robot", avoid_distance=0.0)),
+             ("drifting localisation error 0.3 m (both teams)",
+              sim(us, "perception", pose_bias=0.3))]
     print(f"{a.games} games of 2 x {a.minutes:g} min against baselines/simple, seed {a.seed}\n")
-    print("| cell | W / D / L | goals for | goals against | passes (completed) | role switches / min |"
-          " falls |")
-    print("|---|---|---|---|---|---|---|")
+    print("| cell | W / D / L | goals for | goals against | goal difference | passes (completed) |"
+          " role switches / min | falls |")
+    print("|---|---|---|---|---|---|---|---|")
     for name, cfg in cells:
-        s = summarize(play_batch(cfg, them, a.games, seed=a.seed, jobs=a.jobs, minutes=a.minutes))
+        records = play_batch(cfg, them, a.games, seed=a.seed, jobs=a.jobs, minutes=a.minutes)
+        s = summarize(records)
         m = s["metrics"]
+        gd, gd_ci = mean_ci([r.us["goals"] - r.them["goals"] for r in records])
 
         def f(key: str) -> str:
             return f"{m[key]['mean']:.2f} +- {m[key]['ci95']:.2f}"
         print(f"| {name} | {s['wins']} / {s['draws']} / {s['losses']} | {f('goals for')} | "
-              f"{f('goals against')} | {m['passes']['mean']:.1f} "
+              f"{f('goals against')} | {gd:+.2f} +- {gd_ci:.2f} | {m['passes']['mean']:.1f} "
               f"({m['passes completed']['mean']:.1f}) | {m['role switches / min']['mean']:.1f} | "
               f"{m['falls']['mean']:.1f} |", flush=True)
 

@@ -346,5 +346,12 @@ def test_static_formation_picture(tmp_path):
     from PIL import Image
     img = Image.open(out)
     assert img.format == "PNG" and img.width > 1000
+    # six ball positions, our kickoff and the desperation rule: eight rows of field panels
+    from engine.pictures.field import BALL, FieldCanvas
+    ph = FieldCanvas(CONFIG.field, 22.0).size[1]
+    assert img.height == 46 + 8 * (ph + 16 + 6)
+    # the ball is drawn on top of the chaser's ring in every panel: its colour is in the image
+    colours = {c for _, c in img.convert("RGB").getcolors(1 << 20)}
+    assert BALL in colours
     r = CliRunner().invoke(cli, ["simulate", "formation", "nope", "--static", "--out", str(out)])
     assert r.exit_code == 2 and "known: default" in r.output

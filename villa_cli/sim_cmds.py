@@ -110,7 +110,8 @@ def simulate_game(ctx, home_root, away_root, seed, minutes, log_file, gif_file, 
     h, a = result["home"], result["away"]
     click.echo(f"home {h['goals']} : {a['goals']} away   ({result['minutes']:.0f} min, seed {seed})")
     rows = [("goals", "goals", "{:d}"), ("shots", "shots", "{:d}"), ("passes", "passes", "{:d}"),
-            ("kicks", "kicks", "{:d}"), ("possession", "possession", "{:.0%}"),
+            ("passes completed", "passes_completed", "{:d}"),
+            ("passes intercepted", "passes_intercepted", "{:d}"), ("kicks", "kicks", "{:d}"), ("possession", "possession", "{:.0%}"),
             ("role switches / min", "role_switches_per_min", "{:.1f}"),
             ("critical role re-filled after (s)", "refill_s", "{:.1f}"),
             ("penalties", "penalties", "{:d}"), ("hardware failures", "failures", "{:d}"),

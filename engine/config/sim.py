@@ -26,6 +26,22 @@ class RobotProfile(ConfigModel):
                                    "kicked", "m", default=0.12, gt=0)
     kick_alignment: Angle = described("Heading error allowed when a kick starts", "rad",
                                       default=0.2, gt=0)
+    approach_tolerance: Length = described(
+        "The chaser starts a kick within this distance of its spot behind the ball", "m",
+        default=0.08, gt=0)
+    ball_margin: Length = described("Gap between the robot's footprint and the ball at its kicking "
+                                    "spot", "m", default=0.02, ge=0)
+    walk_around: tuple[Length, Length] = described(
+        "A chaser in front of the ball (within 0.6 m) first walks to this point: (behind the "
+        "ball, beside it)", "m, m", default=(0.3, 0.35))
+    face_within: Length = described("Within this distance of its target a robot turns to the "
+                                    "target heading, farther away it faces where it walks", "m",
+                                    default=0.4, ge=0)
+    slow_down: Number = described("Walking speed is at most this x the distance to the target",
+                                  "1/s", default=1.5, gt=0)
+    servo_error: Length = described(
+        "A chaser whose ball estimate is within this of the ball walks to the ball itself (it "
+        "tracks the ball visually at close range)", "m", default=0.5, ge=0)
     avoid_distance: Length = described(
         "Robots within this distance ahead on the walking path are walked around (sonar "
         "obstacle avoidance; 0: none). The chaser does not avoid within twice this of the ball",
@@ -64,6 +80,17 @@ class Perception(ConfigModel):
                                          default=3.0, gt=0)
     heading_noise: Angle = described("Self-localisation heading noise (sd)", "rad", default=0.05,
                                      ge=0)
+    robot_noise: Length = described("Robot sighting noise: sd = this + robot_noise_per_m x "
+                                    "distance", "m", default=0.05, ge=0)
+    robot_noise_per_m: Number = described("Growth of the robot sighting noise with distance",
+                                          "m per m", default=0.05, ge=0)
+    obstacle_range: Length = described("A robot seen this close, within obstacle_angle of "
+                                       "straight ahead, is an obstacle (the bid's penalty)", "m",
+                                       default=0.5, ge=0)
+    obstacle_angle: Angle = described("Half-angle ahead in which obstacles count", "rad",
+                                      default=0.7854, ge=0, le=3.1416)
+    fuse_radius: Length = described("Sightings of opponents closer than this are one opponent",
+                                    "m", default=0.4, ge=0)
     opponent_memory: Duration = described("Opponents seen this recently are in the world", "s",
                                           default=1.0, ge=0)
 
@@ -85,6 +112,14 @@ class GameFlow(ConfigModel):
     kickoff_set_play_time: Duration = described(
         "Own-kickoff set play lasts until the ball is played or this long", "s", default=10.0,
         gt=0)
+
+
+class Referee(ConfigModel):
+    """Where the referee puts the ball back (simplified SPL rules)."""
+
+    out_back: Length = described("A ball over a sideline goes back this far towards the goal of "
+                                 "the team that touched it last", "m", default=1.0, ge=0)
+    out_inside: Length = described("... and this far inside the line", "m", default=0.3, ge=0)
 
 
 class Faults(ConfigModel):
@@ -135,6 +170,7 @@ class SimConfig(ConfigModel):
     perception: Perception = Field(default_factory=Perception, description="Perception model")
     wireless: Wireless = Field(default_factory=Wireless, description="Team messages")
     game: GameFlow = Field(default_factory=GameFlow, description="Game flow")
+    referee: Referee = Field(default_factory=Referee, description="Ball out of play")
     faults: Faults = Field(default_factory=Faults, description="Penalties, failures and falls")
     vision: VisionSettings = Field(default_factory=VisionSettings,
                                    description="Rendered-camera perception (--perception vision)")

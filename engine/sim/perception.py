@@ -70,9 +70,9 @@ def look(game: Game, robots: list[Robot], poses: dict, ball: tuple[float, float]
     od = np.hypot(rx, ry)
     ob = np.abs((np.arctan2(ry, rx) - me[:, None, 2] + math.pi) % (2 * math.pi) - math.pi)
     visible = (od <= p.robot_range) & (ob <= half_fov) & (od > 1e-6)
-    near = (visible & (od < 0.5) & (ob < math.pi / 4)).any(axis=1).tolist()
+    near = (visible & (od < p.obstacle_range) & (ob < p.obstacle_angle)).any(axis=1).tolist()
     opponent = np.array([[k[0] != r.team for k in okeys] for r in robots], bool)
-    sd_o = 0.05 + 0.05 * od
+    sd_o = p.robot_noise + p.robot_noise_per_m * od
     ox = (side[:, None] * (opos[None, :, 0] + rng.normal(0.0, 1.0, od.shape) * sd_o)).tolist()
     oy = (side[:, None] * (opos[None, :, 1] + rng.normal(0.0, 1.0, od.shape) * sd_o)).tolist()
     pairs = np.argwhere(visible & opponent).tolist()
@@ -95,6 +95,8 @@ def look(game: Game, robots: list[Robot], poses: dict, ball: tuple[float, float]
 def vision_looks(game: Game, tick: int, every: int) -> None:
     """Robots whose turn it is look through their cameras (staggered over ticks)."""
     poses, ball = game.poses(), game.physics.ball_xy()
+    p = game.sim.perception
+    obstacle_range = p.obstacle_range
     field_robots = {k: v for k, v in poses.items()
                     if game.teams[k[0]].robots[k[1]].out_until <= game.t}
     for name, team in game.teams.items():
@@ -118,9 +120,9 @@ def vision_looks(game: Game, tick: int, every: int) -> None:
                 r.ball_false = look.false
             for i, q in enumerate(look.opponents):
                 r.seen_opponents[("vision", i)] = (game.t, team.to_team(*q))
-                if math.hypot(q[0] - pose[0], q[1] - pose[1]) < 0.5:
+                if math.hypot(q[0] - pose[0], q[1] - pose[1]) < obstacle_range:
                     r.obstacle_seen_at = game.t
-            r.forget_sightings(game.t, game.sim.perception.opponent_memory)
+            r.forget_sightings(game.t, p.opponent_memory)
             if game.log_enabled:
                 game.event("look", team=name, robot=r.number, camera=look.camera,
                             head=list(look.head), pose=[round(v, 3) for v in pose],
@@ -134,7 +136,7 @@ def vision_looks(game: Game, tick: int, every: int) -> None:
 def sightings(game: Game, robots: list[Robot]) -> list:
     """Opponent sightings of these robots, newest first, fused into one per cluster."""
     pts = sorted((v for r in robots for v in r.seen_opponents.values()), key=lambda v: -v[0])
-    return fuse([q for _, q in pts])
+    return fuse([q for _, q in pts], game.sim.perception.fuse_radius)
 
 
 def robot_state(game: Game, team: Team, r: Robot) -> RobotState:

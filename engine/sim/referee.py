@@ -70,8 +70,9 @@ def referee(game: Game) -> None:
     last = game.physics.last_touch[0] if game.physics.last_touch else "home"
     offender = game.teams[last]
     if abs(by) > hw + r:   # sideline: 1 m back towards the offender's own goal
-        nx = max(-hl + 0.3, min(hl - 0.3, bx - offender.side * 1.0))
-        ny = math.copysign(hw - 0.3, by)
+        rf = game.sim.referee
+        nx = max(-hl + rf.out_inside, min(hl - rf.out_inside, bx - offender.side * rf.out_back))
+        ny = math.copysign(hw - rf.out_inside, by)
     else:                  # end line
         attackers = offender.side * bx > 0
         cross = hl - f.penalty_cross_distance

@@ -16,6 +16,7 @@ if TYPE_CHECKING:
     from .game import Game
 
 def control(game: Game, cdt: float) -> None:
+    """One walking-control tick for every robot on the field (cdt s)."""
     poses, ball = game.poses(), game.physics.ball_xy()
     for name, team in game.teams.items():
         prof = game.profiles[name]
@@ -36,40 +37,43 @@ def control(game: Game, cdt: float) -> None:
 
 
 def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) -> None:
+    """Walk towards the decision's target; the chaser lines up behind the ball and kicks."""
     x, y, th = pose
     d = r.decision
     tx, ty = team.to_world(d.target[0], d.target[1])
     tth = team.heading_to_world(d.target[2])
-    reach = prof.radius + game.field.ball_diameter / 2 + 0.02
+    reach = prof.radius + game.field.ball_diameter / 2 + prof.ball_margin
     dist_ball = math.hypot(ball[0] - x, ball[1] - y)
     if d.role == "chaser":
         bx, by = ball                         # the robot walks to what it sees: the ball
         ex, ey = team.to_world(*(r.ball_estimate or d.target[:2]))
-        if math.hypot(ex - bx, ey - by) > 0.5:
+        if math.hypot(ex - bx, ey - by) > prof.servo_error:
             bx, by = ex, ey
         ux, uy = math.cos(tth), math.sin(tth)
         ax, ay = bx - reach * ux, by - reach * uy             # stand behind the ball
         # in front of the ball: walk around it first
         if (x - bx) * ux + (y - by) * uy > -0.05 and math.hypot(x - bx, y - by) < 0.6:
             side = 1.0 if (x - bx) * -uy + (y - by) * ux > 0 else -1.0
-            ax, ay = bx - 0.3 * ux - side * 0.35 * uy, by - 0.3 * uy + side * 0.35 * ux
+            back, aside = prof.walk_around
+            ax, ay = bx - back * ux - side * aside * uy, by - back * uy + side * aside * ux
         tx, ty = ax, ay
         err = wrap(tth - th)
         if d.kick is not None and dist_ball <= reach + prof.kick_reach and \
-                abs(err) <= prof.kick_alignment and math.hypot(ax - x, ay - y) < 0.08:
+                abs(err) <= prof.kick_alignment and math.hypot(ax - x, ay - y) < \
+                prof.approach_tolerance:
             start_kick(game, team, r, d)
     dx, dy = tx - x, ty - y
     dist = math.hypot(dx, dy)
-    avoid = game.sim.robot.avoid_distance
+    avoid = prof.avoid_distance
     if avoid > 0 and dist > 0.05 and not (d.role == "chaser" and dist_ball < 2 * avoid):
         dx, dy = steer_around(game, key, x, y, dx, dy, dist, avoid)
-    face = tth if dist < 0.4 else math.atan2(dy, dx)
+    face = tth if dist < prof.face_within else math.atan2(dy, dx)
     err = wrap(face - th)
     turn = max(-prof.turn_rate * cdt, min(prof.turn_rate * cdt, err))
     nth = th + turn
     # desired velocity in the robot frame, limited to the walk's speed ellipse
     c, s = math.cos(th), math.sin(th)
-    speed = min(prof.forward_speed, 1.5 * dist)
+    speed = min(prof.forward_speed, prof.slow_down * dist)
     vfx, vfy = (c * dx + s * dy) / max(dist, 1e-9) * speed, (-s * dx + c * dy) / max(
         dist, 1e-9) * speed
     fmax = prof.forward_speed if vfx >= 0 else prof.backward_speed
