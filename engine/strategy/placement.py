@@ -5,10 +5,11 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from ..config.field import FieldConfig
 from ..config.formations import KickoffPlacement
+
+# directions tried when a target must step aside (every 15 deg)
+_RING = [(math.cos(math.radians(a)), math.sin(math.radians(a))) for a in range(0, 360, 15)]
 
 
 def kickoff_position(x: float, y: float, own_kickoff: bool, field: FieldConfig,
@@ -31,7 +32,6 @@ def separate(points: list[tuple[float, float]], min_separation: float, field: Fi
     kickoff, in a legal kickoff place. The first point never moves."""
     half_l, half_w = field.length / 2, field.width / 2
     gap = min_separation * (1 + 1e-6)
-    ring = [(math.cos(a), math.sin(a)) for a in np.linspace(0, 2 * math.pi, 24, endpoint=False)]
 
     def legal(x: float, y: float) -> tuple[float, float]:
         if kickoff is not None:
@@ -43,7 +43,7 @@ def separate(points: list[tuple[float, float]], min_separation: float, field: Fi
         if i == 0 or all(math.dist(p, q) >= min_separation for q in out):
             out.append(tuple(p))  # type: ignore[arg-type]
             continue
-        candidates = [legal(q[0] + r * c, q[1] + r * s_) for q in out for c, s_ in ring
+        candidates = [legal(q[0] + r * c, q[1] + r * s_) for q in out for c, s_ in _RING
                       for r in (gap, 2 * gap)]
         fits = [c for c in candidates if all(math.dist(c, q) >= min_separation for q in out)]
         out.append(min(fits, key=lambda c: math.dist(c, p)) if fits else tuple(p))  # type: ignore
