@@ -7,12 +7,16 @@ from _util import machine, time_command, villa
 
 def main() -> None:
     print(f"machine: {machine()}")
-    for label, args, target in (("villa --help", ["--help"], 0.3),
-                                ("villa validate (shipped config)", ["validate"], 0.5)):
+    for label, args, target in (
+        ("villa --help", ["--help"], 0.3),
+        ("villa validate (shipped config)", ["validate"], 0.5),
+    ):
         median, best = time_command(villa() + args)
         verdict = "ok" if median < target else "SLOW"
-        print(f"{label:<34} median {median * 1000:6.0f} ms  best {best * 1000:6.0f} ms  "
-              f"target < {target * 1000:.0f} ms  {verdict}")
+        print(
+            f"{label:<34} median {median * 1000:6.0f} ms  best {best * 1000:6.0f} ms  "
+            f"target < {target * 1000:.0f} ms  {verdict}"
+        )
 
 
 if __name__ == "__main__":

@@ -49,15 +49,22 @@ def urdf() -> str:
         rpy = f"0 {link.fixed_pitch:.9f} 0"
         parent = "Torso" if link.parent == "Torso" else f"{link.parent}_link"
         if link.joint is None:
-            out.append(f'<joint name="{link.name}" type="fixed"><parent link="{parent}"/>'
-                       f'<child link="{link.name}_link"/><origin xyz="{xyz}" rpy="{rpy}"/></joint>')
+            out.append(
+                f'<joint name="{link.name}" type="fixed"><parent link="{parent}"/>'
+                f'<child link="{link.name}_link"/><origin xyz="{xyz}" rpy="{rpy}"/></joint>'
+            )
         else:
-            axis = {"x": "1 0 0", "y": "0 1 0", "z": "0 0 1"}.get(link.axis) if isinstance(
-                link.axis, str) else " ".join(f"{v:.6f}" for v in link.axis)
-            out.append(f'<joint name="{link.name}" type="revolute"><parent link="{parent}"/>'
-                       f'<child link="{link.name}_link"/><origin xyz="{xyz}" rpy="{rpy}"/>'
-                       f'<axis xyz="{axis}"/><limit lower="-3.2" upper="3.2" effort="1" '
-                       f'velocity="1"/></joint>')
+            axis = (
+                {"x": "1 0 0", "y": "0 1 0", "z": "0 0 1"}.get(link.axis)
+                if isinstance(link.axis, str)
+                else " ".join(f"{v:.6f}" for v in link.axis)
+            )
+            out.append(
+                f'<joint name="{link.name}" type="revolute"><parent link="{parent}"/>'
+                f'<child link="{link.name}_link"/><origin xyz="{xyz}" rpy="{rpy}"/>'
+                f'<axis xyz="{axis}"/><limit lower="-3.2" upper="3.2" effort="1" '
+                f'velocity="1"/></joint>'
+            )
     out.append("</robot>")
     return "\n".join(out)
 
@@ -83,8 +90,11 @@ def pinocchio_rate(q: np.ndarray) -> float | None:
         for part in ("CameraTop", "CameraBottom", "LSole", "RSole", "LHand", "RHand"):
             ours = body.in_torso(part)
             theirs = data.oMf[model.getFrameId(f"{part}_link")]
-            worst = max(worst, float(np.abs(ours[:3, 3] - theirs.translation).max()),
-                        float(np.abs(ours[:3, :3] - theirs.rotation).max()))
+            worst = max(
+                worst,
+                float(np.abs(ours[:3, 3] - theirs.translation).max()),
+                float(np.abs(ours[:3, :3] - theirs.rotation).max()),
+            )
     print(f"pinocchio agrees with villa's kinematics to {worst:.1e} (200 random poses)")
 
     def run() -> None:
@@ -101,8 +111,11 @@ def main() -> None:
     q, fsr = poses(N)
     for dtype in (np.float64, np.float32):
         med, best = best_rate(lambda dtype=dtype: base_poses(q, fsr, dtype=dtype), N)
-        print(f"batch {np.dtype(dtype).name}: {med:,.0f} poses/s median, {best:,.0f} best "
-              f"(target >= 1,000,000)")
+        print(
+            f"batch {np.dtype(dtype).name}: {med:,.0f} poses/s median, {best:,.0f} best "
+            f"(target >= 1,000,000)"
+        )
+
     def one() -> None:
         for i in range(2000):
             body = solve(q[i], fsr[i])
@@ -110,8 +123,9 @@ def main() -> None:
 
     rate = best_rate(one, 2000)[0]
     print(f"one pose: {1e6 / rate:.1f} us (target < 30 us)")
-    rate = best_rate(lambda: [solve(q[i], fsr[i]).in_base("CameraTop") for i in range(2000)],
-                     2000)[0]
+    rate = best_rate(lambda: [solve(q[i], fsr[i]).in_base("CameraTop") for i in range(2000)], 2000)[
+        0
+    ]
     print(f"one pose incl. a 4x4 numpy matrix of the top camera: {1e6 / rate:.1f} us")
 
     def everything() -> None:

@@ -32,14 +32,19 @@ def main() -> None:
         n = 40
         for i in range(n):
             r.render(rng, i / 30)
-        print(f"render {size[0]}x{size[1]} (two balls, a robot, a soccer ball, clutter): "
-              f"{n / (time.perf_counter() - t0):.1f} frames/s")
+        print(
+            f"render {size[0]}x{size[1]} (two balls, a robot, a soccer ball, clutter): "
+            f"{n / (time.perf_counter() - t0):.1f} frames/s"
+        )
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        subprocess.run(villa() + ["experiment", "table1", "--out", tmp], check=True,
-                       capture_output=True)
-        print(f"villa experiment table1 (4 x 500 frames at 320x240): "
-              f"{time.perf_counter() - t0:.1f} s (target < 120 s)")
+        subprocess.run(
+            villa() + ["experiment", "table1", "--out", tmp], check=True, capture_output=True
+        )
+        print(
+            f"villa experiment table1 (4 x 500 frames at 320x240): "
+            f"{time.perf_counter() - t0:.1f} s (target < 120 s)"
+        )
 
 
 if __name__ == "__main__":

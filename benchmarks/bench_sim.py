@@ -26,8 +26,10 @@ def main() -> None:
         Game(home, away, seed=seed).run()
         times.append(time.perf_counter() - t0)
     med = statistics.median(times)
-    print(f"one 2 x 10 min game, shipped config vs baseline: {med:.2f} s median of 3 "
-          f"({1200 / med:.0f} x real time; target >= 200 x, under 6 s)")
+    print(
+        f"one 2 x 10 min game, shipped config vs baseline: {med:.2f} s median of 3 "
+        f"({1200 / med:.0f} x real time; target >= 200 x, under 6 s)"
+    )
     for jobs in (1, 2):
         t0 = time.perf_counter()
         play_batch(home, away, 4, seed=1, jobs=jobs)

@@ -15,7 +15,7 @@ from engine.config import load_tree  # noqa: E402
 from engine.sim.batch import play_batch  # noqa: E402
 from engine.sim.game import Game  # noqa: E402
 
-MINUTES = 0.5   # per half: 60 simulated seconds a game
+MINUTES = 0.5  # per half: 60 simulated seconds a game
 
 
 def main() -> None:
@@ -26,9 +26,11 @@ def main() -> None:
         r = Game(home, away, seed=1, minutes=MINUTES, perception="vision", venue=venue).run()
         dt = time.perf_counter() - t0
         looks = r["home"]["vision"]["looks"] + r["away"]["vision"]["looks"]
-        print(f"vision mode, venue {venue}, one game of {2 * MINUTES * 60:.0f} s: {dt:.1f} s wall "
-              f"= {2 * MINUTES * 60 / dt:.2f} x real time ({looks} looks, "
-              f"{dt / looks * 1e3:.1f} ms each; target >= 2 x)")
+        print(
+            f"vision mode, venue {venue}, one game of {2 * MINUTES * 60:.0f} s: {dt:.1f} s wall "
+            f"= {2 * MINUTES * 60 / dt:.2f} x real time ({looks} looks, "
+            f"{dt / looks * 1e3:.1f} ms each; target >= 2 x)"
+        )
     for jobs in (1, 2):
         t0 = time.perf_counter()
         play_batch(home, away, 2, seed=1, jobs=jobs, minutes=MINUTES, perception="vision")

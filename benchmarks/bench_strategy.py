@@ -23,14 +23,26 @@ def worlds(n: int, seed: int = 0, at_ball: bool = False) -> list[WorldSnapshot]:
     out = []
     for _ in range(n):
         ball = (rng.uniform(-4.4, 4.4), rng.uniform(-2.9, 2.9))
-        robots = [RobotState(number=i, pose=(rng.uniform(-4.5, 4.5), rng.uniform(-3, 3),
-                                             rng.uniform(-3.1, 3.1)),
-                             ball=ball, ball_age=rng.uniform(0, 2)) for i in range(1, 6)]
+        robots = [
+            RobotState(
+                number=i,
+                pose=(rng.uniform(-4.5, 4.5), rng.uniform(-3, 3), rng.uniform(-3.1, 3.1)),
+                ball=ball,
+                ball_age=rng.uniform(0, 2),
+            )
+            for i in range(1, 6)
+        ]
         if at_ball:
             robots[4] = RobotState(number=5, pose=(ball[0] - 0.3, ball[1], 0.0), ball=ball)
         opponents = [(rng.uniform(-4.5, 4.5), rng.uniform(-3, 3)) for _ in range(5)]
-        out.append(WorldSnapshot(robots=robots, opponents=opponents, ball=ball,
-                                 game=GameInfo(seconds_remaining=rng.uniform(0, 600))))
+        out.append(
+            WorldSnapshot(
+                robots=robots,
+                opponents=opponents,
+                ball=ball,
+                game=GameInfo(seconds_remaining=rng.uniform(0, 600)),
+            )
+        )
     return out
 
 
@@ -47,8 +59,10 @@ def main() -> None:
                 previous = strategy.decide(w, previous, seed=i)
             rates.append(3 * len(ws) / (time.perf_counter() - t0))
         rates.sort()
-        print(f"team decisions, 5 robots, 5 opponents, {label}: {rates[2]:,.0f}/s median, "
-              f"{rates[-1]:,.0f}/s best (target >= 5,000/s)")
+        print(
+            f"team decisions, 5 robots, 5 opponents, {label}: {rates[2]:,.0f}/s median, "
+            f"{rates[-1]:,.0f}/s best (target >= 5,000/s)"
+        )
 
 
 if __name__ == "__main__":

@@ -31,12 +31,17 @@ DATA = REPO.parent / "shared" / "data" / "nao2009"
 
 def frames_640(n: int, folder: Path | None = None) -> list[np.ndarray]:
     rng = np.random.default_rng(0)
-    src = [np.asarray(Image.open(DATA / f"frame_{i:03d}.png").convert("RGB").resize(
-        (640, 480), Image.BICUBIC)) for i in range(80)]
+    src = [
+        np.asarray(
+            Image.open(DATA / f"frame_{i:03d}.png").convert("RGB").resize((640, 480), Image.BICUBIC)
+        )
+        for i in range(80)
+    ]
     out = []
     for i in range(n):
-        rgb = np.clip(src[i % 80].astype(np.int16) + rng.integers(-3, 4, (480, 640, 3)), 0,
-                      255).astype(np.uint8)
+        rgb = np.clip(
+            src[i % 80].astype(np.int16) + rng.integers(-3, 4, (480, 640, 3)), 0, 255
+        ).astype(np.uint8)
         if folder is not None:
             Image.fromarray(rgb).save(folder / f"frame_{i:04d}.png", compress_level=1)
             shutil.copy(DATA / f"frame_{i % 80:03d}.json", folder / f"frame_{i:04d}.json")
@@ -53,11 +58,13 @@ def main() -> None:
     k = Intrinsics(385.54 * 2, 385.54 * 2, 320, 240, 640, 480)
     cam = load_frame(DATA / "frame_010.png", det.camera).camera
     cam = type(cam)(k, cam.pose)
-    frames = [Frame(f"f{i}", rgb_to_yuv(rgb), k, cam, "sidecar")
-              for i, rgb in enumerate(frames_640(200))]
+    frames = [
+        Frame(f"f{i}", rgb_to_yuv(rgb), k, cam, "sidecar") for i, rgb in enumerate(frames_640(200))
+    ]
     for f in frames[:5]:
-        select(measure_frame(f, det, config.field, ("ball",)).candidates["ball"], det.ball,
-               "gaussian")
+        select(
+            measure_frame(f, det, config.field, ("ball",)).candidates["ball"], det.ball, "gaussian"
+        )
     rates = []
     for _ in range(3):
         t0 = time.perf_counter()
@@ -65,8 +72,10 @@ def main() -> None:
             m = measure_frame(f, det, config.field, ("ball",))
             select(m.candidates["ball"], det.ball, "gaussian")
         rates.append(len(frames) / (time.perf_counter() - t0))
-    print(f"ball pipeline, 640x480, decoding excluded: {sorted(rates)[1]:,.0f} frames/s "
-          f"(target >= 200)")
+    print(
+        f"ball pipeline, 640x480, decoding excluded: {sorted(rates)[1]:,.0f} frames/s "
+        f"(target >= 200)"
+    )
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         frames_640(500, folder)
@@ -74,11 +83,24 @@ def main() -> None:
             times = []
             for _ in range(3):
                 t0 = time.perf_counter()
-                subprocess.run(villa() + ["score-detections", str(folder), "--detector", "nao2009",
-                                          "--jobs", str(jobs)], check=True, capture_output=True)
+                subprocess.run(
+                    villa()
+                    + [
+                        "score-detections",
+                        str(folder),
+                        "--detector",
+                        "nao2009",
+                        "--jobs",
+                        str(jobs),
+                    ],
+                    check=True,
+                    capture_output=True,
+                )
                 times.append(time.perf_counter() - t0)
-            print(f"villa score-detections, 500 PNG frames 640x480, --jobs {jobs}: "
-                  f"{500 / sorted(times)[1]:,.0f} images/s (target >= 100 with --jobs 2)")
+            print(
+                f"villa score-detections, 500 PNG frames 640x480, --jobs {jobs}: "
+                f"{500 / sorted(times)[1]:,.0f} images/s (target >= 100 with --jobs 2)"
+            )
 
 
 if __name__ == "__main__":

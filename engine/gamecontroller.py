@@ -26,7 +26,7 @@ class TeamInfo:
     number: int
     colour: int
     score: int
-    penalties: tuple[tuple[int, int], ...]   # per player (penalty code, seconds till unpenalised)
+    penalties: tuple[tuple[int, int], ...]  # per player (penalty code, seconds till unpenalised)
 
     def penalised(self, player: int) -> bool:
         """Player numbers start at 1."""
@@ -39,7 +39,7 @@ class GameState:
     state: str
     first_half: bool
     secs_remaining: int
-    kicking_team: int | None       # team number; None for a drop ball / nobody
+    kicking_team: int | None  # team number; None for a drop ball / nobody
     teams: tuple[TeamInfo, TeamInfo]
     players_per_team: int
     set_play: str = "none"
@@ -58,8 +58,14 @@ class GameState:
 
     def summary(self) -> tuple:
         """What a person watching would call a change (packet numbers aside)."""
-        return (self.state, self.first_half, self.secs_remaining, self.kicking_team,
-                self.set_play, tuple((t.number, t.score, t.penalties) for t in self.teams))
+        return (
+            self.state,
+            self.first_half,
+            self.secs_remaining,
+            self.kicking_team,
+            self.set_play,
+            tuple((t.number, t.score, t.penalties) for t in self.teams),
+        )
 
 
 def _pick(table: tuple[str, ...], value: int, what: str) -> str:
@@ -85,46 +91,80 @@ def _parse_v7(data: bytes) -> GameState:
     if len(data) != V7_SIZE:
         raise PacketError(f"a version 7 packet has {V7_SIZE} bytes, got {len(data)}")
     players, state, first_half, kickoff, secondary, _, _, secs = struct.unpack_from(
-        "<BBBBBBHI", data, 8)
+        "<BBBBBBHI", data, 8
+    )
     teams = []
     for off in (20, 68):
         number, colour, _goal, score = struct.unpack_from("<BBBB", data, off)
         pens = struct.unpack_from("<" + "HH" * V7_PLAYERS, data, off + 4)
-        teams.append(TeamInfo(number, colour, score,
-                              tuple(zip(pens[0::2], pens[1::2]))))
-    if kickoff in (0, 1):   # a team colour: 0 blue, 1 red
+        teams.append(TeamInfo(number, colour, score, tuple(zip(pens[0::2], pens[1::2]))))
+    if kickoff in (0, 1):  # a team colour: 0 blue, 1 red
         kicking = next((t.number for t in teams if t.colour == kickoff), None)
     elif kickoff == 2:
         kicking = None
     else:
         raise PacketError(f"unknown kickoff team {kickoff}")
-    return GameState(7, _pick(STATES[:5], state, "state"), first_half == 1, secs, kicking,
-                     (teams[0], teams[1]), players,
-                     game_phase=_pick(GAME_PHASES[:3], secondary, "secondary state"))
+    return GameState(
+        7,
+        _pick(STATES[:5], state, "state"),
+        first_half == 1,
+        secs,
+        kicking,
+        (teams[0], teams[1]),
+        players,
+        game_phase=_pick(GAME_PHASES[:3], secondary, "secondary state"),
+    )
 
 
 def _parse_v18(data: bytes) -> GameState:
     if len(data) != V18_SIZE:
         raise PacketError(f"a version 18 packet has {V18_SIZE} bytes, got {len(data)}")
-    (_, packet, players, _phase, _ctype, game_phase, state, set_play, first_half, kicking,
-     secs, _secondary) = struct.unpack_from("<BBBBBBBBBBhh", data, 4)
+    (
+        _,
+        packet,
+        players,
+        _phase,
+        _ctype,
+        game_phase,
+        state,
+        set_play,
+        first_half,
+        kicking,
+        secs,
+        _secondary,
+    ) = struct.unpack_from("<BBBBBBBBBBhh", data, 4)
     teams = []
     for off in (18, 68):
-        number, colour, _gk_colour, _keeper, score, _pshot, _single, _budget = \
-            struct.unpack_from("<BBBBBBHH", data, off)
+        number, colour, _gk_colour, _keeper, score, _pshot, _single, _budget = struct.unpack_from(
+            "<BBBBBBHH", data, off
+        )
         pens = struct.unpack_from("<" + "BB" * V18_PLAYERS, data, off + 10)
         teams.append(TeamInfo(number, colour, score, tuple(zip(pens[0::2], pens[1::2]))))
-    return GameState(18, _pick(STATES, state, "state"), first_half == 1, secs,
-                     None if kicking == 255 else kicking, (teams[0], teams[1]), players,
-                     set_play=_pick(SET_PLAYS, set_play, "set play"),
-                     game_phase=_pick(GAME_PHASES, game_phase, "game phase"),
-                     packet_number=packet)
+    return GameState(
+        18,
+        _pick(STATES, state, "state"),
+        first_half == 1,
+        secs,
+        None if kicking == 255 else kicking,
+        (teams[0], teams[1]),
+        players,
+        set_play=_pick(SET_PLAYS, set_play, "set play"),
+        game_phase=_pick(GAME_PHASES, game_phase, "game phase"),
+        packet_number=packet,
+    )
 
 
-def build(version: int, state: str = "playing", first_half: bool = True, secs: int = 600,
-          kicking_team: int | None = None, teams: tuple[tuple[int, int], ...] = ((1, 0), (2, 0)),
-          penalised: dict[int, list[int]] | None = None, packet_number: int = 0,
-          players: int = 5) -> bytes:
+def build(
+    version: int,
+    state: str = "playing",
+    first_half: bool = True,
+    secs: int = 600,
+    kicking_team: int | None = None,
+    teams: tuple[tuple[int, int], ...] = ((1, 0), (2, 0)),
+    penalised: dict[int, list[int]] | None = None,
+    packet_number: int = 0,
+    players: int = 5,
+) -> bytes:
     """A packet for rehearsals (`villa gc send`). teams: (number, score) pairs; penalised:
     team number -> player numbers (1-based) with a pushing penalty."""
     penalised = penalised or {}
@@ -132,23 +172,46 @@ def build(version: int, state: str = "playing", first_half: bool = True, secs: i
     if version == 7:
         colours = {n: i for i, (n, _) in enumerate(teams)}
         kick = colours.get(kicking_team, 2)
-        out = HEADER + struct.pack("<IBBBBBBHI", 7, players, s, int(first_half), kick, 0, 0, 0,
-                                   secs)
+        out = HEADER + struct.pack(
+            "<IBBBBBBHI", 7, players, s, int(first_half), kick, 0, 0, 0, secs
+        )
         for i, (number, score) in enumerate(teams):
             out += struct.pack("<BBBB", number, i, 1, score)
-            out += b"".join(struct.pack("<HH", 2 if p + 1 in penalised.get(number, ()) else 0,
-                                        30 if p + 1 in penalised.get(number, ()) else 0)
-                            for p in range(V7_PLAYERS))
+            out += b"".join(
+                struct.pack(
+                    "<HH",
+                    2 if p + 1 in penalised.get(number, ()) else 0,
+                    30 if p + 1 in penalised.get(number, ()) else 0,
+                )
+                for p in range(V7_PLAYERS)
+            )
         return out
     if version == 18:
-        out = HEADER + struct.pack("<BBBBBBBBBBhh", 18, packet_number & 0xFF, players, 0, 0, 0,
-                                   s, 0, int(first_half),
-                                   255 if kicking_team is None else kicking_team, secs, 0)
+        out = HEADER + struct.pack(
+            "<BBBBBBBBBBhh",
+            18,
+            packet_number & 0xFF,
+            players,
+            0,
+            0,
+            0,
+            s,
+            0,
+            int(first_half),
+            255 if kicking_team is None else kicking_team,
+            secs,
+            0,
+        )
         for i, (number, score) in enumerate(teams):
             out += struct.pack("<BBBBBBHH", number, i, i + 2, 1, score, 0, 0, 1200)
-            out += b"".join(struct.pack("<BB", 5 if p + 1 in penalised.get(number, ()) else 0,
-                                        30 if p + 1 in penalised.get(number, ()) else 0)
-                            for p in range(V18_PLAYERS))
+            out += b"".join(
+                struct.pack(
+                    "<BB",
+                    5 if p + 1 in penalised.get(number, ()) else 0,
+                    30 if p + 1 in penalised.get(number, ()) else 0,
+                )
+                for p in range(V18_PLAYERS)
+            )
         return out
     raise ValueError("version must be 7 or 18")
 
@@ -165,7 +228,7 @@ class Receiver:
     drop_reasons: dict[str, int] = field(default_factory=dict)
     sock: socket.socket | None = None
 
-    def open(self) -> "Receiver":
+    def open(self) -> Receiver:
         s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         s.bind((self.bind, self.port))

@@ -12,8 +12,9 @@ def wrap(a: float) -> float:
     return math.atan2(math.sin(a), math.cos(a))
 
 
-def path_distance(a: tuple[float, float], bx: np.ndarray, by: np.ndarray,
-                  p: np.ndarray) -> np.ndarray:
+def path_distance(
+    a: tuple[float, float], bx: np.ndarray, by: np.ndarray, p: np.ndarray
+) -> np.ndarray:
     """Distance from points p (M, 2) to the paths from a to (bx, by) (shape S); result S+(M,).
 
     Only what lies ahead along a path is near it: a point whose projection falls behind the

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
-from typing import Any, Callable, Iterator
+from collections.abc import Callable, Iterator
+from typing import Any
 
 
-def ordered_map(work: Callable, items: list, jobs: int, init: Callable, initargs: tuple,
-                chunksize: int = 1) -> Iterator[Any]:
+def ordered_map(
+    work: Callable, items: list, jobs: int, init: Callable, initargs: tuple, chunksize: int = 1
+) -> Iterator[Any]:
     """`work(item)` for each item, in order: in this process for one job, else in `jobs` forked
     processes, each set up once by `init(*initargs)`."""
     if jobs <= 1 or len(items) < 2:
@@ -14,6 +16,7 @@ def ordered_map(work: Callable, items: list, jobs: int, init: Callable, initargs
         yield from map(work, items)
         return
     import multiprocessing as mp
+
     ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
     with ctx.Pool(min(jobs, len(items)), initializer=init, initargs=initargs) as pool:
         yield from pool.imap(work, items, chunksize=chunksize)

@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Iterator
 
 from .config import ConfigInvalid, TeamConfig
 from .config import profiles as prof
@@ -50,9 +50,11 @@ class SimWorld:
     """World snapshots of one team in a simulated game (the loop's own decisions are not fed
     back into the game)."""
 
-    def __init__(self, config: TeamConfig, opponent: TeamConfig, seed: int = 0,
-                 minutes: float | None = None):
+    def __init__(
+        self, config: TeamConfig, opponent: TeamConfig, seed: int = 0, minutes: float | None = None
+    ):
         from .sim.game import Game
+
         self.game = Game(config, opponent, seed=seed, minutes=minutes, log=False)
         self.worlds: Iterator = self.game.play()
         self.world: WorldSnapshot | None = None
@@ -82,20 +84,37 @@ def apply_gc(world: WorldSnapshot, gc: GameState, team_number: int) -> WorldSnap
     us, them = gc.team(team_number), gc.opponent(team_number)
     kickoff = None
     if gc.state in ("ready", "set"):
-        kickoff = ("drop_ball" if gc.kicking_team is None else
-                   "own" if gc.kicking_team == team_number else "opponent")
+        kickoff = (
+            "drop_ball"
+            if gc.kicking_team is None
+            else "own"
+            if gc.kicking_team == team_number
+            else "opponent"
+        )
     state = gc.state if gc.state != "standby" else "initial"
-    game = GameInfo(state=state, half=gc.half, seconds_remaining=max(0, gc.secs_remaining),
-                    score=(us.score if us else 0, them.score if them else 0), kickoff=kickoff,
-                    set_play=gc_set_play(world, gc, team_number))
-    robots = [dataclasses.replace(r, penalised=bool(us and us.penalised(r.number)))
-              for r in world.robots]
+    game = GameInfo(
+        state=state,
+        half=gc.half,
+        seconds_remaining=max(0, gc.secs_remaining),
+        score=(us.score if us else 0, them.score if them else 0),
+        kickoff=kickoff,
+        set_play=gc_set_play(world, gc, team_number),
+    )
+    robots = [
+        dataclasses.replace(r, penalised=bool(us and us.penalised(r.number))) for r in world.robots
+    ]
     return dataclasses.replace(world, robots=robots, game=game)
 
 
 class RunLoop:
-    def __init__(self, root: Path, profile: str | None = None, follow_active: bool = True,
-                 formation: str | None = None, team_number: int | None = None):
+    def __init__(
+        self,
+        root: Path,
+        profile: str | None = None,
+        follow_active: bool = True,
+        formation: str | None = None,
+        team_number: int | None = None,
+    ):
         self.root = Path(root)
         self.follow_active = follow_active
         self.profile = profile if not follow_active else prof.active_profile(self.root)
@@ -125,18 +144,30 @@ class RunLoop:
             config = prof.load(self.root, wanted)
             strategy = Strategy(config, self.formation)
         except (ConfigInvalid, KeyError) as exc:
-            errors = ([str(e) for e in exc.errors] if isinstance(exc, ConfigInvalid)
-                      else [str(exc)])
-            self.events.append({"type": "swap_refused", "profile": wanted or prof.BASE,
-                                "running": self.profile or prof.BASE, "errors": errors[:10]})
+            errors = [str(e) for e in exc.errors] if isinstance(exc, ConfigInvalid) else [str(exc)]
+            self.events.append(
+                {
+                    "type": "swap_refused",
+                    "profile": wanted or prof.BASE,
+                    "running": self.profile or prof.BASE,
+                    "errors": errors[:10],
+                }
+            )
             return
-        self.events.append({"type": "swap", "from": self.profile or prof.BASE,
-                            "to": wanted or prof.BASE, "tick": self.tick_count})
+        self.events.append(
+            {
+                "type": "swap",
+                "from": self.profile or prof.BASE,
+                "to": wanted or prof.BASE,
+                "tick": self.tick_count,
+            }
+        )
         self.profile, self.config, self.strategy = wanted, config, strategy
         self.hash = config_hash(config)
 
-    def tick(self, world: WorldSnapshot | None, gc: GameState | None = None,
-             t: float | None = None) -> list[dict]:
+    def tick(
+        self, world: WorldSnapshot | None, gc: GameState | None = None, t: float | None = None
+    ) -> list[dict]:
         """One decision; returns the records to write (swap events first, then the decision)."""
         self.check_swap()
         if gc is not None:
@@ -151,17 +182,24 @@ class RunLoop:
             world = apply_gc(world, self.gc, self.team_number)
         d = self.strategy.decide(world, self.previous, seed=self.tick_count)
         self.previous = d
-        out.append({"type": "decision", "tick": self.tick_count,
-                    "t": round(time.time() if t is None else t, 3),
-                    "profile": self.profile or prof.BASE, "config": self.hash,
-                    "game": dataclasses.asdict(world.game),
-                    "decision": DECISION_ADAPTER.dump_python(d, mode="json")})
+        out.append(
+            {
+                "type": "decision",
+                "tick": self.tick_count,
+                "t": round(time.time() if t is None else t, 3),
+                "profile": self.profile or prof.BASE,
+                "config": self.hash,
+                "game": dataclasses.asdict(world.game),
+                "decision": DECISION_ADAPTER.dump_python(d, mode="json"),
+            }
+        )
         self.tick_count += 1
         return out
 
 
-def run(loop: RunLoop, source, receiver: Receiver | None, rate: float, ticks: int | None,
-        emit) -> None:
+def run(
+    loop: RunLoop, source, receiver: Receiver | None, rate: float, ticks: int | None, emit
+) -> None:
     """Tick at `rate` Hz until `ticks` ticks (or forever), emitting every record."""
     period = 1.0 / rate
     next_at = time.monotonic()

@@ -31,8 +31,11 @@ from engine.vision.images import rgb_to_yuv  # noqa: E402
 def main() -> None:
     data = Path(sys.argv[1]) if len(sys.argv) > 1 else REPO.parent / "shared" / "data" / "nao2009"
     out = Path(sys.argv[2]) if len(sys.argv) > 2 else Path("nao2009_colors.yaml")
-    labels = {json.loads(line)["image"]: json.loads(line)
-              for line in (data / "labels.jsonl").read_text().splitlines() if line.strip()}
+    labels = {
+        json.loads(line)["image"]: json.loads(line)
+        for line in (data / "labels.jsonl").read_text().splitlines()
+        if line.strip()
+    }
     with tempfile.TemporaryDirectory() as tmp:
         imgs, masks = Path(tmp) / "images", Path(tmp) / "masks"
         imgs.mkdir()
@@ -58,8 +61,19 @@ def main() -> None:
             Image.open(data / name).save(imgs / name)
             Image.fromarray(mask, mode="L").save(masks / name)
         villa = Path(sys.executable).with_name("villa")
-        subprocess.run([str(villa), "calibrate-colors", str(imgs), str(masks), "--classes",
-                        "orange,green,white", "--out", str(out)], check=True)
+        subprocess.run(
+            [
+                str(villa),
+                "calibrate-colors",
+                str(imgs),
+                str(masks),
+                "--classes",
+                "orange,green,white",
+                "--out",
+                str(out),
+            ],
+            check=True,
+        )
 
 
 if __name__ == "__main__":

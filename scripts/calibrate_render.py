@@ -22,8 +22,14 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from engine.config import load_tree  # noqa: E402
-from engine.config.scene import (BallObject, RobotObject, SceneCamera, SceneConfig,  # noqa: E402
-                                 SoccerBallObject, Variation)
+from engine.config.scene import (
+    BallObject,
+    RobotObject,
+    SceneCamera,
+    SceneConfig,  # noqa: E402
+    SoccerBallObject,
+    Variation,
+)
 from engine.scene.render import MATERIALS, Renderer  # noqa: E402
 
 CLASSES = ["orange", "green", "white", "blue", "red"]
@@ -32,13 +38,19 @@ CLASSES = ["orange", "green", "white", "blue", "red"]
 def scenes() -> list[SceneConfig]:
     out = []
     for pitch, (x, y) in ((0.35, (2.2, 0.15)), (0.15, (3.2, -0.6)), (0.55, (1.6, 0.3))):
-        out.append(SceneConfig(  # twice the default lighting variation: the classes must hold
-            camera=SceneCamera(robot_pose=(1.0, 0.0, 0.0), joints={"HeadPitch": pitch}),
-            variation=Variation(gain_sd=0.06),
-            objects=[BallObject(position=(x, y)), BallObject(position=(x + 0.4, -y)),
-                     SoccerBallObject(position=(x + 1.0, y + 0.8), colour=(255, 110, 0)),
-                     RobotObject(position=(x + 1.5, 0.7), heading=3.1),
-                     RobotObject(position=(x + 1.2, -0.9), heading=2.0, jersey=(220, 20, 40))]))
+        out.append(
+            SceneConfig(  # twice the default lighting variation: the classes must hold
+                camera=SceneCamera(robot_pose=(1.0, 0.0, 0.0), joints={"HeadPitch": pitch}),
+                variation=Variation(gain_sd=0.06),
+                objects=[
+                    BallObject(position=(x, y)),
+                    BallObject(position=(x + 0.4, -y)),
+                    SoccerBallObject(position=(x + 1.0, y + 0.8), colour=(255, 110, 0)),
+                    RobotObject(position=(x + 1.5, 0.7), heading=3.1),
+                    RobotObject(position=(x + 1.2, -0.9), heading=2.0, jersey=(220, 20, 40)),
+                ],
+            )
+        )
     return out
 
 
@@ -67,8 +79,19 @@ def main() -> None:
                 Image.fromarray(m, mode="L").save(masks / f"f{k:02d}.png")
                 k += 1
         villa = Path(sys.executable).with_name("villa")
-        subprocess.run([str(villa), "calibrate-colors", str(imgs), str(masks), "--classes",
-                        ",".join(CLASSES), "--out", str(out)], check=True)
+        subprocess.run(
+            [
+                str(villa),
+                "calibrate-colors",
+                str(imgs),
+                str(masks),
+                "--classes",
+                ",".join(CLASSES),
+                "--out",
+                str(out),
+            ],
+            check=True,
+        )
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 """The games evidence table of the README: the shipped config against baselines/simple, with and
 without wireless (both teams), with passing off, with the published kick search, without
-obstacle avoidance, with a drifting localisation error (both teams); means with 95% confidence intervals on the same seeds.
+obstacle avoidance, with a drifting localisation error (both teams); means with 95% confidence
+intervals on the same seeds.
 
     .venv/bin/python scripts/games_evidence.py [--games 24] [--minutes 5] [--seed 1] [--jobs 2]
 """
@@ -40,17 +41,22 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=2)
     a = ap.parse_args()
     us, them = load_tree(REPO), load_tree(REPO / "baselines" / "simple")
-    cells = [("shipped", us),
-             ("no wireless", sim(us, "wireless", enabled=False)),
-             ("passing off (order: shot, kick)", strategy(us, order=["shot", "kick"])),
-             ("published kick search (order: kick; search: kick)",
-              strategy(us, order=["kick"], search="kick")),
-             ("no obstacle avoidance", sim(us, "robot", avoid_distance=0.0)),
-             ("drifting localisation error 0.3 m (both teams)",
-              sim(us, "perception", pose_bias=0.3))]
+    cells = [
+        ("shipped", us),
+        ("no wireless", sim(us, "wireless", enabled=False)),
+        ("passing off (order: shot, kick)", strategy(us, order=["shot", "kick"])),
+        (
+            "published kick search (order: kick; search: kick)",
+            strategy(us, order=["kick"], search="kick"),
+        ),
+        ("no obstacle avoidance", sim(us, "robot", avoid_distance=0.0)),
+        ("drifting localisation error 0.3 m (both teams)", sim(us, "perception", pose_bias=0.3)),
+    ]
     print(f"{a.games} games of 2 x {a.minutes:g} min against baselines/simple, seed {a.seed}\n")
-    print("| cell | W / D / L | goals for | goals against | goal difference | passes (completed) |"
-          " role switches / min | falls |")
+    print(
+        "| cell | W / D / L | goals for | goals against | goal difference | passes (completed) |"
+        " role switches / min | falls |"
+    )
     print("|---|---|---|---|---|---|---|---|")
     for name, cfg in cells:
         records = play_batch(cfg, them, a.games, seed=a.seed, jobs=a.jobs, minutes=a.minutes)
@@ -58,12 +64,16 @@ def main() -> None:
         m = s["metrics"]
         gd, gd_ci = mean_ci([r.us["goals"] - r.them["goals"] for r in records])
 
-        def f(key: str) -> str:
+        def f(key: str, m: dict = m) -> str:
             return f"{m[key]['mean']:.2f} +- {m[key]['ci95']:.2f}"
-        print(f"| {name} | {s['wins']} / {s['draws']} / {s['losses']} | {f('goals for')} | "
-              f"{f('goals against')} | {gd:+.2f} +- {gd_ci:.2f} | {m['passes']['mean']:.1f} "
-              f"({m['passes completed']['mean']:.1f}) | {m['role switches / min']['mean']:.1f} | "
-              f"{m['falls']['mean']:.1f} |", flush=True)
+
+        print(
+            f"| {name} | {s['wins']} / {s['draws']} / {s['losses']} | {f('goals for')} | "
+            f"{f('goals against')} | {gd:+.2f} +- {gd_ci:.2f} | {m['passes']['mean']:.1f} "
+            f"({m['passes completed']['mean']:.1f}) | {m['role switches / min']['mean']:.1f} | "
+            f"{m['falls']['mean']:.1f} |",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

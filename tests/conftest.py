@@ -12,8 +12,16 @@ if os.environ.get("CI"):
 
 REPO = Path(__file__).resolve().parents[1]
 SHARED = REPO.parent / "shared"
-CONFIG_ITEMS = ("team.yaml", "field.yaml", "detectors", "formations", "set_plays", "kicks", "sim",
-                "venues")
+CONFIG_ITEMS = (
+    "team.yaml",
+    "field.yaml",
+    "detectors",
+    "formations",
+    "set_plays",
+    "kicks",
+    "sim",
+    "venues",
+)
 
 
 @pytest.fixture

@@ -6,10 +6,9 @@ import sys
 
 import pytest
 from click.testing import CliRunner
+from conftest import REPO
 
 from villa_cli.main import cli
-
-from conftest import REPO
 
 
 def run(*args, env=None):
@@ -24,8 +23,11 @@ def test_validate_shipped_config_exits_zero():
 
 def test_validate_broken_tree_lists_every_problem_and_exits_one(tree):
     f = tree / "formations" / "default.yaml"
-    f.write_text(f.read_text().replace("kick_strategy: default", "kick_strategy: defualt")
-                 .replace("hysteresis: 0.15", "hysteresis: -0.15"))
+    f.write_text(
+        f.read_text()
+        .replace("kick_strategy: default", "kick_strategy: defualt")
+        .replace("hysteresis: 0.15", "hysteresis: -0.15")
+    )
     r = run("--root", str(tree), "validate")
     assert r.exit_code == 1
     lines = [ln for ln in r.stdout.splitlines() if ln]
@@ -46,7 +48,9 @@ def test_validate_json_format(tree):
 
 
 def test_env_var_points_at_another_tree(tree):
-    (tree / "team.yaml").write_text("name: testers\nformation: default\ndetector: default\nsim: default\n")
+    (tree / "team.yaml").write_text(
+        "name: testers\nformation: default\ndetector: default\nsim: default\n"
+    )
     r = run("summary", env={"VILLA_CONFIG_ROOT": str(tree)})
     assert r.exit_code == 0, r.output
     assert "team testers" in r.stdout
@@ -57,14 +61,28 @@ def test_usage_error_exits_two():
     assert r.exit_code == 2
 
 
-@pytest.mark.parametrize("content", [b"\x00\x01\x02", b"\xff\xfe\xfd", b"", b"{{{", b"[1, 2]",
-                                     b"a: !!python/name:os.system\n", b"a: *undefined\n"])
+@pytest.mark.parametrize(
+    "content",
+    [
+        b"\x00\x01\x02",
+        b"\xff\xfe\xfd",
+        b"",
+        b"{{{",
+        b"[1, 2]",
+        b"a: !!python/name:os.system\n",
+        b"a: *undefined\n",
+    ],
+)
 def test_no_traceback_for_any_file(tmp_path, content):
     f = tmp_path / "formations" / "x.yaml"
     f.parent.mkdir()
     f.write_bytes(content)
-    proc = subprocess.run([sys.executable, "-m", "villa_cli", "validate", str(f)],
-                          capture_output=True, text=True, cwd=REPO)
+    proc = subprocess.run(
+        [sys.executable, "-m", "villa_cli", "validate", str(f)],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+    )
     assert proc.returncode == 1, proc.stderr
     assert "Traceback" not in proc.stdout + proc.stderr
     assert str(f) in proc.stdout or "x.yaml" in proc.stdout
@@ -74,9 +92,21 @@ def test_schema_writes_one_file_per_family(tmp_path):
     r = run("schema", "--out", str(tmp_path / "schema"))
     assert r.exit_code == 0, r.output
     names = sorted(p.name for p in (tmp_path / "schema").iterdir())
-    assert names == sorted(f"{n}.schema.json" for n in
-                           ("team", "field", "detectors", "formations", "set_plays", "kicks", "sim",
-                            "venues", "world", "scene"))
+    assert names == sorted(
+        f"{n}.schema.json"
+        for n in (
+            "team",
+            "field",
+            "detectors",
+            "formations",
+            "set_plays",
+            "kicks",
+            "sim",
+            "venues",
+            "world",
+            "scene",
+        )
+    )
     formations = json.loads((tmp_path / "schema" / "formations.schema.json").read_text())
     assert formations["additionalProperties"] is False
     assert "roles" in formations["required"]
@@ -101,6 +131,7 @@ def test_every_schema_property_has_a_description():
 
 def test_length_fields_name_their_unit_in_the_schema():
     from engine.config.schema import json_schemas
+
     role = json_schemas()["formations"]["$defs"]["Role"]["properties"]
     assert "metres" in role["offset"]["description"]
     chaser = json_schemas()["formations"]["$defs"]["ChaserBid"]["properties"]

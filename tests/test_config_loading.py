@@ -5,12 +5,11 @@ import textwrap
 from pathlib import Path
 
 import pytest
+from conftest import REPO
 
 from engine.config import check_paths, check_tree, load_tree
 from engine.config.quantities import ExpressionError, evaluate
 from engine.config.yaml_loader import YamlProblem, load_document
-
-from conftest import REPO
 
 
 def write(root: Path, rel: str, text: str) -> Path:
@@ -54,161 +53,407 @@ def test_shipped_config_is_valid():
 
 # (file, content, line, column or None, key path, words in the message)
 BROKEN = [
-    ("formations/f.yaml", """
+    (
+        "formations/f.yaml",
+        """
         roles:
           defender: {offset: [0, 0]}
           defender: {offset: [1, 0]}
         areas: [{name: a, roles: [defender]}]
-        """, 3, 3, "roles.defender", "duplicate key 'defender' (first at line 2)"),
-    ("formations/f.yaml", """
+        """,
+        3,
+        3,
+        "roles.defender",
+        "duplicate key 'defender' (first at line 2)",
+    ),
+    (
+        "formations/f.yaml",
+        """
         roles:
           defender: {offset: [0, 0], goal_shadw: true}
         areas: [{name: a, roles: [defender]}]
-        """, 2, 30, "roles.defender.goal_shadw", "did you mean 'goal_shadow'"),
-    ("formations/f.yaml", """
+        """,
+        2,
+        30,
+        "roles.defender.goal_shadw",
+        "did you mean 'goal_shadow'",
+    ),
+    (
+        "formations/f.yaml",
+        """
         roles: {defender: {offset: [0, 0]}}
         areas: [{name: a, roles: [defender]}]
         decision_rate: .inf
-        """, 3, 16, "decision_rate", "finite"),
-    ("formations/f.yaml", """
+        """,
+        3,
+        16,
+        "decision_rate",
+        "finite",
+    ),
+    (
+        "formations/f.yaml",
+        """
         roles: {defender: {offset: [0, .nan]}}
         areas: [{name: a, roles: [defender]}]
-        """, 1, None, "roles.defender.offset[1]", "finite"),
-    ("formations/f.yaml", """
+        """,
+        1,
+        None,
+        "roles.defender.offset[1]",
+        "finite",
+    ),
+    (
+        "formations/f.yaml",
+        """
         roles: {defender: {offset: [0, 0], goal_shadow: maybe}}
         areas: [{name: a, roles: [defender]}]
-        """, 1, None, "roles.defender.goal_shadow", "boolean"),
-    ("formations/f.yaml", """
+        """,
+        1,
+        None,
+        "roles.defender.goal_shadow",
+        "boolean",
+    ),
+    (
+        "formations/f.yaml",
+        """
         roles: {defender: {x_clamp: {min: 1}}}
         areas: [{name: a, roles: [defender]}]
-        """, 1, None, "roles.defender.offset", "missing required key 'offset'"),
-    ("formations/f.yaml", """
+        """,
+        1,
+        None,
+        "roles.defender.offset",
+        "missing required key 'offset'",
+    ),
+    (
+        "formations/f.yaml",
+        """
         roles: {defender: {offset: [-half_lenght + 1, 0]}}
         areas: [{name: a, roles: [defender]}]
-        """, 1, None, "roles.defender.offset[0]", "unknown name 'half_lenght'"),
-    ("formations/f.yaml", """
+        """,
+        1,
+        None,
+        "roles.defender.offset[0]",
+        "unknown name 'half_lenght'",
+    ),
+    (
+        "formations/f.yaml",
+        """
         roles: {defender: {offset: ["__import__('os').getcwd()", 0]}}
         areas: [{name: a, roles: [defender]}]
-        """, 1, None, "roles.defender.offset[0]", "cannot read"),
-    ("formations/f.yaml", """
+        """,
+        1,
+        None,
+        "roles.defender.offset[0]",
+        "cannot read",
+    ),
+    (
+        "formations/f.yaml",
+        """
         roles: {defender: {offset: [0, 0]}}
         areas: [{name: a, roles: [defender]}]
         chaser: {obstacle_memory: 2 hours}
-        """, 3, 27, "chaser.obstacle_memory", "cannot read '2 hours' as a duration"),
-    ("formations/f.yaml", """
+        """,
+        3,
+        27,
+        "chaser.obstacle_memory",
+        "cannot read '2 hours' as a duration",
+    ),
+    (
+        "formations/f.yaml",
+        """
         roles: {defender: {offset: [0, 0], x_clamp: {min: 1, max: -1}}}
         areas: [{name: a, roles: [defender]}]
-        """, 1, None, "roles.defender.x_clamp", "min 1.0 is greater than max -1.0"),
-    ("formations/f.yaml", """
+        """,
+        1,
+        None,
+        "roles.defender.x_clamp",
+        "min 1.0 is greater than max -1.0",
+    ),
+    (
+        "formations/f.yaml",
+        """
         roles: {defender: {offset: [0, 0]}}
         areas:
           - {name: a, roles: [defender]}
           - {name: b, ball_x: {min: 0}, roles: [defender]}
-        """, 4, None, "areas[1]", "last area must match any ball position"),
-    ("formations/f.yaml", """
+        """,
+        4,
+        None,
+        "areas[1]",
+        "last area must match any ball position",
+    ),
+    (
+        "formations/f.yaml",
+        """
         roles: {defender: {offset: [0, 0]}}
         areas: [{name: a, roles: [defender, suporter]}]
-        """, 2, None, "areas[0].roles[1]", "unknown role 'suporter'"),
-    ("formations/f.yaml", """
+        """,
+        2,
+        None,
+        "areas[0].roles[1]",
+        "unknown role 'suporter'",
+    ),
+    (
+        "formations/f.yaml",
+        """
         roles: {defender: {offset: [0, 0]}}
         areas: [{name: a, roles: [defender]}]
         kick_strategy: defualt
-        """, 3, 16, "kick_strategy", "did you mean 'default'"),
-    ("formations/f.yaml", """
+        """,
+        3,
+        16,
+        "kick_strategy",
+        "did you mean 'default'",
+    ),
+    (
+        "formations/f.yaml",
+        """
         roles: {defender: {offset: [0, 0, 1]}}
         areas: [{name: a, roles: [defender]}]
-        """, 1, None, "roles.defender.offset", "too many items"),
-    ("formations/f.yaml", """
+        """,
+        1,
+        None,
+        "roles.defender.offset",
+        "too many items",
+    ),
+    (
+        "formations/f.yaml",
+        """
         roles: {defender: {offset: [0]}}
         areas: [{name: a, roles: [defender]}]
-        """, 1, None, "roles.defender.offset", "too few items"),
-    ("formations/f.yaml", """
+        """,
+        1,
+        None,
+        "roles.defender.offset",
+        "too few items",
+    ),
+    (
+        "formations/f.yaml",
+        """
         roles: {defender: {offset: [0, 0]}}
         areas: [{name: a, roles: [defender]}]
         rules: [{name: r, when: {half: 3}, then: {}}]
-        """, 3, None, "rules[0].when.half", "got 3"),
-    ("detectors/d.yaml", """
+        """,
+        3,
+        None,
+        "rules[0].when.half",
+        "got 3",
+    ),
+    (
+        "detectors/d.yaml",
+        """
         colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
         ball: {color: orange, features: [{name: orange_fraction, mean: 1, sd: 0}]}
-        """, 2, None, "ball.features[0].sd", "greater than 0"),
-    ("detectors/d.yaml", """
+        """,
+        2,
+        None,
+        "ball.features[0].sd",
+        "greater than 0",
+    ),
+    (
+        "detectors/d.yaml",
+        """
         colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
         ball: {color: orange, threshold: 1.5, features: [{name: orange_fraction, mean: 1, sd: 1}]}
-        """, 2, None, "ball.threshold", "less than or equal to 1"),
-    ("detectors/d.yaml", """
+        """,
+        2,
+        None,
+        "ball.threshold",
+        "less than or equal to 1",
+    ),
+    (
+        "detectors/d.yaml",
+        """
         colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
         ball: {color: orang, features: [{name: orange_fraction, mean: 1, sd: 1}]}
-        """, 2, None, "ball.color", "did you mean 'orange'"),
-    ("detectors/d.yaml", """
+        """,
+        2,
+        None,
+        "ball.color",
+        "did you mean 'orange'",
+    ),
+    (
+        "detectors/d.yaml",
+        """
         colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
         ball: {color: orange, features: [{name: orange_fracton, mean: 1, sd: 1}]}
-        """, 2, None, "ball.features[0].name", "did you mean 'orange_fraction'"),
-    ("detectors/d.yaml", """
+        """,
+        2,
+        None,
+        "ball.features[0].name",
+        "did you mean 'orange_fraction'",
+    ),
+    (
+        "detectors/d.yaml",
+        """
         colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
         ball:
           color: orange
           features:
             - {name: velocity, mean: 0, sd: 1}
             - {name: velocity, mean: 0, sd: 1}
-        """, 6, None, "ball.features[1].name", "listed twice"),
-    ("detectors/d.yaml", """
+        """,
+        6,
+        None,
+        "ball.features[1].name",
+        "listed twice",
+    ),
+    (
+        "detectors/d.yaml",
+        """
         colors:
           orange: {model: gaussian, mean: [1, 2, 3], covariance: [[1, 0, 0], [0, -1, 0], [0, 0, 1]]}
-        """, 2, None, "colors.orange", "positive definite"),
-    ("detectors/d.yaml", """
+        """,
+        2,
+        None,
+        "colors.orange",
+        "positive definite",
+    ),
+    (
+        "detectors/d.yaml",
+        """
         colors: {orange: {model: box, y: [200, 10], u: [0, 255], v: [0, 255]}}
-        """, 1, None, "colors.orange", "reversed"),
-    ("detectors/d.yaml", """
+        """,
+        1,
+        None,
+        "colors.orange",
+        "reversed",
+    ),
+    (
+        "detectors/d.yaml",
+        """
         colors: {orange: {model: gauss, mean: [1, 2, 3]}}
-        """, 1, None, "colors.orange", "'gaussian', 'box'"),
-    ("detectors/d.yaml", """
+        """,
+        1,
+        None,
+        "colors.orange",
+        "'gaussian', 'box'",
+    ),
+    (
+        "detectors/d.yaml",
+        """
         colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
         ball: {color: orange, features: [{name: velocity, mean: 0, sd: 1, one_sided: up}]}
-        """, 2, None, "ball.features[0].one_sided", "'above' or 'below'"),
-    ("set_plays/s.yaml", """
+        """,
+        2,
+        None,
+        "ball.features[0].one_sided",
+        "'above' or 'below'",
+    ),
+    (
+        "set_plays/s.yaml",
+        """
         trigger: own_kickoff
         participants: [{role: chaser, action: {kick: dribble, move_to: [0, 0]}}]
-        """, 2, None, "participants[0].action", "not both"),
-    ("set_plays/s.yaml", """
+        """,
+        2,
+        None,
+        "participants[0].action",
+        "not both",
+    ),
+    (
+        "set_plays/s.yaml",
+        """
         trigger: own_kickoff
         participants: [{role: chaser, action: {kick: dribble}}]
-        """, 2, None, "participants[0].action", "needs 'heading', 'target' or 'pass_to'"),
-    ("set_plays/s.yaml", """
+        """,
+        2,
+        None,
+        "participants[0].action",
+        "needs 'heading', 'target' or 'pass_to'",
+    ),
+    (
+        "set_plays/s.yaml",
+        """
         trigger: kickof
         participants: [{role: chaser, action: {kick: dribble, heading: 0}}]
-        """, 1, 10, "trigger", "own_kickoff"),
-    ("set_plays/s.yaml", """
+        """,
+        1,
+        10,
+        "trigger",
+        "own_kickoff",
+    ),
+    (
+        "set_plays/s.yaml",
+        """
         trigger: own_kickoff
         participants: [{role: chaser, action: {kick: dribbel, heading: 0}}]
-        """, 2, None, "participants[0].action.kick", "did you mean 'dribble'"),
-    ("kicks/k.yaml", """
+        """,
+        2,
+        None,
+        "participants[0].action.kick",
+        "did you mean 'dribble'",
+    ),
+    (
+        "kicks/k.yaml",
+        """
         profiles:
           dribble: {distance: 0.3, time: 1s}
-        """, 2, None, "profiles.dribble", "also defined in"),
-    ("kicks/k.yaml", """
+        """,
+        2,
+        None,
+        "profiles.dribble",
+        "also defined in",
+    ),
+    (
+        "kicks/k.yaml",
+        """
         strategies:
           mine: {kicks: [supr], default_kick: dribble}
-        """, 2, None, "strategies.mine.kicks[0]", "did you mean 'super'"),
-    ("kicks/k.yaml", """
+        """,
+        2,
+        None,
+        "strategies.mine.kicks[0]",
+        "did you mean 'super'",
+    ),
+    (
+        "kicks/k.yaml",
+        """
         profiles:
           chip: {distance: -1, time: 1}
-        """, 2, None, "profiles.chip.distance", "greater than 0"),
-    ("kicks/k.yaml", """
+        """,
+        2,
+        None,
+        "profiles.chip.distance",
+        "greater than 0",
+    ),
+    (
+        "kicks/k.yaml",
+        """
         profiles:
           chip: {distance: 1, time: 1 fortnight}
-        """, 2, None, "profiles.chip.time", "as a duration"),
-    ("field.yaml", """
+        """,
+        2,
+        None,
+        "profiles.chip.time",
+        "as a duration",
+    ),
+    (
+        "field.yaml",
+        """
         length: 9
         goal_width: 7
-        """, 1, None, "", "goal_width must be smaller"),
-    ("team.yaml", """
+        """,
+        1,
+        None,
+        "",
+        "goal_width must be smaller",
+    ),
+    (
+        "team.yaml",
+        """
         formation: attack
-        """, 1, 12, "formation", "unknown formation 'attack'"),
+        """,
+        1,
+        12,
+        "formation",
+        "unknown formation 'attack'",
+    ),
 ]
 
 
-@pytest.mark.parametrize("rel,text,line,col,path,words", BROKEN,
-                         ids=[f"{b[0]}:{b[-1][:30]}" for b in BROKEN])
+@pytest.mark.parametrize(
+    "rel,text,line,col,path,words", BROKEN, ids=[f"{b[0]}:{b[-1][:30]}" for b in BROKEN]
+)
 def test_broken_file_is_reported_with_line_and_message(tree, rel, text, line, col, path, words):
     write(tree, rel, text)
     err = only_error(tree, rel)
@@ -226,16 +471,19 @@ def load_fails(root: Path) -> bool:
     return config is None and bool(errors)
 
 
-@pytest.mark.parametrize("raw,words,line", [
-    (b"", "is empty", 1),
-    (b"a: [1, 2\n", "not valid YAML", 2),
-    (b"\xff\xfe\x00x", "binary", 0),
-    (b"a: 1\n\xe9t\xe9: 2\n", "not UTF-8", 2),
-    (b"- 1\n- 2\n", "expected a mapping", 1),
-    (b"a: &x [*x]\n", "", 0),
-    (b"a: !!python/object:os.system x\n", "", 0),
-    (b"a: !!binary aGVsbG8=\n", "unsupported YAML value", 1),
-])
+@pytest.mark.parametrize(
+    "raw,words,line",
+    [
+        (b"", "is empty", 1),
+        (b"a: [1, 2\n", "not valid YAML", 2),
+        (b"\xff\xfe\x00x", "binary", 0),
+        (b"a: 1\n\xe9t\xe9: 2\n", "not UTF-8", 2),
+        (b"- 1\n- 2\n", "expected a mapping", 1),
+        (b"a: &x [*x]\n", "", 0),
+        (b"a: !!python/object:os.system x\n", "", 0),
+        (b"a: !!binary aGVsbG8=\n", "unsupported YAML value", 1),
+    ],
+)
 def test_unreadable_files_get_one_clear_error(tree, raw, words, line):
     p = tree / "kicks" / "bad.yaml"
     p.write_bytes(raw)
@@ -255,31 +503,43 @@ def test_directory_and_missing_file(tree):
 
 
 def test_every_problem_is_reported_not_only_the_first(tree):
-    write(tree, "formations/f.yaml", """
+    write(
+        tree,
+        "formations/f.yaml",
+        """
         roles:
           defender: {offset: [0, 0], goal_shadw: true}
           defender: {offset: [0, 0]}
         areas: [{name: a, roles: [defender]}]
         decision_rate: -1
         assignment: greedy
-        """)
+        """,
+    )
     errs = errors_for(tree, "formations/f.yaml")
     assert {e.path for e in errs} == {"roles.defender", "decision_rate", "assignment"}
     assert [e.line for e in errs] == [3, 5, 6]
 
 
 def test_yaml_merge_keys_and_anchors_work(tree):
-    write(tree, "formations/f.yaml", """
+    write(
+        tree,
+        "formations/f.yaml",
+        """
         base: &base {offset: [0, 0], x_clamp: {min: -1}}
-        """)
+        """,
+    )
     errs = errors_for(tree, "formations/f.yaml")
     assert "base" in {e.path for e in errs}  # an unknown top-level key, reported at its own line
-    write(tree, "formations/f.yaml", """
+    write(
+        tree,
+        "formations/f.yaml",
+        """
         roles:
           defender: &d {offset: [0, 0], x_clamp: {min: -1}}
           supporter: {<<: *d, offset: [1, 1]}
         areas: [{name: a, roles: [defender, supporter]}]
-        """)
+        """,
+    )
     config = load_tree(tree)
     assert config.formations["f"].roles["supporter"].offset == (1.0, 1.0)
     assert config.formations["f"].roles["supporter"].x_clamp.min == -1.0
@@ -300,28 +560,45 @@ def test_loose_file_needs_family(tree, tmp_path):
     assert check_paths([loose], root=tree, family="kicks") == []
 
 
-@pytest.mark.parametrize("text,kind,expected", [
-    ("-half_length + 1.5", "length", -3.0),
-    ("1500mm", "length", 1.5),
-    ("2 * goal_half_width - 10cm", "length", 1.5),
-    ("max(0.5, half_width / 2)", "length", 1.5),
-    ("30deg", "angle", math.pi / 6),
-    ("pi / 2", "angle", math.pi / 2),
-    ("-45 deg", "angle", -math.pi / 4),
-    ("300ms", "duration", 0.3),
-    ("2.5s", "duration", 2.5),
-    ("1min", "duration", 60.0),
-    ("1e3mm", "length", 1.0),
-])
+@pytest.mark.parametrize(
+    "text,kind,expected",
+    [
+        ("-half_length + 1.5", "length", -3.0),
+        ("1500mm", "length", 1.5),
+        ("2 * goal_half_width - 10cm", "length", 1.5),
+        ("max(0.5, half_width / 2)", "length", 1.5),
+        ("30deg", "angle", math.pi / 6),
+        ("pi / 2", "angle", math.pi / 2),
+        ("-45 deg", "angle", -math.pi / 4),
+        ("300ms", "duration", 0.3),
+        ("2.5s", "duration", 2.5),
+        ("1min", "duration", 60.0),
+        ("1e3mm", "length", 1.0),
+    ],
+)
 def test_expressions(text, kind, expected):
     names = {"half_length": 4.5, "half_width": 3.0, "goal_half_width": 0.8}
     assert evaluate(text, kind, names) == pytest.approx(expected)
 
 
-@pytest.mark.parametrize("text", [
-    "__import__('os')", "open('x')", "half_length.real", "[1, 2]", "1 if 1 else 2", "lambda: 1",
-    "1/0", "10 ** 400", "2 ** 99", "x", "1 +", "1500 mm mm", "(1).__class__",
-])
+@pytest.mark.parametrize(
+    "text",
+    [
+        "__import__('os')",
+        "open('x')",
+        "half_length.real",
+        "[1, 2]",
+        "1 if 1 else 2",
+        "lambda: 1",
+        "1/0",
+        "10 ** 400",
+        "2 ** 99",
+        "x",
+        "1 +",
+        "1500 mm mm",
+        "(1).__class__",
+    ],
+)
 def test_expressions_reject_anything_else(text):
     with pytest.raises(ExpressionError):
         evaluate(text, "length", {"half_length": 4.5})

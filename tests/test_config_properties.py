@@ -10,14 +10,45 @@ from engine.config import check_paths
 from engine.config.tree import FAMILIES, ROOT_FILES, validate_document
 from engine.config.yaml_loader import Document, YamlProblem, load_document
 
-scalars = st.one_of(st.none(), st.booleans(), st.integers(-10**6, 10**6),
-                    st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=20))
-keys = st.one_of(st.sampled_from(["roles", "areas", "offset", "name", "features", "colors",
-                                  "profiles", "strategies", "kicks", "mean", "sd", "model",
-                                  "participants", "action", "kick", "trigger", "ball", "min"]),
-                 st.text(min_size=1, max_size=8))
-yaml_data = st.recursive(scalars, lambda children: st.one_of(
-    st.lists(children, max_size=4), st.dictionaries(keys, children, max_size=5)), max_leaves=25)
+scalars = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-(10**6), 10**6),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.text(max_size=20),
+)
+keys = st.one_of(
+    st.sampled_from(
+        [
+            "roles",
+            "areas",
+            "offset",
+            "name",
+            "features",
+            "colors",
+            "profiles",
+            "strategies",
+            "kicks",
+            "mean",
+            "sd",
+            "model",
+            "participants",
+            "action",
+            "kick",
+            "trigger",
+            "ball",
+            "min",
+        ]
+    ),
+    st.text(min_size=1, max_size=8),
+)
+yaml_data = st.recursive(
+    scalars,
+    lambda children: st.one_of(
+        st.lists(children, max_size=4), st.dictionaries(keys, children, max_size=5)
+    ),
+    max_leaves=25,
+)
 
 
 @settings(max_examples=300, deadline=None)
@@ -40,7 +71,9 @@ def test_arbitrary_yaml_data_gives_errors_not_exceptions(family, data):
         assert e.file == "x.yaml" and e.message
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(
+    max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
 @given(family=st.sampled_from(sorted(FAMILIES)), data=yaml_data)
 def test_arbitrary_yaml_files_in_a_tree_give_errors_not_exceptions(tree, family, data):
     p = tree / family / "fuzz.yaml"

@@ -7,11 +7,22 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from engine.kinematics import (JOINTS, LIMITS, PARTS, CameraModel, Intrinsics, UnknownName,
-                               base_poses, joint_vector, nao_camera, solve, stance_is_left)
+from engine.kinematics import (
+    JOINTS,
+    LIMITS,
+    PARTS,
+    CameraModel,
+    Intrinsics,
+    UnknownName,
+    base_poses,
+    joint_vector,
+    nao_camera,
+    solve,
+    stance_is_left,
+)
 from villa_cli.main import cli
 
-TORSO_TO_SOLE = 0.085 + 0.100 + 0.1029 + 0.04519   # hip offset + thigh + tibia + foot height
+TORSO_TO_SOLE = 0.085 + 0.100 + 0.1029 + 0.04519  # hip offset + thigh + tibia + foot height
 MIRROR = np.diag([1.0, -1.0, 1.0, 1.0])
 NEGATED_ON_MIRROR = ("Roll", "Yaw")  # roll and yaw axes flip sign in a left-right mirror
 
@@ -41,8 +52,9 @@ def mirror_part(name):
 def test_zero_pose_soles_and_cameras():
     body = solve({})
     for side, y in (("L", 0.05), ("R", -0.05)):
-        np.testing.assert_allclose(body.in_torso(f"{side}Sole")[:3, 3], [0, y, -TORSO_TO_SOLE],
-                                   atol=1e-12)
+        np.testing.assert_allclose(
+            body.in_torso(f"{side}Sole")[:3, 3], [0, y, -TORSO_TO_SOLE], atol=1e-12
+        )
     assert body.in_base("Torso")[2, 3] == pytest.approx(TORSO_TO_SOLE)
     assert body.in_base("CameraTop")[2, 3] == pytest.approx(0.523, abs=0.001)
     assert body.in_base("CameraBottom")[2, 3] == pytest.approx(0.477, abs=0.001)
@@ -54,8 +66,9 @@ def test_knee_bend_moves_the_sole_on_a_circle():
     theta = 0.7
     shank = 0.1029 + 0.04519
     sole = solve({"LKneePitch": theta}).in_torso("LSole")[:3, 3]
-    np.testing.assert_allclose(sole, [-shank * math.sin(theta), 0.05,
-                                      -0.085 - 0.100 - shank * math.cos(theta)], atol=1e-12)
+    np.testing.assert_allclose(
+        sole, [-shank * math.sin(theta), 0.05, -0.085 - 0.100 - shank * math.cos(theta)], atol=1e-12
+    )
 
 
 def test_shoulder_pitch_points_the_arm_down():
@@ -68,16 +81,17 @@ def test_shoulder_pitch_points_the_arm_down():
 def test_head_yaw_swings_the_top_camera():
     psi = 0.9
     cam = solve({"HeadYaw": psi}).in_torso("CameraTop")[:3, 3]
-    np.testing.assert_allclose(cam, [0.05871 * math.cos(psi), 0.05871 * math.sin(psi),
-                                     0.1265 + 0.06364], atol=1e-12)
+    np.testing.assert_allclose(
+        cam, [0.05871 * math.cos(psi), 0.05871 * math.sin(psi), 0.1265 + 0.06364], atol=1e-12
+    )
 
 
 def test_hip_yaw_pitch_axis_is_the_45_degree_axis():
     body = solve({"LHipYawPitch": 0.4})
     r = body.in_torso("LHipYawPitch")[:3, :3]
     axis = np.array([0.0, 1.0, -1.0]) / math.sqrt(2)
-    np.testing.assert_allclose(r @ axis, axis, atol=1e-12)        # the axis is fixed
-    assert np.trace(r) == pytest.approx(1 + 2 * math.cos(0.4))    # by the angle 0.4
+    np.testing.assert_allclose(r @ axis, axis, atol=1e-12)  # the axis is fixed
+    assert np.trace(r) == pytest.approx(1 + 2 * math.cos(0.4))  # by the angle 0.4
     # the right joint follows the shared motor
     rr = body.in_torso("RHipYawPitch")[:3, :3]
     np.testing.assert_allclose(MIRROR[:3, :3] @ r @ MIRROR[:3, :3], rr, atol=1e-12)
@@ -87,8 +101,12 @@ def test_mirrored_joint_angles_give_mirrored_poses():
     q = random_poses(50, seed=1)
     a, b = solve(q), solve(mirror_joints(q))
     for part in PARTS:
-        np.testing.assert_allclose(MIRROR @ a.in_torso(part) @ MIRROR,
-                                   b.in_torso(mirror_part(part)), atol=1e-12, err_msg=part)
+        np.testing.assert_allclose(
+            MIRROR @ a.in_torso(part) @ MIRROR,
+            b.in_torso(mirror_part(part)),
+            atol=1e-12,
+            err_msg=part,
+        )
 
 
 def test_virtual_base_lies_on_the_stance_sole_without_roll_or_pitch():
@@ -98,9 +116,10 @@ def test_virtual_base_lies_on_the_stance_sole_without_roll_or_pitch():
     left = stance_is_left(fsr)
     for side, mask in (("LSole", left), ("RSole", ~left)):
         sole = body.in_base(side)[mask]
-        np.testing.assert_allclose(sole[:, 2, 3], 0.0, atol=1e-12)             # on z = 0
-        np.testing.assert_allclose(sole[:, 2, :3], np.tile([0, 0, 1.0], (mask.sum(), 1)),
-                                   atol=1e-12)                                 # no roll/pitch
+        np.testing.assert_allclose(sole[:, 2, 3], 0.0, atol=1e-12)  # on z = 0
+        np.testing.assert_allclose(
+            sole[:, 2, :3], np.tile([0, 0, 1.0], (mask.sum(), 1)), atol=1e-12
+        )  # no roll/pitch
     # directly below the torso along the sole normal
     torso = body.in_base("Torso")
     np.testing.assert_allclose(torso[:, :2, 3], 0.0, atol=1e-12)
@@ -129,19 +148,18 @@ def test_stance_foot_rules():
     assert stance_is_left({"LFsrFL": 5.0}) is True
     assert stance_is_left(np.array([5.0, 0, 0, 0, 0, 0, 0, 0])) is True
     assert stance_is_left(np.array([1, 1, 1, 1, 1, 1, 1, 2.0])) is False
-    assert stance_is_left(np.zeros(8)) is False               # tie: right by default
+    assert stance_is_left(np.zeros(8)) is False  # tie: right by default
     assert stance_is_left(np.zeros(8), tie="left") is True
     assert solve({}, {"LFsrRL": 3.0}).stance_left is True
 
 
 def test_footprint_is_between_the_feet_on_the_lower_sole():
-    body = solve({"LKneePitch": 0.6, "LHipPitch": -0.3, "LAnklePitch": -0.3},
-                 {"RFsrFL": 10.0})
+    body = solve({"LKneePitch": 0.6, "LHipPitch": -0.3, "LAnklePitch": -0.3}, {"RFsrFL": 10.0})
     fp = body.footprint()
     ls, rs = body.in_base("LSole")[:3, 3], body.in_base("RSole")[:3, 3]
     np.testing.assert_allclose(fp[:2, 3], (ls[:2] + rs[:2]) / 2)
     assert fp[2, 3] == pytest.approx(min(ls[2], rs[2]))
-    assert fp[2, 3] == pytest.approx(0.0, abs=1e-12)   # right stance, left foot lifted
+    assert fp[2, 3] == pytest.approx(0.0, abs=1e-12)  # right stance, left foot lifted
     np.testing.assert_allclose(fp[:3, :3], np.eye(3))
 
 
@@ -170,7 +188,7 @@ def test_joint_vector_rules():
     with pytest.raises(UnknownName, match="HeadYw.*known: HeadYaw"):
         joint_vector({"HeadYw": 0.1})
     q, warnings = joint_vector({"HeadPitch": 1.0})
-    assert q[JOINTS.index("HeadPitch")] == 1.0          # never clamped
+    assert q[JOINTS.index("HeadPitch")] == 1.0  # never clamped
     assert len(warnings) == 1 and "HeadPitch" in warnings[0]
     q, _ = joint_vector({"RHipYawPitch": -0.2})
     assert q[JOINTS.index("LHipYawPitch")] == q[JOINTS.index("RHipYawPitch")] == -0.2
@@ -212,12 +230,13 @@ def test_ball_on_the_ground_lands_on_the_predicted_pixel_and_radius():
         np.testing.assert_allclose(cam.project(center), [u_exp, v_exp], atol=1e-9)
         dist = math.sqrt(d * d + y * y + (h - r) ** 2)
         assert cam.sphere_radius_px(center, r) == pytest.approx(
-            K.fx * math.tan(math.asin(r / dist)))
+            K.fx * math.tan(math.asin(r / dist))
+        )
         np.testing.assert_allclose(cam.ground_point([u_exp, v_exp], height=r), center, atol=1e-9)
 
 
 def test_pixel_ground_pixel_round_trip_on_random_poses():
-    q = random_poses(30, seed=9) * 0.25   # standing-like poses: the cameras see the ground
+    q = random_poses(30, seed=9) * 0.25  # standing-like poses: the cameras see the ground
     q[:, JOINTS.index("HeadPitch")] = np.random.default_rng(10).uniform(0.1, 0.5, 30)
     rng = np.random.default_rng(11)
     for i in range(30):
@@ -263,16 +282,18 @@ def test_villa_kinematics_json(tmp_path):
     j.write_text(json.dumps({"HeadYaw": 0.1}))
     f = tmp_path / "f.json"
     f.write_text(json.dumps({"LFsrFL": 10.0, "RFsrFL": 1.0}))
-    r = CliRunner().invoke(cli, ["kinematics", "--joints", str(j), "--fsr", str(f),
-                                 "--format", "json"])
+    r = CliRunner().invoke(
+        cli, ["kinematics", "--joints", str(j), "--fsr", str(f), "--format", "json"]
+    )
     assert r.exit_code == 0, r.output
     out = json.loads(r.stdout)
     assert out["stance_foot"] == "left"
     assert set(PARTS) <= set(out["parts"])
     assert out["parts"]["LSole"]["position"][2] == pytest.approx(0.0, abs=1e-9)
     assert out["parts"]["Torso"]["position"][2] == pytest.approx(TORSO_TO_SOLE)
-    r = CliRunner().invoke(cli, ["kinematics", "--joints", str(j), "--format", "json",
-                                 "--frame", "torso"])
+    r = CliRunner().invoke(
+        cli, ["kinematics", "--joints", str(j), "--format", "json", "--frame", "torso"]
+    )
     assert json.loads(r.stdout)["parts"]["LSole"]["position"][2] == pytest.approx(-TORSO_TO_SOLE)
 
 

@@ -4,12 +4,12 @@ import json
 import multiprocessing as mp
 import random
 import socket
-
 import textwrap
 
 import pytest
 import yaml
 from click.testing import CliRunner
+from conftest import REPO
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -20,8 +20,6 @@ from engine.run import FileWorld, RunLoop, apply_gc
 from engine.strategy.io import load_world
 from villa_cli.main import cli
 
-from conftest import REPO
-
 
 def write(path, text):
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -31,7 +29,9 @@ def write(path, text):
 
 @pytest.fixture
 def ptree(tree):
-    write(tree / "profiles" / "short.yaml", """
+    write(
+        tree / "profiles" / "short.yaml",
+        """
         description: short carpet
         overrides:
           kicks/default.yaml:
@@ -40,20 +40,27 @@ def ptree(tree):
           formations/default.yaml:
             roles:
               forward: {offset: [2.0, 0.5]}
-        """)
-    write(tree / "profiles" / "shorter.yaml", """
+        """,
+    )
+    write(
+        tree / "profiles" / "shorter.yaml",
+        """
         base: short
         overrides:
           kicks/default.yaml:
             profiles:
               long_straight: {distance: 2.8}
-        """)
-    write(tree / "profiles" / "broken.yaml", """
+        """,
+    )
+    write(
+        tree / "profiles" / "broken.yaml",
+        """
         overrides:
           kicks/default.yaml:
             profiles:
               long_straight: {distance: -1}
-        """)
+        """,
+    )
     return tree
 
 
@@ -66,7 +73,7 @@ def test_profile_deep_merges_over_the_tree(ptree):
     shorter = prof.load(ptree, "shorter")
     assert base.kick_profiles["long_straight"].distance == 3.95
     assert short.kick_profiles["long_straight"].distance == 3.0
-    assert shorter.kick_profiles["long_straight"].distance == 2.8      # built on short
+    assert shorter.kick_profiles["long_straight"].distance == 2.8  # built on short
     assert shorter.formations["default"].roles["forward"].offset == (2.0, 0.5)
     # untouched siblings survive the merge
     assert short.formations["default"].roles["forward"].x_clamp.max == 3.5
@@ -83,6 +90,7 @@ def test_invalid_profile_errors_point_at_the_profile(ptree):
 
 def test_validate_a_profile_file(ptree):
     from engine.config import check_paths
+
     assert check_paths([ptree / "profiles" / "short.yaml"]) == []
     [e] = check_paths([ptree / "profiles" / "broken.yaml"])
     assert e.file.endswith("profiles/broken.yaml") and e.line == 4
@@ -110,7 +118,7 @@ def test_explain_and_diff(ptree):
 def test_use_validates_first_and_rollback(ptree):
     with pytest.raises(ConfigInvalid):
         prof.use(ptree, "broken")
-    assert prof.read_state(ptree).active is None                       # nothing changed
+    assert prof.read_state(ptree).active is None  # nothing changed
     prof.use(ptree, "short")
     prof.use(ptree, "shorter")
     st_ = prof.read_state(ptree)
@@ -133,7 +141,7 @@ def test_concurrent_swaps_leave_one_consistent_active_profile(ptree):
     raw = json.loads(prof.state_path(ptree).read_text())
     assert raw["active"] in ("short", "shorter")
     assert raw["previous"] in ("short", "shorter", None)
-    assert not list((ptree / ".villa").glob(".active.json.*"))       # no temporary leftovers
+    assert not list((ptree / ".villa").glob(".active.json.*"))  # no temporary leftovers
     assert prof.load(ptree, raw["active"])
 
 
@@ -164,7 +172,7 @@ def test_config_cli(ptree, tmp_path):
     assert "profiles.long_straight.distance: 3.95 -> 2.8" in r.stdout
     r = run("config", "bundle", "--out", str(tmp_path / "b.yaml"))
     assert r.exit_code == 0 and "profile short" in r.stdout
-    r = run("validate")                       # every profile is validated with the tree
+    r = run("validate")  # every profile is validated with the tree
     assert r.exit_code == 1 and "broken.yaml:4" in r.stdout
     r = run("config", "rollback")
     assert "active profile: base" in r.stdout
@@ -185,8 +193,8 @@ def test_swap_takes_effect_at_the_next_tick_and_keeps_state(ptree):
     d = records[-1]
     assert d["profile"] == "short" and d["config"] != first["config"]
     fwd = next(r for r in d["decision"]["robots"] if r["role"] == "forward")
-    assert fwd["target"][0] == pytest.approx(0.8 + 2.0)               # the new offset
-    assert d["decision"]["chaser"] == chaser                          # state kept
+    assert fwd["target"][0] == pytest.approx(0.8 + 2.0)  # the new offset
+    assert d["decision"]["chaser"] == chaser  # state kept
 
 
 def test_invalid_swap_is_refused_and_the_old_config_keeps_running(ptree):
@@ -195,16 +203,18 @@ def test_invalid_swap_is_refused_and_the_old_config_keeps_running(ptree):
     loop.tick(world)
     # activate the broken profile behind villa's back (as a hand edit would)
     prof.state_path(ptree).parent.mkdir(exist_ok=True)
-    prof.state_path(ptree).write_text(json.dumps({"active": "broken", "previous": None,
-                                                  "changed_at": 1.0}))
+    prof.state_path(ptree).write_text(
+        json.dumps({"active": "broken", "previous": None, "changed_at": 1.0})
+    )
     records = loop.tick(world)
     assert records[0]["type"] == "swap_refused" and records[0]["profile"] == "broken"
     assert records[-1]["type"] == "decision" and records[-1]["profile"] == "base"
-    assert loop.tick(world)[0]["type"] == "decision"                  # refused once, not each tick
+    assert loop.tick(world)[0]["type"] == "decision"  # refused once, not each tick
 
 
 def test_file_world_keeps_the_last_good_world(tmp_path):
     from engine.config import load_tree
+
     w = tmp_path / "w.yaml"
     w.write_text((REPO / "examples" / "world_midfield.yaml").read_text())
     src = FileWorld(w, load_tree(REPO))
@@ -216,8 +226,9 @@ def test_file_world_keeps_the_last_good_world(tmp_path):
 
 def test_gamecontroller_state_reaches_the_world():
     world = load_world(REPO / "examples" / "world_midfield.yaml")
-    gc = parse(build(18, "set", False, 123, kicking_team=7, teams=((7, 2), (9, 1)),
-                     penalised={7: [4]}))
+    gc = parse(
+        build(18, "set", False, 123, kicking_team=7, teams=((7, 2), (9, 1)), penalised={7: [4]})
+    )
     w = apply_gc(world, gc, 7)
     assert (w.game.state, w.game.half, w.game.seconds_remaining) == ("set", 2, 123)
     assert w.game.score == (2, 1) and w.game.kickoff == "own"
@@ -228,14 +239,14 @@ def test_gamecontroller_set_play_reaches_the_strategy():
     import dataclasses as dc
 
     from engine.config import load_tree
-
     from engine.strategy import decide
+
     world = load_world(REPO / "examples" / "world_midfield.yaml")
     gc = parse(build(18, "playing", True, 300, kicking_team=7, teams=((7, 0), (9, 0))))
     corner = dc.replace(gc, set_play="corner_kick")
-    assert apply_gc(world, corner, 7).game.set_play == "corner_kick"      # ours
-    assert apply_gc(world, corner, 9).game.set_play is None               # the opponent's
-    assert apply_gc(world, gc, 7).game.set_play is None                   # none in force
+    assert apply_gc(world, corner, 7).game.set_play == "corner_kick"  # ours
+    assert apply_gc(world, corner, 9).game.set_play is None  # the opponent's
+    assert apply_gc(world, gc, 7).game.set_play is None  # none in force
     # the world file's own set play gives way to the GameController's
     kicking = dc.replace(world, game=dc.replace(world.game, set_play="goal_kick"))
     assert apply_gc(kicking, gc, 7).game.set_play is None
@@ -256,12 +267,12 @@ def v7_packet():
     b = bytearray(116)
     b[0:4] = b"RGme"
     b[4:8] = (7).to_bytes(4, "little")
-    b[8], b[9], b[10], b[11], b[12] = 5, 3, 0, 1, 0        # 5 players, playing, 2nd half, red
+    b[8], b[9], b[10], b[11], b[12] = 5, 3, 0, 1, 0  # 5 players, playing, 2nd half, red
     b[16:20] = (412).to_bytes(4, "little")
-    b[20], b[21], b[22], b[23] = 12, 0, 1, 2               # team 12, blue, score 2
-    b[68], b[69], b[70], b[71] = 34, 1, 1, 3               # team 34, red, score 3
-    b[72 + 2 * 4:72 + 2 * 4 + 2] = (2).to_bytes(2, "little")   # team 34 player 3: penalty 2
-    b[72 + 2 * 4 + 2:72 + 2 * 4 + 4] = (25).to_bytes(2, "little")
+    b[20], b[21], b[22], b[23] = 12, 0, 1, 2  # team 12, blue, score 2
+    b[68], b[69], b[70], b[71] = 34, 1, 1, 3  # team 34, red, score 3
+    b[72 + 2 * 4 : 72 + 2 * 4 + 2] = (2).to_bytes(2, "little")  # team 34 player 3: penalty 2
+    b[72 + 2 * 4 + 2 : 72 + 2 * 4 + 4] = (25).to_bytes(2, "little")
     return bytes(b)
 
 
@@ -270,18 +281,18 @@ def v18_packet():
     b = bytearray(118)
     b[0:4] = b"RGme"
     b[4], b[5], b[6] = 18, 77, 7
-    b[9], b[10], b[11], b[12], b[13] = 0, 3, 4, 1, 34      # normal, playing, kick-in, 1st half
+    b[9], b[10], b[11], b[12], b[13] = 0, 3, 4, 1, 34  # normal, playing, kick-in, 1st half
     b[14:16] = (-5).to_bytes(2, "little", signed=True)
-    b[18], b[22] = 12, 1                                   # team 12, score 1
-    b[68], b[72] = 34, 4                                   # team 34, score 4
-    b[28 + 2 * 1], b[28 + 2 * 1 + 1] = 5, 17               # team 12 player 2: penalty 5, 17 s
+    b[18], b[22] = 12, 1  # team 12, score 1
+    b[68], b[72] = 34, 4  # team 34, score 4
+    b[28 + 2 * 1], b[28 + 2 * 1 + 1] = 5, 17  # team 12 player 2: penalty 5, 17 s
     return bytes(b)
 
 
 def test_version_7_packet_decodes():
     s = parse(v7_packet())
     assert (s.version, s.state, s.half, s.secs_remaining) == (7, "playing", 2, 412)
-    assert s.kicking_team == 34                            # red kicks off, team 34 is red
+    assert s.kicking_team == 34  # red kicks off, team 34 is red
     assert [(t.number, t.score) for t in s.teams] == [(12, 2), (34, 3)]
     assert s.team(34).penalties[2] == (2, 25) and s.team(34).penalised(3)
     assert not s.team(12).penalised(3)
@@ -299,15 +310,21 @@ def test_version_18_packet_decodes():
 def test_build_matches_the_layouts():
     assert parse(build(7, "ready", True, 600, 12, ((12, 0), (34, 1)))).kicking_team == 12
     s = parse(build(18, "finished", False, 0, None, ((1, 3), (2, 4)), {1: [5]}))
-    assert (s.state, s.half, s.kicking_team, s.team(1).penalised(5)) == ("finished", 2, None,
-                                                                        True)
+    assert (s.state, s.half, s.kicking_team, s.team(1).penalised(5)) == ("finished", 2, None, True)
 
 
-@pytest.mark.parametrize("data,reason", [
-    (b"", "too short"), (b"RGme\x12", "too short"), (b"XXXX" + bytes(114), "wrong header"),
-    (b"RGme" + bytes([9]) + bytes(113), "unknown version"), (v18_packet()[:-1], "118 bytes"),
-    (v18_packet() + b"\x00", "118 bytes"), (v7_packet()[:100], "116 bytes"),
-])
+@pytest.mark.parametrize(
+    "data,reason",
+    [
+        (b"", "too short"),
+        (b"RGme\x12", "too short"),
+        (b"XXXX" + bytes(114), "wrong header"),
+        (b"RGme" + bytes([9]) + bytes(113), "unknown version"),
+        (v18_packet()[:-1], "118 bytes"),
+        (v18_packet() + b"\x00", "118 bytes"),
+        (v7_packet()[:100], "116 bytes"),
+    ],
+)
 def test_anything_else_is_rejected(data, reason):
     with pytest.raises(PacketError, match=reason):
         parse(data)
@@ -322,8 +339,7 @@ def test_random_bytes_never_raise_in_the_receiver(data):
 
 
 @settings(max_examples=500, deadline=None)
-@given(st.sampled_from([v7_packet(), v18_packet()]), st.integers(0, 2 ** 32 - 1),
-       st.integers(1, 8))
+@given(st.sampled_from([v7_packet(), v18_packet()]), st.integers(0, 2**32 - 1), st.integers(1, 8))
 def test_mutated_packets_never_raise(packet, seed, flips):
     rng = random.Random(seed)
     b = bytearray(packet)
@@ -345,6 +361,7 @@ def test_receiver_over_udp_loopback():
         tx.sendto(b"nonsense", ("127.0.0.1", port))
         tx.sendto(v18_packet(), ("127.0.0.1", port))
         import time
+
         for _ in range(50):
             state = rx.poll()
             if state is not None:
@@ -355,4 +372,3 @@ def test_receiver_over_udp_loopback():
     finally:
         tx.close()
         rx.close()
-

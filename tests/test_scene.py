@@ -6,24 +6,26 @@ import math
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from conftest import REPO
 
 from engine.config import load_tree
-from engine.config.scene import (BallObject, BoxObject, SceneCamera, SceneConfig, Variation)
+from engine.config.scene import BallObject, BoxObject, SceneCamera, SceneConfig, Variation
 from engine.scene.render import Renderer
 from engine.scene.table1 import EXPERIMENTS, calibrate_for_renders, csv_text, run_experiment
 from engine.vision.detect import measure_frame, select
 from engine.vision.images import Frame, rgb_to_yuv
 from villa_cli.main import cli
 
-from conftest import REPO
-
 CONFIG = load_tree(REPO)
 QUIET = Variation(gain_sd=0.0, noise_sd=0.0, position_jitter=0.0, angle_jitter=0.0)
 
 
 def scene(objects, robot=(0.0, 0.0, 0.0), pitch=0.35, variation=QUIET, size=(640, 480)):
-    return SceneConfig(camera=SceneCamera(robot_pose=robot, joints={"HeadPitch": pitch},
-                                          size=size), variation=variation, objects=objects)
+    return SceneConfig(
+        camera=SceneCamera(robot_pose=robot, joints={"HeadPitch": pitch}, size=size),
+        variation=variation,
+        objects=objects,
+    )
 
 
 def test_a_rendered_ball_lands_on_the_projected_pixel_with_the_projected_radius():
@@ -48,17 +50,30 @@ def test_a_rendered_ball_lands_on_the_projected_pixel_with_the_projected_radius(
     # the image of a sphere is an ellipse slightly off its centre's projection: well within 1 px
     assert centre == pytest.approx((u, v), abs=1.0)
     assert radius == pytest.approx(expected_r, abs=1.0)
-    assert f.objects[0]["bbox"] == [int(us.min()), int(vs.min()), int(us.max()) + 1,
-                                    int(vs.max()) + 1]
+    assert f.objects[0]["bbox"] == [
+        int(us.min()),
+        int(vs.min()),
+        int(us.max()) + 1,
+        int(vs.max()) + 1,
+    ]
 
 
 def test_same_seed_same_images():
-    sc = scene([BallObject(position=(1.5, 0.0), velocity=(0.3, 0.0))],
-               variation=Variation())
-    a = [f.rgb for f in (Renderer(sc, CONFIG.field, (160, 120)).render(
-        np.random.default_rng(5), t) for t in (0.0, 0.1))]
-    b = [f.rgb for f in (Renderer(sc, CONFIG.field, (160, 120)).render(
-        np.random.default_rng(5), t) for t in (0.0, 0.1))]
+    sc = scene([BallObject(position=(1.5, 0.0), velocity=(0.3, 0.0))], variation=Variation())
+    a = [
+        f.rgb
+        for f in (
+            Renderer(sc, CONFIG.field, (160, 120)).render(np.random.default_rng(5), t)
+            for t in (0.0, 0.1)
+        )
+    ]
+    b = [
+        f.rgb
+        for f in (
+            Renderer(sc, CONFIG.field, (160, 120)).render(np.random.default_rng(5), t)
+            for t in (0.0, 0.1)
+        )
+    ]
     c = Renderer(sc, CONFIG.field, (160, 120)).render(np.random.default_rng(6)).rgb
     assert all(np.array_equal(x, y) for x, y in zip(a, b))
     assert not np.array_equal(a[0], c)
@@ -66,14 +81,21 @@ def test_same_seed_same_images():
 
 def test_pipeline_finds_the_ball_and_rejects_off_field_orange_clutter():
     robot = (3.0, 1.0, 0.0)
-    sc = scene([BallObject(name="ball", position=(4.3, 0.9)),
-                BoxObject(name="shirt", position=(6.5, 1.4), size=(0.3, 0.3, 0.35),
-                          colour=(255, 110, 0))], robot=robot, pitch=0.25,
-               variation=Variation())
+    sc = scene(
+        [
+            BallObject(name="ball", position=(4.3, 0.9)),
+            BoxObject(
+                name="shirt", position=(6.5, 1.4), size=(0.3, 0.3, 0.35), colour=(255, 110, 0)
+            ),
+        ],
+        robot=robot,
+        pitch=0.25,
+        variation=Variation(),
+    )
     r = Renderer(sc, CONFIG.field)
     f = r.render(np.random.default_rng(1))
     boxes = {o["name"]: o["bbox"] for o in f.objects}
-    assert boxes["shirt"] is not None                              # the clutter is in view
+    assert boxes["shirt"] is not None  # the clutter is in view
     vf = Frame("x", rgb_to_yuv(f.rgb), r.k, f.camera, "sidecar", robot_pose=robot)
     det = CONFIG.detector
     cands = measure_frame(vf, det, CONFIG.field, ("ball",)).candidates["ball"]
@@ -81,8 +103,14 @@ def test_pipeline_finds_the_ball_and_rejects_off_field_orange_clutter():
     bx = boxes["ball"]
     assert best is not None and abs(best.bbox[0] - bx[0]) <= 2 and abs(best.bbox[1] - bx[1]) <= 2
     sx = boxes["shirt"]
-    in_shirt = [c for c in cands if c.bbox[0] >= sx[0] - 1 and c.bbox[2] <= sx[2] + 1
-                and c.bbox[1] >= sx[1] - 1 and c.bbox[3] <= sx[3] + 1]
+    in_shirt = [
+        c
+        for c in cands
+        if c.bbox[0] >= sx[0] - 1
+        and c.bbox[2] <= sx[2] + 1
+        and c.bbox[1] >= sx[1] - 1
+        and c.bbox[3] <= sx[3] + 1
+    ]
     assert in_shirt and not any(c.accepted for c in in_shirt)
     assert all(c.measured.values["field_distance"] > 1.0 for c in in_shirt)
 
@@ -90,19 +118,33 @@ def test_pipeline_finds_the_ball_and_rejects_off_field_orange_clutter():
 def test_table1_shows_what_the_paper_shows():
     det = calibrate_for_renders(CONFIG.detector, CONFIG.field, 0)
     rows = {e: run_experiment(e, det, CONFIG.field, 40, i) for i, e in enumerate(EXPERIMENTS)}
-    assert abs(rows["baseline"].p_g - 0.5) < 0.35                  # close to even
+    assert abs(rows["baseline"].p_g - 0.5) < 0.35  # close to even
     for e in ("velocity", "height", "size"):
         assert rows[e].p_g > 0.99 and rows[e].left_selected > 0.95
     text = csv_text(list(rows.values()))
-    assert text.splitlines()[0] == ("experiment,mu_left,sd_left,mu_right,sd_right,p_g,"
-                                    "left_selected,p_s")
+    assert text.splitlines()[0] == (
+        "experiment,mu_left,sd_left,mu_right,sd_right,p_g,left_selected,p_s"
+    )
     assert [ln.split(",")[0] for ln in text.splitlines()[1:]] == list(EXPERIMENTS)
 
 
 def test_villa_render_writes_what_score_detections_reads(tmp_path):
     out = tmp_path / "frames"
-    r = CliRunner().invoke(cli, ["render", str(REPO / "scenes" / "two_balls.yaml"), "--frames",
-                                 "3", "--out", str(out), "--size", "320x240", "--seed", "2"])
+    r = CliRunner().invoke(
+        cli,
+        [
+            "render",
+            str(REPO / "scenes" / "two_balls.yaml"),
+            "--frames",
+            "3",
+            "--out",
+            str(out),
+            "--size",
+            "320x240",
+            "--seed",
+            "2",
+        ],
+    )
     assert r.exit_code == 0, r.output
     assert sorted(p.name for p in out.glob("*.png")) == [f"frame_000{i}.png" for i in range(3)]
     side = json.loads((out / "frame_0001.json").read_text())
@@ -110,24 +152,37 @@ def test_villa_render_writes_what_score_detections_reads(tmp_path):
     assert len(side["camera_pose"]) == 4 and side["robot_pose"] == [1.0, 0.0, 0.0]
     labels = [json.loads(x) for x in (out / "labels.jsonl").read_text().splitlines()]
     assert labels[0]["bbox"] is not None and labels[0]["objects"][0]["name"] == "left"
-    r = CliRunner().invoke(cli, ["score-detections", str(out), "--labels",
-                                 str(out / "labels.jsonl")])
+    r = CliRunner().invoke(
+        cli, ["score-detections", str(out), "--labels", str(out / "labels.jsonl")]
+    )
     assert r.exit_code == 0, r.output
-    r = CliRunner().invoke(cli, ["fit-detector", str(out / "labels.jsonl"), "--images", str(out),
-                                 "--out", str(tmp_path / "fit.yaml")])
+    r = CliRunner().invoke(
+        cli,
+        [
+            "fit-detector",
+            str(out / "labels.jsonl"),
+            "--images",
+            str(out),
+            "--out",
+            str(tmp_path / "fit.yaml"),
+        ],
+    )
     assert r.exit_code == 0, r.output
 
 
 def test_bad_scene_file_is_reported_with_its_line(tmp_path):
     bad = tmp_path / "s.yaml"
-    bad.write_text("objects:\n  - {kind: ball, position: [1, 0]}\n  - {kind: bal, position: [2, 0]}\n")
+    bad.write_text(
+        "objects:\n  - {kind: ball, position: [1, 0]}\n  - {kind: bal, position: [2, 0]}\n"
+    )
     r = CliRunner().invoke(cli, ["render", str(bad), "--out", str(tmp_path / "o")])
     assert r.exit_code == 1 and "s.yaml:3:" in r.stderr and "objects[1]" in r.stderr
 
 
 def test_experiment_table1_cli(tmp_path):
-    r = CliRunner().invoke(cli, ["experiment", "table1", "--frames", "10", "--out",
-                                 str(tmp_path), "--size", "160x120"])
+    r = CliRunner().invoke(
+        cli, ["experiment", "table1", "--frames", "10", "--out", str(tmp_path), "--size", "160x120"]
+    )
     assert r.exit_code == 0, r.output
     assert "paper" in r.stdout and "0.7291" in r.stdout
     assert (tmp_path / "table1.png").read_bytes()[:4] == b"\x89PNG"

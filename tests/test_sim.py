@@ -6,15 +6,14 @@ import math
 
 import pytest
 from click.testing import CliRunner
+from conftest import REPO
 
 from engine.config import load_tree
+from engine.sim import perception, referee
 from engine.sim.batch import mean_ci, play_batch, summarize
 from engine.sim.game import Game, config_hash
 from engine.sim.physics import Physics
-from engine.sim import perception, referee
 from villa_cli.main import cli
-
-from conftest import REPO
 
 HOME = load_tree(REPO)
 BASELINE = load_tree(REPO / "baselines" / "simple")
@@ -64,7 +63,7 @@ def test_ball_bounces_off_a_goal_post():
     ph.ball.velocity = (2.0, 0.0)
     for _ in range(100):
         ph.step(0.01)
-    assert ph.ball.velocity.x < 0          # came back off the post at (4.5, 0.8)
+    assert ph.ball.velocity.x < 0  # came back off the post at (4.5, 0.8)
 
 
 def test_goal_between_the_posts_and_out_of_bounds_rules():
@@ -72,17 +71,17 @@ def test_goal_between_the_posts_and_out_of_bounds_rules():
     g.teams["home"].side, g.teams["away"].side = 1.0, -1.0
     g.physics.touches_at_kickoff = 0
     g.kickoff_at = 0.0
-    g.physics.place_ball(4.6, 0.3)                  # past the line, between the posts
+    g.physics.place_ball(4.6, 0.3)  # past the line, between the posts
     referee.referee(g)
     assert g.teams["home"].stats.goals == 1 and g.physics.ball_xy() == (0.0, 0.0)
-    g.physics.place_ball(4.6, 1.2)                  # past the line, outside the posts
-    g.physics.last_touch = ("home", 2)              # the attackers kicked it out
+    g.physics.place_ball(4.6, 1.2)  # past the line, outside the posts
+    g.physics.last_touch = ("home", 2)  # the attackers kicked it out
     referee.referee(g)
     assert g.teams["home"].stats.goals == 1
-    assert g.physics.ball_xy() == pytest.approx((4.5 - 1.8, 0.0))   # defenders' penalty cross
-    g.physics.place_ball(1.0, 3.1)                  # over the sideline, home touched it last
+    assert g.physics.ball_xy() == pytest.approx((4.5 - 1.8, 0.0))  # defenders' penalty cross
+    g.physics.place_ball(1.0, 3.1)  # over the sideline, home touched it last
     referee.referee(g)
-    assert g.physics.ball_xy() == pytest.approx((0.0, 3.0 - 0.3))   # 1 m back, 0.3 m inside
+    assert g.physics.ball_xy() == pytest.approx((0.0, 3.0 - 0.3))  # 1 m back, 0.3 m inside
 
 
 def test_game_state_feeds_score_and_time_to_the_strategy():
@@ -99,25 +98,27 @@ def test_perception_sees_only_in_range_and_view():
     team = g.teams["home"]
     team.side = 1.0
     robots = [team.robots[1], team.robots[2]]
-    poses = {k: (0.0, 90.0 + i, 0.0) for i, k in enumerate(g.physics.robots)}   # all far away
-    poses[("home", 1)] = (0.0, 0.0, 0.0)            # facing the ball 2 m ahead
-    poses[("home", 2)] = (0.0, 0.0, math.pi)        # facing away from it
-    g.sim = g.sim.model_copy(update={"perception": g.sim.perception.model_copy(
-        update={"miss_rate": 0.0})})
+    poses = {k: (0.0, 90.0 + i, 0.0) for i, k in enumerate(g.physics.robots)}  # all far away
+    poses[("home", 1)] = (0.0, 0.0, 0.0)  # facing the ball 2 m ahead
+    poses[("home", 2)] = (0.0, 0.0, math.pi)  # facing away from it
+    g.sim = g.sim.model_copy(
+        update={"perception": g.sim.perception.model_copy(update={"miss_rate": 0.0})}
+    )
     perception.look(g, robots, poses, (2.0, 0.0))
     assert robots[0].ball_estimate == pytest.approx((2.0, 0.0), abs=0.5)
     assert robots[1].ball_estimate is None
 
 
 def test_without_wireless_every_robot_decides_alone():
-    sim = HOME.sim.model_copy(update={"wireless": HOME.sim.wireless.model_copy(
-        update={"enabled": False})})
+    sim = HOME.sim.model_copy(
+        update={"wireless": HOME.sim.wireless.model_copy(update={"enabled": False})}
+    )
     home = type(HOME)(**{**HOME.__dict__, "sims": {"default": sim}})
     g = short_game(home=home, away=home, minutes=0.5, seed=1)
     g.run()
     states = [e for e in g.events if e["type"] == "state"]
     most = max(sum(1 for row in e["home"] if row[3] == "chaser") for e in states)
-    assert most >= 2                                 # several robots chase at once
+    assert most >= 2  # several robots chase at once
     g = short_game(minutes=0.5, seed=1)
     g.run()
     states = [e for e in g.events if e["type"] == "state"]
@@ -125,17 +126,23 @@ def test_without_wireless_every_robot_decides_alone():
 
 
 def test_penalties_take_robots_out_and_bring_them_back():
-    sim = HOME.sim.model_copy(update={"faults": HOME.sim.faults.model_copy(
-        update={"penalty_rate": 30.0, "penalty_time": 5.0, "failure_rate": 0.0})})
+    sim = HOME.sim.model_copy(
+        update={
+            "faults": HOME.sim.faults.model_copy(
+                update={"penalty_rate": 30.0, "penalty_time": 5.0, "failure_rate": 0.0}
+            )
+        }
+    )
     home = type(HOME)(**{**HOME.__dict__, "sims": {"default": sim}})
     g = short_game(home=home, minutes=0.5, seed=2)
     result = g.run()
     kinds = [e["type"] for e in g.events]
     assert kinds.count("penalty") >= 3 and "returns" in kinds
     assert result["home"]["refill_s"] is not None and result["home"]["refill_s"] < 5.0
-    outs = [sum(1 for row in e["home"] if row[3] == "out") for e in g.events
-            if e["type"] == "state"]
-    assert max(outs) >= 1                            # team size changed during the game
+    outs = [
+        sum(1 for row in e["home"] if row[3] == "out") for e in g.events if e["type"] == "state"
+    ]
+    assert max(outs) >= 1  # team size changed during the game
 
 
 def test_batch_results_do_not_depend_on_jobs_and_sides_alternate():
@@ -156,11 +163,25 @@ def test_mean_ci_uses_students_t():
 
 def test_cli_simulate_game_log_gif_and_replay(tmp_path):
     log, gif, again = tmp_path / "g.jsonl", tmp_path / "g.gif", tmp_path / "r.gif"
-    r = CliRunner().invoke(cli, ["simulate", "game", "--minutes", "0.2", "--seed", "1",
-                                 "--log", str(log), "--gif", str(gif)])
+    r = CliRunner().invoke(
+        cli,
+        [
+            "simulate",
+            "game",
+            "--minutes",
+            "0.2",
+            "--seed",
+            "1",
+            "--log",
+            str(log),
+            "--gif",
+            str(gif),
+        ],
+    )
     assert r.exit_code == 0, r.output
     assert "home" in r.stdout and "possession" in r.stdout
     from PIL import Image
+
     assert Image.open(gif).n_frames > 5
     r = CliRunner().invoke(cli, ["replay", str(log), "--gif", str(again)])
     assert r.exit_code == 0 and again.read_bytes() == gif.read_bytes()
@@ -171,12 +192,27 @@ def test_cli_simulate_game_log_gif_and_replay(tmp_path):
 
 def test_cli_simulate_formation_batch(tmp_path):
     pic = tmp_path / "heat.png"
-    r = CliRunner().invoke(cli, ["simulate", "formation", "default", "--games", "2",
-                                 "--minutes", "0.2", "--picture", str(pic), "--format", "json"])
+    r = CliRunner().invoke(
+        cli,
+        [
+            "simulate",
+            "formation",
+            "default",
+            "--games",
+            "2",
+            "--minutes",
+            "0.2",
+            "--picture",
+            str(pic),
+            "--format",
+            "json",
+        ],
+    )
     assert r.exit_code == 0, r.output
-    out = json.loads(r.stdout[r.stdout.index("{"):])
+    out = json.loads(r.stdout[r.stdout.index("{") :])
     assert out["games"] == 2 and len(out["results"]) == 2
     assert pic.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    r = CliRunner().invoke(cli, ["simulate", "formation", "default", "--games", "1",
-                                 "--vs", str(tmp_path)])
+    r = CliRunner().invoke(
+        cli, ["simulate", "formation", "default", "--games", "1", "--vs", str(tmp_path)]
+    )
     assert r.exit_code == 1 and "no formation 'default'" in r.stderr

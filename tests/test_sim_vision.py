@@ -4,13 +4,12 @@ import json
 
 import numpy as np
 from click.testing import CliRunner
+from conftest import REPO
 
 from engine.config import load_tree
 from engine.sim.game import Game
 from engine.sim.vision import VisionPerception
 from villa_cli.main import cli
-
-from conftest import REPO
 
 HOME = load_tree(REPO)
 BASELINE = load_tree(REPO / "baselines" / "simple")
@@ -18,8 +17,9 @@ BASELINE = load_tree(REPO / "baselines" / "simple")
 
 def perception(venue: str, detector: str = "default") -> VisionPerception:
     det = HOME.detectors[detector]
-    return VisionPerception(HOME.field, HOME.sim.vision, HOME.venues[venue],
-                            {"home": det, "away": det})
+    return VisionPerception(
+        HOME.field, HOME.sim.vision, HOME.venues[venue], {"home": det, "away": det}
+    )
 
 
 def test_clean_venue_vision_finds_the_ball_when_it_is_in_view():
@@ -28,7 +28,7 @@ def test_clean_venue_vision_finds_the_ball_when_it_is_in_view():
     for side in ("home", "away"):
         v = r[side]["vision"]
         assert v["looks"] > 100 and v["ball_in_view"] > 10
-        assert v["recall"] >= 0.85                     # nearly every time it is in view
+        assert v["recall"] >= 0.85  # nearly every time it is in view
         assert v["false_per_min"] == 0.0 and v["chasing_not_ball_s"] == 0.0
 
 
@@ -37,9 +37,18 @@ def look_at_the_next_field(vp: VisionPerception):
     the hall venue; the real ball is behind it."""
     robots = {("home", 2): (4.0, 0.4, 0.0)}
     best = None
-    for k in range(12):        # the head scans: some looks face the stray ball
-        look = vp.look("home", ("home", 2), (4.0, 0.4, 0.0), 0.1 * k, (-3.0, 0.0), robots,
-                       np.random.default_rng(k), None, None)
+    for k in range(12):  # the head scans: some looks face the stray ball
+        look = vp.look(
+            "home",
+            ("home", 2),
+            (4.0, 0.4, 0.0),
+            0.1 * k,
+            (-3.0, 0.0),
+            robots,
+            np.random.default_rng(k),
+            None,
+            None,
+        )
         if look.candidates:
             best = look
             break
@@ -50,13 +59,20 @@ def test_a_decoy_off_the_field_fools_a_detector_without_the_field_distance_only(
     shipped = look_at_the_next_field(perception("hall"))
     prone = look_at_the_next_field(perception("hall", "no_field_distance"))
     assert prone is not None and prone.false and prone.ball is not None
-    assert prone.ball[0] > 5.2                        # it took the ball beyond the carpet
+    assert prone.ball[0] > 5.2  # it took the ball beyond the carpet
     assert shipped is not None and shipped.ball is None and not shipped.false
 
 
 def test_vision_game_logs_looks_and_replays_the_camera(tmp_path):
-    g = Game(HOME, BASELINE, seed=1, minutes=0.05, perception="vision", venue="hall",
-             detectors={"away": HOME.detectors["no_field_distance"]})
+    g = Game(
+        HOME,
+        BASELINE,
+        seed=1,
+        minutes=0.05,
+        perception="vision",
+        venue="hall",
+        detectors={"away": HOME.detectors["no_field_distance"]},
+    )
     g.run()
     log = tmp_path / "v.jsonl"
     log.write_text(g.log_text())
@@ -65,8 +81,9 @@ def test_vision_game_logs_looks_and_replays_the_camera(tmp_path):
     looks = [e for e in g.events if e["type"] == "look"]
     assert looks and {"cands", "pose", "head", "camera", "found", "false"} <= set(looks[0])
     out = tmp_path / "cam"
-    r = CliRunner().invoke(cli, ["replay", str(log), "--camera", "home:2", "--out", str(out),
-                                 "--max-frames", "3"])
+    r = CliRunner().invoke(
+        cli, ["replay", str(log), "--camera", "home:2", "--out", str(out), "--max-frames", "3"]
+    )
     assert r.exit_code == 0, r.output
     assert len(list(out.glob("home2_*.png"))) == 3
     r = CliRunner().invoke(cli, ["replay", str(log), "--camera", "nobody", "--out", str(out)])
@@ -81,12 +98,29 @@ def test_vision_determinism():
 
 
 def test_cli_compares_two_detectors_on_the_same_seeds():
-    r = CliRunner().invoke(cli, ["simulate", "formation", "default", "--games", "1",
-                                 "--minutes", "0.05", "--perception", "vision", "--venue", "hall",
-                                 "--detectors", "default", "--vs-detectors",
-                                 "no_field_distance"])
+    r = CliRunner().invoke(
+        cli,
+        [
+            "simulate",
+            "formation",
+            "default",
+            "--games",
+            "1",
+            "--minutes",
+            "0.05",
+            "--perception",
+            "vision",
+            "--venue",
+            "hall",
+            "--detectors",
+            "default",
+            "--vs-detectors",
+            "no_field_distance",
+        ],
+    )
     assert r.exit_code == 0, r.output
     assert "no_field_distance" in r.stdout and "false ball detections / min" in r.stdout
-    r = CliRunner().invoke(cli, ["simulate", "formation", "default", "--games", "1",
-                                 "--detectors", "default"])
+    r = CliRunner().invoke(
+        cli, ["simulate", "formation", "default", "--games", "1", "--detectors", "default"]
+    )
     assert r.exit_code == 2 and "need --perception vision" in r.output

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from conftest import REPO
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
@@ -16,15 +17,15 @@ from engine.strategy.kicking import KickTable, choose_kick
 from engine.strategy.roles import assign
 from villa_cli.main import cli
 
-from conftest import REPO
-
 CONFIG = load_tree(REPO)
 # spl-facts section 6, field areas by ball x, roles in order of importance
-AREAS_2013 = [(2.25, ["defender", "supporter", "cautious_defender"]),
-              (0.5, ["defender", "forward", "cautious_defender"]),
-              (-1.0, ["defender", "forward", "cautious_defender"]),
-              (-3.0, ["cautious_defender", "forward", "defender"]),
-              (-99, ["cautious_defender", "forward", "supporter"])]
+AREAS_2013 = [
+    (2.25, ["defender", "supporter", "cautious_defender"]),
+    (0.5, ["defender", "forward", "cautious_defender"]),
+    (-1.0, ["defender", "forward", "cautious_defender"]),
+    (-3.0, ["cautious_defender", "forward", "defender"]),
+    (-99, ["cautious_defender", "forward", "supporter"]),
+]
 
 
 def expected_roles(ball_x):
@@ -36,8 +37,9 @@ def robot(n, x, y, theta=0.0, ball=None, **kw):
 
 
 def world(robots, ball, opponents=(), **game):
-    return WorldSnapshot(robots=list(robots), ball=ball, opponents=list(opponents),
-                         game=GameInfo(**game))
+    return WorldSnapshot(
+        robots=list(robots), ball=ball, opponents=list(opponents), game=GameInfo(**game)
+    )
 
 
 def team(n, ball, spread=True):
@@ -58,7 +60,7 @@ def test_most_important_roles_are_filled_for_every_team_size(players, ball_x):
     # takes one of the formation's other roles
     listed = expected_roles(ball_x)
     spare = [r for r in CONFIG.formation.roles if r not in listed]
-    assert sorted(support) == sorted((listed + spare)[:len(support)])
+    assert sorted(support) == sorted((listed + spare)[: len(support)])
     if players >= 2:
         assert d.chaser is not None
         assert "keeper" in roles or d.chaser == 1
@@ -69,41 +71,46 @@ def test_removed_robot_critical_role_refilled_next_decision():
     robots = team(5, ball)
     d1 = decide(CONFIG, world(robots, ball))
     defender = next(r.number for r in d1.robots if r.role == "defender")
-    robots = [dataclasses.replace(r, penalised=True) if r.number == defender else r
-              for r in robots]
+    robots = [dataclasses.replace(r, penalised=True) if r.number == defender else r for r in robots]
     d2 = decide(CONFIG, world(robots, ball), d1)
     roles = {r.number: r.role for r in d2.robots}
     assert roles[defender] == "unavailable"
-    assert "defender" in roles.values()                      # the most important role stays
-    assert "cautious_defender" not in roles.values()          # the least important one goes
+    assert "defender" in roles.values()  # the most important role stays
+    assert "cautious_defender" not in roles.values()  # the least important one goes
 
 
 def test_far_chaser_approaches_facing_the_goal_and_plans_the_kick_near():
     ball = (1.0, 1.0)
     far = decide(CONFIG, world([robot(2, -1.0, 1.0, ball=ball)], ball)).robot(2)
     assert far.role == "chaser" and far.kick is None
-    assert far.target[2] == pytest.approx(math.atan2(-1.0, 4.5 - 1.0))   # facing the goal
+    assert far.target[2] == pytest.approx(math.atan2(-1.0, 4.5 - 1.0))  # facing the goal
     near = decide(CONFIG, world([robot(2, 0.6, 1.0, ball=ball)], ball)).robot(2)
-    assert near.kick is not None                                          # within 0.6 m
+    assert near.kick is not None  # within 0.6 m
 
 
 def test_best_bid_chases_and_bids_follow_the_2013_formula():
     ball = (0.0, 0.0)
-    robots = [robot(2, -1.0, 0.0, 0.0, ball),                 # 1 m, facing the ball
-              robot(3, 0.0, -0.9, 0.0, ball),                 # 0.9 m, ball 90 deg to the left
-              robot(4, 0.7, 0.0, math.pi, ball)]              # 0.7 m but downfield of the ball
+    robots = [
+        robot(2, -1.0, 0.0, 0.0, ball),  # 1 m, facing the ball
+        robot(3, 0.0, -0.9, 0.0, ball),  # 0.9 m, ball 90 deg to the left
+        robot(4, 0.7, 0.0, math.pi, ball),
+    ]  # 0.7 m but downfield of the ball
     d = decide(CONFIG, world(robots, ball))
-    w = 3e-3 * 180 / math.pi                                  # 3 mm per degree
+    w = 3e-3 * 180 / math.pi  # 3 mm per degree
     assert d.bids[2] == pytest.approx(1.0)
-    assert d.bids[3] == pytest.approx(0.9 + w * math.radians(90 - 30))   # 1.08: nearer, slower
+    assert d.bids[3] == pytest.approx(0.9 + w * math.radians(90 - 30))  # 1.08: nearer, slower
     assert d.bids[4] == pytest.approx(0.7 + 0.7)
     assert d.chaser == 2
 
 
 def test_robots_that_may_not_chase_bid_6000mm():
     ball = (0.0, 0.0)
-    robots = [robot(2, -0.5, 0, ball=ball, fallen=True), robot(3, -0.6, 0, ball=ball, ball_age=3.5),
-              robot(4, -0.7, 0, ball=ball, last_heard=6.0), robot(5, -2.0, 0, ball=ball)]
+    robots = [
+        robot(2, -0.5, 0, ball=ball, fallen=True),
+        robot(3, -0.6, 0, ball=ball, ball_age=3.5),
+        robot(4, -0.7, 0, ball=ball, last_heard=6.0),
+        robot(5, -2.0, 0, ball=ball),
+    ]
     d = decide(CONFIG, world(robots, ball))
     assert [d.bids[n] for n in (2, 3, 4)] == [6.0, 6.0, 6.0]
     assert d.chaser == 5
@@ -112,10 +119,15 @@ def test_robots_that_may_not_chase_bid_6000mm():
 
 def test_obstacle_and_keeper_multiplier():
     ball = (-3.0, 0.0)
-    d = decide(CONFIG, world([robot(1, -4.0, 0, ball=ball), robot(2, -2.0, 0, math.pi, ball=ball,
-                                                                  obstacle_age=0.1)], ball))
+    d = decide(
+        CONFIG,
+        world(
+            [robot(1, -4.0, 0, ball=ball), robot(2, -2.0, 0, math.pi, ball=ball, obstacle_age=0.1)],
+            ball,
+        ),
+    )
     assert d.bids[1] == pytest.approx(1.0 * 1.5)
-    assert d.bids[2] == pytest.approx(1.0 + 0.8 + 0.5)        # downfield clamp 0.8, obstacle 0.5
+    assert d.bids[2] == pytest.approx(1.0 + 0.8 + 0.5)  # downfield clamp 0.8, obstacle 0.5
 
 
 def test_hysteresis_keeps_the_chaser_unless_beaten_by_the_margin():
@@ -123,15 +135,15 @@ def test_hysteresis_keeps_the_chaser_unless_beaten_by_the_margin():
     a = [robot(2, -1.0, 0, ball=ball), robot(3, -1.1, 0.05, ball=ball)]
     d1 = decide(CONFIG, world(a, ball))
     assert d1.chaser == 2
-    b = [robot(2, -1.0, 0, ball=ball), robot(3, -0.9, 0, ball=ball)]   # 3 better by 0.1 < 0.15
+    b = [robot(2, -1.0, 0, ball=ball), robot(3, -0.9, 0, ball=ball)]  # 3 better by 0.1 < 0.15
     assert decide(CONFIG, world(b, ball), d1).chaser == 2
-    c = [robot(2, -1.0, 0, ball=ball), robot(3, -0.8, 0, ball=ball)]   # better by 0.2
+    c = [robot(2, -1.0, 0, ball=ball), robot(3, -0.8, 0, ball=ball)]  # better by 0.2
     assert decide(CONFIG, world(c, ball), d1).chaser == 3
 
 
 def test_desperation_rule_switches_the_kick_strategy():
     ball = (-0.5, 0.4)
-    robots = team(3, ball)[:2] + [robot(3, -0.8, 0.4, ball=ball)]   # 3 at the ball: chooses a kick
+    robots = team(3, ball)[:2] + [robot(3, -0.8, 0.4, ball=ball)]  # 3 at the ball: chooses a kick
     behind = decide(CONFIG, world(robots, ball, half=2, seconds_remaining=20, score=(0, 1)))
     assert behind.rules == ["desperation"] and behind.kick_strategy == "desperation"
     chaser = behind.robot(behind.chaser)
@@ -143,9 +155,8 @@ def test_desperation_rule_switches_the_kick_strategy():
 
 def kick_for(ball, opponents, strategy="default", kicker=None):
     table = KickTable.build(CONFIG.kick_strategies[strategy], CONFIG.kick_profiles)
-    kicker = kicker or (ball[0] - 0.15, ball[1], 0.0)   # behind the ball, facing the goal
-    return choose_kick(table, CONFIG.field, ball, np.array(opponents, float).reshape(-1, 2),
-                       kicker)
+    kicker = kicker or (ball[0] - 0.15, ball[1], 0.0)  # behind the ball, facing the goal
+    return choose_kick(table, CONFIG.field, ball, np.array(opponents, float).reshape(-1, 2), kicker)
 
 
 def test_slow_kick_refused_with_an_opponent_in_front_allowed_behind():
@@ -155,18 +166,18 @@ def test_slow_kick_refused_with_an_opponent_in_front_allowed_behind():
     # the field or scores from here; super and long overshoot or miss the posts
     assert clear.kick == "medium_straight" and CONFIG.kick_profiles[clear.kick].slow
     # the kicker stands 0.15 m behind the ball facing the goal
-    front, notes = kick_for(ball, [(1.2, 0.0)])                 # 0.2 m in front of the ball
+    front, notes = kick_for(ball, [(1.2, 0.0)])  # 0.2 m in front of the ball
     assert not CONFIG.kick_profiles[front.kick].slow
     assert any("medium_straight: slow kick refused" in n for n in notes)
-    behind, _ = kick_for(ball, [(0.8, 0.02)])                   # 0.2 m from the ball, behind
+    behind, _ = kick_for(ball, [(0.8, 0.02)])  # 0.2 m from the ball, behind
     assert behind.kick == "medium_straight" and behind.heading == pytest.approx(0.0)
-    beside, _ = kick_for(ball, [(0.9, 0.2)])                    # 0.22 m away, beside the robot
+    beside, _ = kick_for(ball, [(0.9, 0.2)])  # 0.22 m away, beside the robot
     assert not CONFIG.kick_profiles[beside.kick].slow
 
 
 def test_goal_counts_only_between_the_posts():
     plan, _ = kick_for((2.5, 0.0), [])
-    assert plan.goal and plan.kick == "super"                  # straight at the goal
+    assert plan.goal and plan.kick == "super"  # straight at the goal
     # from the corner the posts are too narrow a target for the heading spread
     plan, _ = kick_for((4.0, 2.2), [])
     assert not plan.goal
@@ -191,8 +202,12 @@ def test_goal_shadow_puts_the_defender_on_the_ball_goal_line():
 
 def test_kickoff_set_play_pass_and_receiver_target():
     ball = (0.0, 0.0)
-    robots = [robot(1, -4.2, 0, ball=ball), robot(2, -0.3, 0.0, ball=ball),
-              robot(3, -0.3, -1.2, ball=ball), robot(4, -2.0, 1.0, ball=ball)]
+    robots = [
+        robot(1, -4.2, 0, ball=ball),
+        robot(2, -0.3, 0.0, ball=ball),
+        robot(3, -0.3, -1.2, ball=ball),
+        robot(4, -2.0, 1.0, ball=ball),
+    ]
     d = decide(CONFIG, world(robots, ball, state="set", kickoff="own"))
     assert d.area == "kickoff" and d.set_play == "diagonal_pass"
     p = d.pass_intention
@@ -206,8 +221,11 @@ def test_kickoff_set_play_pass_and_receiver_target():
 
 def test_set_play_precondition_blocks_the_pass():
     ball = (0.0, 0.0)
-    robots = [robot(1, -4.2, 0, ball=ball), robot(2, -0.3, 0.0, ball=ball),
-              robot(3, -2.0, -1.2, ball=ball)]                # nobody near the centre line
+    robots = [
+        robot(1, -4.2, 0, ball=ball),
+        robot(2, -0.3, 0.0, ball=ball),
+        robot(3, -2.0, -1.2, ball=ball),
+    ]  # nobody near the centre line
     d = decide(CONFIG, world(robots, ball, state="set", kickoff="own"))
     assert d.set_play == "bury_deep"
     assert any("precondition" in n for n in d.notes)
@@ -215,8 +233,11 @@ def test_set_play_precondition_blocks_the_pass():
 
 def test_teammates_follow_the_announced_set_play_and_last_choice_is_preferred():
     ball = (0.0, 0.0)
-    robots = [robot(1, -4.2, 0, ball=ball), robot(2, -0.3, 0.0, ball=ball),
-              robot(3, -0.3, 1.2, ball=ball)]
+    robots = [
+        robot(1, -4.2, 0, ball=ball),
+        robot(2, -0.3, 0.0, ball=ball),
+        robot(3, -0.3, 1.2, ball=ball),
+    ]
     w = world(robots, ball, state="set", kickoff="own")
     assert decide(CONFIG, w).set_play == "diagonal_pass"
     followed = decide(CONFIG, dataclasses.replace(w, announced_set_play="bury_deep"))
@@ -229,8 +250,12 @@ def test_teammates_follow_the_announced_set_play_and_last_choice_is_preferred():
 
 def test_decisions_are_deterministic_for_a_seed():
     ball = (0.0, 0.0)
-    w = world([robot(2, -0.3, 0, ball=ball), robot(3, -0.3, 1.2, ball=ball)], ball, state="set",
-              kickoff="own")
+    w = world(
+        [robot(2, -0.3, 0, ball=ball), robot(3, -0.3, 1.2, ball=ball)],
+        ball,
+        state="set",
+        kickoff="own",
+    )
     assert decide(CONFIG, w, seed=7) == decide(CONFIG, w, seed=7)
     assert decide(CONFIG, w, seed=7).set_play_scores != decide(CONFIG, w, seed=8).set_play_scores
 
@@ -245,29 +270,33 @@ def test_min_max_walk_assignment():
     targets = [("up", 0.2, 2.5), ("down", 0.3, -2.5)]
     assert assign(players, targets, "dominant_axis") == {2: "up", 3: "down"}
     targets = [("up", 0.6, 2.5), ("down", 0.1, -2.5)]
-    assert assign(players, targets, "dominant_axis") == {2: "down", 3: "up"}   # sorted by x
-    assert assign(players, targets, "min_max_walk") == {2: "up", 3: "down"}    # short walks
+    assert assign(players, targets, "dominant_axis") == {2: "down", 3: "up"}  # sorted by x
+    assert assign(players, targets, "min_max_walk") == {2: "up", 3: "down"}  # short walks
 
 
 coords = st.floats(-4.5, 4.5, allow_nan=False)
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.lists(st.tuples(coords, coords), min_size=1, max_size=5),
-       st.lists(st.tuples(coords, coords), min_size=5, max_size=5),
-       st.sampled_from(["dominant_axis", "min_max_walk"]))
+@given(
+    st.lists(st.tuples(coords, coords), min_size=1, max_size=5),
+    st.lists(st.tuples(coords, coords), min_size=5, max_size=5),
+    st.sampled_from(["dominant_axis", "min_max_walk"]),
+)
 def test_assignment_is_one_to_one(player_xy, target_xy, method):
     players = [(i + 1, x, y) for i, (x, y) in enumerate(player_xy)]
-    targets = [(f"r{i}", x, y) for i, (x, y) in enumerate(target_xy[:len(players)])]
+    targets = [(f"r{i}", x, y) for i, (x, y) in enumerate(target_xy[: len(players)])]
     result = assign(players, targets, method)
     assert sorted(result) == [p[0] for p in players]
     assert sorted(result.values()) == sorted(t[0] for t in targets)
 
 
 @settings(max_examples=150, deadline=None)
-@given(st.lists(st.tuples(coords, st.floats(-2.9, 2.9), st.floats(-3.1, 3.1)), min_size=2,
-                max_size=5),
-       st.tuples(st.floats(-4, 4), st.floats(-2.5, 2.5)), st.randoms(use_true_random=False))
+@given(
+    st.lists(st.tuples(coords, st.floats(-2.9, 2.9), st.floats(-3.1, 3.1)), min_size=2, max_size=5),
+    st.tuples(st.floats(-4, 4), st.floats(-2.5, 2.5)),
+    st.randoms(use_true_random=False),
+)
 def test_pose_noise_below_the_hysteresis_never_flips_the_chaser(poses, ball, rnd):
     # bids change by at most ~2.4 x the position change (distance, bearing, downfield terms), so
     # noise of hysteresis / 6 per robot moves any two bids apart by less than the margin
@@ -283,26 +312,34 @@ def test_pose_noise_below_the_hysteresis_never_flips_the_chaser(poses, ball, rnd
     noisy = []
     for r in robots:
         a = rnd.uniform(0, 2 * math.pi)
-        noisy.append(dataclasses.replace(r, pose=(r.pose[0] + step * math.cos(a),
-                                                  r.pose[1] + step * math.sin(a), r.pose[2])))
+        noisy.append(
+            dataclasses.replace(
+                r, pose=(r.pose[0] + step * math.cos(a), r.pose[1] + step * math.sin(a), r.pose[2])
+            )
+        )
     assert decide(CONFIG, world(noisy, ball), d0).chaser == d0.chaser
 
 
 def test_role_hysteresis_keeps_roles_through_small_changes():
     ball = (0.0, 0.0)
-    robots = [robot(2, -1.0, 0.0, ball=ball), robot(3, -1.6, 0.6, ball=ball),
-              robot(4, -1.58, 0.4, ball=ball), robot(5, 1.0, 0.5, ball=ball)]
-    plain_cfg = dataclasses.replace(CONFIG, formations={"default": CONFIG.formation.model_copy(
-        update={"role_hysteresis": 0.0})})
+    robots = [
+        robot(2, -1.0, 0.0, ball=ball),
+        robot(3, -1.6, 0.6, ball=ball),
+        robot(4, -1.58, 0.4, ball=ball),
+        robot(5, 1.0, 0.5, ball=ball),
+    ]
+    plain_cfg = dataclasses.replace(
+        CONFIG, formations={"default": CONFIG.formation.model_copy(update={"role_hysteresis": 0.0})}
+    )
     d0 = decide(plain_cfg, world(robots, ball))
     # robots 3 and 4 trade places along x by a few centimetres: sorted by x, their roles swap,
     # though the new assignment saves only 0.28 m of walking (by hand: 3.14 m against 2.86 m)
-    moved = [robots[0], robot(3, -1.57, 0.6, ball=ball), robot(4, -1.61, 0.4, ball=ball),
-             robots[3]]
+    moved = [robots[0], robot(3, -1.57, 0.6, ball=ball), robot(4, -1.61, 0.4, ball=ball), robots[3]]
     plain = decide(plain_cfg, world(moved, ball), d0)
     assert plain.role_of(3) == d0.role_of(4) and plain.role_of(4) == d0.role_of(3)
-    sticky_cfg = dataclasses.replace(CONFIG, formations={"default": CONFIG.formation.model_copy(
-        update={"role_hysteresis": 0.5})})
+    sticky_cfg = dataclasses.replace(
+        CONFIG, formations={"default": CONFIG.formation.model_copy(update={"role_hysteresis": 0.5})}
+    )
     sticky = decide(sticky_cfg, world(moved, ball), d0)
     assert sticky.role_of(3) == d0.role_of(3) and sticky.role_of(4) == d0.role_of(4)
     # a clearly better assignment still wins: robot 4 now stands at the cautious defender's spot
@@ -323,8 +360,9 @@ def test_villa_decide_table_and_json():
     r = CliRunner().invoke(cli, ["decide", str(REPO / "examples" / "world_kickoff.yaml")])
     assert r.exit_code == 0, r.output
     assert "set play diagonal_pass" in r.stdout and "pass: " in r.stdout
-    r = CliRunner().invoke(cli, ["decide", str(REPO / "examples" / "world_midfield.yaml"),
-                                 "--format", "json"])
+    r = CliRunner().invoke(
+        cli, ["decide", str(REPO / "examples" / "world_midfield.yaml"), "--format", "json"]
+    )
     out = json.loads(r.stdout)
     assert out["chaser"] == 3 and out["area"] == "midfield_up"
     assert {x["role"] for x in out["robots"]} >= {"keeper", "chaser", "defender"}
@@ -344,10 +382,12 @@ def test_static_formation_picture(tmp_path):
     r = CliRunner().invoke(cli, ["simulate", "formation", "default", "--static", "--out", str(out)])
     assert r.exit_code == 0, r.output
     from PIL import Image
+
     img = Image.open(out)
     assert img.format == "PNG" and img.width > 1000
     # six ball positions, our kickoff and the desperation rule: eight rows of field panels
     from engine.pictures.field import BALL, FieldCanvas
+
     ph = FieldCanvas(CONFIG.field, 22.0).size[1]
     assert img.height == 46 + 8 * (ph + 16 + 6)
     # the ball is drawn on top of the chaser's ring in every panel: its colour is in the image

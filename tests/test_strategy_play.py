@@ -7,15 +7,13 @@ import math
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from conftest import REPO
 
 from engine.config import load_tree
 from engine.geometry import path_distance
-from engine.strategy import (GameInfo, PreviousDecision, RobotState, Strategy, WorldSnapshot,
-                             decide)
+from engine.strategy import GameInfo, PreviousDecision, RobotState, Strategy, WorldSnapshot, decide
 from engine.strategy.kicking import KickTable, choose_kick
 from villa_cli.main import cli
-
-from conftest import REPO
 
 
 @pytest.fixture(scope="module")
@@ -28,8 +26,13 @@ def robot(n, x, y, theta=0.0, ball=None, **kw):
 
 
 def world(robots, ball, opponents=(), previous=None, **game):
-    return WorldSnapshot(robots=list(robots), ball=ball, opponents=list(opponents),
-                         game=GameInfo(**game), previous=previous)
+    return WorldSnapshot(
+        robots=list(robots),
+        ball=ball,
+        opponents=list(opponents),
+        game=GameInfo(**game),
+        previous=previous,
+    )
 
 
 def with_strategy(config, **update):
@@ -45,13 +48,13 @@ def with_formation(config, **update):
 
 
 def test_a_lone_keeper_chases_a_ball_resting_in_midfield(config):
-    ball = (0.5, 0.0)                   # 4.7 m from the keeper: a bid of 7 m with the x 1.5
+    ball = (0.5, 0.0)  # 4.7 m from the keeper: a bid of 7 m with the x 1.5
     d = decide(config, world([robot(1, -4.2, 0.0, ball=ball)], ball))
     assert d.chaser == 1
-    assert d.bids[1] == pytest.approx(4.7 * 1.5)      # distance only: facing it, not downfield
+    assert d.bids[1] == pytest.approx(4.7 * 1.5)  # distance only: facing it, not downfield
     far = [robot(2, -4.0, 2.5, ball=ball), robot(3, -4.0, -2.8, ball=ball)]
     d = decide(config, world(far, ball))
-    assert d.chaser == 2                 # both bid over 6 m; the better one chases
+    assert d.chaser == 2  # both bid over 6 m; the better one chases
 
 
 def test_robots_that_may_not_chase_are_never_elected(config):
@@ -62,11 +65,12 @@ def test_robots_that_may_not_chase_are_never_elected(config):
 
 def _targets_apart(d):
     pts = [r.target[:2] for r in d.robots if r.role != "unavailable"]
-    return min((math.dist(a, b) for i, a in enumerate(pts) for b in pts[i + 1:]), default=9.0)
+    return min((math.dist(a, b) for i, a in enumerate(pts) for b in pts[i + 1 :]), default=9.0)
 
 
-@pytest.mark.parametrize("state,kickoff", [("playing", None), ("set", "own"), ("set", "opponent"),
-                                           ("ready", "own")])
+@pytest.mark.parametrize(
+    "state,kickoff", [("playing", None), ("set", "own"), ("set", "opponent"), ("ready", "own")]
+)
 def test_no_two_targets_closer_than_a_robot_width(config, state, kickoff):
     rng = np.random.default_rng(3)
     worst = 9.0
@@ -83,8 +87,12 @@ def test_no_two_targets_closer_than_a_robot_width(config, state, kickoff):
 
 def test_deep_ball_cautious_defender_does_not_stand_on_the_chasers_spot(config):
     ball = (-3.8, 0.3)
-    robots = [robot(1, -4.2, 0, ball=ball), robot(2, -3.5, 0.3, ball=ball),
-              robot(3, -2.0, 1.0, ball=ball), robot(4, 0.0, 0.0, ball=ball)]
+    robots = [
+        robot(1, -4.2, 0, ball=ball),
+        robot(2, -3.5, 0.3, ball=ball),
+        robot(3, -2.0, 1.0, ball=ball),
+        robot(4, 0.0, 0.0, ball=ball),
+    ]
     d = decide(config, world(robots, ball))
     chaser = d.robot(d.chaser).target[:2]
     assert all(math.dist(chaser, r.target[:2]) >= 0.3 for r in d.robots if r.number != d.chaser)
@@ -104,8 +112,9 @@ def test_only_what_lies_ahead_blocks_a_path():
 def test_an_opponent_behind_the_ball_blocks_no_kick(config):
     table = KickTable.build(config.kick_strategies["default"], config.kick_profiles)
     ball = (1.0, 0.0)
-    plan, _ = choose_kick(table, config.field, ball, np.array([[0.6, 0.05]]),
-                          (0.85, 0.0, 0.0))   # the opponent 0.4 m behind the ball
+    plan, _ = choose_kick(
+        table, config.field, ball, np.array([[0.6, 0.05]]), (0.85, 0.0, 0.0)
+    )  # the opponent 0.4 m behind the ball
     alone, _ = choose_kick(table, config.field, ball, np.zeros((0, 2)), (0.85, 0.0, 0.0))
     assert not plan.blocked and (plan.kick, plan.heading) == (alone.kick, alone.heading)
 
@@ -126,7 +135,7 @@ def test_direction_search_never_kicks_backwards_from_in_front_of_the_goal(config
 
 def test_shots_aim_past_the_keeper(config):
     table = KickTable.build(config.kick_strategies["default"], config.kick_profiles)
-    ball = (3.3, 0.0)                   # the keeper a little off centre: it blocks the centre
+    ball = (3.3, 0.0)  # the keeper a little off centre: it blocks the centre
     plan, _ = choose_kick(table, config.field, ball, np.array([[4.2, -0.25]]), (3.15, 0.0, 0.0))
     post = config.field.goal_width / 2 - config.kick_strategies["default"].margins.goal_post
     assert plan.goal and not plan.blocked
@@ -154,8 +163,12 @@ def test_open_play_pass_to_a_teammate_ahead(config):
     # away upfield: the medium kick (2.4 m) lands 0.02 m from it
     ball = (-1.0, -1.8)
     opponents = [(3.0, 2.0)]
-    robots = [robot(1, -4.2, 0, ball=ball), robot(2, -1.15, -1.8, ball=ball),
-              robot(3, 0.9, -0.3, math.pi, ball=ball), robot(4, -3.0, 0.5, ball=ball)]
+    robots = [
+        robot(1, -4.2, 0, ball=ball),
+        robot(2, -1.15, -1.8, ball=ball),
+        robot(3, 0.9, -0.3, math.pi, ball=ball),
+        robot(4, -3.0, 0.5, ball=ball),
+    ]
     d = decide(config, world(robots, ball, opponents))
     assert d.chaser == 2
     kick = d.robot(2).kick
@@ -170,8 +183,9 @@ def test_open_play_pass_to_a_teammate_ahead(config):
     # the receiver walks to the landing point and faces the ball
     recv = d.robot(3)
     assert recv.target[:2] == pytest.approx(kick.landing)
-    assert recv.target[2] == pytest.approx(math.atan2(ball[1] - kick.landing[1],
-                                                      ball[0] - kick.landing[0]))
+    assert recv.target[2] == pytest.approx(
+        math.atan2(ball[1] - kick.landing[1], ball[0] - kick.landing[0])
+    )
     # without passing in the order, no pass
     off = with_strategy(config, order=["shot", "kick"])
     assert decide(off, world(robots, ball, opponents)).pass_intention is None
@@ -179,32 +193,42 @@ def test_open_play_pass_to_a_teammate_ahead(config):
 
 def test_area_offsets_move_role_targets(config):
     f = config.formation
-    areas = [a.model_copy(update={"offsets": {"defender": (-1.0, 0.5)}}) if a.name == "midfield"
-             else a for a in f.areas]
+    areas = [
+        a.model_copy(update={"offsets": {"defender": (-1.0, 0.5)}}) if a.name == "midfield" else a
+        for a in f.areas
+    ]
     moved = with_formation(config, areas=areas)
     ball = (0.0, 0.0)
-    robots = [robot(1, -4.2, 0, ball=ball), robot(2, -0.2, 0, ball=ball),
-              robot(3, -1.5, 1.0, ball=ball), robot(4, 1.0, 0.5, ball=ball),
-              robot(5, -3.0, 0.0, ball=ball)]
+    robots = [
+        robot(1, -4.2, 0, ball=ball),
+        robot(2, -0.2, 0, ball=ball),
+        robot(3, -1.5, 1.0, ball=ball),
+        robot(4, 1.0, 0.5, ball=ball),
+        robot(5, -3.0, 0.0, ball=ball),
+    ]
     d = decide(moved, world(robots, ball))
     defender = next(r for r in d.robots if r.role == "defender")
     # ball + (-1.0, 0.5): x -1.0 inside the clamp [-3.0, -0.6], y on the ball's side (by >= 0)
     assert defender.target[:2] == pytest.approx((-1.0, 0.5))
     base = decide(config, world(robots, ball))
-    assert next(r for r in base.robots if r.role == "defender").target[:2] == \
-        pytest.approx((-1.8, 1.5))
+    assert next(r for r in base.robots if r.role == "defender").target[:2] == pytest.approx(
+        (-1.8, 1.5)
+    )
 
 
 def test_area_hysteresis_keeps_the_area_near_its_boundary(config):
     sticky = with_formation(config, area_hysteresis=0.3)
     config = with_formation(config, area_hysteresis=0.0)
-    ball = (0.6, 0.0)                          # midfield_up starts at 0.5
-    robots = [robot(1, -4.2, 0, ball=ball), robot(2, 0.3, 0, ball=ball),
-              robot(3, -1.0, 1.0, ball=ball)]
+    ball = (0.6, 0.0)  # midfield_up starts at 0.5
+    robots = [
+        robot(1, -4.2, 0, ball=ball),
+        robot(2, 0.3, 0, ball=ball),
+        robot(3, -1.0, 1.0, ball=ball),
+    ]
     prev = PreviousDecision(area="midfield")
     assert decide(config, world(robots, ball, previous=prev)).area == "midfield_up"
     assert decide(sticky, world(robots, ball, previous=prev)).area == "midfield"
-    far = (0.9, 0.0)                           # 0.4 m past the boundary: the area changes
+    far = (0.9, 0.0)  # 0.4 m past the boundary: the area changes
     assert decide(sticky, world(robots, far, previous=prev)).area == "midfield_up"
 
 
@@ -219,14 +243,17 @@ def test_previous_decision_from_the_world_keeps_the_chaser(config):
 
 def test_villa_decide_reads_the_previous_decision(tmp_path):
     f = tmp_path / "w.yaml"
-    f.write_text("ball: [0, 0]\n"
-                 "robots:\n"
-                 "  - {number: 2, pose: [-1.0, 0, 0], ball: [0, 0]}\n"
-                 "  - {number: 3, pose: [-1.1, 0.05, 0], ball: [0, 0]}\n"
-                 "previous: {chaser: 3, roles: {2: supporter, 3: chaser}, set_play: null}\n")
+    f.write_text(
+        "ball: [0, 0]\n"
+        "robots:\n"
+        "  - {number: 2, pose: [-1.0, 0, 0], ball: [0, 0]}\n"
+        "  - {number: 3, pose: [-1.1, 0.05, 0], ball: [0, 0]}\n"
+        "previous: {chaser: 3, roles: {2: supporter, 3: chaser}, set_play: null}\n"
+    )
     r = CliRunner().invoke(cli, ["decide", str(f), "--format", "json"])
     assert r.exit_code == 0, r.output
     import json
+
     assert json.loads(r.stdout)["chaser"] == 3
     f.write_text("ball: [0, 0]\nrobots: []\nprevious: {chaser: 3, rolez: {}}\n")
     r = CliRunner().invoke(cli, ["decide", str(f)])
@@ -236,10 +263,15 @@ def test_villa_decide_reads_the_previous_decision(tmp_path):
 def test_strategy_stages_are_pure_functions(config):
     from engine.strategy.decide import plan_support
     from engine.strategy.roles import apply_rules
+
     s = Strategy(config)
     ball = (1.0, 0.0)
-    robots = [robot(1, -4.2, 0, ball=ball), robot(2, 0.8, 0, ball=ball),
-              robot(3, -1.0, 1.0, ball=ball), robot(4, 2.0, -1.0, ball=ball)]
+    robots = [
+        robot(1, -4.2, 0, ball=ball),
+        robot(2, 0.8, 0, ball=ball),
+        robot(3, -1.0, 1.0, ball=ball),
+        robot(4, 2.0, -1.0, ball=ball),
+    ]
     w = world(robots, ball)
     plan = apply_rules(s.formation, w.game)
     a = plan_support(s.formation, plan, w, ball, 2, None, config.field)
@@ -251,10 +283,11 @@ def test_strategy_stages_are_pure_functions(config):
 def test_readme_decide_example_matches_the_command():
     readme = (REPO / "README.md").read_text()
     start = readme.index("```\nformation default   area defence")
-    shown = readme[start + 4:readme.index("```", start + 4)]
+    shown = readme[start + 4 : readme.index("```", start + 4)]
     r = CliRunner().invoke(cli, ["decide", str(REPO / "examples" / "world_pass.yaml")])
     assert r.exit_code == 0, r.output
 
     def norm(text):
         return [line.rstrip() for line in text.strip().splitlines()]
+
     assert norm(r.stdout) == norm(shown)

@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import REPO
 from PIL import Image, ImageDraw
 
 from engine.config import load_tree
@@ -15,10 +16,15 @@ from engine.vision.colors import compile_colors
 from engine.vision.detect import measure_frame, select
 from engine.vision.features import fit_circle
 from engine.vision.fitness import passes_sequential, score_features
-from engine.vision.images import (Frame, FrameError, decode_yuyv, encode_yuyv, load_frame,
-                                  rgb_to_yuv, sequence_order)
-
-from conftest import REPO
+from engine.vision.images import (
+    Frame,
+    FrameError,
+    decode_yuyv,
+    encode_yuyv,
+    load_frame,
+    rgb_to_yuv,
+    sequence_order,
+)
 
 CONFIG = load_tree(REPO)
 DET = CONFIG.detectors["default"]
@@ -30,7 +36,10 @@ K = Intrinsics.from_fov(math.radians(60.97), math.radians(47.64), 640, 480)
 R = 0.0325  # 2013 ball radius
 
 
-def camera(height=0.5, pitch=math.radians(25)):
+PITCH_25 = math.radians(25)
+
+
+def camera(height=0.5, pitch=PITCH_25):
     c, s = math.cos(pitch), math.sin(pitch)
     pose = np.eye(4)
     pose[:3, :3] = [[c, 0, s], [0, 1, 0], [-s, 0, c]]
@@ -72,12 +81,12 @@ def test_colour_table_classifies_pure_colours():
     yuv = rgb_to_yuv(np.array([[ORANGE, GREEN, WHITE, (128, 0, 200)]], np.uint8))
     ids = table.classify(yuv)[0]
     assert [table.names[i - 1] if i else None for i in ids] == ["orange", "green", "white", None]
-    assert compile_colors(DET.colors) is table          # compiled once, cached
+    assert compile_colors(DET.colors) is table  # compiled once, cached
 
 
 def test_blobs_boxes_and_circle_fit():
     img = Image.new("RGB", (200, 120), GREEN)
-    ImageDraw.Draw(img).ellipse([40, 30, 80, 70], fill=ORANGE)       # 41 px circle at (60, 50)
+    ImageDraw.Draw(img).ellipse([40, 30, 80, 70], fill=ORANGE)  # 41 px circle at (60, 50)
     ImageDraw.Draw(img).rectangle([150, 10, 159, 14], fill=ORANGE)
     table = compile_colors(DET.colors)
     blobs = find_blobs(table.classify(rgb_to_yuv(np.asarray(img))), table.id("orange"))
@@ -102,12 +111,12 @@ def test_ball_features_of_a_true_ball():
     assert vals["distance_discrepancy"] < 0.03
     assert vals["world_height"] == pytest.approx(0.0, abs=0.02)
     assert c.measured.position == pytest.approx((1.2, 0.1), abs=0.03)
-    assert vals["field_distance"] is None and vals["velocity"] is None   # no field pose, no past
+    assert vals["field_distance"] is None and vals["velocity"] is None  # no field pose, no past
 
 
 def test_a_raised_ball_has_height_and_discrepancy():
     cam = camera()
-    rgb, _ = scene_image([((1.2, 0.0, R + 0.15), R)], cam=cam)            # 15 cm in the air
+    rgb, _ = scene_image([((1.2, 0.0, R + 0.15), R)], cam=cam)  # 15 cm in the air
     [c] = measure_frame(frame_of(rgb, cam), DET, CONFIG.field, ("ball",)).candidates["ball"]
     assert c.measured.values["world_height"] == pytest.approx(0.15, abs=0.03)
     assert c.measured.values["distance_discrepancy"] > 0.05
@@ -116,7 +125,7 @@ def test_a_raised_ball_has_height_and_discrepancy():
 def test_field_distance_with_a_field_pose():
     cam = camera()
     rgb, _ = scene_image([((1.5, 0.0, R), R)], cam=cam)
-    f = frame_of(rgb, cam, robot_pose=(5.0, 0.0, 0.0))                   # looking off the field
+    f = frame_of(rgb, cam, robot_pose=(5.0, 0.0, 0.0))  # looking off the field
     [c] = measure_frame(f, DET, CONFIG.field, ("ball",)).candidates["ball"]
     # the ball is at field x = 6.5; the carpet ends at 4.5 + 0.7 = 5.2
     assert c.measured.values["field_distance"] == pytest.approx(6.5 - 5.2, abs=0.05)
@@ -127,18 +136,21 @@ def test_robot_features_on_a_drawn_robot():
     img = Image.new("RGB", (640, 480), GREEN)
     d = ImageDraw.Draw(img)
     dist = 2.0
+
     def px(z, y=0.0):
         return project(cam, (dist, y, z))[:2]
-    (l0, top), (r0, bottom) = px(0.46, 0.08), px(0.30, -0.08)           # 16 cm jersey at 0.38 m
+
+    (l0, top), (r0, bottom) = px(0.46, 0.08), px(0.30, -0.08)  # 16 cm jersey at 0.38 m
     (bl, btop), (br, feet) = px(0.55, 0.12), px(0.0, -0.12)
-    d.rectangle([bl, btop, br, feet], fill=(70, 70, 70))                # grey joints and gaps
-    d.rectangle([bl, btop, br, bottom], fill=WHITE)                     # white torso and head
-    for y0, y1 in ((0.09, 0.05), (-0.05, -0.09)):                       # two white legs
+    d.rectangle([bl, btop, br, feet], fill=(70, 70, 70))  # grey joints and gaps
+    d.rectangle([bl, btop, br, bottom], fill=WHITE)  # white torso and head
+    for y0, y1 in ((0.09, 0.05), (-0.05, -0.09)):  # two white legs
         (a, _), (b, _) = px(0.2, y0), px(0.2, y1)
         d.rectangle([a, bottom, b, feet], fill=WHITE)
     d.rectangle([l0, top, r0, bottom], fill=JERSEY)
-    [c] = measure_frame(frame_of(np.asarray(img), cam), DET, CONFIG.field,
-                        ("robot",)).candidates["robot"]
+    [c] = measure_frame(frame_of(np.asarray(img), cam), DET, CONFIG.field, ("robot",)).candidates[
+        "robot"
+    ]
     v = c.measured.values
     assert v["width_over_height"] == pytest.approx(1.0, abs=0.1)
     assert v["kinematic_over_width_distance"] == pytest.approx(1.0, abs=0.1)
@@ -153,17 +165,23 @@ def test_penalty_cross_features():
     img = Image.new("RGB", (640, 480), GREEN)
     d = ImageDraw.Draw(img)
     x = 1.2
-    pts = [project(cam, p)[:2] for p in ((x - 0.05, 0, 0), (x + 0.05, 0, 0), (x, 0.05, 0),
-                                         (x, -0.05, 0))]
+    pts = [
+        project(cam, p)[:2]
+        for p in ((x - 0.05, 0, 0), (x + 0.05, 0, 0), (x, 0.05, 0), (x, -0.05, 0))
+    ]
     d.line([pts[0], pts[1]], fill=WHITE, width=4)
     d.line([pts[2], pts[3]], fill=WHITE, width=4)
-    [c] = measure_frame(frame_of(np.asarray(img), cam, robot_pose=(1.5, 0.0, 0.0)), DET,
-                        CONFIG.field, ("penalty_cross",)).candidates["penalty_cross"]
+    [c] = measure_frame(
+        frame_of(np.asarray(img), cam, robot_pose=(1.5, 0.0, 0.0)),
+        DET,
+        CONFIG.field,
+        ("penalty_cross",),
+    ).candidates["penalty_cross"]
     v = c.measured.values
     assert len(v["octant_green_fraction"]) == 8 and min(v["octant_green_fraction"]) > 0.9
     assert v["world_width"] == pytest.approx(0.1, abs=0.03)
     assert v["world_height"] == pytest.approx(0.1, abs=0.03)
-    assert v["cross_distance"] == pytest.approx(0.0, abs=0.1)   # field x 2.7 = the cross
+    assert v["cross_distance"] == pytest.approx(0.0, abs=0.1)  # field x 2.7 = the cross
 
 
 # -- fitness ---------------------------------------------------------------------------------
@@ -182,16 +200,18 @@ def test_fitness_is_the_normalised_gaussian():
 
 
 def test_one_sided_distance_scaled_unavailable_and_nan():
-    fs = feats({"name": "frac", "mean": 1.0, "sd": 0.5, "one_sided": "above"},
-               {"name": "vel", "mean": 0.0, "sd": 0.1, "sd_per_distance": 0.2, "one_sided": "below"},
-               {"name": "h", "mean": 0.0, "sd": 0.26})
+    fs = feats(
+        {"name": "frac", "mean": 1.0, "sd": 0.5, "one_sided": "above"},
+        {"name": "vel", "mean": 0.0, "sd": 0.1, "sd_per_distance": 0.2, "one_sided": "below"},
+        {"name": "h", "mean": 0.0, "sd": 0.26},
+    )
     fit, s = score_features({"frac": 1.3, "vel": 0.4, "h": None}, 4.0, fs)
-    assert s[0].z == 0.0                        # above the mean of a bounded feature: no penalty
-    assert s[1].sd == pytest.approx(0.8)        # max(0.1, 0.2 x 4 m)
-    assert s[2].factor is None                  # unavailable: left out, not set to the mean
+    assert s[0].z == 0.0  # above the mean of a bounded feature: no penalty
+    assert s[1].sd == pytest.approx(0.8)  # max(0.1, 0.2 x 4 m)
+    assert s[2].factor is None  # unavailable: left out, not set to the mean
     assert fit == pytest.approx(math.exp(-0.5 * 0.25))
     fit, _ = score_features({"frac": math.nan, "vel": 0.0, "h": 0.0}, 1.0, fs)
-    assert fit == 0.0                           # not a number counts as 0
+    assert fit == 0.0  # not a number counts as 0
 
 
 def test_sequential_cutoffs():
@@ -206,7 +226,7 @@ def test_selection_prefers_the_ball_on_the_ground_and_the_threshold_holds():
     rgb, _ = scene_image([((1.2, 0.25, R), R), ((1.2, -0.25, R + 0.2), R)], cam=cam)
     cands = measure_frame(frame_of(rgb, cam), DET, CONFIG.field, ("ball",)).candidates["ball"]
     best = select(cands, DET.ball, "gaussian")
-    assert best.measured.position[1] > 0                              # the one on the ground
+    assert best.measured.position[1] > 0  # the one on the ground
     assert sum(c.selected for c in cands) == 1 and best.fitness > DET.ball.threshold
 
 
@@ -238,7 +258,7 @@ def test_no_pose_leaves_kinematic_features_out():
 def test_yuyv_round_trip_and_errors(tmp_path):
     rng = np.random.default_rng(0)
     yuv = rng.integers(0, 256, (4, 6, 3), dtype=np.uint8)
-    yuv[:, 1::2, 1:] = yuv[:, 0::2, 1:]                              # chroma shared by pairs
+    yuv[:, 1::2, 1:] = yuv[:, 0::2, 1:]  # chroma shared by pairs
     assert np.array_equal(decode_yuyv(encode_yuyv(yuv), 6, 4), yuv)
     p = tmp_path / "f.yuyv"
     p.write_bytes(encode_yuyv(yuv))
@@ -266,8 +286,14 @@ def test_png_modes_and_bad_files(tmp_path):
 
 
 def test_sequence_order_by_frame_then_time_then_natural_name(tmp_path):
-    for name, side in (("img10.png", None), ("img9.png", None), ("a.png", {"frame": 2}),
-                       ("b.png", {"frame": 1}), ("c.png", {"time": 0.5}), ("d.png", {"time": 0.1})):
+    for name, side in (
+        ("img10.png", None),
+        ("img9.png", None),
+        ("a.png", {"frame": 2}),
+        ("b.png", {"frame": 1}),
+        ("c.png", {"time": 0.5}),
+        ("d.png", {"time": 0.1}),
+    ):
         Image.new("RGB", (4, 4)).save(tmp_path / name)
         if side:
             (tmp_path / name).with_suffix(".json").write_text(json.dumps(side))
@@ -277,8 +303,15 @@ def test_sequence_order_by_frame_then_time_then_natural_name(tmp_path):
 
 def test_sidecar_pose_from_joints(tmp_path):
     Image.new("RGB", (320, 240), GREEN).save(tmp_path / "j.png")
-    (tmp_path / "j.json").write_text(json.dumps({"camera": "bottom", "joints": {"HeadPitch": 0.2},
-                                                 "intrinsics": {"fov_deg": [60.97, 47.64]}}))
+    (tmp_path / "j.json").write_text(
+        json.dumps(
+            {
+                "camera": "bottom",
+                "joints": {"HeadPitch": 0.2},
+                "intrinsics": {"fov_deg": [60.97, 47.64]},
+            }
+        )
+    )
     f = load_frame(tmp_path / "j.png", DET.camera)
     assert f.pose_source == "joints"
     # bottom camera: 39.7 deg + head pitch down; z about 0.477 m above the ground
@@ -291,6 +324,7 @@ def test_sidecar_pose_from_joints(tmp_path):
 
 def test_real_frames_ball_found_and_robot_parts_rejected(shared_data):
     from engine.vision.run import evaluate, read_labels, score_directory
+
     folder = shared_data / "nao2009"
     det = CONFIG.detectors["nao2009"]
     result = score_directory(folder, det, CONFIG.field, ("ball",), ("gaussian", "sequential"))
@@ -301,14 +335,17 @@ def test_real_frames_ball_found_and_robot_parts_rejected(shared_data):
     assert g.precision == 1.0 and g.recall >= 0.75
     assert s.precision == 1.0 and s.recall >= 0.8
     # frames with red robot parts and no ball: nothing is selected
-    decoys = {json.loads(x)["image"] for x in (folder / "labels.jsonl").read_text().splitlines()
-              if json.loads(x)["decoys"] and json.loads(x)["bbox"] is None}
-    assert decoys and all(sel.selected is None for sel in result.selections
-                          if sel.image in decoys)
+    decoys = {
+        json.loads(x)["image"]
+        for x in (folder / "labels.jsonl").read_text().splitlines()
+        if json.loads(x)["decoys"] and json.loads(x)["bbox"] is None
+    }
+    assert decoys and all(sel.selected is None for sel in result.selections if sel.image in decoys)
 
 
 def test_raw_hall_frame_has_no_ball(shared_data):
     from engine.vision.images import decode_yuyv
+
     raw = (shared_data / "raw" / "hall_640x480.yuyv").read_bytes()
     yuv = decode_yuyv(raw, 640, 480)
     f = Frame("hall", yuv, K, camera(height=0.52, pitch=math.radians(1.2)), "default")

@@ -9,11 +9,10 @@ import pytest
 import yaml
 from click.testing import CliRunner
 from PIL import Image, ImageDraw
+from test_vision import GREEN, ORANGE, WHITE, R, camera, draw_ball
 
 from engine.config import check_paths
 from villa_cli.main import cli
-
-from test_vision import GREEN, ORANGE, R, WHITE, camera, draw_ball
 
 
 def write_scene(folder, name, ball_xy=None, frame=0):
@@ -26,9 +25,17 @@ def write_scene(folder, name, ball_xy=None, frame=0):
         u, v, rp = draw_ball(d, cam, (ball_xy[0], ball_xy[1], R))
         box = [math.floor(u - rp), math.floor(v - rp), math.ceil(u + rp), math.ceil(v + rp)]
     img.save(folder / name)
-    (folder / name).with_suffix(".json").write_text(json.dumps(
-        {"camera": "top", "frame": frame, "time": frame / 30, "camera_pose": cam.pose.tolist(),
-         "intrinsics": {"fov_deg": [60.97, 47.64]}}))
+    (folder / name).with_suffix(".json").write_text(
+        json.dumps(
+            {
+                "camera": "top",
+                "frame": frame,
+                "time": frame / 30,
+                "camera_pose": cam.pose.tolist(),
+                "intrinsics": {"fov_deg": [60.97, 47.64]},
+            }
+        )
+    )
     return box
 
 
@@ -51,8 +58,18 @@ def run(*args):
 
 def test_score_detections_jsonl_labels_and_annotations(frames, tmp_path):
     out, ann = tmp_path / "out.jsonl", tmp_path / "ann"
-    r = run("score-detections", frames, "--method", "both", "--out", out, "--annotate", ann,
-            "--labels", tmp_path / "labels.jsonl")
+    r = run(
+        "score-detections",
+        frames,
+        "--method",
+        "both",
+        "--out",
+        out,
+        "--annotate",
+        ann,
+        "--labels",
+        tmp_path / "labels.jsonl",
+    )
     assert r.exit_code == 0, r.output
     lines = [json.loads(x) for x in out.read_text().splitlines()]
     assert len(lines) == 12 and {x["method"] for x in lines} == {"gaussian", "sequential"}
@@ -62,7 +79,7 @@ def test_score_detections_jsonl_labels_and_annotations(frames, tmp_path):
     c = g[1]["candidates"][0]
     assert c["selected"] and set(c["features"]) >= {"orange_fraction", "velocity"}
     assert c["features"]["velocity"]["value"] == pytest.approx(0.05 * 30, abs=0.3)  # m/s
-    assert "1.000" in r.stdout.splitlines()[-1]                 # precision and recall
+    assert "1.000" in r.stdout.splitlines()[-1]  # precision and recall
     assert len(list(ann.glob("*.png"))) == 12
 
 
@@ -100,8 +117,9 @@ def test_calibrate_colors_recovers_the_colours(tmp_path):
     for k in range(3):
         rgb = np.zeros((40, 60, 3), np.uint8)
         mask = np.zeros((40, 60), np.uint8)
-        for idx, (colour, rows) in enumerate(((ORANGE, slice(0, 10)), (GREEN, slice(10, 30)),
-                                              (WHITE, slice(30, 40))), start=1):
+        for idx, (colour, rows) in enumerate(
+            ((ORANGE, slice(0, 10)), (GREEN, slice(10, 30)), (WHITE, slice(30, 40))), start=1
+        ):
             rgb[rows] = np.clip(np.array(colour) + rng.normal(0, 4, (rgb[rows].shape)), 0, 255)
             mask[rows] = idx
         Image.fromarray(rgb).save(imgs / f"{k}.png")
@@ -111,21 +129,30 @@ def test_calibrate_colors_recovers_the_colours(tmp_path):
     assert r.exit_code == 0, r.output
     doc = yaml.safe_load(out.read_text())
     from engine.vision.images import rgb_to_yuv
+
     for name, colour in (("orange", ORANGE), ("green", GREEN)):
         expect = rgb_to_yuv(np.array([[colour]], np.uint8))[0, 0]
         assert doc["colors"][name]["mean"] == pytest.approx(expect.tolist(), abs=2.0)
-    assert check_paths([out], family="detectors") == []       # a valid detector file
+    assert check_paths([out], family="detectors") == []  # a valid detector file
 
 
 def test_fit_detector_writes_a_valid_detector(frames, tmp_path):
     out = tmp_path / "fitted.yaml"
-    r = run("fit-detector", tmp_path / "labels.jsonl", "--images", frames, "--object", "ball",
-            "--out", out)
+    r = run(
+        "fit-detector",
+        tmp_path / "labels.jsonl",
+        "--images",
+        frames,
+        "--object",
+        "ball",
+        "--out",
+        out,
+    )
     assert r.exit_code == 0, r.output
     doc = yaml.safe_load(out.read_text())
     f = {x["name"]: x for x in doc["ball"]["features"]}
     assert f["orange_fraction"]["mean"] == 1.0 and f["orange_fraction"]["one_sided"] == "above"
-    assert f["world_height"]["sd"] < 0.05                      # drawn exactly where they are
+    assert f["world_height"]["sd"] < 0.05  # drawn exactly where they are
     assert f["distance_discrepancy"]["mean"] == 0.0
     assert check_paths([out], family="detectors") == []
     assert "5 detections" in r.stdout

@@ -13,25 +13,38 @@ from villa_cli.main import cli, fail, fail_invalid, load_config, profile_of, roo
 
 @cli.command()
 @click.argument("paths", nargs=-1, type=click.Path(path_type=Path))
-@click.option("--format", "fmt", type=click.Choice(["text", "json"]), default="text",
-              show_default=True, help="Output format.")
-@click.option("--family", type=click.Choice(["detectors", "formations", "set_plays", "kicks",
-                                             "sim", "field", "team"]),
-              help="Family of files outside a config tree.")
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["text", "json"]),
+    default="text",
+    show_default=True,
+    help="Output format.",
+)
+@click.option(
+    "--family",
+    type=click.Choice(["detectors", "formations", "set_plays", "kicks", "sim", "field", "team"]),
+    help="Family of files outside a config tree.",
+)
 @click.pass_context
 def validate(ctx: click.Context, paths: tuple[Path, ...], fmt: str, family: str | None) -> None:
     """Check config files (default: the whole tree). Exit 0 valid, 1 invalid, 2 usage error."""
     from engine.config import check_paths, check_tree, default_root
     from engine.config.profiles import profile_names, resolve
+
     root = root_of(ctx)
     errors = check_paths(paths, root=root, family=family) if paths else check_tree(root)[1]
-    if not paths and not errors:   # the whole tree: every profile, resolved, must be valid too
+    if not paths and not errors:  # the whole tree: every profile, resolved, must be valid too
         for name in profile_names(root or default_root()):
             errors = sorted(set(errors) | set(resolve(root or default_root(), name)[1]))
     checked = [str(p) for p in paths] or [str(root) if root else "the shipped config"]
     if fmt == "json":
-        click.echo(json.dumps({"valid": not errors, "checked": checked,
-                               "errors": [e.as_dict() for e in errors]}, indent=2))
+        click.echo(
+            json.dumps(
+                {"valid": not errors, "checked": checked, "errors": [e.as_dict() for e in errors]},
+                indent=2,
+            )
+        )
     else:
         for e in errors:
             click.echo(str(e))
@@ -43,12 +56,17 @@ def validate(ctx: click.Context, paths: tuple[Path, ...], fmt: str, family: str 
 
 
 @cli.command()
-@click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True,
-              help="Folder for the <family>.schema.json files.")
+@click.option(
+    "--out",
+    type=click.Path(file_okay=False, path_type=Path),
+    required=True,
+    help="Folder for the <family>.schema.json files.",
+)
 def schema(out: Path) -> None:
     """Write a JSON Schema per config family (for editors and the YAML language server)."""
     from engine.config.schema import schema_texts
     from engine.files import write_atomic
+
     if out.exists() and not out.is_dir():
         raise click.UsageError(f"{out} exists and is not a folder")
     for name, text in schema_texts().items():
@@ -57,36 +75,47 @@ def schema(out: Path) -> None:
 
 
 @cli.command()
-@click.option("--format", "fmt", type=click.Choice(["text", "json"]), default="text",
-              show_default=True)
+@click.option(
+    "--format", "fmt", type=click.Choice(["text", "json"]), default="text", show_default=True
+)
 @click.pass_context
 def summary(ctx: click.Context, fmt: str) -> None:
     """Show what the config tree configures: field, formation, kicks, set plays, detectors."""
     from engine.config.summary import summarize
+
     s = summarize(load_config(ctx))
     if fmt == "json":
         click.echo(json.dumps(s, indent=2))
         return
     f = s["field"]
     click.echo(f"team {s['team']}  (config {s['root']})")
-    click.echo(f"field {f['length_m']} x {f['width_m']} m, ball {f['ball_diameter_m'] * 1000:.0f} mm")
+    click.echo(
+        f"field {f['length_m']} x {f['width_m']} m, ball {f['ball_diameter_m'] * 1000:.0f} mm"
+    )
     fm = s["formation"]
-    click.echo(f"formation {fm['name']} (of {', '.join(s['formations'])}): "
-               f"roles {', '.join(fm['roles'])}")
+    click.echo(
+        f"formation {fm['name']} (of {', '.join(s['formations'])}): roles {', '.join(fm['roles'])}"
+    )
     for a in fm["areas"]:
         click.echo(f"  area {a['name']:<12} {' > '.join(a['roles'])}")
-    click.echo(f"  rules: {', '.join(fm['rules']) or '-'}; kick strategy {fm['kick_strategy']}; "
-               f"set plays: {', '.join(fm['set_plays']) or '-'}")
+    click.echo(
+        f"  rules: {', '.join(fm['rules']) or '-'}; kick strategy {fm['kick_strategy']}; "
+        f"set plays: {', '.join(fm['set_plays']) or '-'}"
+    )
     click.echo("kicks:")
     for n, k in s["kicks"].items():
-        click.echo(f"  {n:<24} {k['distance_m']:5.2f} m  {k['time_s']:4.2f} s"
-                   f"{'  slow' if k['slow'] else ''}")
+        click.echo(
+            f"  {n:<24} {k['distance_m']:5.2f} m  {k['time_s']:4.2f} s"
+            f"{'  slow' if k['slow'] else ''}"
+        )
     for n, kicks in s["kick_strategies"].items():
         click.echo(f"kick strategy {n}: {', '.join(kicks)}")
     click.echo("set plays: " + ", ".join(f"{n} ({t})" for n, t in s["set_plays"].items()))
     for n, objs in s["detectors"].items():
         mark = " (active)" if n == s["detector"] else ""
-        click.echo(f"detector {n}{mark}: " + ", ".join(f"{o} {c} features" for o, c in objs.items()))
+        click.echo(
+            f"detector {n}{mark}: " + ", ".join(f"{o} {c} features" for o, c in objs.items())
+        )
 
 
 @cli.group("config")
@@ -96,11 +125,13 @@ def config_group() -> None:
 
 def _root(ctx: click.Context) -> Path:
     from engine.config import default_root
+
     return root_of(ctx) or default_root()
 
 
 def _profile_arg(name: str | None) -> str | None:
     from engine.config.profiles import BASE
+
     return None if name in (None, BASE) else name
 
 
@@ -109,6 +140,7 @@ def _profile_arg(name: str | None) -> str | None:
 def config_list(ctx: click.Context) -> None:
     """List the profiles and show which is active."""
     from engine.config.profiles import profile_names, read_state
+
     root = _root(ctx)
     st = read_state(root)
     click.echo(f"{'*' if st.active is None else ' '} base")
@@ -119,12 +151,20 @@ def config_list(ctx: click.Context) -> None:
 
 
 @config_group.command("show")
-@click.option("--profile", "profile", help="Profile to resolve (default: --profile or the active "
-                                           "one; 'base' for none).")
-@click.option("--explain", "key", help="Where a value comes from: FILE:dotted.key or dotted.key, "
-                                       "e.g. kicks/default.yaml:profiles.long_straight.distance.")
-@click.option("--format", "fmt", type=click.Choice(["yaml", "json"]), default="yaml",
-              show_default=True)
+@click.option(
+    "--profile",
+    "profile",
+    help="Profile to resolve (default: --profile or the active one; 'base' for none).",
+)
+@click.option(
+    "--explain",
+    "key",
+    help="Where a value comes from: FILE:dotted.key or dotted.key, "
+    "e.g. kicks/default.yaml:profiles.long_straight.distance.",
+)
+@click.option(
+    "--format", "fmt", type=click.Choice(["yaml", "json"]), default="yaml", show_default=True
+)
 @click.pass_context
 def config_show(ctx: click.Context, profile: str | None, key: str | None, fmt: str) -> None:
     """Print the resolved config (every file, profile merged), or explain one value."""
@@ -132,6 +172,7 @@ def config_show(ctx: click.Context, profile: str | None, key: str | None, fmt: s
 
     from engine.config import ConfigInvalid
     from engine.config.profiles import explain, resolved_files
+
     root = _root(ctx)
     name = _profile_arg(profile) if profile is not None else profile_of(ctx)
     try:
@@ -166,6 +207,7 @@ def config_diff(ctx: click.Context, a: str, b: str) -> None:
     """What differs between two profiles ('base' is the tree without a profile)."""
     from engine.config import ConfigInvalid
     from engine.config.profiles import diff
+
     try:
         rows = diff(_root(ctx), _profile_arg(a), _profile_arg(b))
     except ConfigInvalid as exc:
@@ -183,6 +225,7 @@ def config_use(ctx: click.Context, profile: str) -> None:
     their next tick."""
     from engine.config import ConfigInvalid
     from engine.config.profiles import use
+
     try:
         st = use(_root(ctx), profile)
     except ConfigInvalid as exc:
@@ -196,6 +239,7 @@ def config_rollback(ctx: click.Context) -> None:
     """Switch back to the profile that was active before the last swap."""
     from engine.config import ConfigInvalid
     from engine.config.profiles import rollback
+
     try:
         st = rollback(_root(ctx))
     except ConfigInvalid as exc:
@@ -205,14 +249,16 @@ def config_rollback(ctx: click.Context) -> None:
 
 @config_group.command("bundle")
 @click.option("--out", type=click.Path(dir_okay=False, path_type=Path), required=True)
-@click.option("--profile", "profile", help="Profile to bundle (default: --profile or the active "
-                                           "one).")
+@click.option(
+    "--profile", "profile", help="Profile to bundle (default: --profile or the active one)."
+)
 @click.pass_context
 def config_bundle(ctx: click.Context, out: Path, profile: str | None) -> None:
     """Write the resolved config as one YAML file with a content hash, for copying to robots."""
     from engine.config import ConfigInvalid
     from engine.config.profiles import bundle_text
     from engine.files import write_atomic
+
     name = _profile_arg(profile) if profile is not None else profile_of(ctx)
     try:
         text = bundle_text(_root(ctx), name)

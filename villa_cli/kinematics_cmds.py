@@ -11,19 +11,40 @@ from villa_cli.main import cli, fail, read_json_object
 
 
 @cli.command()
-@click.option("--joints", "joints_file", type=click.Path(dir_okay=False, path_type=Path),
-              required=True, help="JSON object of joint angles in radians; missing joints are 0.")
-@click.option("--fsr", "fsr_file", type=click.Path(dir_okay=False, path_type=Path),
-              help="JSON object of the eight FSR readings in newtons.")
-@click.option("--format", "fmt", type=click.Choice(["table", "json"]), default="table",
-              show_default=True)
-@click.option("--frame", type=click.Choice(["base", "torso"]), default="base", show_default=True,
-              help="Express the parts in the virtual base or the torso frame.")
-@click.option("--tie", type=click.Choice(["left", "right"]), default="right", show_default=True,
-              help="Stance foot when both feet read the same pressure.")
+@click.option(
+    "--joints",
+    "joints_file",
+    type=click.Path(dir_okay=False, path_type=Path),
+    required=True,
+    help="JSON object of joint angles in radians; missing joints are 0.",
+)
+@click.option(
+    "--fsr",
+    "fsr_file",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="JSON object of the eight FSR readings in newtons.",
+)
+@click.option(
+    "--format", "fmt", type=click.Choice(["table", "json"]), default="table", show_default=True
+)
+@click.option(
+    "--frame",
+    type=click.Choice(["base", "torso"]),
+    default="base",
+    show_default=True,
+    help="Express the parts in the virtual base or the torso frame.",
+)
+@click.option(
+    "--tie",
+    type=click.Choice(["left", "right"]),
+    default="right",
+    show_default=True,
+    help="Stance foot when both feet read the same pressure.",
+)
 def kinematics(joints_file: Path, fsr_file: Path | None, fmt: str, frame: str, tie: str) -> None:
     """Nao forward kinematics: every body part, the stance foot and both cameras."""
     from engine.kinematics import body_report, fsr_vector, joint_vector
+
     joints = read_json_object(joints_file, "joint")
     fsr = read_json_object(fsr_file, "FSR") if fsr_file else None
     for path, data, check in ((joints_file, joints, joint_vector), (fsr_file, fsr, fsr_vector)):
@@ -38,11 +59,15 @@ def kinematics(joints_file: Path, fsr_file: Path | None, fmt: str, frame: str, t
     if fmt == "json":
         click.echo(json.dumps(report, indent=2))
         return
-    click.echo(f"stance foot: {report['stance_foot']}    frame: "
-               f"{'virtual base' if frame == 'base' else 'torso'}    (metres, radians)")
+    click.echo(
+        f"stance foot: {report['stance_foot']}    frame: "
+        f"{'virtual base' if frame == 'base' else 'torso'}    (metres, radians)"
+    )
     click.echo(f"{'part':<16}{'x':>10}{'y':>10}{'z':>10}{'roll':>10}{'pitch':>10}{'yaw':>10}")
-    rows = list(report["parts"].items()) + [("VirtualBase*", report["virtual_base_in_torso"]),
-                                            ("BaseFootprint", report["base_footprint"])]
+    rows = list(report["parts"].items()) + [
+        ("VirtualBase*", report["virtual_base_in_torso"]),
+        ("BaseFootprint", report["base_footprint"]),
+    ]
     for name, e in rows:
         (x, y, z), (r, p, yw) = e["position"], e["rpy"]
         click.echo(f"{name:<16}{x:>10.5f}{y:>10.5f}{z:>10.5f}{r:>10.4f}{p:>10.4f}{yw:>10.4f}")

@@ -29,8 +29,11 @@ class VillaGroup(click.Group):
         except Exception as exc:  # noqa: BLE001 - the CLI's last line of defence
             if os.environ.get("VILLA_DEBUG"):
                 raise
-            click.echo(f"villa: internal error: {type(exc).__name__}: {exc} "
-                       "(set VILLA_DEBUG=1 to see the traceback, and please report it)", err=True)
+            click.echo(
+                f"villa: internal error: {type(exc).__name__}: {exc} "
+                "(set VILLA_DEBUG=1 to see the traceback, and please report it)",
+                err=True,
+            )
             sys.exit(3)
 
 
@@ -42,6 +45,7 @@ def profile_of(ctx: click.Context) -> str | None:
     """The profile to use: --profile / VILLA_PROFILE, else the tree's active profile."""
     from engine.config import default_root
     from engine.config.profiles import BASE, active_profile
+
     chosen = ctx.find_root().params.get("profile")
     if chosen is None:
         return active_profile(root_of(ctx) or default_root())
@@ -51,6 +55,7 @@ def profile_of(ctx: click.Context) -> str | None:
 def write_out(path: Path, data: bytes | str) -> None:
     """Write a result file atomically and say so."""
     from engine.files import write_atomic
+
     write_atomic(path, data)
     click.echo(f"wrote {path}")
 
@@ -66,8 +71,10 @@ def choose(name: str, table, kind: str, hint: str) -> str:
     """`name` if `table` has it, else a usage error naming the known ones (exit 2)."""
     if name not in table:
         from engine.config.tree import did_you_mean
-        raise click.BadParameter(f"unknown {kind} '{name}'; {did_you_mean(name, table)}",
-                                 param_hint=hint)
+
+        raise click.BadParameter(
+            f"unknown {kind} '{name}'; {did_you_mean(name, table)}", param_hint=hint
+        )
     return name
 
 
@@ -75,6 +82,7 @@ def load_config(ctx: click.Context):
     """Load the config tree (with its profile) or exit 1 with every problem listed."""
     from engine.config import ConfigInvalid, default_root
     from engine.config.profiles import load
+
     try:
         return load(root_of(ctx) or default_root(), profile_of(ctx))
     except ConfigInvalid as exc:
@@ -82,11 +90,18 @@ def load_config(ctx: click.Context):
 
 
 @click.group(cls=VillaGroup, context_settings={"help_option_names": ["-h", "--help"]})
-@click.option("--root", type=click.Path(file_okay=False, path_type=Path), envvar="VILLA_CONFIG_ROOT",
-              help="Config tree to use (default: the shipped one; env VILLA_CONFIG_ROOT).")
-@click.option("--profile", envvar="VILLA_PROFILE",
-              help="Profile to merge over the tree (default: the active one; 'base' for none; "
-                   "env VILLA_PROFILE).")
+@click.option(
+    "--root",
+    type=click.Path(file_okay=False, path_type=Path),
+    envvar="VILLA_CONFIG_ROOT",
+    help="Config tree to use (default: the shipped one; env VILLA_CONFIG_ROOT).",
+)
+@click.option(
+    "--profile",
+    envvar="VILLA_PROFILE",
+    help="Profile to merge over the tree (default: the active one; 'base' for none; "
+    "env VILLA_PROFILE).",
+)
 @click.version_option("0.1.0", prog_name="villa")
 def cli(root: Path | None, profile: str | None) -> None:
     """villa: a configuration-driven strategy engine for RoboCup SPL teams."""
@@ -103,8 +118,7 @@ def read_json_object(path: Path, what: str) -> dict:
     except json.JSONDecodeError as exc:
         fail(f"{path}:{exc.lineno}:{exc.colno}: not valid JSON: {exc.msg}")
     if not isinstance(data, dict):
-        fail(f"{path}: expected a JSON object of {what} names to numbers, "
-             f"e.g. {{\"HeadYaw\": 0.1}}")
+        fail(f'{path}: expected a JSON object of {what} names to numbers, e.g. {{"HeadYaw": 0.1}}')
     return data
 
 
@@ -113,11 +127,17 @@ def fail(message: str, code: int = 1) -> None:
     sys.exit(code)
 
 
-
 def main() -> None:  # pragma: no cover
     cli()
 
 
 # the commands register themselves on `cli`
-from villa_cli import (config_cmds, kinematics_cmds, run_cmds, scene_cmds,  # noqa: E402,F401
-                       sim_cmds, strategy_cmds, vision_cmds)
+from villa_cli import (  # noqa: F401
+    config_cmds,
+    kinematics_cmds,
+    run_cmds,
+    scene_cmds,
+    sim_cmds,
+    strategy_cmds,
+    vision_cmds,
+)

@@ -17,6 +17,7 @@ BASELINE = Path(__file__).resolve().parents[1] / "baselines" / "simple"
 def load_other(path: Path | None):
     """A second config tree (an opponent), or exit 1 with its problems."""
     from engine.config import ConfigInvalid, load_tree
+
     root = path or BASELINE
     try:
         return load_tree(root)
@@ -25,23 +26,31 @@ def load_other(path: Path | None):
 
 
 def progress(length: float, label: str):
-    return click.progressbar(length=int(length), label=label, file=sys.stderr,
-                             hidden=not sys.stderr.isatty())
+    return click.progressbar(
+        length=int(length), label=label, file=sys.stderr, hidden=not sys.stderr.isatty()
+    )
 
 
 def perception_options(f):
-    f = click.option("--venue", help="Venue from venues/ for --perception vision (default: the "
-                                     "sim config's).")(f)
-    f = click.option("--perception", type=click.Choice(["abstract", "vision"]), default="abstract",
-                     show_default=True, help="abstract: the noise-and-misses model; vision: "
-                                             "rendered cameras scored by the detector config.")(f)
+    f = click.option(
+        "--venue", help="Venue from venues/ for --perception vision (default: the sim config's)."
+    )(f)
+    f = click.option(
+        "--perception",
+        type=click.Choice(["abstract", "vision"]),
+        default="abstract",
+        show_default=True,
+        help="abstract: the noise-and-misses model; vision: "
+        "rendered cameras scored by the detector config.",
+    )(f)
     return f
 
 
 def detector_of(config, name: str | None, what: str):
     """The named detector, or None for no name."""
-    return None if name is None else config.detectors[choose(name, config.detectors, "detector",
-                                                             what)]
+    return (
+        None if name is None else config.detectors[choose(name, config.detectors, "detector", what)]
+    )
 
 
 def wdl(summary: dict) -> str:
@@ -59,37 +68,85 @@ def simulate() -> None:
 
 
 @simulate.command("game")
-@click.option("--home", "home_root", type=click.Path(file_okay=False, path_type=Path),
-              help="Home config tree (default: --root or the shipped one).")
-@click.option("--away", "away_root", type=click.Path(file_okay=False, path_type=Path),
-              help="Away config tree (default: the shipped baseline, baselines/simple).")
+@click.option(
+    "--home",
+    "home_root",
+    type=click.Path(file_okay=False, path_type=Path),
+    help="Home config tree (default: --root or the shipped one).",
+)
+@click.option(
+    "--away",
+    "away_root",
+    type=click.Path(file_okay=False, path_type=Path),
+    help="Away config tree (default: the shipped baseline, baselines/simple).",
+)
 @click.option("--seed", type=int, default=0, show_default=True)
-@click.option("--minutes", type=click.FloatRange(min=0, min_open=True),
-              help="Length of each half (default: the sim config's).")
-@click.option("--log", "log_file", type=click.Path(dir_okay=False, path_type=Path),
-              help="Write the event log (JSON lines).")
-@click.option("--gif", "gif_file", type=click.Path(dir_okay=False, path_type=Path),
-              help="Write an animated GIF of the game.")
-@click.option("--format", "fmt", type=click.Choice(["table", "json"]), default="table",
-              show_default=True)
+@click.option(
+    "--minutes",
+    type=click.FloatRange(min=0, min_open=True),
+    help="Length of each half (default: the sim config's).",
+)
+@click.option(
+    "--log",
+    "log_file",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="Write the event log (JSON lines).",
+)
+@click.option(
+    "--gif",
+    "gif_file",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="Write an animated GIF of the game.",
+)
+@click.option(
+    "--format", "fmt", type=click.Choice(["table", "json"]), default="table", show_default=True
+)
 @perception_options
 @click.option("--detectors", "home_det", help="Home team's detector (vision; default: its own).")
-@click.option("--vs-detectors", "away_det",
-              help="Away team's detector, from the home tree (vision; default: its own).")
+@click.option(
+    "--vs-detectors",
+    "away_det",
+    help="Away team's detector, from the home tree (vision; default: its own).",
+)
 @click.pass_context
-def simulate_game(ctx, home_root, away_root, seed, minutes, log_file, gif_file, fmt, perception,
-                  venue, home_det, away_det) -> None:
+def simulate_game(
+    ctx,
+    home_root,
+    away_root,
+    seed,
+    minutes,
+    log_file,
+    gif_file,
+    fmt,
+    perception,
+    venue,
+    home_det,
+    away_det,
+) -> None:
     """Play one game and print its summary."""
     from engine.sim.game import Game
+
     home = load_other(home_root) if home_root else load_config(ctx)
     away = load_other(away_root)
     check_venue(home, venue, perception)
-    dets = {k: v for k, v in (("home", detector_of(home, home_det, "--detectors")),
-                              ("away", detector_of(home, away_det, "--vs-detectors")))
-            if v is not None}
+    dets = {
+        k: v
+        for k, v in (
+            ("home", detector_of(home, home_det, "--detectors")),
+            ("away", detector_of(home, away_det, "--vs-detectors")),
+        )
+        if v is not None
+    }
     try:
-        game = Game(home, away, seed=seed, minutes=minutes, perception=perception, venue=venue,
-                    detectors=dets)
+        game = Game(
+            home,
+            away,
+            seed=seed,
+            minutes=minutes,
+            perception=perception,
+            venue=venue,
+            detectors=dets,
+        )
     except KeyError as exc:
         fail(str(exc).strip("'\""))
     with progress(2 * game.half_seconds, "playing") as bar:
@@ -98,64 +155,110 @@ def simulate_game(ctx, home_root, away_root, seed, minutes, log_file, gif_file, 
         def tick(t):
             bar.update(int(t - done[0]))
             done[0] = int(t)
+
         result = game.run(tick)
     if log_file:
         write_out(log_file, game.log_text())
     if gif_file:
         from engine.sim.replay import game_gif
+
         write_out(gif_file, game_gif(game.events, game.field))
     if fmt == "json":
         click.echo(json.dumps(result, indent=2))
         return
     h, a = result["home"], result["away"]
-    click.echo(f"home {h['goals']} : {a['goals']} away   ({result['minutes']:.0f} min, seed {seed})")
-    rows = [("goals", "goals", "{:d}"), ("shots", "shots", "{:d}"), ("passes", "passes", "{:d}"),
-            ("passes completed", "passes_completed", "{:d}"),
-            ("passes intercepted", "passes_intercepted", "{:d}"), ("kicks", "kicks", "{:d}"), ("possession", "possession", "{:.0%}"),
-            ("role switches / min", "role_switches_per_min", "{:.1f}"),
-            ("critical role re-filled after (s)", "refill_s", "{:.1f}"),
-            ("penalties", "penalties", "{:d}"), ("hardware failures", "failures", "{:d}"),
-            ("falls", "falls", "{:d}")]
+    click.echo(
+        f"home {h['goals']} : {a['goals']} away   ({result['minutes']:.0f} min, seed {seed})"
+    )
+    rows = [
+        ("goals", "goals", "{:d}"),
+        ("shots", "shots", "{:d}"),
+        ("passes", "passes", "{:d}"),
+        ("passes completed", "passes_completed", "{:d}"),
+        ("passes intercepted", "passes_intercepted", "{:d}"),
+        ("kicks", "kicks", "{:d}"),
+        ("possession", "possession", "{:.0%}"),
+        ("role switches / min", "role_switches_per_min", "{:.1f}"),
+        ("critical role re-filled after (s)", "refill_s", "{:.1f}"),
+        ("penalties", "penalties", "{:d}"),
+        ("hardware failures", "failures", "{:d}"),
+        ("falls", "falls", "{:d}"),
+    ]
     click.echo(f"{'':<36}{'home':>10}{'away':>10}")
     for label, key, spec in rows:
         cells = ["-" if x[key] is None else spec.format(x[key]) for x in (h, a)]
         click.echo(f"{label:<36}{cells[0]:>10}{cells[1]:>10}")
     if "vision" in h:
-        for label, key, spec in (("camera looks", "looks", "{:d}"),
-                                 ("ball found when in view", "recall", "{:.0%}"),
-                                 ("false ball detections / min", "false_per_min", "{:.1f}"),
-                                 ("s chasing what is not the ball", "chasing_not_ball_s",
-                                  "{:.1f}")):
-            cells = ["-" if x["vision"][key] is None else spec.format(x["vision"][key])
-                     for x in (h, a)]
+        for label, key, spec in (
+            ("camera looks", "looks", "{:d}"),
+            ("ball found when in view", "recall", "{:.0%}"),
+            ("false ball detections / min", "false_per_min", "{:.1f}"),
+            ("s chasing what is not the ball", "chasing_not_ball_s", "{:.1f}"),
+        ):
+            cells = [
+                "-" if x["vision"][key] is None else spec.format(x["vision"][key]) for x in (h, a)
+            ]
             click.echo(f"{label:<36}{cells[0]:>10}{cells[1]:>10}")
 
 
 @simulate.command("formation")
 @click.argument("name")
 @click.option("--games", type=click.IntRange(1, 10000), default=10, show_default=True)
-@click.option("--vs", "vs_root", type=click.Path(file_okay=False, path_type=Path),
-              help="Opponent config tree (default: the shipped baseline).")
+@click.option(
+    "--vs",
+    "vs_root",
+    type=click.Path(file_okay=False, path_type=Path),
+    help="Opponent config tree (default: the shipped baseline).",
+)
 @click.option("--vs-formation", help="The opponent's formation (default: its team's).")
 @click.option("--jobs", type=click.IntRange(1, 64), default=1, show_default=True)
 @click.option("--seed", type=int, default=0, show_default=True)
-@click.option("--minutes", type=click.FloatRange(min=0, min_open=True),
-              help="Length of each half (default: the sim config's).")
-@click.option("--picture", type=click.Path(dir_okay=False, path_type=Path),
-              help="Write a PNG of where the ball was over the batch.")
-@click.option("--format", "fmt", type=click.Choice(["table", "json"]), default="table",
-              show_default=True)
+@click.option(
+    "--minutes",
+    type=click.FloatRange(min=0, min_open=True),
+    help="Length of each half (default: the sim config's).",
+)
+@click.option(
+    "--picture",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="Write a PNG of where the ball was over the batch.",
+)
+@click.option(
+    "--format", "fmt", type=click.Choice(["table", "json"]), default="table", show_default=True
+)
 @click.option("--static", is_flag=True, help="Draw the role targets instead of playing games.")
-@click.option("--out", type=click.Path(dir_okay=False, path_type=Path),
-              help="With --static: the PNG to write.")
+@click.option(
+    "--out",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="With --static: the PNG to write.",
+)
 @perception_options
 @click.option("--detectors", "det_a", help="Our detector (vision; default: the team's).")
-@click.option("--vs-detectors", "det_b",
-              help="A second detector for us: the batch is played again with it on the same "
-                   "seeds, and the two are compared.")
+@click.option(
+    "--vs-detectors",
+    "det_b",
+    help="A second detector for us: the batch is played again with it on the same "
+    "seeds, and the two are compared.",
+)
 @click.pass_context
-def simulate_formation(ctx, name, games, vs_root, vs_formation, jobs, seed, minutes, picture,
-                       fmt, static, out, perception, venue, det_a, det_b) -> None:
+def simulate_formation(
+    ctx,
+    name,
+    games,
+    vs_root,
+    vs_formation,
+    jobs,
+    seed,
+    minutes,
+    picture,
+    fmt,
+    static,
+    out,
+    perception,
+    venue,
+    det_a,
+    det_b,
+) -> None:
     """Play formation NAME in a batch of games against an opponent (sides swapped every other
     game), or, with --static, draw its role targets for a grid of ball positions."""
     config = load_config(ctx)
@@ -166,11 +269,13 @@ def simulate_formation(ctx, name, games, vs_root, vs_formation, jobs, seed, minu
         import io
 
         from engine.pictures.formation import formation_sheet
+
         buf = io.BytesIO()
         formation_sheet(config, name).save(buf, format="PNG")
         write_out(out, buf.getvalue())
         return
     from engine.sim.batch import play_batch, summarize
+
     them = load_other(vs_root)
     if vs_formation is not None:
         check_formation(them, vs_formation)
@@ -185,9 +290,20 @@ def simulate_formation(ctx, name, games, vs_root, vs_formation, jobs, seed, minu
     for label, det in variants:
         with progress(games, f"{games} games" + (f" ({label})" if det_b else "")) as bar:
             try:
-                records = play_batch(config, them, games, seed, jobs, minutes, name,
-                                     vs_formation, on_game=lambda r: bar.update(1),
-                                     perception=perception, venue=venue, us_detector=det)
+                records = play_batch(
+                    config,
+                    them,
+                    games,
+                    seed,
+                    jobs,
+                    minutes,
+                    name,
+                    vs_formation,
+                    on_game=lambda r: bar.update(1),
+                    perception=perception,
+                    venue=venue,
+                    us_detector=det,
+                )
             except KeyError as exc:
                 fail(str(exc).strip("'\""))
         summaries.append((label, summarize(records), records))
@@ -196,22 +312,43 @@ def simulate_formation(ctx, name, games, vs_root, vs_formation, jobs, seed, minu
         import numpy as np
 
         from engine.sim.replay import heat_map_png
+
         heat = np.sum([r.heat for r in summaries[0][2]], axis=0)
-        title = (f"formation {name}: where the ball was over {games} games "
-                 f"(attacking right)  W {s0['wins']} D {s0['draws']} L {s0['losses']}")
+        title = (
+            f"formation {name}: where the ball was over {games} games "
+            f"(attacking right)  W {s0['wins']} D {s0['draws']} L {s0['losses']}"
+        )
         write_out(picture, heat_map_png(heat, config.field, title))
     if fmt == "json":
-        click.echo(json.dumps({**s0, "results": [
-            {"index": r.index, "seed": r.seed, "us_home": r.us_home, "us": r.us, "them": r.them}
-            for r in summaries[0][2]],
-            "compared": {label: sm for label, sm, _ in summaries[1:]}}, indent=2))
+        click.echo(
+            json.dumps(
+                {
+                    **s0,
+                    "results": [
+                        {
+                            "index": r.index,
+                            "seed": r.seed,
+                            "us_home": r.us_home,
+                            "us": r.us,
+                            "them": r.them,
+                        }
+                        for r in summaries[0][2]
+                    ],
+                    "compared": {label: sm for label, sm, _ in summaries[1:]},
+                },
+                indent=2,
+            )
+        )
         return
-    click.echo(f"formation {name} vs {them.team.name} ({them.root}): {games} games, "
-               f"seed {seed}, perception {perception}")
+    click.echo(
+        f"formation {name} vs {them.team.name} ({them.root}): {games} games, "
+        f"seed {seed}, perception {perception}"
+    )
     head = "".join(f"{label[:18]:>20}" for label, _, _ in summaries)
     click.echo(f"{'':<36}{head}")
-    click.echo(f"{'wins / draws / losses':<36}" + "".join(f"{wdl(sm):>20}"
-                                                          for _, sm, _ in summaries))
+    click.echo(
+        f"{'wins / draws / losses':<36}" + "".join(f"{wdl(sm):>20}" for _, sm, _ in summaries)
+    )
     click.echo("per game: mean +- 95% CI")
     for metric in s0["metrics"]:
         cells = []
@@ -226,23 +363,49 @@ def simulate_formation(ctx, name, games, vs_root, vs_formation, jobs, seed, minu
 
 
 @cli.command()
-@click.argument("log_file", metavar="FILE.jsonl",
-                type=click.Path(exists=True, dir_okay=False, path_type=Path))
-@click.option("--gif", "gif_file", type=click.Path(dir_okay=False, path_type=Path),
-              help="Write the game from above as an animated GIF.")
-@click.option("--every", type=click.FloatRange(min=0.5), default=2.0, show_default=True,
-              help="GIF: seconds of game time between frames.")
-@click.option("--camera", "robot", metavar="TEAM:N",
-              help="Write robot N's camera frames (home:3, away:1) with its candidates boxed; "
-                   "needs a log of --perception vision.")
-@click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
-              help="Folder for the --camera frames.")
+@click.argument(
+    "log_file", metavar="FILE.jsonl", type=click.Path(exists=True, dir_okay=False, path_type=Path)
+)
+@click.option(
+    "--gif",
+    "gif_file",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="Write the game from above as an animated GIF.",
+)
+@click.option(
+    "--every",
+    type=click.FloatRange(min=0.5),
+    default=2.0,
+    show_default=True,
+    help="GIF: seconds of game time between frames.",
+)
+@click.option(
+    "--camera",
+    "robot",
+    metavar="TEAM:N",
+    help="Write robot N's camera frames (home:3, away:1) with its candidates boxed; "
+    "needs a log of --perception vision.",
+)
+@click.option(
+    "--out",
+    "out_dir",
+    type=click.Path(file_okay=False, path_type=Path),
+    help="Folder for the --camera frames.",
+)
 @click.option("--max-frames", type=click.IntRange(min=1), default=200, show_default=True)
 @click.pass_context
-def replay(ctx, log_file: Path, gif_file: Path | None, every: float, robot: str | None,
-           out_dir: Path | None, max_frames: int) -> None:
+def replay(
+    ctx,
+    log_file: Path,
+    gif_file: Path | None,
+    every: float,
+    robot: str | None,
+    out_dir: Path | None,
+    max_frames: int,
+) -> None:
     """Draw a logged game again: from above (--gif), or through one robot's camera (--camera)."""
     from engine.sim.replay import camera_frames, game_gif, read_log
+
     if gif_file is None and robot is None:
         raise click.UsageError("give --gif OUT.gif and/or --camera TEAM:N --out DIR")
     if robot is not None and out_dir is None:
@@ -252,13 +415,20 @@ def replay(ctx, log_file: Path, gif_file: Path | None, every: float, robot: str 
         config = load_config(ctx)
         if gif_file is not None:
             length, width = events[0].get("field", [9.0, 6.0])
-            write_out(gif_file, game_gif(events, config.field.model_copy(
-                update={"length": length, "width": width}), every))
+            write_out(
+                gif_file,
+                game_gif(
+                    events,
+                    config.field.model_copy(update={"length": length, "width": width}),
+                    every,
+                ),
+            )
         if robot is not None:
             team, _, num = robot.partition(":")
             if team not in ("home", "away") or not num.isdigit():
                 raise click.BadParameter("use TEAM:N, e.g. home:3", param_hint="--camera")
             from engine.files import write_atomic
+
             n = 0
             for t, png in camera_frames(events, config, team, int(num), limit=max_frames):
                 write_atomic(out_dir / f"{team}{num}_{t:08.2f}.png", png)

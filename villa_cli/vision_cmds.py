@@ -13,8 +13,12 @@ import click
 from engine.files import write_atomic  # standard library only: keeps start-up light
 from villa_cli.main import choose, cli, fail, load_config, write_out
 
-OBJECT_CHOICES = {"ball": ("ball",), "robot": ("robot",), "cross": ("penalty_cross",),
-                  "all": ("ball", "robot", "penalty_cross")}
+OBJECT_CHOICES = {
+    "ball": ("ball",),
+    "robot": ("robot",),
+    "cross": ("penalty_cross",),
+    "all": ("ball", "robot", "penalty_cross"),
+}
 
 
 def parse_size(value: str | None) -> tuple[int, int] | None:
@@ -26,7 +30,9 @@ def parse_size(value: str | None) -> tuple[int, int] | None:
             raise ValueError
         return w, h
     except ValueError:
-        raise click.BadParameter(f"'{value}' is not WxH, e.g. 640x480", param_hint="--size") from None
+        raise click.BadParameter(
+            f"'{value}' is not WxH, e.g. 640x480", param_hint="--size"
+        ) from None
 
 
 def pick_detector(config, name: str | None):
@@ -37,27 +43,53 @@ def pick_detector(config, name: str | None):
 
 @cli.command("score-detections")
 @click.argument("folder", type=click.Path(exists=True, file_okay=False, path_type=Path))
-@click.option("--object", "obj", type=click.Choice(list(OBJECT_CHOICES)), default="ball",
-              show_default=True)
-@click.option("--method", type=click.Choice(["gaussian", "sequential", "both"]), default="gaussian",
-              show_default=True, help="Gaussian fitness, the sequential cut-offs, or both.")
+@click.option(
+    "--object", "obj", type=click.Choice(list(OBJECT_CHOICES)), default="ball", show_default=True
+)
+@click.option(
+    "--method",
+    type=click.Choice(["gaussian", "sequential", "both"]),
+    default="gaussian",
+    show_default=True,
+    help="Gaussian fitness, the sequential cut-offs, or both.",
+)
 @click.option("--detector", help="Detector config name (default: the team's).")
-@click.option("--out", type=click.Path(dir_okay=False, path_type=Path),
-              help="Write results: .jsonl (a line per image and method) or .csv (a row per "
-                   "candidate).")
-@click.option("--annotate", "annotate_dir", type=click.Path(file_okay=False, path_type=Path),
-              help="Write each frame with its candidates boxed here.")
-@click.option("--labels", type=click.Path(exists=True, dir_okay=False, path_type=Path),
-              help="Ground truth JSON lines: report precision and recall.")
+@click.option(
+    "--out",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="Write results: .jsonl (a line per image and method) or .csv (a row per candidate).",
+)
+@click.option(
+    "--annotate",
+    "annotate_dir",
+    type=click.Path(file_okay=False, path_type=Path),
+    help="Write each frame with its candidates boxed here.",
+)
+@click.option(
+    "--labels",
+    type=click.Path(exists=True, dir_okay=False, path_type=Path),
+    help="Ground truth JSON lines: report precision and recall.",
+)
 @click.option("--jobs", type=click.IntRange(1, 64), default=1, show_default=True)
 @click.option("--size", help="Size of raw YUYV frames without a sidecar size, WxH.")
 @click.option("--strict", is_flag=True, help="Stop at the first unreadable image.")
 @click.pass_context
-def score_detections(ctx, folder: Path, obj: str, method: str, detector: str | None,
-                     out: Path | None, annotate_dir: Path | None, labels: Path | None, jobs: int,
-                     size: str | None, strict: bool) -> None:
+def score_detections(
+    ctx,
+    folder: Path,
+    obj: str,
+    method: str,
+    detector: str | None,
+    out: Path | None,
+    annotate_dir: Path | None,
+    labels: Path | None,
+    jobs: int,
+    size: str | None,
+    strict: bool,
+) -> None:
     """Score blob candidates in a directory of camera frames and select the best per image."""
     from engine.vision.run import read_labels, score_directory
+
     config = load_config(ctx)
     det_name, det = pick_detector(config, detector)
     wh = parse_size(size)
@@ -75,19 +107,24 @@ def score_detections(ctx, folder: Path, obj: str, method: str, detector: str | N
     if missing and len(missing) == len(objects):
         fail(f"detector '{det_name}' has no {', '.join(missing)} section")
     from engine.vision.images import image_files
+
     total = len(image_files(folder))
     if total == 0:
         fail(f"{folder}: no .png, .jpg, .yuv or .yuyv images")
     show = sys.stderr.isatty()
-    with click.progressbar(length=total, label="scoring", file=sys.stderr,
-                           hidden=not show) as bar:
-        result = score_directory(folder, det, config.field, objects, methods, jobs, wh, strict,
-                                 bar.update)
+    with click.progressbar(length=total, label="scoring", file=sys.stderr, hidden=not show) as bar:
+        result = score_directory(
+            folder, det, config.field, objects, methods, jobs, wh, strict, bar.update
+        )
     for e in result.errors:
         click.echo(f"villa: {e}", err=True)
     if out is not None:
-        write_atomic(out, _jsonl(result.selections) if out.suffix.lower() == ".jsonl"
-                   else _csv(result.selections))
+        write_atomic(
+            out,
+            _jsonl(result.selections)
+            if out.suffix.lower() == ".jsonl"
+            else _csv(result.selections),
+        )
     if annotate_dir is not None:
         _annotate(folder, annotate_dir, result.selections, det, wh)
     _summary(result, objects, methods, truth, det_name)
@@ -108,17 +145,45 @@ def _csv(selections) -> str:
                     names.append(f.name)
     buf = io.StringIO()
     w = csv.writer(buf)
-    w.writerow(["image", "object", "method", "x0", "y0", "x1", "y1", "fitness", "accepted",
-                "selected", "distance"] + names)
+    w.writerow(
+        [
+            "image",
+            "object",
+            "method",
+            "x0",
+            "y0",
+            "x1",
+            "y1",
+            "fitness",
+            "accepted",
+            "selected",
+            "distance",
+        ]
+        + names
+    )
     for s in selections:
         for c in s.candidates:
             vals = {f.name: f.value for f in c.scores}
-            row = [s.image, s.object, s.method, *c.bbox, f"{c.fitness:.6f}", int(c.accepted),
-                   int(c.selected), "" if c.measured.distance is None else
-                   f"{c.measured.distance:.4f}"]
-            row += ["" if vals.get(n) is None else
-                    (";".join(f"{v:.4f}" for v in vals[n]) if isinstance(vals[n], list)
-                     else f"{vals[n]:.6f}") for n in names]
+            row = [
+                s.image,
+                s.object,
+                s.method,
+                *c.bbox,
+                f"{c.fitness:.6f}",
+                int(c.accepted),
+                int(c.selected),
+                "" if c.measured.distance is None else f"{c.measured.distance:.4f}",
+            ]
+            row += [
+                ""
+                if vals.get(n) is None
+                else (
+                    ";".join(f"{v:.4f}" for v in vals[n])
+                    if isinstance(vals[n], list)
+                    else f"{vals[n]:.6f}"
+                )
+                for n in names
+            ]
             w.writerow(row)
     return buf.getvalue()
 
@@ -126,6 +191,7 @@ def _csv(selections) -> str:
 def _annotate(folder: Path, outdir: Path, selections, det, wh) -> None:
     from engine.vision.images import load_frame
     from engine.vision.run import annotate
+
     by_image: dict[tuple[str, str], list] = {}
     for s in selections:
         by_image.setdefault((s.image, s.method), []).append(s)
@@ -138,6 +204,7 @@ def _annotate(folder: Path, outdir: Path, selections, det, wh) -> None:
 
 def _summary(result, objects, methods, truth, det_name) -> None:
     from engine.vision.run import evaluate
+
     click.echo(f"detector {det_name}: {result.images} images, {len(result.errors)} unreadable")
     head = f"{'object':<14}{'method':<12}{'images':>7}{'selected':>9}{'cands/img':>10}"
     if truth is not None:
@@ -148,25 +215,35 @@ def _summary(result, objects, methods, truth, det_name) -> None:
             sel = [s for s in result.selections if s.object == obj and s.method == method]
             if not sel:
                 continue
-            line = (f"{obj:<14}{method:<12}{len(sel):>7}{sum(s.selected is not None for s in sel):>9}"
-                    f"{sum(len(s.candidates) for s in sel) / len(sel):>10.1f}")
+            line = (
+                f"{obj:<14}{method:<12}{len(sel):>7}{sum(s.selected is not None for s in sel):>9}"
+                f"{sum(len(s.candidates) for s in sel) / len(sel):>10.1f}"
+            )
             if truth is not None:
                 ev = evaluate(result.selections, truth, obj, method)
-                line += (f"{ev.tp:>5}{ev.fp:>5}{ev.fn:>5}{ev.tn:>5}{ev.precision:>10.3f}"
-                         f"{ev.recall:>8.3f}")
+                line += (
+                    f"{ev.tp:>5}{ev.fp:>5}{ev.fn:>5}{ev.tn:>5}{ev.precision:>10.3f}"
+                    f"{ev.recall:>8.3f}"
+                )
             click.echo(line)
 
 
 @cli.command("calibrate-colors")
 @click.argument("images", type=click.Path(exists=True, file_okay=False, path_type=Path))
 @click.argument("masks", type=click.Path(exists=True, file_okay=False, path_type=Path))
-@click.option("--classes", default="orange,green,white", show_default=True,
-              help="Colour class names for mask values 1, 2, 3 ... (0 is unlabelled).")
+@click.option(
+    "--classes",
+    default="orange,green,white",
+    show_default=True,
+    help="Colour class names for mask values 1, 2, 3 ... (0 is unlabelled).",
+)
 @click.option("--out", type=click.Path(dir_okay=False, path_type=Path), required=True)
-@click.option("--max-mahalanobis", type=click.FloatRange(min=0, min_open=True), default=3.0,
-              show_default=True)
-def calibrate_colors(images: Path, masks: Path, classes: str, out: Path,
-                     max_mahalanobis: float) -> None:
+@click.option(
+    "--max-mahalanobis", type=click.FloatRange(min=0, min_open=True), default=3.0, show_default=True
+)
+def calibrate_colors(
+    images: Path, masks: Path, classes: str, out: Path, max_mahalanobis: float
+) -> None:
     """Fit Gaussian colour classes from images and masks of the same names (a mask pixel's value
     names its colour class); writes a detector file holding the colours."""
     import numpy as np
@@ -175,11 +252,13 @@ def calibrate_colors(images: Path, masks: Path, classes: str, out: Path,
 
     from engine.vision.calibrate import fit_colors
     from engine.vision.images import FrameError, image_files, load_pixels
+
     names = [c.strip() for c in classes.split(",") if c.strip()]
     pairs = []
     for img in sorted(image_files(images)):
-        mask_path = next((p for p in (masks / img.name, masks / f"{img.stem}.png") if p.exists()),
-                         None)
+        mask_path = next(
+            (p for p in (masks / img.name, masks / f"{img.stem}.png") if p.exists()), None
+        )
         if mask_path is None:
             click.echo(f"villa: warning: {img.name}: no mask in {masks}; skipped", err=True)
             continue
@@ -201,29 +280,41 @@ def calibrate_colors(images: Path, masks: Path, classes: str, out: Path,
         click.echo(f"{n:<10} {counts[n]:>9} pixels  {state}")
     if not colors:
         fail("no colour class had enough labelled pixels")
-    text = ("# Colour classes fitted by `villa calibrate-colors` from "
-            f"{len(pairs)} image(s) in {images}\n" + yaml.safe_dump({"colors": colors},
-                                                                  sort_keys=False))
+    text = (
+        "# Colour classes fitted by `villa calibrate-colors` from "
+        f"{len(pairs)} image(s) in {images}\n" + yaml.safe_dump({"colors": colors}, sort_keys=False)
+    )
     write_out(out, text)
 
 
 @cli.command("fit-detector")
 @click.argument("labels", type=click.Path(exists=True, dir_okay=False, path_type=Path))
-@click.option("--images", "folder", type=click.Path(exists=True, file_okay=False, path_type=Path),
-              required=True)
-@click.option("--object", "obj", type=click.Choice(["ball", "robot", "cross"]), default="ball",
-              show_default=True)
+@click.option(
+    "--images",
+    "folder",
+    type=click.Path(exists=True, file_okay=False, path_type=Path),
+    required=True,
+)
+@click.option(
+    "--object",
+    "obj",
+    type=click.Choice(["ball", "robot", "cross"]),
+    default="ball",
+    show_default=True,
+)
 @click.option("--detector", help="Detector whose colours and features serve as the template.")
 @click.option("--out", type=click.Path(dir_okay=False, path_type=Path), required=True)
 @click.option("--size", help="Size of raw YUYV frames, WxH.")
 @click.pass_context
-def fit_detector(ctx, labels: Path, folder: Path, obj: str, detector: str | None, out: Path,
-                 size: str | None) -> None:
+def fit_detector(
+    ctx, labels: Path, folder: Path, obj: str, detector: str | None, out: Path, size: str | None
+) -> None:
     """Measure the features of labelled true detections and write their means and sds."""
     import yaml
 
     from engine.vision.fit import fit_detector as fit
     from engine.vision.run import read_labels
+
     config = load_config(ctx)
     det_name, det = pick_detector(config, detector)
     target = OBJECT_CHOICES[obj][0]
@@ -242,9 +333,14 @@ def fit_detector(ctx, labels: Path, folder: Path, obj: str, detector: str | None
     doc = {"colors": {n: c.model_dump() for n, c in det.colors.items()}, target: fitted}
     if det.ball_diameter is not None:
         doc = {"ball_diameter": det.ball_diameter, **doc}
-    write_atomic(out, f"# Fitted by `villa fit-detector` from {used} labelled detections in "
-                    f"{folder}\n" + yaml.safe_dump(doc, sort_keys=False))
+    write_atomic(
+        out,
+        f"# Fitted by `villa fit-detector` from {used} labelled detections in "
+        f"{folder}\n" + yaml.safe_dump(doc, sort_keys=False),
+    )
     for f in fitted["features"]:
-        click.echo(f"{f['name']:<32} mean {f['mean']:>8.4f}  sd {f['sd']:>8.4f}  "
-                   f"({counts[f['name']]} samples)")
+        click.echo(
+            f"{f['name']:<32} mean {f['mean']:>8.4f}  sd {f['sd']:>8.4f}  "
+            f"({counts[f['name']]} samples)"
+        )
     click.echo(f"wrote {out} ({used} detections)")

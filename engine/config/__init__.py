@@ -3,5 +3,13 @@
 from .errors import ConfigError, ConfigInvalid
 from .tree import TeamConfig, check_paths, check_tree, default_root, load_tree, shipped_root
 
-__all__ = ["ConfigError", "ConfigInvalid", "TeamConfig", "check_paths", "check_tree",
-           "default_root", "load_tree", "shipped_root"]
+__all__ = [
+    "ConfigError",
+    "ConfigInvalid",
+    "TeamConfig",
+    "check_paths",
+    "check_tree",
+    "default_root",
+    "load_tree",
+    "shipped_root",
+]

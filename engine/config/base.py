@@ -6,8 +6,9 @@ from .quantities import Length, described
 
 
 class ConfigModel(BaseModel):
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True,
-                              validate_default=True)
+    model_config = ConfigDict(
+        extra="forbid", allow_inf_nan=False, frozen=True, validate_default=True
+    )
 
 
 class Range(ConfigModel):

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal, Union
+from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
@@ -12,12 +12,27 @@ from .quantities import Angle, Length, Number, described
 # The measurements the vision engine computes, per object type (paper Section III-A; the robot list
 # adds the 2013 code's torso/feet discrepancy and white fraction, spl-facts section 5).
 FEATURES: dict[str, tuple[str, ...]] = {
-    "ball": ("orange_fraction", "below_green_white_fraction", "circle_deviation", "world_height",
-             "distance_discrepancy", "field_distance", "velocity"),
-    "robot": ("width_over_height", "height_over_width", "kinematic_over_width_distance",
-              "kinematic_over_height_distance", "torso_feet_discrepancy", "jersey_fraction",
-              "below_green_white_fraction", "white_fraction", "robot_color_fraction",
-              "chest_height"),
+    "ball": (
+        "orange_fraction",
+        "below_green_white_fraction",
+        "circle_deviation",
+        "world_height",
+        "distance_discrepancy",
+        "field_distance",
+        "velocity",
+    ),
+    "robot": (
+        "width_over_height",
+        "height_over_width",
+        "kinematic_over_width_distance",
+        "kinematic_over_height_distance",
+        "torso_feet_discrepancy",
+        "jersey_fraction",
+        "below_green_white_fraction",
+        "white_fraction",
+        "robot_color_fraction",
+        "chest_height",
+    ),
     "penalty_cross": ("octant_green_fraction", "cross_distance", "world_width", "world_height"),
 }
 
@@ -27,13 +42,20 @@ class Feature(ConfigModel):
 
     name: str = Field(description="Measurement name (see FEATURES for each object type)")
     mean: Number = described("Expected value, in the measurement's own unit", "feature unit")
-    sd: Number = described("Standard deviation, in the measurement's own unit", "feature unit", gt=0)
+    sd: Number = described(
+        "Standard deviation, in the measurement's own unit", "feature unit", gt=0
+    )
     one_sided: Literal["above", "below"] | None = Field(
-        default=None, description="Values on this side of the mean are not penalised (bounded "
-                                  "measurements such as percentages, paper III-A)")
+        default=None,
+        description="Values on this side of the mean are not penalised (bounded "
+        "measurements such as percentages, paper III-A)",
+    )
     sd_per_distance: Number | None = described(
         "If set, sd = max(sd, sd_per_distance x distance to the object in metres)",
-        "feature unit per metre", default=None, gt=0)
+        "feature unit per metre",
+        default=None,
+        gt=0,
+    )
     enabled: bool = Field(default=True, description="False leaves the feature out of the product")
 
 
@@ -42,19 +64,32 @@ class PreFilter(ConfigModel):
 
     min_width: int = Field(default=2, ge=1, description="Minimum blob width [pixels]")
     min_height: int = Field(default=2, ge=1, description="Minimum blob height [pixels]")
-    min_color_fraction: Number = described("Minimum fraction of the blob's box in its colour",
-                                           "fraction 0..1", default=0.25, ge=0, le=1)
+    min_color_fraction: Number = described(
+        "Minimum fraction of the blob's box in its colour",
+        "fraction 0..1",
+        default=0.25,
+        ge=0,
+        le=1,
+    )
 
 
 class ObjectDetector(ConfigModel):
     """Fitness scoring for one object type."""
 
     color: str = Field(description="Colour class whose blobs are the candidates")
-    threshold: Number = described("A candidate is accepted when its fitness exceeds this",
-                                  "fitness 0..1", default=0.3, gt=0, le=1)
+    threshold: Number = described(
+        "A candidate is accepted when its fitness exceeds this",
+        "fitness 0..1",
+        default=0.3,
+        gt=0,
+        le=1,
+    )
     sequential_k: Number = described(
-        "Sequential baseline: a feature fails beyond k sd from its mean", "sd", default=1.5, gt=0)
-    prefilter: PreFilter = Field(default_factory=PreFilter, description="Hard rejects before scoring")
+        "Sequential baseline: a feature fails beyond k sd from its mean", "sd", default=1.5, gt=0
+    )
+    prefilter: PreFilter = Field(
+        default_factory=PreFilter, description="Hard rejects before scoring"
+    )
     features: list[Feature] = Field(min_length=1, description="Measurements in order")
 
 
@@ -63,24 +98,30 @@ class GaussianColor(ConfigModel):
 
     model: Literal["gaussian"] = Field(description="Colour model kind")
     mean: tuple[Number, Number, Number] = described("Mean (Y, U, V)", "0..255 code values")
-    covariance: tuple[tuple[Number, Number, Number], tuple[Number, Number, Number],
-                      tuple[Number, Number, Number]] = described(
-        "3x3 covariance of (Y, U, V)", "code values squared")
-    max_mahalanobis: Number = described("Pixels within this Mahalanobis distance belong to the class",
-                                        "sd", default=3.0, gt=0)
+    covariance: tuple[
+        tuple[Number, Number, Number], tuple[Number, Number, Number], tuple[Number, Number, Number]
+    ] = described("3x3 covariance of (Y, U, V)", "code values squared")
+    max_mahalanobis: Number = described(
+        "Pixels within this Mahalanobis distance belong to the class", "sd", default=3.0, gt=0
+    )
 
     @model_validator(mode="after")
-    def _positive_definite(self) -> "GaussianColor":
+    def _positive_definite(self) -> GaussianColor:
         c = self.covariance
-        if any(abs(c[i][j] - c[j][i]) > 1e-9 * max(1.0, abs(c[i][j])) for i in range(3)
-               for j in range(i)):
+        if any(
+            abs(c[i][j] - c[j][i]) > 1e-9 * max(1.0, abs(c[i][j]))
+            for i in range(3)
+            for j in range(i)
+        ):
             raise ValueError("covariance must be symmetric")
         # Sylvester's criterion: a symmetric matrix is positive definite iff its leading
         # principal minors are positive (plain Python: validation needs no numpy)
         m2 = c[0][0] * c[1][1] - c[0][1] * c[1][0]
-        m3 = (c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1])
-              - c[0][1] * (c[1][0] * c[2][2] - c[1][2] * c[2][0])
-              + c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0]))
+        m3 = (
+            c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1])
+            - c[0][1] * (c[1][0] * c[2][2] - c[1][2] * c[2][0])
+            + c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0])
+        )
         if not (c[0][0] > 0 and m2 > 0 and m3 > 0):
             raise ValueError("covariance must be positive definite (all eigenvalues > 0)")
         return self
@@ -95,7 +136,7 @@ class BoxColor(ConfigModel):
     v: tuple[Number, Number] = described("V range, inclusive", "0..255 code values")
 
     @model_validator(mode="after")
-    def _ordered(self) -> "BoxColor":
+    def _ordered(self) -> BoxColor:
         for axis in ("y", "u", "v"):
             lo, hi = getattr(self, axis)
             if lo > hi:
@@ -103,34 +144,45 @@ class BoxColor(ConfigModel):
         return self
 
 
-ColorClass = Annotated[Union[GaussianColor, BoxColor], Field(discriminator="model")]
+ColorClass = Annotated[GaussianColor | BoxColor, Field(discriminator="model")]
 
 
 class CameraDefaults(ConfigModel):
     """Camera used for images without a sidecar."""
 
     name: Literal["top", "bottom"] = Field(default="top", description="Which Nao camera")
-    fov: tuple[Angle, Angle] = described("Horizontal and vertical field of view", "rad",
-                                         default=(1.0641, 0.8315))
-    height: Length = described("Camera height above the ground when standing", "m", default=0.523,
-                               gt=0)
+    fov: tuple[Angle, Angle] = described(
+        "Horizontal and vertical field of view", "rad", default=(1.0641, 0.8315)
+    )
+    height: Length = described(
+        "Camera height above the ground when standing", "m", default=0.523, gt=0
+    )
     pitch: Angle = described("Camera pitch down from horizontal", "rad", default=0.0209)
-    fps: Number = described("Frame rate, for velocities between frames without time stamps",
-                            "Hz", default=30.0, gt=0)
+    fps: Number = described(
+        "Frame rate, for velocities between frames without time stamps", "Hz", default=30.0, gt=0
+    )
 
 
 class DetectorConfig(ConfigModel):
     """One file under `detectors/`: colour classes and the per-object fitness features."""
 
     ball_diameter: Length | None = described(
-        "Ball diameter if it differs from the field's (e.g. 0.086 for the 2009 ball)", "m",
-        default=None, gt=0)
-    camera: CameraDefaults = Field(default_factory=CameraDefaults,
-                                   description="Default camera for images without a sidecar")
+        "Ball diameter if it differs from the field's (e.g. 0.086 for the 2009 ball)",
+        "m",
+        default=None,
+        gt=0,
+    )
+    camera: CameraDefaults = Field(
+        default_factory=CameraDefaults, description="Default camera for images without a sidecar"
+    )
     own_feet: Length = described(
         "Ground points closer than this in front of the robot are its own feet, not field: the "
         "band below a ball stops there (the toe is about 0.10 m ahead of the ankle, plus up to "
-        "a 0.06 m step)", "m", default=0.16, ge=0)
+        "a 0.06 m step)",
+        "m",
+        default=0.16,
+        ge=0,
+    )
     colors: dict[str, ColorClass] = Field(min_length=1, description="Colour classes by name")
     ball: ObjectDetector | None = Field(default=None, description="Ball detector")
     robot: ObjectDetector | None = Field(default=None, description="Robot (jersey) detector")

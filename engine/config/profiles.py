@@ -21,9 +21,10 @@ import hashlib
 import json
 import os
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any
 
 import yaml
 from pydantic import Field
@@ -31,14 +32,24 @@ from pydantic import Field
 from ..files import write_atomic
 from .base import ConfigModel
 from .errors import ConfigError, ConfigInvalid, format_path
-from .tree import (FAMILIES, ROOT_FILES, Layer, TeamConfig, cached_document, check_tree_docs,
-                   did_you_mean, display_path, load_validated, tree_files)
+from .tree import (
+    FAMILIES,
+    ROOT_FILES,
+    Layer,
+    TeamConfig,
+    cached_document,
+    check_tree_docs,
+    did_you_mean,
+    display_path,
+    load_validated,
+    tree_files,
+)
 from .yaml_loader import Document, YamlProblem
 
 PROFILES = "profiles"
 STATE_DIR = ".villa"
 STATE_FILE = "active.json"
-BASE = "base"       # the name of "no profile" on the command line
+BASE = "base"  # the name of "no profile" on the command line
 
 
 class ProfileFile(ConfigModel):
@@ -47,9 +58,11 @@ class ProfileFile(ConfigModel):
     description: str = Field(default="", description="What the profile is for")
     base: str | None = Field(default=None, description="Another profile this one builds on")
     overrides: dict[str, dict[str, Any]] = Field(
-        default_factory=dict, description="Tree file (e.g. 'kicks/default.yaml') -> values to "
-                                          "deep-merge over it; mappings merge, other values "
-                                          "replace")
+        default_factory=dict,
+        description="Tree file (e.g. 'kicks/default.yaml') -> values to "
+        "deep-merge over it; mappings merge, other values "
+        "replace",
+    )
 
 
 def profile_names(root: Path) -> list[str]:
@@ -75,28 +88,58 @@ def layers_for(root: Path, name: str | None) -> tuple[dict[str, list[Layer]], li
     current: str | None = name
     while current is not None:
         if current in seen:
-            raise ConfigInvalid([ConfigError(str(root / PROFILES / f"{current}.yaml"), 0, 0,
-                                             "base", "profiles build on each other in a circle: "
-                                                     + " -> ".join(seen + [current]))])
+            raise ConfigInvalid(
+                [
+                    ConfigError(
+                        str(root / PROFILES / f"{current}.yaml"),
+                        0,
+                        0,
+                        "base",
+                        "profiles build on each other in a circle: "
+                        + " -> ".join(seen + [current]),
+                    )
+                ]
+            )
         seen.append(current)
         path = root / PROFILES / f"{current}.yaml"
         if not path.exists():
             known = profile_names(root)
-            raise ConfigInvalid([ConfigError(str(path), 0, 0, "", f"no profile '{current}'; "
-                                                                  f"{did_you_mean(current, known)}")])
+            raise ConfigInvalid(
+                [
+                    ConfigError(
+                        str(path),
+                        0,
+                        0,
+                        "",
+                        f"no profile '{current}'; {did_you_mean(current, known)}",
+                    )
+                ]
+            )
         prof, doc = load_validated(path, ProfileFile)
         errors = []
         existing = [f.relative_to(root).as_posix() for f in tree_files(root)]
         for rel in prof.overrides:
             close = difflib.get_close_matches(rel, existing, n=1, cutoff=0.85)
             if rel not in existing and close:
-                errors.append(doc.error(("overrides", rel), f"'{rel}' is not in the tree; did "
-                                        f"you mean '{close[0]}'? (a profile that adds a file "
-                                        "must give all of it)", key=True))
+                errors.append(
+                    doc.error(
+                        ("overrides", rel),
+                        f"'{rel}' is not in the tree; did "
+                        f"you mean '{close[0]}'? (a profile that adds a file "
+                        "must give all of it)",
+                        key=True,
+                    )
+                )
             elif not _valid_target(rel):
-                errors.append(doc.error(("overrides", rel), f"'{rel}' is not a file of a "
-                                        "config tree (team.yaml, field.yaml or FAMILY/NAME.yaml"
-                                        f" with FAMILY one of {', '.join(FAMILIES)})", key=True))
+                errors.append(
+                    doc.error(
+                        ("overrides", rel),
+                        f"'{rel}' is not a file of a "
+                        "config tree (team.yaml, field.yaml or FAMILY/NAME.yaml"
+                        f" with FAMILY one of {', '.join(FAMILIES)})",
+                        key=True,
+                    )
+                )
         if errors:
             raise ConfigInvalid(errors)
         chain.append((current, doc))
@@ -108,8 +151,9 @@ def layers_for(root: Path, name: str | None) -> tuple[dict[str, list[Layer]], li
     return overlay, [n for n, _ in reversed(chain)]
 
 
-def resolve(root: Path, profile: str | None) -> tuple[TeamConfig | None, list[ConfigError],
-                                                     dict[Path, Document]]:
+def resolve(
+    root: Path, profile: str | None
+) -> tuple[TeamConfig | None, list[ConfigError], dict[Path, Document]]:
     """The tree with a profile merged over it, validated like the base tree."""
     try:
         overlay, _ = layers_for(root, profile)
@@ -187,8 +231,9 @@ def rollback(root: Path) -> State:
     with locked(root):
         old = read_state(root)
     if old.changed_at is None:
-        raise ConfigInvalid([ConfigError(str(state_path(root)), 0, 0, "",
-                                         "no profile swap to roll back")])
+        raise ConfigInvalid(
+            [ConfigError(str(state_path(root)), 0, 0, "", "no profile swap to roll back")]
+        )
     return use(root, old.previous or BASE)
 
 
@@ -232,8 +277,11 @@ def explain(root: Path, profile: str | None, key: str) -> list[dict]:
         base_path = Path(root) / name
         if src is not doc or doc.origin.get(()) is not None:
             try:
-                base_doc = (cached_document(base_path, display_path(base_path))
-                            if base_path.exists() else None)
+                base_doc = (
+                    cached_document(base_path, display_path(base_path))
+                    if base_path.exists()
+                    else None
+                )
             except YamlProblem:
                 base_doc = None
         under = None
@@ -245,8 +293,16 @@ def explain(root: Path, profile: str | None, key: str) -> list[dict]:
                 under = {"value": node_b, "file": base_doc.file, "line": base_doc.mark(path)[0]}
             except (KeyError, IndexError, TypeError):
                 under = None
-        out.append({"file": name, "key": format_path(path), "value": node,
-                    "set_by": src.file, "line": line, "overrides": under})
+        out.append(
+            {
+                "file": name,
+                "key": format_path(path),
+                "value": node,
+                "set_by": src.file,
+                "line": line,
+                "overrides": under,
+            }
+        )
     return out
 
 
@@ -275,33 +331,51 @@ def diff(root: Path, a: str | None, b: str | None) -> list[tuple[str, str, Any, 
 
 
 def content_hash(files: dict[str, Any]) -> str:
-    return hashlib.sha256(json.dumps(files, sort_keys=True, separators=(",", ":"))
-                          .encode()).hexdigest()
+    return hashlib.sha256(
+        json.dumps(files, sort_keys=True, separators=(",", ":")).encode()
+    ).hexdigest()
 
 
 def bundle_text(root: Path, profile: str | None) -> str:
     """The resolved config as one YAML file with a content hash."""
     files, _ = resolved_files(root, profile)
-    doc = {"villa_bundle": 1, "profile": profile or BASE, "sha256": content_hash(files),
-           "files": files}
+    doc = {
+        "villa_bundle": 1,
+        "profile": profile or BASE,
+        "sha256": content_hash(files),
+        "files": files,
+    }
     return yaml.safe_dump(doc, sort_keys=False, allow_unicode=True)
 
 
 def load_bundle(path: Path, workdir: Path) -> TeamConfig:
     """A bundle checked against its hash, unpacked into `workdir` and loaded as a tree."""
     from .tree import load_tree
+
     try:
         doc = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
-        raise ConfigInvalid([ConfigError(str(path), 0, 0, "", f"not a readable bundle "
-                                                              f"({exc.__class__.__name__})")]) from None
-    if not isinstance(doc, dict) or doc.get("villa_bundle") != 1 or not isinstance(
-            doc.get("files"), dict):
+        raise ConfigInvalid(
+            [ConfigError(str(path), 0, 0, "", f"not a readable bundle ({exc.__class__.__name__})")]
+        ) from None
+    if (
+        not isinstance(doc, dict)
+        or doc.get("villa_bundle") != 1
+        or not isinstance(doc.get("files"), dict)
+    ):
         raise ConfigInvalid([ConfigError(str(path), 0, 0, "", "not a villa bundle")])
     if content_hash(doc["files"]) != doc.get("sha256"):
-        raise ConfigInvalid([ConfigError(str(path), 0, 0, "sha256", "content hash does not match: "
-                                                                    "the bundle was changed or "
-                                                                    "damaged")])
+        raise ConfigInvalid(
+            [
+                ConfigError(
+                    str(path),
+                    0,
+                    0,
+                    "sha256",
+                    "content hash does not match: the bundle was changed or damaged",
+                )
+            ]
+        )
     for rel, data in doc["files"].items():
         if not _valid_target(rel):
             raise ConfigInvalid([ConfigError(str(path), 0, 0, f"files.{rel}", "not a tree file")])

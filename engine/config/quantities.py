@@ -12,7 +12,8 @@ import ast
 import math
 import operator
 import re
-from typing import Annotated, Any, Mapping
+from collections.abc import Mapping
+from typing import Annotated, Any
 
 from pydantic import BeforeValidator, Field, ValidationInfo
 
@@ -25,8 +26,13 @@ UNITS: dict[str, dict[str, float]] = {
 SI_UNIT = {"length": "m", "angle": "rad", "duration": "s", "number": ""}
 
 _NUMBER = r"(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
-_BINOPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
-           ast.Div: operator.truediv, ast.Pow: operator.pow}
+_BINOPS = {
+    ast.Add: operator.add,
+    ast.Sub: operator.sub,
+    ast.Mult: operator.mul,
+    ast.Div: operator.truediv,
+    ast.Pow: operator.pow,
+}
 _UNARY = {ast.UAdd: operator.pos, ast.USub: operator.neg}
 _FUNCS = {"min": min, "max": max, "abs": abs}
 _MAX_LEN = 200
@@ -46,7 +52,7 @@ def _with_units(text: str, kind: str) -> str:
 
 
 def evaluate(text: str, kind: str = "number", names: Mapping[str, float] | None = None) -> float:
-    """Evaluate a config expression to a finite float in SI units; raise ExpressionError otherwise."""
+    """A config expression as a finite float in SI units; ExpressionError otherwise."""
     names = dict(names or {})
     names.setdefault("pi", math.pi)
     if len(text) > _MAX_LEN:
@@ -74,8 +80,13 @@ def evaluate(text: str, kind: str = "number", names: Mapping[str, float] | None 
             return _BINOPS[type(node.op)](left, right)
         if isinstance(node, ast.UnaryOp) and type(node.op) in _UNARY:
             return _UNARY[type(node.op)](ev(node.operand))
-        if (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
-                and node.func.id in _FUNCS and not node.keywords and node.args):
+        if (
+            isinstance(node, ast.Call)
+            and isinstance(node.func, ast.Name)
+            and node.func.id in _FUNCS
+            and not node.keywords
+            and node.args
+        ):
             return float(_FUNCS[node.func.id](*[ev(a) for a in node.args]))
         raise ExpressionError(_hint(text, kind))
 
@@ -92,8 +103,10 @@ def evaluate(text: str, kind: str = "number", names: Mapping[str, float] | None 
 
 def _hint(text: str, kind: str) -> str:
     units = ", ".join(UNITS[kind]) or "none"
-    return (f"cannot read '{text}' as a {kind}: write a number in {SI_UNIT[kind] or 'plain units'}, "
-            f"a number with a unit ({units}) or an expression such as '-half_length + 1.5'")
+    return (
+        f"cannot read '{text}' as a {kind}: write a number in {SI_UNIT[kind] or 'plain units'}, "
+        f"a number with a unit ({units}) or an expression such as '-half_length + 1.5'"
+    )
 
 
 def _validator(kind: str):
@@ -116,7 +129,9 @@ Number = Annotated[float, _validator("number")]
 
 def described(description: str, unit: str, **kwargs: Any) -> Any:
     """A pydantic Field whose description names its unit, the one place the unit is written."""
-    note = {"m": "metres; a number, '1500mm', or an expression over field names",
-            "rad": "radians; a number or '30deg'",
-            "s": "seconds; a number, '300ms' or '2.5s'"}.get(unit, unit)
+    note = {
+        "m": "metres; a number, '1500mm', or an expression over field names",
+        "rad": "radians; a number or '30deg'",
+        "s": "seconds; a number, '300ms' or '2.5s'",
+    }.get(unit, unit)
     return Field(description=f"{description} [{note}]" if note else description, **kwargs)

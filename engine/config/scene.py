@@ -3,7 +3,7 @@ and the per-frame variation. Field frame, metres and radians; colours are sRGB 0
 
 from __future__ import annotations
 
-from typing import Annotated, Literal, Union
+from typing import Annotated, Literal
 
 from pydantic import Field
 
@@ -15,29 +15,37 @@ RGB = tuple[int, int, int]
 
 class SceneCamera(ConfigModel):
     robot_pose: tuple[Length, Length, Angle] = described(
-        "Robot (virtual base) pose on the field (x, y, heading)", "m, m, rad", default=(0, 0, 0))
+        "Robot (virtual base) pose on the field (x, y, heading)", "m, m, rad", default=(0, 0, 0)
+    )
     camera: Literal["top", "bottom"] = Field(default="top", description="Which Nao camera")
-    joints: dict[str, float] = Field(default_factory=dict,
-                                     description="Joint angles for the camera pose [rad]")
+    joints: dict[str, float] = Field(
+        default_factory=dict, description="Joint angles for the camera pose [rad]"
+    )
     camera_pose: list[list[float]] | None = Field(
-        default=None, description="4x4 camera pose in the robot frame instead of joints [m]")
-    fov: tuple[Angle, Angle] = described("Horizontal and vertical field of view", "rad",
-                                         default=(1.0641, 0.8315))
+        default=None, description="4x4 camera pose in the robot frame instead of joints [m]"
+    )
+    fov: tuple[Angle, Angle] = described(
+        "Horizontal and vertical field of view", "rad", default=(1.0641, 0.8315)
+    )
     size: tuple[int, int] = Field(default=(640, 480), description="Image size (W, H) [px]")
-    fps: Number = described("Frame rate (time stamps of the rendered sequence)", "Hz",
-                            default=30.0, gt=0)
+    fps: Number = described(
+        "Frame rate (time stamps of the rendered sequence)", "Hz", default=30.0, gt=0
+    )
 
 
 class Variation(ConfigModel):
     """Per-frame changes, all drawn from the seed."""
 
     gain_sd: Number = described("Sd of the lighting gain around 1", "fraction", default=0.03, ge=0)
-    noise_sd: Number = described("Sd of the sensor noise per pixel and channel", "0..255",
-                                 default=3.0, ge=0)
-    position_jitter: Length = described("Sd of the camera position jitter", "m", default=0.003,
-                                        ge=0)
-    angle_jitter: Angle = described("Sd of the camera roll/pitch/yaw jitter", "rad",
-                                    default=0.004, ge=0)
+    noise_sd: Number = described(
+        "Sd of the sensor noise per pixel and channel", "0..255", default=3.0, ge=0
+    )
+    position_jitter: Length = described(
+        "Sd of the camera position jitter", "m", default=0.003, ge=0
+    )
+    angle_jitter: Angle = described(
+        "Sd of the camera roll/pitch/yaw jitter", "rad", default=0.004, ge=0
+    )
 
 
 class Venue(ConfigModel):
@@ -46,8 +54,9 @@ class Venue(ConfigModel):
     floor: RGB = Field(default=(120, 110, 100), description="Hall floor beyond the carpet")
     wall: RGB = Field(default=(200, 200, 195), description="Wall colour")
     goal: RGB = Field(default=(230, 200, 40), description="Goal colour (yellow in 2013)")
-    wall_distance: Length = described("Walls stand this far beyond the carpet edge", "m",
-                                      default=3.0, gt=0)
+    wall_distance: Length = described(
+        "Walls stand this far beyond the carpet edge", "m", default=3.0, gt=0
+    )
     wall_height: Length = described("Wall height", "m", default=3.0, gt=0)
 
 
@@ -55,21 +64,22 @@ class BallObject(ConfigModel):
     kind: Literal["ball"] = Field(default="ball", description="Object kind")
     name: str = Field(default="ball", description="Name in the labels")
     position: tuple[Length, Length] = described("Ball position on the field (x, y)", "m")
-    radius: Length | None = described("Radius (default: the field's ball)", "m", default=None,
-                                      gt=0)
-    lift: Length = described("Height of the ball's bottom above the carpet", "m", default=0.0,
-                             ge=0)
+    radius: Length | None = described("Radius (default: the field's ball)", "m", default=None, gt=0)
+    lift: Length = described("Height of the ball's bottom above the carpet", "m", default=0.0, ge=0)
     colour: RGB = Field(default=(255, 110, 0), description="Colour")
-    velocity: tuple[Number, Number] = described("Rolling velocity (vx, vy)", "m/s",
-                                                default=(0.0, 0.0))
+    velocity: tuple[Number, Number] = described(
+        "Rolling velocity (vx, vy)", "m/s", default=(0.0, 0.0)
+    )
     label: bool = Field(default=False, description="This ball is the labelled target")
 
 
 class SoccerBallObject(BallObject):
     """A larger ball with black patches (the paper's size decoy)."""
 
-    kind: Literal["soccer_ball"] = Field(default="soccer_ball",  # type: ignore[assignment]
-                                         description="Object kind")
+    kind: Literal["soccer_ball"] = Field(
+        default="soccer_ball",  # type: ignore[assignment]
+        description="Object kind",
+    )
     radius: Length | None = described("Radius", "m", default=0.11, gt=0)
     patches: RGB = Field(default=(20, 20, 20), description="Patch colour")
 
@@ -93,8 +103,9 @@ class RobotObject(ConfigModel):
     jersey: RGB = Field(default=(0, 60, 200), description="Jersey band colour")
 
 
-SceneObject = Annotated[Union[BallObject, SoccerBallObject, BoxObject, RobotObject],
-                        Field(discriminator="kind")]
+SceneObject = Annotated[
+    BallObject | SoccerBallObject | BoxObject | RobotObject, Field(discriminator="kind")
+]
 
 
 class SceneConfig(ConfigModel):
@@ -112,5 +123,6 @@ class VenueFile(ConfigModel):
 
     description: str = Field(default="", description="Free text")
     venue: Venue = Field(default_factory=Venue, description="Colours and walls")
-    objects: list[SceneObject] = Field(default_factory=list,
-                                       description="Clutter: balls, boxes, robots off the field")
+    objects: list[SceneObject] = Field(
+        default_factory=list, description="Clutter: balls, boxes, robots off the field"
+    )

@@ -24,5 +24,7 @@ def json_schemas() -> dict[str, dict]:
 
 def schema_texts() -> dict[str, str]:
     """File name -> JSON text, e.g. 'formations.schema.json'."""
-    return {f"{name}.schema.json": json.dumps(s, indent=2, sort_keys=True) + "\n"
-            for name, s in json_schemas().items()}
+    return {
+        f"{name}.schema.json": json.dumps(s, indent=2, sort_keys=True) + "\n"
+        for name, s in json_schemas().items()
+    }

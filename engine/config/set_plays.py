@@ -9,28 +9,30 @@ from pydantic import Field, model_validator
 from .base import ConfigModel, Range
 from .quantities import Angle, Length, Number, described
 
-Trigger = Literal["own_kickoff", "goal_kick", "corner_kick", "kick_in", "pushing_free_kick",
-                  "penalty_kick"]
+Trigger = Literal[
+    "own_kickoff", "goal_kick", "corner_kick", "kick_in", "pushing_free_kick", "penalty_kick"
+]
 
 
 class Region(ConfigModel):
     """A disc (center and radius) or a box (x and/or y ranges) on the field."""
 
-    center: tuple[Length, Length] | None = described("Disc centre (x, y), field frame", "m",
-                                                     default=None)
+    center: tuple[Length, Length] | None = described(
+        "Disc centre (x, y), field frame", "m", default=None
+    )
     radius: Length | None = described("Disc radius", "m", default=None, gt=0)
     x: Range = Field(default_factory=Range, description="Box x range [m]")
     y: Range = Field(default_factory=Range, description="Box y range [m]")
 
     @model_validator(mode="after")
-    def _shape(self) -> "Region":
+    def _shape(self) -> Region:
         if (self.center is None) != (self.radius is None):
             raise ValueError("a disc region needs both 'center' and 'radius'")
         return self
 
     def contains(self, x: float, y: float) -> bool:
         if self.center is not None and self.radius is not None:
-            if (x - self.center[0]) ** 2 + (y - self.center[1]) ** 2 > self.radius ** 2:
+            if (x - self.center[0]) ** 2 + (y - self.center[1]) ** 2 > self.radius**2:
                 return False
         return self.x.contains(x) and self.y.contains(y)
 
@@ -50,23 +52,34 @@ class Action(ConfigModel):
 
     kick: str | None = Field(default=None, description="Kick profile name to take")
     heading: Angle | None = described(
-        "Ball direction in the field frame; with pass_to, mirrored to the receiver's side", "rad",
-        default=None)
+        "Ball direction in the field frame; with pass_to, mirrored to the receiver's side",
+        "rad",
+        default=None,
+    )
     target: tuple[Length, Length] | None = described("Kick towards this point", "m", default=None)
-    pass_to: str | None = Field(default=None, description="Role that receives the pass and walks "
-                                                          "to where it will land; alone, the kick "
-                                                          "aims at the receiver")
+    pass_to: str | None = Field(
+        default=None,
+        description="Role that receives the pass and walks "
+        "to where it will land; alone, the kick "
+        "aims at the receiver",
+    )
     move_to: tuple[Length, Length] | None = described("Walk to this point", "m", default=None)
 
     @model_validator(mode="after")
-    def _one(self) -> "Action":
+    def _one(self) -> Action:
         if self.kick is None and self.move_to is None:
-            raise ValueError("an action needs 'kick' (with heading, target or pass_to) or 'move_to'")
+            raise ValueError(
+                "an action needs 'kick' (with heading, target or pass_to) or 'move_to'"
+            )
         if self.kick is not None and self.move_to is not None:
             raise ValueError("an action has either 'kick' or 'move_to', not both")
         if self.kick is None and (self.heading, self.target, self.pass_to) != (None, None, None):
             raise ValueError("'heading', 'target' and 'pass_to' go with 'kick'")
-        if self.kick is not None and (self.heading, self.target, self.pass_to) == (None, None, None):
+        if self.kick is not None and (self.heading, self.target, self.pass_to) == (
+            None,
+            None,
+            None,
+        ):
             raise ValueError("a kick needs 'heading', 'target' or 'pass_to' to aim it")
         if self.heading is not None and self.target is not None:
             raise ValueError("give 'heading' or 'target', not both")
@@ -83,14 +96,18 @@ class Scoring(ConfigModel):
 
     base: Number = described("Score before penalties", "score", default=1.0)
     random_sd: Number = described("Sd of the seeded random preference", "score", default=0.05, ge=0)
-    blocked_kick_penalty: Number = described("Subtracted when an opponent blocks the kick", "score",
-                                             default=0.5, ge=0)
-    blocked_receiver_penalty: Number = described("Subtracted when an opponent is near the receiver",
-                                                 "score", default=0.5, ge=0)
-    block_radius: Length = described("An opponent this close to the path or receiver blocks", "m",
-                                     default=0.5, gt=0)
-    repeat_preference: Number = described("Multiplier for the play chosen last time", "factor",
-                                          default=1.1, gt=0)
+    blocked_kick_penalty: Number = described(
+        "Subtracted when an opponent blocks the kick", "score", default=0.5, ge=0
+    )
+    blocked_receiver_penalty: Number = described(
+        "Subtracted when an opponent is near the receiver", "score", default=0.5, ge=0
+    )
+    block_radius: Length = described(
+        "An opponent this close to the path or receiver blocks", "m", default=0.5, gt=0
+    )
+    repeat_preference: Number = described(
+        "Multiplier for the play chosen last time", "factor", default=1.1, gt=0
+    )
 
 
 class SetPlayConfig(ConfigModel):
@@ -98,7 +115,8 @@ class SetPlayConfig(ConfigModel):
 
     description: str = Field(default="", description="Free text for the coach")
     trigger: Trigger = Field(description="When the play may run")
-    preconditions: list[Precondition] = Field(default_factory=list,
-                                              description="All must hold for the play to be valid")
+    preconditions: list[Precondition] = Field(
+        default_factory=list, description="All must hold for the play to be valid"
+    )
     participants: list[Participant] = Field(min_length=1, description="Who does what")
     scoring: Scoring = Field(default_factory=Scoring, description="Scoring weights")

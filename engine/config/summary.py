@@ -21,13 +21,19 @@ def summarize(config: TeamConfig) -> dict:
             "set_plays": form.set_plays,
         },
         "formations": sorted(config.formations),
-        "kicks": {n: {"distance_m": k.distance, "time_s": k.time, "slow": k.slow}
-                  for n, k in config.kick_profiles.items()},
+        "kicks": {
+            n: {"distance_m": k.distance, "time_s": k.time, "slow": k.slow}
+            for n, k in config.kick_profiles.items()
+        },
         "kick_strategies": {n: s.kicks for n, s in config.kick_strategies.items()},
         "set_plays": {n: s.trigger for n, s in config.set_plays.items()},
         "detectors": {
-            name: {obj: len([x for x in getattr(d, obj).features if x.enabled])
-                   for obj in ("ball", "robot", "penalty_cross") if getattr(d, obj) is not None}
-            for name, d in config.detectors.items()},
+            name: {
+                obj: len([x for x in getattr(d, obj).features if x.enabled])
+                for obj in ("ball", "robot", "penalty_cross")
+                if getattr(d, obj) is not None
+            }
+            for name, d in config.detectors.items()
+        },
         "detector": config.team.detector,
     }

@@ -14,9 +14,10 @@ import functools
 import os
 import types
 import typing
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
 
 from pydantic import BaseModel, Field, TypeAdapter, ValidationError
 
@@ -26,8 +27,8 @@ from .errors import ConfigError, ConfigInvalid
 from .field import FieldConfig
 from .formations import FormationConfig
 from .kicks import KickProfile, KicksFile, KickStrategy
-from .set_plays import SetPlayConfig
 from .scene import VenueFile
+from .set_plays import SetPlayConfig
 from .sim import SimConfig
 from .yaml_loader import Document, YamlProblem, load_document
 
@@ -48,10 +49,13 @@ class TeamFile(ConfigModel):
     name: str = Field(default="villa", description="Team name")
     number: int = Field(default=0, ge=0, le=255, description="SPL team number")
     formation: str = Field(default="default", description="Formation name from `formations/`")
-    detector: str | None = Field(default="default", description="Detector name from "
-                                                                "`detectors/` (null: none)")
-    sim: str | None = Field(default="default", description="Simulation settings from `sim/` "
-                                                           "(null: the built-in defaults)")
+    detector: str | None = Field(
+        default="default", description="Detector name from `detectors/` (null: none)"
+    )
+    sim: str | None = Field(
+        default="default",
+        description="Simulation settings from `sim/` (null: the built-in defaults)",
+    )
 
 
 ROOT_FILES: dict[str, type[ConfigModel]] = {"team": TeamFile, "field": FieldConfig}
@@ -147,8 +151,11 @@ def _descend(tp: Any, comp: Any) -> Any:
             continue
         origin, args = typing.get_origin(cand), typing.get_args(cand)
         if origin in (list, tuple) and isinstance(comp, int) and args:
-            return args[comp] if origin is tuple and args[-1] is not Ellipsis and comp < len(args) \
+            return (
+                args[comp]
+                if origin is tuple and args[-1] is not Ellipsis and comp < len(args)
                 else args[0]
+            )
         if origin is dict and isinstance(comp, str) and len(args) == 2:
             return args[1]
     return None
@@ -178,13 +185,16 @@ def _is_tag(tp: Any, comp: Any) -> bool:
     """True when `comp` is a discriminated union's tag at type `tp` (pydantic puts it in `loc`)."""
     for cand in _unwrap(tp):
         fields = _fields(cand)
-        if fields is not None and not (isinstance(comp, str) and comp in fields) \
-                and _is_tag_of(fields, comp):
+        if (
+            fields is not None
+            and not (isinstance(comp, str) and comp in fields)
+            and _is_tag_of(fields, comp)
+        ):
             return True
     return False
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _adapter(cls: Any) -> TypeAdapter:
     return TypeAdapter(cls)
 
@@ -216,34 +226,47 @@ def _message(err: dict, model: type[BaseModel], loc: tuple, data_loc: tuple) -> 
     msg = err["msg"]
     if kind in ("extra_forbidden", "unexpected_keyword_argument"):
         key = data_loc[-1] if data_loc else "?"
-        return f"unknown key '{key}'; {did_you_mean(str(key), _allowed_keys(model, loc[:-1]))}", True
+        return (
+            f"unknown key '{key}'; {did_you_mean(str(key), _allowed_keys(model, loc[:-1]))}",
+            True,
+        )
     if kind == "missing":
         if isinstance(loc[-1], int):
             return f"too few items: expected {loc[-1] + 1} or more, got {loc[-1]}", False
         return f"missing required key '{loc[-1]}'", False
     if kind == "too_long":
-        return f"too many items: expected at most {err.get('ctx', {}).get('max_length', '?')}", False
+        return (
+            f"too many items: expected at most {err.get('ctx', {}).get('max_length', '?')}",
+            False,
+        )
     if kind in ("model_type", "dict_type", "dataclass_type", "dataclass_args_type"):
         return "expected a mapping of keys to values here", False
     for prefix in ("Value error, ", "Assertion failed, "):
         if msg.startswith(prefix):
-            msg = msg[len(prefix):]
+            msg = msg[len(prefix) :]
     if kind in ("finite_number",):
         msg = "must be a finite number (not .inf or .nan)"
     got = err.get("input")
-    if not kind.startswith("value_error") and (isinstance(got, (str, int, float, bool))
-                                               or got is None):
+    if not kind.startswith("value_error") and (
+        isinstance(got, (str, int, float, bool)) or got is None
+    ):
         msg = f"{msg}, got {got!r}"
     return msg, False
 
 
-def validate_document(doc: Document, model: Any, context: dict | None = None
-                      ) -> tuple[Any, list[ConfigError]]:
+def validate_document(
+    doc: Document, model: Any, context: dict | None = None
+) -> tuple[Any, list[ConfigError]]:
     """Validate a loaded document against a pydantic model or a stdlib dataclass; return the
     validated object or every error."""
     if not isinstance(doc.data, dict):
-        return None, [doc.error((), f"expected a mapping of keys at the top of the file, got "
-                                    f"{type(doc.data).__name__}; see `villa schema`")]
+        return None, [
+            doc.error(
+                (),
+                f"expected a mapping of keys at the top of the file, got "
+                f"{type(doc.data).__name__}; see `villa schema`",
+            )
+        ]
     try:
         if isinstance(model, type) and issubclass(model, BaseModel):
             return model.model_validate(doc.data, context=context), []
@@ -266,8 +289,9 @@ def validate_document(doc: Document, model: Any, context: dict | None = None
 # tree
 
 
-def load_validated(path: Path | str, model: Any, context: dict | None = None
-                   ) -> tuple[Any, Document]:
+def load_validated(
+    path: Path | str, model: Any, context: dict | None = None
+) -> tuple[Any, Document]:
     """Parse one YAML file and validate it against a model (pydantic or stdlib dataclass);
     raise ConfigInvalid with every problem, duplicate keys included."""
     try:
@@ -317,16 +341,15 @@ def cached_document(path: Path, display: str) -> Document:
     key = (str(path.resolve()), display, st.st_mtime_ns if st else None, st.st_size if st else None)
     doc = _DOCS.get(key) if st else None
     if doc is None:
-        doc = load_document(path, display=display)   # raises YamlProblem
+        doc = load_document(path, display=display)  # raises YamlProblem
         if st:
             if len(_DOCS) > 512:
                 _DOCS.clear()
             _DOCS[key] = doc
-    return Document(doc.file, copy.deepcopy(doc.data), doc.marks, doc.key_marks,
-                    list(doc.problems))
+    return Document(doc.file, copy.deepcopy(doc.data), doc.marks, doc.key_marks, list(doc.problems))
 
 
-Layer = tuple[Document, tuple]   # a profile document and the path of its overrides for a file
+Layer = tuple[Document, tuple]  # a profile document and the path of its overrides for a file
 
 
 def merge_layer(doc: Document, layer: Layer) -> None:
@@ -344,7 +367,7 @@ def merge_layer(doc: Document, layer: Layer) -> None:
                 walk(base[k], v, p)
             else:
                 base[k] = copy.deepcopy(v)
-                doc.origin = {q: o for q, o in doc.origin.items() if q[:len(p)] != p}
+                doc.origin = {q: o for q, o in doc.origin.items() if q[: len(p)] != p}
                 doc.origin[p] = (pdoc, prefix + p)
 
     if not isinstance(doc.data, dict) or not isinstance(over, dict):
@@ -373,7 +396,7 @@ class _Loader:
 
     def load(self, path: Path, family: str, context: dict | None) -> ConfigModel | None:
         layers = self.overlay.get(self.relpath(path), [])
-        if not path.exists() and layers:   # a file that only a profile defines
+        if not path.exists() and layers:  # a file that only a profile defines
             first = layers[0]
             doc = Document(first[0].file, {}, dict(first[0].marks), dict(first[0].key_marks))
             doc.origin[()] = (first[0], first[1])
@@ -403,9 +426,12 @@ def load_tree(root: Path | str | None = None) -> TeamConfig:
     return config
 
 
-def check_tree(root: Path | str | None = None, only: Iterable[Path] | None = None,
-               extra: dict[Path, str] | None = None, overlay: dict[str, list[Layer]] | None = None
-               ) -> tuple[TeamConfig | None, list[ConfigError]]:
+def check_tree(
+    root: Path | str | None = None,
+    only: Iterable[Path] | None = None,
+    extra: dict[Path, str] | None = None,
+    overlay: dict[str, list[Layer]] | None = None,
+) -> tuple[TeamConfig | None, list[ConfigError]]:
     """Validate a tree. `only` limits reported errors to those files; `extra` adds files outside
     the tree with their family; `overlay` merges profile layers over files (by path in the tree).
     Returns the config (None when anything is wrong) and the errors."""
@@ -413,30 +439,52 @@ def check_tree(root: Path | str | None = None, only: Iterable[Path] | None = Non
     return config, errors
 
 
-def check_tree_docs(root: Path | str | None = None, only: Iterable[Path] | None = None,
-                    extra: dict[Path, str] | None = None,
-                    overlay: dict[str, list[Layer]] | None = None
-                    ) -> tuple[TeamConfig | None, list[ConfigError], dict[Path, Document]]:
+def check_tree_docs(
+    root: Path | str | None = None,
+    only: Iterable[Path] | None = None,
+    extra: dict[Path, str] | None = None,
+    overlay: dict[str, list[Layer]] | None = None,
+) -> tuple[TeamConfig | None, list[ConfigError], dict[Path, Document]]:
     """`check_tree`, also returning the (merged) documents by path."""
     root = Path(root) if root is not None else default_root()
     ld = _Loader(root, overlay)
     if not root.is_dir():
-        return None, [ConfigError(str(root), 0, 0, "", "config root is not a folder; pass --root "
-                                                       "DIR or set VILLA_CONFIG_ROOT")], {}
+        return (
+            None,
+            [
+                ConfigError(
+                    str(root),
+                    0,
+                    0,
+                    "",
+                    "config root is not a folder; pass --root DIR or set VILLA_CONFIG_ROOT",
+                )
+            ],
+            {},
+        )
     field_path = root / "field.yaml"
-    field_cfg = (ld.load(field_path, "field", None)
-                 if field_path.exists() or "field.yaml" in ld.overlay else FieldConfig())
+    field_cfg = (
+        ld.load(field_path, "field", None)
+        if field_path.exists() or "field.yaml" in ld.overlay
+        else FieldConfig()
+    )
     names = (field_cfg or FieldConfig()).names()
     context = {"names": names}
     team_path = root / "team.yaml"
-    team = (ld.load(team_path, "team", context)
-            if team_path.exists() or "team.yaml" in ld.overlay else TeamFile())
+    team = (
+        ld.load(team_path, "team", context)
+        if team_path.exists() or "team.yaml" in ld.overlay
+        else TeamFile()
+    )
 
     files: dict[str, dict[str, Path]] = {fam: {} for fam in FAMILIES}
     paths = [p for p in tree_files(root) if p.parent.name in FAMILIES]
     paths += [p for p, fam in (extra or {}).items() if fam in FAMILIES and p not in paths]
-    paths += [root / rel for rel in sorted(ld.overlay)
-              if "/" in rel and rel.split("/")[0] in FAMILIES and root / rel not in paths]
+    paths += [
+        root / rel
+        for rel in sorted(ld.overlay)
+        if "/" in rel and rel.split("/")[0] in FAMILIES and root / rel not in paths
+    ]
     fam_of = {p: (extra or {}).get(p) or p.parent.name for p in paths}
     for p in paths:
         files[fam_of[p]][p.stem] = p
@@ -464,18 +512,24 @@ def check_tree_docs(root: Path | str | None = None, only: Iterable[Path] | None 
         for stem, p in files[fam].items():
             sources[f"{fam}/{stem}"] = ld.display(p)
     config = TeamConfig(
-        root=root, team=team, field=field_cfg,  # type: ignore[arg-type]
+        root=root,
+        team=team,
+        field=field_cfg,  # type: ignore[arg-type]
         detectors={s: m[p] for s, p in files["detectors"].items()},  # type: ignore[misc]
         formations={s: m[p] for s, p in files["formations"].items()},  # type: ignore[misc]
         set_plays={s: m[p] for s, p in files["set_plays"].items()},  # type: ignore[misc]
-        kick_profiles=kicks_profiles, kick_strategies=kicks_strategies,
+        kick_profiles=kicks_profiles,
+        kick_strategies=kicks_strategies,
         sims={s: m[p] for s, p in files["sim"].items()},  # type: ignore[misc]
-        venues={s: m[p] for s, p in files["venues"].items()}, sources=sources)  # type: ignore[misc]
+        venues={s: m[p] for s, p in files["venues"].items()},
+        sources=sources,
+    )  # type: ignore[misc]
     return config, errors, ld.docs
 
 
-def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile | None,
-                  team_path: Path) -> None:
+def _cross_checks(
+    ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile | None, team_path: Path
+) -> None:
     m, docs = ld.models, ld.docs
     err = ld.errors.append
 
@@ -483,8 +537,15 @@ def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile
     # defined in a broken file would be reported missing everywhere
     loaded = {fam: all(p in m for p in paths.values()) for fam, paths in files.items()}
 
-    def ref(doc: Document, path: tuple, kind: str, name: str, known: Iterable[str],
-            note: str = "", family: str | None = None) -> None:
+    def ref(
+        doc: Document,
+        path: tuple,
+        kind: str,
+        name: str,
+        known: Iterable[str],
+        note: str = "",
+        family: str | None = None,
+    ) -> None:
         if family is not None and not loaded[family]:
             return
         known = list(known)
@@ -498,13 +559,20 @@ def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile
         kf = m.get(p)
         if not isinstance(kf, KicksFile):
             continue
-        for table, names, key in ((profiles, kf.profiles, "profiles"),
-                                  (strategies, kf.strategies, "strategies")):
+        for table, names, key in (
+            (profiles, kf.profiles, "profiles"),
+            (strategies, kf.strategies, "strategies"),
+        ):
             for n in names:
                 if n in table:
-                    err(docs[p].error((key, n), f"'{n}' is also defined in "
-                                                f"{ld.display(table[n])}; names must be unique",
-                                      key=True))
+                    err(
+                        docs[p].error(
+                            (key, n),
+                            f"'{n}' is also defined in "
+                            f"{ld.display(table[n])}; names must be unique",
+                            key=True,
+                        )
+                    )
                 table.setdefault(n, p)
     for p in files["kicks"].values():
         kf = m.get(p)
@@ -514,14 +582,18 @@ def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile
             base = ("strategies", sn)
             for i, k in enumerate(strat.kicks):
                 ref(docs[p], base + ("kicks", i), "kick", k, profiles, family="kicks")
-            ref(docs[p], base + ("default_kick",), "kick", strat.default_kick, profiles,
-                family="kicks")
+            ref(
+                docs[p],
+                base + ("default_kick",),
+                "kick",
+                strat.default_kick,
+                profiles,
+                family="kicks",
+            )
             for k in strat.clearance_overrides:
-                ref(docs[p], base + ("clearance_overrides", k), "kick", k, profiles,
-                    family="kicks")
+                ref(docs[p], base + ("clearance_overrides", k), "kick", k, profiles, family="kicks")
             for i, k in enumerate(strat.passing.kicks):
-                ref(docs[p], base + ("passing", "kicks", i), "kick", k, profiles,
-                    family="kicks")
+                ref(docs[p], base + ("passing", "kicks", i), "kick", k, profiles, family="kicks")
 
     # detectors
     for p in files["detectors"].values():
@@ -535,11 +607,19 @@ def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile
             ref(docs[p], (obj, "color"), "colour class", od.color, det.colors)
             seen: set[str] = set()
             for i, feat in enumerate(od.features):
-                ref(docs[p], (obj, "features", i, "name"), f"{obj} feature", feat.name,
-                    FEATURES[obj])
+                ref(
+                    docs[p],
+                    (obj, "features", i, "name"),
+                    f"{obj} feature",
+                    feat.name,
+                    FEATURES[obj],
+                )
                 if feat.name in seen:
-                    err(docs[p].error((obj, "features", i, "name"),
-                                      f"feature '{feat.name}' is listed twice"))
+                    err(
+                        docs[p].error(
+                            (obj, "features", i, "name"), f"feature '{feat.name}' is listed twice"
+                        )
+                    )
                 seen.add(feat.name)
 
     # formations and the set plays they use
@@ -565,8 +645,14 @@ def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile
             for rn in eff.offsets or {}:
                 ref(d, base + ("offsets", rn), "role", rn, f.roles)
             if eff.kick_strategy is not None:
-                ref(d, base + ("kick_strategy",), "kick strategy", eff.kick_strategy, strategies,
-                    family="kicks")
+                ref(
+                    d,
+                    base + ("kick_strategy",),
+                    "kick strategy",
+                    eff.kick_strategy,
+                    strategies,
+                    family="kicks",
+                )
         for i, sp in enumerate(f.set_plays):
             ref(d, ("set_plays", i), "set play", sp, files["set_plays"], family="set_plays")
             sp_path = files["set_plays"].get(sp)
@@ -578,37 +664,81 @@ def _cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team: TeamFile
                     note = f" in formation '{p.stem}', which uses this set play"
                     ref(sd, ("participants", j, "role"), "role", part.role, roles, note)
                     if part.action.pass_to is not None:
-                        ref(sd, ("participants", j, "action", "pass_to"), "role",
-                            part.action.pass_to, roles, note)
+                        ref(
+                            sd,
+                            ("participants", j, "action", "pass_to"),
+                            "role",
+                            part.action.pass_to,
+                            roles,
+                            note,
+                        )
     for p in files["set_plays"].values():
         play = m.get(p)
         if isinstance(play, SetPlayConfig):
             for j, part in enumerate(play.participants):
                 if part.action.kick is not None:
-                    ref(docs[p], ("participants", j, "action", "kick"), "kick", part.action.kick,
-                        profiles, family="kicks")
+                    ref(
+                        docs[p],
+                        ("participants", j, "action", "kick"),
+                        "kick",
+                        part.action.kick,
+                        profiles,
+                        family="kicks",
+                    )
 
     for p in files["sim"].values():
         sc = m.get(p)
         if isinstance(sc, SimConfig):
-            ref(docs[p], ("vision", "venue"), "venue", sc.vision.venue, files["venues"],
-                family="venues")
+            ref(
+                docs[p],
+                ("vision", "venue"),
+                "venue",
+                sc.vision.venue,
+                files["venues"],
+                family="venues",
+            )
             for side in ("home", "away"):
                 if side not in sc.vision.jerseys or side not in sc.vision.jersey_classes:
-                    err(docs[p].error(("vision",), f"vision.jerseys and vision.jersey_classes "
-                                                   f"need an entry for '{side}'"))
+                    err(
+                        docs[p].error(
+                            ("vision",),
+                            f"vision.jerseys and vision.jersey_classes need an entry for '{side}'",
+                        )
+                    )
 
-    if not team_path.exists() and "team.yaml" not in ld.overlay \
-            and "default" not in files["formations"]:
-        ld.errors.append(ConfigError(str(ld.display(ld.root)), 0, 0, "",
-                                     "no formation 'default' (formations/default.yaml) and no "
-                                     "team.yaml naming another; is this a config tree?"))
+    if (
+        not team_path.exists()
+        and "team.yaml" not in ld.overlay
+        and "default" not in files["formations"]
+    ):
+        ld.errors.append(
+            ConfigError(
+                str(ld.display(ld.root)),
+                0,
+                0,
+                "",
+                "no formation 'default' (formations/default.yaml) and no "
+                "team.yaml naming another; is this a config tree?",
+            )
+        )
     if team is not None and team_path in docs:
-        ref(docs[team_path], ("formation",), "formation", team.formation, files["formations"],
-            family="formations")
+        ref(
+            docs[team_path],
+            ("formation",),
+            "formation",
+            team.formation,
+            files["formations"],
+            family="formations",
+        )
         if team.detector is not None:
-            ref(docs[team_path], ("detector",), "detector", team.detector, files["detectors"],
-                family="detectors")
+            ref(
+                docs[team_path],
+                ("detector",),
+                "detector",
+                team.detector,
+                files["detectors"],
+                family="detectors",
+            )
         if team.sim is not None:
             ref(docs[team_path], ("sim",), "sim config", team.sim, files["sim"], family="sim")
 
@@ -626,15 +756,24 @@ def _check_areas(doc: Document, areas: list, base: tuple, roles: dict, err, ref)
                 err(doc.error(base + (i, "roles", j), f"role '{r}' is listed twice in this area"))
             seen.add(r)
     last = areas[-1]
-    bounded = [b for b in (last.ball_x.min, last.ball_x.max, last.ball_y.min, last.ball_y.max)
-               if b is not None]
+    bounded = [
+        b
+        for b in (last.ball_x.min, last.ball_x.max, last.ball_y.min, last.ball_y.max)
+        if b is not None
+    ]
     if bounded:
-        err(doc.error(base + (len(areas) - 1,), "the last area must match any ball position (give "
-                                                 "it no ball_x/ball_y) so every ball has an area"))
+        err(
+            doc.error(
+                base + (len(areas) - 1,),
+                "the last area must match any ball position (give "
+                "it no ball_x/ball_y) so every ball has an area",
+            )
+        )
 
 
-def check_paths(paths: Iterable[Path | str], root: Path | str | None = None,
-                family: str | None = None) -> list[ConfigError]:
+def check_paths(
+    paths: Iterable[Path | str], root: Path | str | None = None, family: str | None = None
+) -> list[ConfigError]:
     """Validate files or folders. A file inside a config tree is checked in that tree's context;
     a loose file needs `family`. A folder is validated as a whole tree."""
     errors: list[ConfigError] = []
@@ -643,7 +782,8 @@ def check_paths(paths: Iterable[Path | str], root: Path | str | None = None,
         p = Path(raw)
         if p.is_dir():
             if any((p / fam).is_dir() for fam in FAMILIES) or any(
-                    (p / f"{n}.yaml").exists() for n in ROOT_FILES):
+                (p / f"{n}.yaml").exists() for n in ROOT_FILES
+            ):
                 errors += check_tree(p)[1]
                 continue
             if p.name in FAMILIES:
@@ -654,28 +794,51 @@ def check_paths(paths: Iterable[Path | str], root: Path | str | None = None,
                     only, extra = by_root.setdefault(p.parent, ([], {}))
                     only.append(f)
                 continue
-            errors.append(ConfigError(str(p), 0, 0, "", "folder is neither a config tree nor a "
-                                                        "family folder (detectors/, formations/, "
-                                                        "set_plays/, kicks/)"))
+            errors.append(
+                ConfigError(
+                    str(p),
+                    0,
+                    0,
+                    "",
+                    "folder is neither a config tree nor a "
+                    "family folder (detectors/, formations/, "
+                    "set_plays/, kicks/)",
+                )
+            )
             continue
         fam = family or family_of(p)
         if not p.exists():
             errors.append(ConfigError(str(p), 0, 0, "", "no such file; check the path"))
             continue
-        if fam is None and p.parent.name == "profiles":   # a profile: resolved over its tree
+        if fam is None and p.parent.name == "profiles":  # a profile: resolved over its tree
             from .profiles import resolve
+
             errors += resolve(p.parent.parent, p.stem)[1]
             continue
         if fam is None:
-            errors.append(ConfigError(str(p), 0, 0, "", "cannot tell which config family this file "
-                                                        "is; put it under a family folder "
-                                                        f"({', '.join(f + '/' for f in FAMILIES)}) "
-                                                        "or profiles/, or pass --family"))
+            errors.append(
+                ConfigError(
+                    str(p),
+                    0,
+                    0,
+                    "",
+                    "cannot tell which config family this file "
+                    "is; put it under a family folder "
+                    f"({', '.join(f + '/' for f in FAMILIES)}) "
+                    "or profiles/, or pass --family",
+                )
+            )
             continue
-        in_tree = (p.parent.name == fam and fam in FAMILIES) or (fam in ROOT_FILES and
-                                                                 p.stem == fam)
-        tree = (p.parent.parent if fam in FAMILIES else p.parent) if in_tree else Path(
-            root) if root is not None else default_root()
+        in_tree = (p.parent.name == fam and fam in FAMILIES) or (
+            fam in ROOT_FILES and p.stem == fam
+        )
+        tree = (
+            (p.parent.parent if fam in FAMILIES else p.parent)
+            if in_tree
+            else Path(root)
+            if root is not None
+            else default_root()
+        )
         only, extra = by_root.setdefault(tree, ([], {}))
         only.append(p)
         if not in_tree:

@@ -28,9 +28,9 @@ class Document:
     key_marks: dict[tuple, Mark] = field(default_factory=dict)
     problems: list[ConfigError] = field(default_factory=list)  # e.g. duplicate keys
     # values set by a profile: key path -> (the profile's Document, the path there)
-    origin: dict[tuple, tuple["Document", tuple]] = field(default_factory=dict)
+    origin: dict[tuple, tuple[Document, tuple]] = field(default_factory=dict)
 
-    def source(self, path: tuple) -> tuple["Document", tuple]:
+    def source(self, path: tuple) -> tuple[Document, tuple]:
         """The document and path where the value at `path` was written."""
         path = tuple(path)
         for i in range(len(path), -1, -1):
@@ -47,7 +47,7 @@ class Document:
 
     def error(self, path: tuple, message: str, key: bool = False) -> ConfigError:
         doc, where = self.source(path)
-        line, col = (doc._own_mark(where, key) if doc is not self else self._own_mark(path, key))
+        line, col = doc._own_mark(where, key) if doc is not self else self._own_mark(path, key)
         return ConfigError(doc.file, line, col, format_path(path), message)
 
     def _own_mark(self, path: tuple, key: bool) -> Mark:
@@ -92,9 +92,14 @@ class _Builder:
         if isinstance(node, yaml.ScalarNode):
             value = self.loader.construct_object(node, deep=True)
             if isinstance(value, (bytes, bytearray)) or not isinstance(
-                    value, (str, int, float, bool, type(None))):
-                self.fail(node, path, f"unsupported YAML value of type {type(value).__name__}; "
-                                      "use a number, string, true/false or null")
+                value, (str, int, float, bool, type(None))
+            ):
+                self.fail(
+                    node,
+                    path,
+                    f"unsupported YAML value of type {type(value).__name__}; "
+                    "use a number, string, true/false or null",
+                )
             return value
         if id(node) in self.active:
             self.fail(node, path, "recursive YAML alias; an anchor cannot contain itself")
@@ -118,9 +123,15 @@ class _Builder:
                 self.fail(key_node, path, "mapping keys must be plain strings or numbers")
             if key in seen:
                 first, (line, col) = seen[key], _mark(key_node)
-                self.problems.append(ConfigError(
-                    self.file, line, col, format_path(path + (key,)),
-                    f"duplicate key '{key}' (first at line {first[0]}); remove one of them"))
+                self.problems.append(
+                    ConfigError(
+                        self.file,
+                        line,
+                        col,
+                        format_path(path + (key,)),
+                        f"duplicate key '{key}' (first at line {first[0]}); remove one of them",
+                    )
+                )
                 continue
             seen[key] = _mark(key_node)
         self.loader.flatten_mapping(node)  # resolves `<<: *anchor` merge keys
@@ -136,8 +147,10 @@ class _Builder:
         return result
 
 
-def load_document(path: Path | str, text: str | None = None, display: str | None = None) -> Document:
-    """Read one YAML file into a Document. Raises YamlProblem with a one-line error on any failure."""
+def load_document(
+    path: Path | str, text: str | None = None, display: str | None = None
+) -> Document:
+    """Read one YAML file into a Document; YamlProblem with a one-line error on any failure."""
     path = Path(path)
     name = display or str(path)
 
@@ -146,7 +159,9 @@ def load_document(path: Path | str, text: str | None = None, display: str | None
 
     if text is None:
         if path.is_dir():
-            raise problem("is a directory, not a YAML file; pass the file or let villa walk the tree")
+            raise problem(
+                "is a directory, not a YAML file; pass the file or let villa walk the tree"
+            )
         try:
             raw = path.read_bytes()
         except FileNotFoundError:
@@ -159,8 +174,9 @@ def load_document(path: Path | str, text: str | None = None, display: str | None
             text = raw.decode("utf-8-sig")
         except UnicodeDecodeError as exc:
             line = raw[: exc.start].count(b"\n") + 1
-            raise problem(f"is not UTF-8 text (bad byte at offset {exc.start}); save it as UTF-8",
-                          line, 1) from None
+            raise problem(
+                f"is not UTF-8 text (bad byte at offset {exc.start}); save it as UTF-8", line, 1
+            ) from None
     try:
         loader = yaml.SafeLoader(text)
     except yaml.YAMLError as exc:  # the reader rejects control characters up front

@@ -8,8 +8,8 @@ z up (spl-facts section 1); the pose is the camera frame in the robot (virtual b
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 import numpy as np
 
@@ -33,12 +33,18 @@ class Intrinsics:
     height: int
 
     @classmethod
-    def from_fov(cls, hfov: float, vfov: float, width: int, height: int) -> "Intrinsics":
+    def from_fov(cls, hfov: float, vfov: float, width: int, height: int) -> Intrinsics:
         """From the horizontal and vertical field of view (rad), principal point at the centre."""
-        return cls(width / 2 / math.tan(hfov / 2), height / 2 / math.tan(vfov / 2),
-                   width / 2, height / 2, width, height)
+        return cls(
+            width / 2 / math.tan(hfov / 2),
+            height / 2 / math.tan(vfov / 2),
+            width / 2,
+            height / 2,
+            width,
+            height,
+        )
 
-    def scaled(self, width: int, height: int) -> "Intrinsics":
+    def scaled(self, width: int, height: int) -> Intrinsics:
         """The same lens at another resolution."""
         sx, sy = width / self.width, height / self.height
         return Intrinsics(self.fx * sx, self.fy * sy, self.cx * sx, self.cy * sy, width, height)
@@ -74,8 +80,10 @@ class CameraModel:
         """(..., 2) pixels -> (..., 3) unnormalised directions (x = 1) in the camera frame."""
         uv = np.asarray(uv, dtype=float)
         k = self.intrinsics
-        return np.stack([np.ones(uv.shape[:-1]), -(uv[..., 0] - k.cx) / k.fx,
-                         -(uv[..., 1] - k.cy) / k.fy], axis=-1)
+        return np.stack(
+            [np.ones(uv.shape[:-1]), -(uv[..., 0] - k.cx) / k.fx, -(uv[..., 1] - k.cy) / k.fy],
+            axis=-1,
+        )
 
     def pixel_to_ray(self, uv: np.ndarray) -> np.ndarray:
         """(..., 2) pixels -> (..., 3) unit ray directions in the robot frame."""
@@ -124,8 +132,13 @@ class CameraModel:
         """(..., 2) pixels -> (..., 2) bearing (about z, +left) and elevation (+up), rad, robot
         frame."""
         d = self.pixel_to_ray(uv)
-        return np.stack([np.arctan2(d[..., 1], d[..., 0]),
-                         np.arctan2(d[..., 2], np.hypot(d[..., 0], d[..., 1]))], axis=-1)
+        return np.stack(
+            [
+                np.arctan2(d[..., 1], d[..., 0]),
+                np.arctan2(d[..., 2], np.hypot(d[..., 0], d[..., 1])),
+            ],
+            axis=-1,
+        )
 
     def width_distance(self, width_px: np.ndarray | float, size: float) -> np.ndarray:
         """Distance (m) from the camera of an object `size` m wide that appears `width_px` wide,
@@ -138,12 +151,17 @@ class CameraModel:
         half-angle it subtends: fx * tan(asin(radius / distance))."""
         dist = np.linalg.norm(np.asarray(center, dtype=float) - self.position, axis=-1)
         with np.errstate(invalid="ignore"):
-            return self.intrinsics.fx * radius / np.sqrt(dist ** 2 - radius ** 2)
+            return self.intrinsics.fx * radius / np.sqrt(dist**2 - radius**2)
 
 
-def nao_camera(name: str = "top", joints: Mapping[str, float] | None = None,
-               fsr: Mapping[str, float] | None = None, intrinsics: Intrinsics | None = None,
-               width: int = 640, height: int = 480) -> CameraModel:
+def nao_camera(
+    name: str = "top",
+    joints: Mapping[str, float] | None = None,
+    fsr: Mapping[str, float] | None = None,
+    intrinsics: Intrinsics | None = None,
+    width: int = 640,
+    height: int = 480,
+) -> CameraModel:
     """A Nao camera posed by forward kinematics (virtual base frame). Defaults: standing at the
     zero pose, V4/V5 field of view at `width` x `height`."""
     if name not in CAMERAS:

@@ -9,8 +9,9 @@ request (`in_base`), so the hot path pays only for the parts it uses.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -30,9 +31,18 @@ def _compile() -> list[tuple]:
         else:
             kind = _KIND[link.axis]
         j = JOINT_INDEX[link.joint] if link.joint else -1
-        ops.append((link.parent, link.name, *link.offset, kind, j,
-                    link.axis if kind == 4 else None,
-                    math.cos(link.fixed_pitch), math.sin(link.fixed_pitch)))
+        ops.append(
+            (
+                link.parent,
+                link.name,
+                *link.offset,
+                kind,
+                j,
+                link.axis if kind == 4 else None,
+                math.cos(link.fixed_pitch),
+                math.sin(link.fixed_pitch),
+            )
+        )
     return ops
 
 
@@ -49,9 +59,17 @@ def _rotation(kind: int, c: Any, s: Any, axis: Any) -> tuple:
         return (c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
     ax, ay, az = axis
     v = 1.0 - c
-    return (c + ax * ax * v, ax * ay * v - az * s, ax * az * v + ay * s,
-            ay * ax * v + az * s, c + ay * ay * v, ay * az * v - ax * s,
-            az * ax * v - ay * s, az * ay * v + ax * s, c + az * az * v)
+    return (
+        c + ax * ax * v,
+        ax * ay * v - az * s,
+        ax * az * v + ay * s,
+        ay * ax * v + az * s,
+        c + ay * ay * v,
+        ay * az * v - ax * s,
+        az * ax * v - ay * s,
+        az * ay * v + ax * s,
+        c + az * az * v,
+    )
 
 
 def _chain(sq: Any, cq: Any) -> dict[str, tf.Tf]:
@@ -69,7 +87,7 @@ def _chain(sq: Any, cq: Any) -> dict[str, tf.Tf]:
             px, py, pz = px + r01 * oy, py + r11 * oy, pz + r21 * oy
         if oz:
             px, py, pz = px + r02 * oz, py + r12 * oz, pz + r22 * oz
-        if kind == 1:    # about x: columns 1 and 2 turn
+        if kind == 1:  # about x: columns 1 and 2 turn
             c, s = cq[j], sq[j]
             r01, r02 = r01 * c + r02 * s, r02 * c - r01 * s
             r11, r12 = r11 * c + r12 * s, r12 * c - r11 * s
@@ -87,7 +105,8 @@ def _chain(sq: Any, cq: Any) -> dict[str, tf.Tf]:
         elif kind == 4:  # about a unit axis
             r00, r01, r02, r10, r11, r12, r20, r21, r22, _, _, _ = tf.compose(
                 (r00, r01, r02, r10, r11, r12, r20, r21, r22, 0.0, 0.0, 0.0),
-                _rotation(4, cq[j], sq[j], axis) + (0.0, 0.0, 0.0))
+                _rotation(4, cq[j], sq[j], axis) + (0.0, 0.0, 0.0),
+            )
         frames[name] = (r00, r01, r02, r10, r11, r12, r20, r21, r22, px, py, pz)
     return frames
 
@@ -102,8 +121,9 @@ def _virtual_base(frames: dict[str, tf.Tf], left: Any, batch: bool) -> tf.Tf:
         foot = lsole if left else rsole
         atan2, cos, sin = math.atan2, math.cos, math.sin
     torso_in_foot = tf.inverse(foot)
-    base_in_foot = tf.planar(torso_in_foot[9], torso_in_foot[10],
-                             tf.yaw_of(torso_in_foot, atan2), cos, sin)
+    base_in_foot = tf.planar(
+        torso_in_foot[9], torso_in_foot[10], tf.yaw_of(torso_in_foot, atan2), cos, sin
+    )
     return tf.compose(foot, base_in_foot)
 
 
@@ -111,10 +131,10 @@ def _virtual_base(frames: dict[str, tf.Tf], left: Any, batch: bool) -> tf.Tf:
 class BodyPose:
     """Forward kinematics of one pose or a batch (`batch` True: every array has a leading N)."""
 
-    frames: dict[str, tf.Tf]      # every part in the torso frame
-    base: tf.Tf                   # the virtual base in the torso frame
-    torso_in_base: tf.Tf          # inverse of `base`
-    stance_left: Any              # bool, or (N,) bool array
+    frames: dict[str, tf.Tf]  # every part in the torso frame
+    base: tf.Tf  # the virtual base in the torso frame
+    torso_in_base: tf.Tf  # inverse of `base`
+    stance_left: Any  # bool, or (N,) bool array
     batch: bool
 
     def torso_frame(self, part: str) -> tf.Tf:
@@ -145,8 +165,22 @@ class BodyPose:
         mid_x, mid_y = (ls[9] + rs[9]) / 2, (ls[10] + rs[10]) / 2
         low_z = np.minimum(ls[11], rs[11]) if self.batch else min(ls[11], rs[11])
         zero = mid_x * 0.0
-        return tf.to_matrix((zero + 1.0, zero, zero, zero, zero + 1.0, zero, zero, zero,
-                             zero + 1.0, mid_x, mid_y, low_z))
+        return tf.to_matrix(
+            (
+                zero + 1.0,
+                zero,
+                zero,
+                zero,
+                zero + 1.0,
+                zero,
+                zero,
+                zero,
+                zero + 1.0,
+                mid_x,
+                mid_y,
+                low_z,
+            )
+        )
 
 
 def stance_is_left(fsr: Any, tie: str = "right") -> Any:
@@ -168,8 +202,12 @@ def stance_is_left(fsr: Any, tie: str = "right") -> Any:
     return bool(result) if result.ndim == 0 else result
 
 
-def solve(joints: Mapping[str, float] | np.ndarray, fsr: Mapping[str, float] | np.ndarray | None
-          = None, tie: str = "right", dtype: Any = np.float64) -> BodyPose:
+def solve(
+    joints: Mapping[str, float] | np.ndarray,
+    fsr: Mapping[str, float] | np.ndarray | None = None,
+    tie: str = "right",
+    dtype: Any = np.float64,
+) -> BodyPose:
     """Forward kinematics, stance foot and virtual base for one pose or a batch of poses.
     A batch is computed in `dtype`; float32 is about 1.5x faster with errors below 1e-6 m."""
     if isinstance(joints, Mapping):
@@ -198,10 +236,14 @@ def solve(joints: Mapping[str, float] | np.ndarray, fsr: Mapping[str, float] | n
     return BodyPose(frames, base, tf.inverse(base), left, True)
 
 
-def base_poses(joints: np.ndarray, fsr: np.ndarray | None = None,
-               parts: tuple[str, ...] = ("CameraTop", "CameraBottom"), tie: str = "right",
-               chunk: int = 4096, dtype: Any = np.float64
-               ) -> tuple[dict[str, np.ndarray], np.ndarray]:
+def base_poses(
+    joints: np.ndarray,
+    fsr: np.ndarray | None = None,
+    parts: tuple[str, ...] = ("CameraTop", "CameraBottom"),
+    tie: str = "right",
+    chunk: int = 4096,
+    dtype: Any = np.float64,
+) -> tuple[dict[str, np.ndarray], np.ndarray]:
     """Full-body kinematics and the virtual base for a large batch, in cache-sized chunks.
     Returns the (N, 4, 4) base-frame poses of `parts` and the (N,) stance-is-left flags."""
     q = np.asarray(joints, dtype=dtype)
@@ -221,15 +263,20 @@ class UnknownName(ValueError):
     pass
 
 
-def _named_values(values: Mapping[str, float], names: tuple[str, ...], what: str,
-                  unit: str) -> np.ndarray:
+def _named_values(
+    values: Mapping[str, float], names: tuple[str, ...], what: str, unit: str
+) -> np.ndarray:
     """A vector in `names` order from a name -> number mapping; missing names are 0."""
     unknown = sorted(set(values) - set(names))
     if unknown:
         raise UnknownName(f"unknown {what} name(s) {', '.join(unknown)}; known: {', '.join(names)}")
     out = np.zeros(len(names))
     for name, value in values.items():
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, (int, float))
+            or not math.isfinite(value)
+        ):
             raise ValueError(f"{what} {name}: expected a finite number of {unit}, got {value!r}")
         out[names.index(name)] = value
     return out
@@ -242,15 +289,18 @@ def joint_vector(joints: Mapping[str, float]) -> tuple[np.ndarray, list[str]]:
     if "RHipYawPitch" in joints and "LHipYawPitch" not in joints:
         q[JOINT_INDEX["LHipYawPitch"]] = joints["RHipYawPitch"]
     elif "RHipYawPitch" in joints and joints["RHipYawPitch"] != joints["LHipYawPitch"]:
-        raise ValueError("LHipYawPitch and RHipYawPitch share one motor and must be equal; "
-                         "give one of them")
+        raise ValueError(
+            "LHipYawPitch and RHipYawPitch share one motor and must be equal; give one of them"
+        )
     q[JOINT_INDEX["RHipYawPitch"]] = q[JOINT_INDEX["LHipYawPitch"]]
     warnings = []
     for name, value in joints.items():
         lo, hi = LIMITS[name]
         if not lo <= value <= hi:
-            warnings.append(f"{name} = {value:.4f} rad is outside its limits "
-                            f"[{lo:.4f}, {hi:.4f}] rad; used as given")
+            warnings.append(
+                f"{name} = {value:.4f} rad is outside its limits "
+                f"[{lo:.4f}, {hi:.4f}] rad; used as given"
+            )
     return q, warnings
 
 

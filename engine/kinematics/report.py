@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -11,8 +11,12 @@ from .nao import PARTS
 from .transforms import rpy
 
 
-def body_report(joints: Mapping[str, float], fsr: Mapping[str, float] | None = None,
-                frame: str = "base", tie: str = "right") -> tuple[dict, list[str]]:
+def body_report(
+    joints: Mapping[str, float],
+    fsr: Mapping[str, float] | None = None,
+    frame: str = "base",
+    tie: str = "right",
+) -> tuple[dict, list[str]]:
     """Every body part's pose in the virtual base (or torso) frame, the stance foot, the virtual
     base and the REP-120 base_footprint. Returns (report, warnings)."""
     if frame not in ("base", "torso"):
@@ -22,9 +26,11 @@ def body_report(joints: Mapping[str, float], fsr: Mapping[str, float] | None = N
     pick = body.in_base if frame == "base" else body.in_torso
 
     def entry(m: np.ndarray) -> dict:
-        return {"position": [round(float(v), 9) for v in m[:3, 3]],
-                "rotation": [[round(float(v), 9) for v in row] for row in m[:3, :3]],
-                "rpy": [round(float(v), 9) for v in rpy(m[:3, :3])]}
+        return {
+            "position": [round(float(v), 9) for v in m[:3, 3]],
+            "rotation": [[round(float(v), 9) for v in row] for row in m[:3, :3]],
+            "rpy": [round(float(v), 9) for v in rpy(m[:3, :3])],
+        }
 
     base_in_torso = body.base_in_torso()
     footprint = body.footprint()

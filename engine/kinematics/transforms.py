@@ -23,22 +23,39 @@ def compose(a: Tf, b: Tf) -> Tf:
     """a @ b."""
     a00, a01, a02, a10, a11, a12, a20, a21, a22, ax, ay, az = a
     b00, b01, b02, b10, b11, b12, b20, b21, b22, bx, by, bz = b
-    return (a00 * b00 + a01 * b10 + a02 * b20, a00 * b01 + a01 * b11 + a02 * b21,
-            a00 * b02 + a01 * b12 + a02 * b22,
-            a10 * b00 + a11 * b10 + a12 * b20, a10 * b01 + a11 * b11 + a12 * b21,
-            a10 * b02 + a11 * b12 + a12 * b22,
-            a20 * b00 + a21 * b10 + a22 * b20, a20 * b01 + a21 * b11 + a22 * b21,
-            a20 * b02 + a21 * b12 + a22 * b22,
-            a00 * bx + a01 * by + a02 * bz + ax, a10 * bx + a11 * by + a12 * bz + ay,
-            a20 * bx + a21 * by + a22 * bz + az)
+    return (
+        a00 * b00 + a01 * b10 + a02 * b20,
+        a00 * b01 + a01 * b11 + a02 * b21,
+        a00 * b02 + a01 * b12 + a02 * b22,
+        a10 * b00 + a11 * b10 + a12 * b20,
+        a10 * b01 + a11 * b11 + a12 * b21,
+        a10 * b02 + a11 * b12 + a12 * b22,
+        a20 * b00 + a21 * b10 + a22 * b20,
+        a20 * b01 + a21 * b11 + a22 * b21,
+        a20 * b02 + a21 * b12 + a22 * b22,
+        a00 * bx + a01 * by + a02 * bz + ax,
+        a10 * bx + a11 * by + a12 * bz + ay,
+        a20 * bx + a21 * by + a22 * bz + az,
+    )
 
 
 def inverse(a: Tf) -> Tf:
     """Inverse of a rigid transform."""
     r00, r01, r02, r10, r11, r12, r20, r21, r22, x, y, z = a
-    return (r00, r10, r20, r01, r11, r21, r02, r12, r22,
-            -(r00 * x + r10 * y + r20 * z), -(r01 * x + r11 * y + r21 * z),
-            -(r02 * x + r12 * y + r22 * z))
+    return (
+        r00,
+        r10,
+        r20,
+        r01,
+        r11,
+        r21,
+        r02,
+        r12,
+        r22,
+        -(r00 * x + r10 * y + r20 * z),
+        -(r01 * x + r11 * y + r21 * z),
+        -(r02 * x + r12 * y + r22 * z),
+    )
 
 
 def yaw_of(a: Tf, atan2: Any = math.atan2) -> Any:

@@ -17,11 +17,19 @@ def load_scene(path: Path | str, field: FieldConfig) -> SceneConfig:
     return load_validated(path, SceneConfig, {"names": field.names()})[0]
 
 
-def write_sequence(scene: SceneConfig, field: FieldConfig, frames: int, out: Path, seed: int = 0,
-                   size: tuple[int, int] | None = None, on_frame=None) -> Path:
+def write_sequence(
+    scene: SceneConfig,
+    field: FieldConfig,
+    frames: int,
+    out: Path,
+    seed: int = 0,
+    size: tuple[int, int] | None = None,
+    on_frame=None,
+) -> Path:
     """frame_NNNN.png + frame_NNNN.json per frame, and labels.jsonl (image, bbox of the labelled
     ball, every object's visible bbox and world position). Returns the labels path."""
     import cv2
+
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     lines = []

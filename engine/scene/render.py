@@ -19,14 +19,28 @@ from ..config.field import FieldConfig
 from ..config.scene import BallObject, BoxObject, RobotObject, SceneConfig, SoccerBallObject
 from ..kinematics import CameraModel, Intrinsics, nao_camera
 
-TEXTURE_SCALE = 100.0                       # texture pixels per metre (1 cm)
-LIGHT = np.array([0.3, 0.2, 1.0]) / math.sqrt(0.3 ** 2 + 0.2 ** 2 + 1.0)
+TEXTURE_SCALE = 100.0  # texture pixels per metre (1 cm)
+LIGHT = np.array([0.3, 0.2, 1.0]) / math.sqrt(0.3**2 + 0.2**2 + 1.0)
 CEILING = (70, 70, 75)
 # soccer-ball patch centres: the 12 vertices of an icosahedron
-_PHI = (1 + 5 ** 0.5) / 2
-_ICO = np.array([(0, 1, _PHI), (0, -1, _PHI), (0, 1, -_PHI), (0, -1, -_PHI), (1, _PHI, 0),
-                 (-1, _PHI, 0), (1, -_PHI, 0), (-1, -_PHI, 0), (_PHI, 0, 1), (-_PHI, 0, 1),
-                 (_PHI, 0, -1), (-_PHI, 0, -1)], float)
+_PHI = (1 + 5**0.5) / 2
+_ICO = np.array(
+    [
+        (0, 1, _PHI),
+        (0, -1, _PHI),
+        (0, 1, -_PHI),
+        (0, -1, -_PHI),
+        (1, _PHI, 0),
+        (-1, _PHI, 0),
+        (1, -_PHI, 0),
+        (-1, -_PHI, 0),
+        (_PHI, 0, 1),
+        (-_PHI, 0, 1),
+        (_PHI, 0, -1),
+        (-_PHI, 0, -1),
+    ],
+    float,
+)
 _ICO /= np.linalg.norm(_ICO, axis=1, keepdims=True)
 
 
@@ -34,8 +48,8 @@ _ICO /= np.linalg.norm(_ICO, axis=1, keepdims=True)
 class Shape:
     """A primitive: a sphere (centre, radius) or a yawed box (centre, half sizes, yaw)."""
 
-    obj: int                 # index of the scene object (-2: the venue)
-    kind: str                # 'sphere' or 'box'
+    obj: int  # index of the scene object (-2: the venue)
+    kind: str  # 'sphere' or 'box'
     centre: np.ndarray
     colour: tuple
     radius: float = 0.0
@@ -45,17 +59,27 @@ class Shape:
     material: str = "clutter"
 
 
-MATERIALS = {"none": 0, "carpet": 1, "line": 2, "floor": 3, "wall": 4, "ball": 5, "jersey": 6,
-             "robot": 7, "clutter": 8, "goal": 9}
+MATERIALS = {
+    "none": 0,
+    "carpet": 1,
+    "line": 2,
+    "floor": 3,
+    "wall": 4,
+    "ball": 5,
+    "jersey": 6,
+    "robot": 7,
+    "clutter": 8,
+    "goal": 9,
+}
 
 
 @dataclass
 class Frame:
-    rgb: np.ndarray                   # (H, W, 3) uint8
-    ids: np.ndarray                   # (H, W) int16: object index, -1 background, -2 venue
-    material: np.ndarray              # (H, W) uint8: MATERIALS (what a colour mask would say)
-    camera: CameraModel               # the nominal camera (robot frame), as a sidecar reports it
-    objects: list[dict]               # kind, name, world position, visible bbox (or None)
+    rgb: np.ndarray  # (H, W, 3) uint8
+    ids: np.ndarray  # (H, W) int16: object index, -1 background, -2 venue
+    material: np.ndarray  # (H, W) uint8: MATERIALS (what a colour mask would say)
+    camera: CameraModel  # the nominal camera (robot frame), as a sidecar reports it
+    objects: list[dict]  # kind, name, world position, visible bbox (or None)
 
 
 @functools.lru_cache(maxsize=4)
@@ -64,6 +88,7 @@ def field_texture(field_json: str, carpet: tuple, line: tuple) -> np.ndarray:
     from PIL import Image, ImageDraw
 
     from ..pictures.field import FieldCanvas
+
     field = FieldConfig.model_validate_json(field_json)
     canvas = FieldCanvas(field, TEXTURE_SCALE)
     img = Image.new("RGB", canvas.size)
@@ -72,10 +97,11 @@ def field_texture(field_json: str, carpet: tuple, line: tuple) -> np.ndarray:
 
 
 _CORNERS = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)], float)
-_NEAR = 0.01                                                         # m, the near plane
+_NEAR = 0.01  # m, the near plane
 _EMPTY = np.zeros(0, np.int64)
-_EDGES = np.array([(i, j) for i in range(8) for j in range(i + 1, 8)
-                   if bin(i ^ j).count("1") == 1])                   # the 12 edges of a box
+_EDGES = np.array(
+    [(i, j) for i in range(8) for j in range(i + 1, 8) if bin(i ^ j).count("1") == 1]
+)  # the 12 edges of a box
 
 
 def _yaw_matrix(yaw: float) -> np.ndarray:
@@ -88,26 +114,51 @@ def robot_shapes(obj: int, x: float, y: float, heading: float, jersey: tuple) ->
     """A Nao as boxes: white legs, head and shoulders, a 160 mm jersey band at chest height."""
     out = []
     for dz, size, colour, mat in (
-            (0.15, (0.10, 0.16, 0.30), (235, 235, 235), "robot"),     # legs
-            (0.38, (0.16, 0.16, 0.16), jersey, "jersey"),             # jersey band
-            (0.52, (0.12, 0.12, 0.12), (235, 235, 235), "robot"),     # head
-            (0.36, (0.08, 0.30, 0.10), (225, 225, 225), "robot")):    # shoulders
-        out.append(Shape(obj, "box", np.array([x, y, dz]), colour, half=np.array(size) / 2,
-                         yaw=heading, material=mat))
+        (0.15, (0.10, 0.16, 0.30), (235, 235, 235), "robot"),  # legs
+        (0.38, (0.16, 0.16, 0.16), jersey, "jersey"),  # jersey band
+        (0.52, (0.12, 0.12, 0.12), (235, 235, 235), "robot"),  # head
+        (0.36, (0.08, 0.30, 0.10), (225, 225, 225), "robot"),
+    ):  # shoulders
+        out.append(
+            Shape(
+                obj,
+                "box",
+                np.array([x, y, dz]),
+                colour,
+                half=np.array(size) / 2,
+                yaw=heading,
+                material=mat,
+            )
+        )
     return out
 
 
 def goal_shapes(field: FieldConfig, colour: tuple) -> list[Shape]:
     f, out = field, []
-    for sx in (-1, 1):   # posts and crossbar (the venue)
+    for sx in (-1, 1):  # posts and crossbar (the venue)
         for sy in (-1, 1):
-            out.append(Shape(-2, "box", np.array([sx * f.length / 2, sy * f.goal_width / 2,
-                                                  f.goal_height / 2]), colour,
-                             half=np.array([f.goal_post_diameter / 2] * 2 + [f.goal_height / 2]),
-                             material="goal"))
-        out.append(Shape(-2, "box", np.array([sx * f.length / 2, 0.0, f.goal_height]), colour,
-                         half=np.array([f.goal_post_diameter / 2, f.goal_width / 2,
-                                        f.goal_post_diameter / 2]), material="goal"))
+            out.append(
+                Shape(
+                    -2,
+                    "box",
+                    np.array([sx * f.length / 2, sy * f.goal_width / 2, f.goal_height / 2]),
+                    colour,
+                    half=np.array([f.goal_post_diameter / 2] * 2 + [f.goal_height / 2]),
+                    material="goal",
+                )
+            )
+        out.append(
+            Shape(
+                -2,
+                "box",
+                np.array([sx * f.length / 2, 0.0, f.goal_height]),
+                colour,
+                half=np.array(
+                    [f.goal_post_diameter / 2, f.goal_width / 2, f.goal_post_diameter / 2]
+                ),
+                material="goal",
+            )
+        )
     return out
 
 
@@ -120,11 +171,21 @@ def visible_box(mask: np.ndarray) -> tuple[int, int, int, int] | None:
 
 
 def _rot(roll: float, pitch: float, yaw: float) -> np.ndarray:
-    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch),
-                              math.cos(yaw), math.sin(yaw))
-    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                     [-sp, cp * sr, cp * cr]])
+    cr, sr, cp, sp, cy, sy = (
+        math.cos(roll),
+        math.sin(roll),
+        math.cos(pitch),
+        math.sin(pitch),
+        math.cos(yaw),
+        math.sin(yaw),
+    )
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
 
 
 def _pose(x: float, y: float, th: float) -> np.ndarray:
@@ -137,8 +198,7 @@ def _pose(x: float, y: float, th: float) -> np.ndarray:
 class Renderer:
     """Renders a scene's frames. `size` overrides the scene camera's image size."""
 
-    def __init__(self, scene: SceneConfig, field: FieldConfig,
-                 size: tuple[int, int] | None = None):
+    def __init__(self, scene: SceneConfig, field: FieldConfig, size: tuple[int, int] | None = None):
         self.scene, self.field = scene, field
         cam = scene.camera
         w, h = size or cam.size
@@ -151,18 +211,25 @@ class Renderer:
         self.camera = CameraModel(self.k, nominal)
         u, v = np.meshgrid(np.arange(w) + 0.5, np.arange(h) + 0.5)
         # float32 rays: half the memory traffic; 10 um at 10 m is far below a pixel
-        self.rays_cam = self.camera.pixel_to_camera_ray(
-            np.stack([u, v], -1).reshape(-1, 2)).astype(np.float32)
-        self.texture = field_texture(field.model_dump_json(), scene.venue.carpet,
-                                     scene.venue.lines)
+        self.rays_cam = self.camera.pixel_to_camera_ray(np.stack([u, v], -1).reshape(-1, 2)).astype(
+            np.float32
+        )
+        self.texture = field_texture(field.model_dump_json(), scene.venue.carpet, scene.venue.lines)
         v = scene.venue
         # the carpet as materials (carpet or line), and one colour per venue material
-        self.texture_material = np.where((self.texture == v.lines).all(-1), MATERIALS["line"],
-                                         MATERIALS["carpet"]).astype(np.uint8).ravel()
+        self.texture_material = (
+            np.where((self.texture == v.lines).all(-1), MATERIALS["line"], MATERIALS["carpet"])
+            .astype(np.uint8)
+            .ravel()
+        )
         self.palette = np.zeros((len(MATERIALS), 3), np.float32)
         self.palette[MATERIALS["none"]] = CEILING
-        for name, colour in (("carpet", v.carpet), ("line", v.lines), ("floor", v.floor),
-                             ("wall", v.wall)):
+        for name, colour in (
+            ("carpet", v.carpet),
+            ("line", v.lines),
+            ("floor", v.floor),
+            ("wall", v.wall),
+        ):
             self.palette[MATERIALS[name]] = colour
         self.radius = field.ball_diameter / 2
         self.goals = goal_shapes(field, scene.venue.goal)
@@ -176,25 +243,46 @@ class Renderer:
     def shapes(self, t: float) -> tuple[list[Shape], list[dict]]:
         shapes, info = [], []
         for i, o in enumerate(self.scene.objects):
-            if isinstance(o, BallObject):    # also SoccerBallObject
+            if isinstance(o, BallObject):  # also SoccerBallObject
                 r = o.radius or self.radius
-                c = np.array([o.position[0] + o.velocity[0] * t, o.position[1] + o.velocity[1] * t,
-                              o.lift + r])
-                shapes.append(Shape(i, "sphere", c, o.colour, radius=r,
-                                    patches=o.patches if isinstance(o, SoccerBallObject) else None,
-                                    material="ball"))
-                info.append({"kind": o.kind, "name": o.name, "world": c.round(4).tolist(),
-                             "label": o.label})
+                c = np.array(
+                    [
+                        o.position[0] + o.velocity[0] * t,
+                        o.position[1] + o.velocity[1] * t,
+                        o.lift + r,
+                    ]
+                )
+                shapes.append(
+                    Shape(
+                        i,
+                        "sphere",
+                        c,
+                        o.colour,
+                        radius=r,
+                        patches=o.patches if isinstance(o, SoccerBallObject) else None,
+                        material="ball",
+                    )
+                )
+                info.append(
+                    {"kind": o.kind, "name": o.name, "world": c.round(4).tolist(), "label": o.label}
+                )
             elif isinstance(o, BoxObject):
                 sx, sy, sz = o.size
                 c = np.array([o.position[0], o.position[1], sz / 2])
                 shapes.append(Shape(i, "box", c, o.colour, half=np.array(o.size) / 2, yaw=o.yaw))
-                info.append({"kind": "box", "name": o.name, "world": c.round(4).tolist(),
-                             "label": False})
+                info.append(
+                    {"kind": "box", "name": o.name, "world": c.round(4).tolist(), "label": False}
+                )
             elif isinstance(o, RobotObject):
                 shapes += robot_shapes(i, o.position[0], o.position[1], o.heading, o.jersey)
-                info.append({"kind": "robot", "name": o.name,
-                             "world": [o.position[0], o.position[1], 0.38], "label": False})
+                info.append(
+                    {
+                        "kind": "robot",
+                        "name": o.name,
+                        "world": [o.position[0], o.position[1], 0.38],
+                        "label": False,
+                    }
+                )
         return shapes + self.goals, info
 
     # -- rendering ----------------------------------------------------------------------------
@@ -218,33 +306,36 @@ class Renderer:
         m[:3, 3] = rng.normal(0.0, var.position_jitter, 3)
         return m
 
-    def draw(self, true_pose: np.ndarray, shapes: list[Shape], rng: np.random.Generator
-             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def draw(
+        self, true_pose: np.ndarray, shapes: list[Shape], rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Render shapes (and the venue) from a camera at `true_pose` (4x4, field frame):
         (rgb (H, W, 3) uint8, object ids (H, W) int16, materials (H, W) uint8)."""
         var = self.scene.variation
         o = true_pose[:3, 3]
-        import cv2   # cv2.transform: 3x faster than a matmul here, and no BLAS threads
-        d = cv2.transform(self.rays_cam.reshape(-1, 1, 3),
-                          true_pose[:3, :3].astype(np.float32)).reshape(-1, 3)
+        import cv2  # cv2.transform: 3x faster than a matmul here, and no BLAS threads
+
+        d = cv2.transform(
+            self.rays_cam.reshape(-1, 1, 3), true_pose[:3, :3].astype(np.float32)
+        ).reshape(-1, 3)
         n = len(d)
         depth = np.full(n, np.inf, np.float32)
         ids = np.full(n, -1, np.int16)
         material = np.zeros(n, np.uint8)
         self._venue(o, d, depth, material)
-        painted = []   # objects' (pixels, colours), applied over the venue in drawing order
+        painted = []  # objects' (pixels, colours), applied over the venue in drawing order
         for s, idx in zip(shapes, self._pixels(shapes, true_pose)):
             if idx is not None and idx.size == 0:
                 continue
             hit = self._shape(s, o, d, true_pose, depth, ids, material, idx)
             if hit is not None:
                 painted.append(hit)
-        colour = self.palette.take(material, axis=0)   # take: ~6x faster than fancy indexing
+        colour = self.palette.take(material, axis=0)  # take: ~6x faster than fancy indexing
         for where, cols in painted:
             colour[where] = cols
         gain = np.float32(1.0 + rng.normal(0.0, var.gain_sd))
         off = int(rng.integers(0, len(self.noise_bank) - 3 * n))
-        noise = self.noise_bank[off:off + 3 * n].reshape(n, 3)
+        noise = self.noise_bank[off : off + 3 * n].reshape(n, 3)
         img = colour * gain + noise * np.float32(var.noise_sd)
         w, h = self.size
         rgb = np.clip(img, 0, 255).astype(np.uint8).reshape(h, w, 3)
@@ -300,7 +391,7 @@ class Renderer:
         x = cy * local[..., 0] - sy * local[..., 1]
         y = sy * local[..., 0] + cy * local[..., 1]
         world = np.stack([x, y, local[..., 2]], -1) + np.array([s.centre for s in shapes])[:, None]
-        rel = (world - pose[:3, 3]) @ pose[:3, :3]              # camera frame, x forward
+        rel = (world - pose[:3, 3]) @ pose[:3, :3]  # camera frame, x forward
         front = rel[..., 0] > _NEAR
         k = self.k
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -312,7 +403,7 @@ class Renderer:
         out: list[np.ndarray | None] = []
         for i, s in enumerate(shapes):
             if nonef[i]:
-                out.append(_EMPTY)                                # wholly behind the camera
+                out.append(_EMPTY)  # wholly behind the camera
             elif allf[i]:
                 out.append(self._rect(u0[i], u1[i], v0[i], v1[i]))
             else:
@@ -335,8 +426,12 @@ class Renderer:
         k = self.k
         u = k.cx - k.fx * pts[:, 1] / pts[:, 0]
         v = k.cy - k.fy * pts[:, 2] / pts[:, 0]
-        return self._rect(int(np.floor(u.min())), int(np.ceil(u.max())),
-                          int(np.floor(v.min())), int(np.ceil(v.max())))
+        return self._rect(
+            int(np.floor(u.min())),
+            int(np.ceil(u.max())),
+            int(np.floor(v.min())),
+            int(np.ceil(v.max())),
+        )
 
     def _rect(self, u0: int, u1: int, v0: int, v1: int) -> np.ndarray:
         """Pixel indices of a rectangle (with a margin), clipped to the image."""
@@ -356,7 +451,7 @@ class Renderer:
             oc = (o - s.centre).astype(np.float32)  # |d|^2 t^2 + 2 (d.oc) t + |oc|^2 - r^2 = 0
             a = np.einsum("ij,ij->i", dd, dd)
             b = dd @ oc
-            disc = b * b - a * np.float32(oc @ oc - s.radius ** 2)
+            disc = b * b - a * np.float32(oc @ oc - s.radius**2)
             ok = disc >= 0
             t = (-b - np.sqrt(np.maximum(disc, 0.0))) / a
             sel = np.flatnonzero(ok & (t > 0) & (t < current))
@@ -399,8 +494,13 @@ class Renderer:
         return where, base * shade[:, None].astype(np.float32)
 
 
-def render_sequence(scene: SceneConfig, field: FieldConfig, frames: int, seed: int = 0,
-                    size: tuple[int, int] | None = None):
+def render_sequence(
+    scene: SceneConfig,
+    field: FieldConfig,
+    frames: int,
+    seed: int = 0,
+    size: tuple[int, int] | None = None,
+):
     """(index, time, Frame) for each frame, reproducibly from the seed."""
     r = Renderer(scene, field, size)
     rng = np.random.default_rng(seed)
@@ -413,15 +513,25 @@ def sidecar(scene: SceneConfig, frame: Frame, index: int, t: float) -> str:
     """What the robot would log with the image: the nominal camera pose (its kinematics), the
     intrinsics, its field pose, frame number and time."""
     k = frame.camera.intrinsics
-    return json.dumps({"camera": scene.camera.camera, "frame": index, "time": round(t, 6),
-                       "camera_pose": frame.camera.pose.round(9).tolist(),
-                       "intrinsics": {"fx": k.fx, "fy": k.fy, "cx": k.cx, "cy": k.cy},
-                       "robot_pose": list(scene.camera.robot_pose)}, indent=1)
+    return json.dumps(
+        {
+            "camera": scene.camera.camera,
+            "frame": index,
+            "time": round(t, 6),
+            "camera_pose": frame.camera.pose.round(9).tolist(),
+            "intrinsics": {"fx": k.fx, "fy": k.fy, "cx": k.cx, "cy": k.cy},
+            "robot_pose": list(scene.camera.robot_pose),
+        },
+        indent=1,
+    )
 
 
 def label_line(name: str, frame: Frame) -> dict:
     """The ground truth: `bbox` of the labelled ball (for score-detections and fit-detector)
     and every object's visible bbox and world position."""
     target = next((o for o in frame.objects if o.get("label")), None)
-    return {"image": name, "bbox": target["bbox"] if target else None,
-            "objects": [{k: v for k, v in o.items() if k != "label"} for o in frame.objects]}
+    return {
+        "image": name,
+        "bbox": target["bbox"] if target else None,
+        "objects": [{k: v for k, v in o.items() if k != "label"} for o in frame.objects],
+    }

@@ -27,12 +27,14 @@ from .render import Renderer
 
 EXPERIMENTS = ("baseline", "velocity", "height", "size")
 # the paper's Table 1: (mu_L, sd_L, mu_R, sd_R, P_G, P_S)
-PAPER = {"baseline": (0.92, 0.04, 0.89, 0.02, 0.7291, 0.68),
-         "velocity": (0.88, 0.12, 0.15, 0.20, 0.9992, 0.00),
-         "height": (0.90, 0.02, 0.78, 0.04, 0.9965, 0.87),
-         "size": (0.89, 0.04, 0.39, 0.01, 0.9999, 1.00)}
+PAPER = {
+    "baseline": (0.92, 0.04, 0.89, 0.02, 0.7291, 0.68),
+    "velocity": (0.88, 0.12, 0.15, 0.20, 0.9992, 0.00),
+    "height": (0.90, 0.02, 0.78, 0.04, 0.9965, 0.87),
+    "size": (0.89, 0.04, 0.39, 0.01, 0.9999, 1.00),
+}
 ROBOT = (1.0, 0.0, 0.0)
-DISTANCE, SPREAD = 1.2, 0.15          # balls 1.2 m ahead, 0.15 m either side of the centre line
+DISTANCE, SPREAD = 1.2, 0.15  # balls 1.2 m ahead, 0.15 m either side of the centre line
 
 
 def scene_for(experiment: str) -> SceneConfig:
@@ -40,16 +42,20 @@ def scene_for(experiment: str) -> SceneConfig:
     left = BallObject(name="left", position=(x, SPREAD), label=True)
     right: list = [BallObject(name="right", position=(x, -SPREAD))]
     if experiment == "height":
-        lift = 0.05   # a small object under the ball
-        right = [BoxObject(name="box", position=(x, -SPREAD), size=(0.06, 0.06, lift),
-                           colour=(90, 90, 95)),
-                 BallObject(name="right", position=(x, -SPREAD), lift=lift)]
+        lift = 0.05  # a small object under the ball
+        right = [
+            BoxObject(
+                name="box", position=(x, -SPREAD), size=(0.06, 0.06, lift), colour=(90, 90, 95)
+            ),
+            BallObject(name="right", position=(x, -SPREAD), lift=lift),
+        ]
     elif experiment == "size":
         right = [SoccerBallObject(name="right", position=(x, -SPREAD - 0.05), colour=(255, 110, 0))]
-    return SceneConfig(description=f"Table 1 {experiment}",
-                       camera=SceneCamera(robot_pose=ROBOT, joints={"HeadPitch": 0.35},
-                                          size=(320, 240)),
-                       objects=[left, *right])
+    return SceneConfig(
+        description=f"Table 1 {experiment}",
+        camera=SceneCamera(robot_pose=ROBOT, joints={"HeadPitch": 0.35}, size=(320, 240)),
+        objects=[left, *right],
+    )
 
 
 @dataclass
@@ -81,14 +87,16 @@ def _match(cands: list[Candidate], box) -> Candidate | None:
     return best if best is not None and iou(best.bbox, box) > 0.3 else None
 
 
-def calibrate_for_renders(detector: DetectorConfig, field: FieldConfig, seed: int,
-                          frames: int = 6) -> DetectorConfig:
+def calibrate_for_renders(
+    detector: DetectorConfig, field: FieldConfig, seed: int, frames: int = 6
+) -> DetectorConfig:
     """The detector with its orange, green and white classes fitted to rendered frames of the
     baseline scene, as a team calibrates in a new hall (`villa calibrate-colors`): the masks come
     from the renderer's ground truth. Feature statistics are untouched."""
     from ..config.detectors import GaussianColor
     from ..vision.calibrate import fit_colors
     from .render import MATERIALS
+
     renderer = Renderer(scene_for("baseline"), field)
     rng = np.random.default_rng([seed, 999])
     pairs = []
@@ -106,13 +114,27 @@ def calibrate_for_renders(detector: DetectorConfig, field: FieldConfig, seed: in
     return detector.model_copy(update={"colors": colors})
 
 
-def run_experiment(experiment: str, detector: DetectorConfig, field: FieldConfig, frames: int,
-                   seed: int, size: tuple[int, int] | None = None, on_frame=None) -> Row:
+def run_experiment(
+    experiment: str,
+    detector: DetectorConfig,
+    field: FieldConfig,
+    frames: int,
+    seed: int,
+    size: tuple[int, int] | None = None,
+    on_frame=None,
+) -> Row:
     scene = scene_for(experiment)
     use_velocity = experiment == "velocity"
-    od = detector.ball.model_copy(update={"features": [
-        f.model_copy(update={"enabled": f.enabled and (f.name != "velocity" or use_velocity)})
-        for f in detector.ball.features]})
+    od = detector.ball.model_copy(
+        update={
+            "features": [
+                f.model_copy(
+                    update={"enabled": f.enabled and (f.name != "velocity" or use_velocity)}
+                )
+                for f in detector.ball.features
+            ]
+        }
+    )
     det = detector.model_copy(update={"ball": od})
     renderer = Renderer(scene, field, size)
     k: Intrinsics = renderer.k
@@ -121,14 +143,24 @@ def run_experiment(experiment: str, detector: DetectorConfig, field: FieldConfig
     selected_left = sequential_left = 0
     # the detector has settled on the left ball (the paper: "after ranking detections based on
     # the first frame of data, the detector settles on the left ball")
-    previous = {"gaussian": (ROBOT[0] + DISTANCE - ROBOT[0], SPREAD),
-                "sequential": (ROBOT[0] + DISTANCE - ROBOT[0], SPREAD)}
+    previous = {
+        "gaussian": (ROBOT[0] + DISTANCE - ROBOT[0], SPREAD),
+        "sequential": (ROBOT[0] + DISTANCE - ROBOT[0], SPREAD),
+    }
     dt = 1.0 / scene.camera.fps
     for i in range(frames):
         frame = renderer.render(rng, i * dt)
         boxes = {o["name"]: o["bbox"] for o in frame.objects}
-        vf = VisionFrame(f"{experiment}_{i}", rgb_to_yuv(frame.rgb), k, frame.camera, "sidecar",
-                         robot_pose=ROBOT, frame=i, time=i * dt)
+        vf = VisionFrame(
+            f"{experiment}_{i}",
+            rgb_to_yuv(frame.rgb),
+            k,
+            frame.camera,
+            "sidecar",
+            robot_pose=ROBOT,
+            frame=i,
+            time=i * dt,
+        )
         cands = measure_frame(vf, det, field, ("ball",)).candidates["ball"]
         for method in ("gaussian", "sequential"):
             mine = cands if method == "gaussian" else unscored(cands)
@@ -152,14 +184,17 @@ def csv_text(rows: list[Row]) -> str:
     out = ["experiment,mu_left,sd_left,mu_right,sd_right,p_g,left_selected,p_s"]
     for r in rows:
         ml, sl, mr, sr = r.stats
-        out.append(f"{r.experiment},{ml:.4f},{sl:.4f},{mr:.4f},{sr:.4f},{r.p_g:.4f},"
-                   f"{r.left_selected:.4f},{r.p_s:.4f}")
+        out.append(
+            f"{r.experiment},{ml:.4f},{sl:.4f},{mr:.4f},{sr:.4f},{r.p_g:.4f},"
+            f"{r.left_selected:.4f},{r.p_s:.4f}"
+        )
     return "\n".join(out) + "\n"
 
 
 def plot_png(rows: list[Row]) -> bytes:
     """Fitness histograms of the left (blue) and right (red) ball, one panel per experiment."""
     from PIL import Image, ImageDraw, ImageFont
+
     font = ImageFont.load_default()
     pw, ph, pad, bins = 300, 180, 30, 40
     img = Image.new("RGB", (pad + len(rows) * (pw + pad), ph + 3 * pad), (255, 255, 255))
@@ -177,10 +212,15 @@ def plot_png(rows: list[Row]) -> bytes:
                     hx = x0 + b * bw + off * bw
                     d.rectangle([hx, y0 + ph - ph * h[b] / top, hx + bw / 2, y0 + ph], fill=colour)
         ml, sl, mr, sr = r.stats
-        d.text((x0, 6), f"{r.experiment}: P_G {r.p_g:.4f}  P_S {r.p_s:.2f}", fill=(0, 0, 0),
-               font=font)
-        d.text((x0, 20), f"left {ml:.2f}+-{sl:.2f} (blue)  right {mr:.2f}+-{sr:.2f} (red)",
-               fill=(0, 0, 0), font=font)
+        d.text(
+            (x0, 6), f"{r.experiment}: P_G {r.p_g:.4f}  P_S {r.p_s:.2f}", fill=(0, 0, 0), font=font
+        )
+        d.text(
+            (x0, 20),
+            f"left {ml:.2f}+-{sl:.2f} (blue)  right {mr:.2f}+-{sr:.2f} (red)",
+            fill=(0, 0, 0),
+            font=font,
+        )
         for v in (0.0, 0.3, 0.5, 1.0):
             d.text((x0 + v * pw - 6, y0 + ph + 4), f"{v:.1f}", fill=(0, 0, 0), font=font)
     d.text((pad, ph + 2 * pad + 18), "fitness (the threshold is 0.3)", fill=(0, 0, 0), font=font)

@@ -4,8 +4,8 @@ games spread over processes without changing results, means with 95% confidence 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 
@@ -14,10 +14,39 @@ from ..parallel import ordered_map
 from .game import Game
 
 # two-sided 97.5% quantiles of Student's t for 1..30 degrees of freedom
-_T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
-         2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
-         2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
-HEAT_BINS = (45, 30)   # 0.2 m cells over the 9 x 6 m field
+_T975 = [
+    12.706,
+    4.303,
+    3.182,
+    2.776,
+    2.571,
+    2.447,
+    2.365,
+    2.306,
+    2.262,
+    2.228,
+    2.201,
+    2.179,
+    2.160,
+    2.145,
+    2.131,
+    2.120,
+    2.110,
+    2.101,
+    2.093,
+    2.086,
+    2.080,
+    2.074,
+    2.069,
+    2.064,
+    2.060,
+    2.056,
+    2.052,
+    2.048,
+    2.045,
+    2.042,
+]
+HEAT_BINS = (45, 30)  # 0.2 m cells over the 9 x 6 m field
 
 
 def t975(df: int) -> float:
@@ -47,7 +76,7 @@ class GameRecord:
     us_home: bool
     us: dict
     them: dict
-    heat: np.ndarray = field(repr=False)     # ball positions, the tested team attacking +x
+    heat: np.ndarray = field(repr=False)  # ball positions, the tested team attacking +x
 
     @property
     def outcome(self) -> str:
@@ -58,11 +87,28 @@ class GameRecord:
 _JOB: dict = {}
 
 
-def _init(us: TeamConfig, them: TeamConfig, us_formation: str | None,
-          them_formation: str | None, minutes: float | None, perception: str = "abstract",
-          venue: str | None = None, us_detector=None, them_detector=None) -> None:
-    _JOB.update(us=us, them=them, uf=us_formation, tf=them_formation, minutes=minutes,
-                perception=perception, venue=venue, ud=us_detector, td=them_detector)
+def _init(
+    us: TeamConfig,
+    them: TeamConfig,
+    us_formation: str | None,
+    them_formation: str | None,
+    minutes: float | None,
+    perception: str = "abstract",
+    venue: str | None = None,
+    us_detector=None,
+    them_detector=None,
+) -> None:
+    _JOB.update(
+        us=us,
+        them=them,
+        uf=us_formation,
+        tf=them_formation,
+        minutes=minutes,
+        perception=perception,
+        venue=venue,
+        ud=us_detector,
+        td=them_detector,
+    )
 
 
 def _play(args: tuple[int, int]) -> GameRecord:
@@ -72,10 +118,18 @@ def _play(args: tuple[int, int]) -> GameRecord:
     home, away = (j["us"], j["them"]) if us_home else (j["them"], j["us"])
     hf, af = (j["uf"], j["tf"]) if us_home else (j["tf"], j["uf"])
     hd, ad = (j["ud"], j["td"]) if us_home else (j["td"], j["ud"])
-    game = Game(home, away, seed=seed, minutes=j["minutes"], home_formation=hf,
-                away_formation=af, perception=j["perception"], venue=j["venue"],
-                detectors={k: v for k, v in (("home", hd), ("away", ad)) if v is not None},
-                match=j["us"])
+    game = Game(
+        home,
+        away,
+        seed=seed,
+        minutes=j["minutes"],
+        home_formation=hf,
+        away_formation=af,
+        perception=j["perception"],
+        venue=j["venue"],
+        detectors={k: v for k, v in (("home", hd), ("away", ad)) if v is not None},
+        match=j["us"],
+    )
     result = game.run()
     us, them = ("home", "away") if us_home else ("away", "home")
     heat = np.zeros(HEAT_BINS)
@@ -94,16 +148,34 @@ def _play(args: tuple[int, int]) -> GameRecord:
     return GameRecord(index, seed, us_home, result[us], result[them], heat)
 
 
-def play_batch(us: TeamConfig, them: TeamConfig, games: int, seed: int = 0, jobs: int = 1,
-               minutes: float | None = None, us_formation: str | None = None,
-               them_formation: str | None = None,
-               on_game: Callable[[GameRecord], None] | None = None,
-               perception: str = "abstract", venue: str | None = None,
-               us_detector=None, them_detector=None) -> list[GameRecord]:
+def play_batch(
+    us: TeamConfig,
+    them: TeamConfig,
+    games: int,
+    seed: int = 0,
+    jobs: int = 1,
+    minutes: float | None = None,
+    us_formation: str | None = None,
+    them_formation: str | None = None,
+    on_game: Callable[[GameRecord], None] | None = None,
+    perception: str = "abstract",
+    venue: str | None = None,
+    us_detector=None,
+    them_detector=None,
+) -> list[GameRecord]:
     """Play `games` games; the result does not depend on `jobs`."""
     work = [(i, game_seed(seed, i)) for i in range(games)]
-    args = (us, them, us_formation, them_formation, minutes, perception, venue, us_detector,
-            them_detector)
+    args = (
+        us,
+        them,
+        us_formation,
+        them_formation,
+        minutes,
+        perception,
+        venue,
+        us_detector,
+        them_detector,
+    )
     records: list[GameRecord] = []
     for rec in ordered_map(_play, work, jobs, _init, args):
         records.append(rec)
@@ -112,26 +184,35 @@ def play_batch(us: TeamConfig, them: TeamConfig, games: int, seed: int = 0, jobs
     return records
 
 
-METRICS = (("goals for", lambda r: r.us["goals"]), ("goals against", lambda r: r.them["goals"]),
-           ("shots", lambda r: r.us["shots"]), ("passes", lambda r: r.us["passes"]),
-           ("passes completed", lambda r: r.us["passes_completed"]),
-           ("passes intercepted", lambda r: r.us["passes_intercepted"]),
-           ("possession", lambda r: r.us["possession"]),
-           ("role switches / min", lambda r: r.us["role_switches_per_min"]),
-           ("critical role re-filled after (s)", lambda r: r.us["refill_s"]),
-           ("penalties", lambda r: r.us["penalties"]), ("falls", lambda r: r.us["falls"]))
+METRICS = (
+    ("goals for", lambda r: r.us["goals"]),
+    ("goals against", lambda r: r.them["goals"]),
+    ("shots", lambda r: r.us["shots"]),
+    ("passes", lambda r: r.us["passes"]),
+    ("passes completed", lambda r: r.us["passes_completed"]),
+    ("passes intercepted", lambda r: r.us["passes_intercepted"]),
+    ("possession", lambda r: r.us["possession"]),
+    ("role switches / min", lambda r: r.us["role_switches_per_min"]),
+    ("critical role re-filled after (s)", lambda r: r.us["refill_s"]),
+    ("penalties", lambda r: r.us["penalties"]),
+    ("falls", lambda r: r.us["falls"]),
+)
 VISION_METRICS = (
     ("ball found when in view", lambda r: r.us.get("vision", {}).get("recall")),
     ("false ball detections / min", lambda r: r.us.get("vision", {}).get("false_per_min")),
-    ("s chasing what is not the ball", lambda r: r.us.get("vision", {}).get("chasing_not_ball_s")))
+    ("s chasing what is not the ball", lambda r: r.us.get("vision", {}).get("chasing_not_ball_s")),
+)
 
 
 def summarize(records: list[GameRecord]) -> dict:
     """Means with 95% confidence intervals, and win/draw/loss counts."""
-    out = {"games": len(records),
-           "wins": sum(r.outcome == "win" for r in records),
-           "draws": sum(r.outcome == "draw" for r in records),
-           "losses": sum(r.outcome == "loss" for r in records), "metrics": {}}
+    out = {
+        "games": len(records),
+        "wins": sum(r.outcome == "win" for r in records),
+        "draws": sum(r.outcome == "draw" for r in records),
+        "losses": sum(r.outcome == "loss" for r in records),
+        "metrics": {},
+    }
     metrics = METRICS + (VISION_METRICS if any("vision" in r.us for r in records) else ())
     for name, get in metrics:
         vals = [v for v in (get(r) for r in records) if v is not None]

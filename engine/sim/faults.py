@@ -11,6 +11,7 @@ from .teams import Robot, Team
 if TYPE_CHECKING:
     from .game import Game
 
+
 def faults(game: Game, cdt: float) -> None:
     fl = game.sim.faults
     draws = iter(game.rng.random(sum(len(t.robots) for t in game.teams.values())).tolist())
@@ -20,23 +21,30 @@ def faults(game: Game, cdt: float) -> None:
             key = (name, r.number)
             if r.out_until > game.t:
                 continue
-            if r.out_kind is not None:          # back in the game
+            if r.out_kind is not None:  # back in the game
                 r.out_kind = None
                 x, y = -game.field.length / 4, game.field.width / 2
                 wx, wy = team.to_world(x, y if r.number % 2 else -y)
-                game.physics.place_robot(key, wx, wy, team.heading_to_world(
-                    -math.pi / 2 if r.number % 2 else math.pi / 2))
+                game.physics.place_robot(
+                    key,
+                    wx,
+                    wy,
+                    team.heading_to_world(-math.pi / 2 if r.number % 2 else math.pi / 2),
+                )
                 game.event("returns", team=name, robot=r.number)
                 continue
             if u < fl.penalty_rate / 60.0 * cdt:
                 take_out(game, team, r, "penalty", fl.penalty_time)
             elif u < (fl.penalty_rate + fl.failure_rate) / 60.0 * cdt:
                 take_out(game, team, r, "failure", fl.failure_time)
-    for (a, b) in list(game.physics.touching):
+    for a, b in list(game.physics.touching):
         for key in (a, b):
             r = game.teams[key[0]].robots[key[1]]
-            if r.fallen_until <= game.t and r.out_until <= game.t and \
-                    game.rng.random() < fl.fall_rate * cdt:
+            if (
+                r.fallen_until <= game.t
+                and r.out_until <= game.t
+                and game.rng.random() < fl.fall_rate * cdt
+            ):
                 r.fallen_until = game.t + game.profiles[key[0]].getup_time
                 r.kick = None
                 game.teams[key[0]].stats.falls += 1

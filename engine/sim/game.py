@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-from typing import Callable, Iterator
+from collections.abc import Callable, Iterator
 
 import numpy as np
 
@@ -29,8 +29,7 @@ from . import faults, perception, referee, walking
 from .physics import Physics
 from .teams import Team
 
-STATE_EVERY = 0.5   # s between logged states (replays, GIFs)
-
+STATE_EVERY = 0.5  # s between logged states (replays, GIFs)
 
 
 def config_hash(config: TeamConfig) -> str:
@@ -39,18 +38,29 @@ def config_hash(config: TeamConfig) -> str:
     for fam in ("detectors", "formations", "set_plays", "sims"):
         parts[fam] = {k: v.model_dump() for k, v in sorted(getattr(config, fam).items())}
     parts["kicks"] = {k: v.model_dump() for k, v in sorted(config.kick_profiles.items())}
-    parts["kick_strategies"] = {k: v.model_dump() for k, v in sorted(config.kick_strategies.items())}
+    parts["kick_strategies"] = {
+        k: v.model_dump() for k, v in sorted(config.kick_strategies.items())
+    }
     return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()[:16]
 
 
 class Game:
     """A match; `run()` plays it and returns the result with its event log."""
 
-    def __init__(self, home: TeamConfig, away: TeamConfig, seed: int = 0,
-                 minutes: float | None = None, home_formation: str | None = None,
-                 away_formation: str | None = None, log: bool = True,
-                 perception: str = "abstract", venue: str | None = None,
-                 detectors: dict | None = None, match: TeamConfig | None = None):
+    def __init__(
+        self,
+        home: TeamConfig,
+        away: TeamConfig,
+        seed: int = 0,
+        minutes: float | None = None,
+        home_formation: str | None = None,
+        away_formation: str | None = None,
+        log: bool = True,
+        perception: str = "abstract",
+        venue: str | None = None,
+        detectors: dict | None = None,
+        match: TeamConfig | None = None,
+    ):
         # the match's settings (sim, venues, field, fallback detector) come from one tree: the
         # home team's unless `match` says otherwise (a batch passes the tested team's)
         match = match or home
@@ -60,11 +70,13 @@ class Game:
         self.half_seconds = 60.0 * (minutes if minutes is not None else g.half_minutes)
         self.rng = np.random.default_rng(seed)
         self.seed = seed
-        self.teams = {"home": Team("home", home, home_formation, g.players),
-                      "away": Team("away", away, away_formation, g.players)}
+        self.teams = {
+            "home": Team("home", home, home_formation, g.players),
+            "away": Team("away", away, away_formation, g.players),
+        }
         self.physics = Physics(self.field, self.sim, g.players)
         self.profiles = {"home": home.sim.robot, "away": away.sim.robot}
-        self.t = 0.0            # game time, s
+        self.t = 0.0  # game time, s
         self._poses_t, self._poses_cache = -1.0, {}
         if perception not in ("abstract", "vision"):
             raise ValueError("perception must be 'abstract' or 'vision'")
@@ -75,20 +87,40 @@ class Game:
         self.pass_in_flight: tuple[str, int, int, float] | None = None  # team, passer, touches, t
         self.events: list[dict] = []
         self.log_enabled = log
-        self.record({"type": "header", "version": 1, "seed": seed,
-                   "home": {"root": str(home.root), "hash": config_hash(home),
-                            "formation": self.teams["home"].strategy.name},
-                   "away": {"root": str(away.root), "hash": config_hash(away),
-                            "formation": self.teams["away"].strategy.name},
-                   "half_seconds": self.half_seconds, "players": g.players,
-                   "field": [self.field.length, self.field.width],
-                   "perception": perception,
-                   "venue": getattr(self, "venue_name", None)})
+        self.record(
+            {
+                "type": "header",
+                "version": 1,
+                "seed": seed,
+                "home": {
+                    "root": str(home.root),
+                    "hash": config_hash(home),
+                    "formation": self.teams["home"].strategy.name,
+                },
+                "away": {
+                    "root": str(away.root),
+                    "hash": config_hash(away),
+                    "formation": self.teams["away"].strategy.name,
+                },
+                "half_seconds": self.half_seconds,
+                "players": g.players,
+                "field": [self.field.length, self.field.width],
+                "perception": perception,
+                "venue": getattr(self, "venue_name", None),
+            }
+        )
 
-    def _vision(self, home: TeamConfig, away: TeamConfig, match: TeamConfig, venue: str | None,
-                detectors: dict):
+    def _vision(
+        self,
+        home: TeamConfig,
+        away: TeamConfig,
+        match: TeamConfig,
+        venue: str | None,
+        detectors: dict,
+    ):
         from ..config.scene import VenueFile
         from .vision import VisionPerception
+
         vs = self.sim.vision
         name = venue or vs.venue
         if name not in match.venues and name != "clean":
@@ -101,8 +133,9 @@ class Game:
             if det is None:
                 det = cfg.detector if cfg.team.detector else fallback
             if det is None or det.ball is None:
-                raise KeyError(f"the {side} team has no detector with a ball section for "
-                               "--perception vision")
+                raise KeyError(
+                    f"the {side} team has no detector with a ball section for --perception vision"
+                )
             dets[side] = det
         self.venue_name = name
         return VisionPerception(self.field, vs, venue_file, dets)
@@ -124,8 +157,9 @@ class Game:
             for n, r in team.robots.items():
                 x, y, th = self.physics.pose((name, n))
                 role = "out" if r.out_until > self.t else (r.decision.role if r.decision else "")
-                rows.append([round(x, 3), round(y, 3), round(th, 3), role,
-                             int(r.fallen_until > self.t)])
+                rows.append(
+                    [round(x, 3), round(y, 3), round(th, 3), role, int(r.fallen_until > self.t)]
+                )
             out[name] = rows
         self.record(out)
 
@@ -137,17 +171,21 @@ class Game:
             pass
         return self.result()
 
-    def play(self, on_progress: Callable[[float], None] | None = None
-             ) -> Iterator[tuple[str, WorldSnapshot]]:
+    def play(
+        self, on_progress: Callable[[float], None] | None = None
+    ) -> Iterator[tuple[str, WorldSnapshot]]:
         """Play the game, yielding (team, world snapshot) after each team decision made on a
         shared snapshot (a source of realistic worlds for `villa run --sim`)."""
         g = self.sim.game
         dt = 1.0 / g.physics_rate
         control_every = max(1, round(g.physics_rate / g.control_rate))
-        decide_every = {n: max(1, round(g.physics_rate / t.formation.decision_rate))
-                        for n, t in self.teams.items()}
-        look_every = (max(1, round(g.control_rate / self.sim.vision.rate))
-                      if self.vision is not None else 0)
+        decide_every = {
+            n: max(1, round(g.physics_rate / t.formation.decision_rate))
+            for n, t in self.teams.items()
+        }
+        look_every = (
+            max(1, round(g.control_rate / self.sim.vision.rate)) if self.vision is not None else 0
+        )
         control_ticks = 0
         state_every = max(1, round(g.physics_rate * STATE_EVERY))
         steps = round(self.half_seconds * g.physics_rate)
@@ -160,10 +198,14 @@ class Game:
             for k in range(steps):
                 self.t = (half - 1) * self.half_seconds + k * dt
                 due = [t for name, t in self.teams.items() if k % decide_every[name] == 0]
-                if due:   # all robots of the deciding teams look at once, then each team decides
-                    perception.look(self, [r for t in due for r in t.robots.values()
-                                    if r.out_until <= self.t], self.poses(),
-                                   self.physics.ball_xy(), objects=self.vision is None)
+                if due:  # all robots of the deciding teams look at once, then each team decides
+                    perception.look(
+                        self,
+                        [r for t in due for r in t.robots.values() if r.out_until <= self.t],
+                        self.poses(),
+                        self.physics.ball_xy(),
+                        objects=self.vision is None,
+                    )
                     for team in due:
                         self.decide(team, look=False)
                         if team.last_world is not None:
@@ -186,18 +228,23 @@ class Game:
                 self._poses_t = -1.0
         self.t = 2 * self.half_seconds
         self.log_state()
+
     # -- team decisions ---------------------------------------------------------------------
 
-    def decide(self, team: Team, state: str = "playing", messages: bool = True,
-                look: bool = True) -> None:
+    def decide(
+        self, team: Team, state: str = "playing", messages: bool = True, look: bool = True
+    ) -> None:
         """Look, exchange messages, decide: one team decision on what the team believes."""
-        live = [r for r in team.robots.values() if r.out_until <= self.t
-                or r.out_kind == "penalty"]
+        live = [r for r in team.robots.values() if r.out_until <= self.t or r.out_kind == "penalty"]
         if look:
-            perception.look(self, [r for r in live if r.out_until <= self.t], self.poses(),
-                           self.physics.ball_xy())
+            perception.look(
+                self,
+                [r for r in live if r.out_until <= self.t],
+                self.poses(),
+                self.physics.ball_xy(),
+            )
         game = referee.game_info(self, team, state)
-        seed = int(self.rng.integers(2 ** 31))
+        seed = int(self.rng.integers(2**31))
         w = self.sim.wireless
         team.last_world = None
         if messages and not w.enabled:
@@ -205,8 +252,12 @@ class Game:
                 if r.out_until > self.t:
                     continue
                 own = perception.robot_state(self, team, r)
-                world = WorldSnapshot(robots=[own], opponents=perception.sightings(self, [r]),
-                                      ball=own.ball if own.ball_age <= 3.0 else None, game=game)
+                world = WorldSnapshot(
+                    robots=[own],
+                    opponents=perception.sightings(self, [r]),
+                    ball=own.ball if own.ball_age <= 3.0 else None,
+                    game=game,
+                )
                 d = team.strategy.decide(world, None, seed)
                 r.decision = d.robot(r.number)
             return
@@ -231,9 +282,18 @@ class Game:
             s = team.inbox[n]
             heard = self.t - team.heard_at.get(n, self.t)
             penalised = team.robots[n].out_until > self.t and team.robots[n].out_kind == "penalty"
-            robots.append(RobotState(number=n, pose=s.pose, fallen=s.fallen, penalised=penalised,
-                                     ball=s.ball, ball_age=s.ball_age + heard, last_heard=heard,
-                                     obstacle_age=s.obstacle_age))
+            robots.append(
+                RobotState(
+                    number=n,
+                    pose=s.pose,
+                    fallen=s.fallen,
+                    penalised=penalised,
+                    ball=s.ball,
+                    ball_age=s.ball_age + heard,
+                    last_heard=heard,
+                    obstacle_age=s.obstacle_age,
+                )
+            )
         seen = perception.sightings(self, live)
         balls = [s for s in robots if s.ball is not None and not s.penalised]
         ball = min(balls, key=lambda s: s.ball_age).ball if balls else None
@@ -242,13 +302,17 @@ class Game:
         d = team.strategy.decide(world, team.previous, seed)
         if team.previous is not None and state == "playing":
             before = {x.number: x.role for x in team.previous.robots}
-            team.stats.role_switches += sum(1 for x in d.robots if x.number in before
-                                            and x.role != before[x.number]
-                                            and "unavailable" not in (x.role, before[x.number]))
+            team.stats.role_switches += sum(
+                1
+                for x in d.robots
+                if x.number in before
+                and x.role != before[x.number]
+                and "unavailable" not in (x.role, before[x.number])
+            )
             self._refill(team, d)
         team.previous = d
         decided = {x.number: x for x in d.robots}
-        for n, r in team.robots.items():   # a robot the team has not heard from yet waits
+        for n, r in team.robots.items():  # a robot the team has not heard from yet waits
             r.decision = decided.get(n)
 
     def _refill(self, team: Team, d: Decision) -> None:
@@ -256,10 +320,14 @@ class Game:
         if not team.waiting_refill:
             return
         area = next((a for a in team.formation.areas if a.name == d.area), None)
-        wanted = (team.formation.kickoff_roles or [None])[0] if d.area == "kickoff" else (
-            area.roles[0] if area else None)
-        filled = any(x.role == wanted for x in d.robots
-                     if team.robots[x.number].out_until <= self.t)
+        wanted = (
+            (team.formation.kickoff_roles or [None])[0]
+            if d.area == "kickoff"
+            else (area.roles[0] if area else None)
+        )
+        filled = any(
+            x.role == wanted for x in d.robots if team.robots[x.number].out_until <= self.t
+        )
         if wanted is None or filled:
             team.stats.refill_times += [self.t - t0 for t0 in team.waiting_refill]
             team.waiting_refill.clear()
@@ -278,21 +346,29 @@ class Game:
         out = {"seed": self.seed, "minutes": minutes}
         for name, t in self.teams.items():
             s = t.stats
-            out[name] = {"goals": s.goals, "shots": s.shots, "passes": s.passes,
-                         "passes_completed": s.passes_completed,
-                         "passes_intercepted": s.passes_intercepted, "kicks": s.kicks,
-                         "possession": s.possession_time / total_poss,
-                         "role_switches_per_min": s.role_switches / minutes,
-                         "refill_s": (sum(s.refill_times) / len(s.refill_times)
-                                      if s.refill_times else None),
-                         "penalties": s.penalties, "failures": s.failures, "falls": s.falls}
+            out[name] = {
+                "goals": s.goals,
+                "shots": s.shots,
+                "passes": s.passes,
+                "passes_completed": s.passes_completed,
+                "passes_intercepted": s.passes_intercepted,
+                "kicks": s.kicks,
+                "possession": s.possession_time / total_poss,
+                "role_switches_per_min": s.role_switches / minutes,
+                "refill_s": (sum(s.refill_times) / len(s.refill_times) if s.refill_times else None),
+                "penalties": s.penalties,
+                "failures": s.failures,
+                "falls": s.falls,
+            }
             if self.vision is not None:
                 v = self.vision.stats[name]
                 out[name]["vision"] = {
-                    "looks": v.looks, "ball_in_view": v.in_view,
+                    "looks": v.looks,
+                    "ball_in_view": v.in_view,
                     "recall": v.found / v.in_view if v.in_view else None,
                     "false_per_min": v.false / minutes,
-                    "chasing_not_ball_s": round(v.chasing_not_ball, 2)}
+                    "chasing_not_ball_s": round(v.chasing_not_ball, 2),
+                }
         return out
 
     def log_text(self) -> str:

@@ -15,6 +15,7 @@ from .teams import Robot, Team
 if TYPE_CHECKING:
     from .game import Game
 
+
 def fuse(points: list, radius: float = 0.4) -> list:
     """One estimate per cluster of sightings (the first sighting of each cluster wins; pass the
     newest first): several robots seeing the same opponent give one obstacle."""
@@ -26,9 +27,9 @@ def fuse(points: list, radius: float = 0.4) -> list:
     return out
 
 
-
-def look(game: Game, robots: list[Robot], poses: dict, ball: tuple[float, float],
-              objects: bool = True) -> None:
+def look(
+    game: Game, robots: list[Robot], poses: dict, ball: tuple[float, float], objects: bool = True
+) -> None:
     """These robots look once, vectorised over observers and observed robots: their own
     pose, and (the abstract model; `objects` False in vision mode) the ball and robots in
     view (obstacles, opponent sightings), in team frames."""
@@ -36,33 +37,35 @@ def look(game: Game, robots: list[Robot], poses: dict, ball: tuple[float, float]
         return
     p, rng, t = game.sim.perception, game.rng, game.t
     n = len(robots)
-    me = np.array([poses[(r.team, r.number)] for r in robots])          # (n, 3)
+    me = np.array([poses[(r.team, r.number)] for r in robots])  # (n, 3)
     side = np.array([game.teams[r.team].side for r in robots])
     est = me + rng.normal(0.0, 1.0, (n, 3)) * (p.pose_noise, p.pose_noise, p.heading_noise)
-    if p.pose_bias > 0:     # slowly drifting localisation error (Ornstein-Uhlenbeck)
+    if p.pose_bias > 0:  # slowly drifting localisation error (Ornstein-Uhlenbeck)
         bias = np.array([r.pose_bias for r in robots])
         dt = np.array([t - r.bias_at for r in robots])[:, None]
         keep = np.exp(-dt / p.pose_bias_time)
-        bias = bias * keep + rng.normal(0.0, 1.0, (n, 2)) * p.pose_bias * np.sqrt(
-            1.0 - keep * keep)
+        bias = bias * keep + rng.normal(0.0, 1.0, (n, 2)) * p.pose_bias * np.sqrt(1.0 - keep * keep)
         est[:, :2] += bias
         for i, r in enumerate(robots):
             r.pose_bias, r.bias_at = (float(bias[i, 0]), float(bias[i, 1])), t
     if not objects:
         for i, r in enumerate(robots):
             sg = side[i]
-            r.pose_estimate = (sg * est[i, 0], sg * est[i, 1],
-                               est[i, 2] if sg > 0 else est[i, 2] + math.pi)
+            r.pose_estimate = (
+                sg * est[i, 0],
+                sg * est[i, 1],
+                est[i, 2] if sg > 0 else est[i, 2] + math.pi,
+            )
         return
     half_fov = p.field_of_view / 2
     dx, dy = ball[0] - me[:, 0], ball[1] - me[:, 1]
     d = np.hypot(dx, dy)
     bearing = (np.arctan2(dy, dx) - me[:, 2] + math.pi) % (2 * math.pi) - math.pi
-    seen_ball = ((d <= p.ball_range) & (np.abs(bearing) <= half_fov)
-                 & (rng.random(n) >= p.miss_rate)).tolist()
+    seen_ball = (
+        (d <= p.ball_range) & (np.abs(bearing) <= half_fov) & (rng.random(n) >= p.miss_rate)
+    ).tolist()
     sd = p.ball_noise + p.ball_noise_per_m * d
-    bxy = (side[:, None] * (np.array(ball) + rng.normal(0.0, 1.0, (n, 2)) * sd[:, None])
-           ).tolist()
+    bxy = (side[:, None] * (np.array(ball) + rng.normal(0.0, 1.0, (n, 2)) * sd[:, None])).tolist()
     others = [(k, v) for k, v in poses.items() if game.teams[k[0]].robots[k[1]].out_until <= t]
     okeys = [k for k, _ in others]
     opos = np.array([v[:2] for _, v in others]).reshape(-1, 2)
@@ -97,8 +100,9 @@ def vision_looks(game: Game, tick: int, every: int) -> None:
     poses, ball = game.poses(), game.physics.ball_xy()
     p = game.sim.perception
     obstacle_range = p.obstacle_range
-    field_robots = {k: v for k, v in poses.items()
-                    if game.teams[k[0]].robots[k[1]].out_until <= game.t}
+    field_robots = {
+        k: v for k, v in poses.items() if game.teams[k[0]].robots[k[1]].out_until <= game.t
+    }
     for name, team in game.teams.items():
         for r in team.robots.values():
             key = (name, r.number)
@@ -110,8 +114,7 @@ def vision_looks(game: Game, tick: int, every: int) -> None:
                 c, s_ = math.cos(pose[2]), math.sin(pose[2])
                 dx, dy = r.last_selection[0] - pose[0], r.last_selection[1] - pose[1]
                 prev, dt = (c * dx + s_ * dy, -s_ * dx + c * dy), game.t - r.last_look
-            look = game.vision.look(name, key, pose, game.t, ball, field_robots, game.rng,
-                                    prev, dt)
+            look = game.vision.look(name, key, pose, game.t, ball, field_robots, game.rng, prev, dt)
             r.last_look = game.t
             r.last_selection = look.ball
             if look.ball is not None:
@@ -124,13 +127,23 @@ def vision_looks(game: Game, tick: int, every: int) -> None:
                     r.obstacle_seen_at = game.t
             r.forget_sightings(game.t, p.opponent_memory)
             if game.log_enabled:
-                game.event("look", team=name, robot=r.number, camera=look.camera,
-                            head=list(look.head), pose=[round(v, 3) for v in pose],
-                            ball=[round(ball[0], 3), round(ball[1], 3)],
-                            robots=[[k[0], k[1], round(v[0], 3), round(v[1], 3),
-                                     round(v[2], 3)] for k, v in sorted(field_robots.items())
-                                    if k != key],
-                            cands=look.candidates, found=look.correct, false=look.false)
+                game.event(
+                    "look",
+                    team=name,
+                    robot=r.number,
+                    camera=look.camera,
+                    head=list(look.head),
+                    pose=[round(v, 3) for v in pose],
+                    ball=[round(ball[0], 3), round(ball[1], 3)],
+                    robots=[
+                        [k[0], k[1], round(v[0], 3), round(v[1], 3), round(v[2], 3)]
+                        for k, v in sorted(field_robots.items())
+                        if k != key
+                    ],
+                    cands=look.candidates,
+                    found=look.correct,
+                    false=look.false,
+                )
 
 
 def sightings(game: Game, robots: list[Robot]) -> list:
@@ -141,8 +154,12 @@ def sightings(game: Game, robots: list[Robot]) -> list:
 
 def robot_state(game: Game, team: Team, r: Robot) -> RobotState:
     return RobotState(
-        number=r.number, pose=r.pose_estimate, fallen=r.fallen_until > game.t,
+        number=r.number,
+        pose=r.pose_estimate,
+        fallen=r.fallen_until > game.t,
         penalised=r.out_until > game.t and r.out_kind == "penalty",
-        ball=r.ball_estimate, ball_age=max(0.0, game.t - r.ball_seen_at),
+        ball=r.ball_estimate,
+        ball_age=max(0.0, game.t - r.ball_seen_at),
         last_heard=0.0,
-        obstacle_age=None if r.obstacle_seen_at is None else game.t - r.obstacle_seen_at)
+        obstacle_age=None if r.obstacle_seen_at is None else game.t - r.obstacle_seen_at,
+    )

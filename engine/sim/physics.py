@@ -10,7 +10,7 @@ from ..config.field import FieldConfig
 from ..config.sim import SimConfig
 
 BALL, ROBOT, STATIC = 1, 2, 3
-OFF_FIELD = (0.0, 100.0)   # where removed robots wait, far away from everything
+OFF_FIELD = (0.0, 100.0)  # where removed robots wait, far away from everything
 
 
 class Physics:
@@ -18,6 +18,7 @@ class Physics:
 
     def __init__(self, field: FieldConfig, sim: SimConfig, players: int):
         import pymunk
+
         self.pymunk = pymunk
         self.field, self.sim = field, sim
         space = pymunk.Space()
@@ -42,7 +43,7 @@ class Physics:
                 s.filter = pymunk.ShapeFilter(categories=1)
                 space.add(body, s)
                 self.robots[(team, n)] = body
-        self.touching: dict[tuple, int] = {}     # robot pairs in contact
+        self.touching: dict[tuple, int] = {}  # robot pairs in contact
         self.last_touch: tuple[str, int] | None = None
         self.touches = 0
         owner = {id(b): k for k, b in self.robots.items()}
@@ -57,7 +58,7 @@ class Physics:
                 self.touching[key] = self.touching.get(key, 0) + 1
 
         def robots_separate(arb, space_, data):
-            key = pair(arb)   # also called while the space is torn down: unknown bodies
+            key = pair(arb)  # also called while the space is torn down: unknown bodies
             if key is None:
                 return
             left = self.touching.get(key, 0) - 1
@@ -82,12 +83,18 @@ class Physics:
         hl, hw = field.length / 2, field.width / 2
         cx, cy = hl + field.border_strip, hw + field.border_strip
         gw, gd, pr = field.goal_width / 2, field.goal_depth, field.goal_post_diameter / 2
-        segs = [((-cx, -cy), (cx, -cy)), ((cx, -cy), (cx, cy)), ((cx, cy), (-cx, cy)),
-                ((-cx, cy), (-cx, -cy))]
+        segs = [
+            ((-cx, -cy), (cx, -cy)),
+            ((cx, -cy), (cx, cy)),
+            ((cx, cy), (-cx, cy)),
+            ((-cx, cy), (-cx, -cy)),
+        ]
         for sx in (-1, 1):  # the goal net: back and both sides
-            segs += [((sx * hl, gw), (sx * (hl + gd), gw)), ((sx * (hl + gd), gw),
-                                                            (sx * (hl + gd), -gw)),
-                     ((sx * (hl + gd), -gw), (sx * hl, -gw))]
+            segs += [
+                ((sx * hl, gw), (sx * (hl + gd), gw)),
+                ((sx * (hl + gd), gw), (sx * (hl + gd), -gw)),
+                ((sx * (hl + gd), -gw), (sx * hl, -gw)),
+            ]
         shapes = [pm.Segment(sb, a, b, 0.02) for a, b in segs]
         shapes += [pm.Circle(sb, pr, (sx * hl, sy * gw)) for sx in (-1, 1) for sy in (-1, 1)]
         for s in shapes:

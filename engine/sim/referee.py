@@ -15,6 +15,7 @@ if TYPE_CHECKING:
 
 PASS_TIMEOUT = 8.0  # s: a pass nobody else has touched by then counts neither way (a metric)
 
+
 def kickoff(game: Game, kicking: str) -> None:
     """Place both teams for a kickoff and the ball on the centre spot."""
     game.physics.place_ball(0.0, 0.0)
@@ -29,8 +30,7 @@ def kickoff(game: Game, kicking: str) -> None:
             if r.out_until <= game.t:
                 x, y = home_spot(game, team, r.number)
                 wx, wy = team.to_world(x, y)
-                game.physics.place_robot((name, r.number), wx, wy,
-                                         team.heading_to_world(0.0))
+                game.physics.place_robot((name, r.number), wx, wy, team.heading_to_world(0.0))
         # settle on the set-state targets (two decisions), then stand there
         for _ in range(2):
             game.decide(team, state="set", messages=False)
@@ -41,7 +41,7 @@ def kickoff(game: Game, kicking: str) -> None:
                 wx, wy = team.to_world(tx, ty)
                 game.physics.place_robot((name, r.number), wx, wy, team.heading_to_world(tth))
         team.set_play = "own_kickoff" if own else None
-        team.outbox = {}   # messages in flight before the kickoff are stale
+        team.outbox = {}  # messages in flight before the kickoff are stale
     game.event("kickoff", team=kicking)
 
 
@@ -49,8 +49,15 @@ def home_spot(game: Game, team: Team, n: int) -> tuple[float, float]:
     """A spread-out starting place in the own half (team frame)."""
     if n == team.formation.keeper.number:
         return team.formation.keeper.home
-    spots = [(-0.5, 0.0), (-1.5, 1.2), (-1.5, -1.2), (-2.8, 0.6), (-2.8, -0.6), (-3.5, 1.5),
-             (-3.5, -1.5)]
+    spots = [
+        (-0.5, 0.0),
+        (-1.5, 1.2),
+        (-1.5, -1.2),
+        (-2.8, 0.6),
+        (-2.8, -0.6),
+        (-3.5, 1.5),
+        (-3.5, -1.5),
+    ]
     return spots[(n - 2) % len(spots)]
 
 
@@ -61,28 +68,37 @@ def referee(game: Game) -> None:
     if abs(bx) > hl + r and abs(by) < f.goal_width / 2:
         scorer = next(n for n, t in game.teams.items() if t.side * bx > 0)
         game.teams[scorer].stats.goals += 1
-        game.event("goal", team=scorer, score=[game.teams["home"].stats.goals,
-                                                game.teams["away"].stats.goals])
+        game.event(
+            "goal",
+            team=scorer,
+            score=[game.teams["home"].stats.goals, game.teams["away"].stats.goals],
+        )
         kickoff(game, "away" if scorer == "home" else "home")
         return
     if abs(by) <= hw + r and abs(bx) <= hl + r:
         return
     last = game.physics.last_touch[0] if game.physics.last_touch else "home"
     offender = game.teams[last]
-    if abs(by) > hw + r:   # sideline: 1 m back towards the offender's own goal
+    if abs(by) > hw + r:  # sideline: 1 m back towards the offender's own goal
         rf = game.sim.referee
         nx = max(-hl + rf.out_inside, min(hl - rf.out_inside, bx - offender.side * rf.out_back))
         ny = math.copysign(hw - rf.out_inside, by)
-    else:                  # end line
+    else:  # end line
         attackers = offender.side * bx > 0
         cross = hl - f.penalty_cross_distance
         if attackers:
             nx, ny = math.copysign(cross, bx), 0.0
         else:
-            nx, ny = math.copysign(hl - f.penalty_area_depth, bx), math.copysign(
-                f.penalty_area_width / 2, by)
-    game.event("ball_out", at=[round(bx, 3), round(by, 3)], to=[round(nx, 3), round(ny, 3)],
-                last_touch=last)
+            nx, ny = (
+                math.copysign(hl - f.penalty_area_depth, bx),
+                math.copysign(f.penalty_area_width / 2, by),
+            )
+    game.event(
+        "ball_out",
+        at=[round(bx, 3), round(by, 3)],
+        to=[round(nx, 3), round(ny, 3)],
+        last_touch=last,
+    )
     game.physics.place_ball(nx, ny)
 
 
@@ -91,12 +107,18 @@ def game_info(game: Game, team: Team, state: str) -> GameInfo:
     remaining = max(0.0, game.half * game.half_seconds - game.t)
     set_play = team.set_play
     if set_play == "own_kickoff" and (
-            game.physics.touches > game.physics.touches_at_kickoff
-            or game.t - game.kickoff_at > game.sim.game.kickoff_set_play_time):
+        game.physics.touches > game.physics.touches_at_kickoff
+        or game.t - game.kickoff_at > game.sim.game.kickoff_set_play_time
+    ):
         set_play = team.set_play = None
-    return GameInfo(state=state, half=game.half, seconds_remaining=remaining,
-                    score=(team.stats.goals, other.stats.goals),
-                    kickoff=team.kickoff if state != "playing" else None, set_play=set_play)
+    return GameInfo(
+        state=state,
+        half=game.half,
+        seconds_remaining=remaining,
+        score=(team.stats.goals, other.stats.goals),
+        kickoff=team.kickoff if state != "playing" else None,
+        set_play=set_play,
+    )
 
 
 def possession(game: Game, cdt: float) -> None:
@@ -113,8 +135,7 @@ def possession(game: Game, cdt: float) -> None:
             st.passes_completed += 1
         else:
             st.passes_intercepted += 1
-        game.event("pass_end", team=team, passer=passer, by=list(touch),
-                    completed=touch[0] == team)
+        game.event("pass_end", team=team, passer=passer, by=list(touch), completed=touch[0] == team)
         game.pass_in_flight = None
     elif game.t - t0 > PASS_TIMEOUT:
         game.pass_in_flight = None

@@ -29,10 +29,16 @@ def read_log(path: Path) -> list[dict]:
     return events
 
 
-def game_gif(events: list[dict], field: FieldConfig, every: float = 2.0, scale: float = 24.0,
-             frame_ms: int = 100) -> bytes:
+def game_gif(
+    events: list[dict],
+    field: FieldConfig,
+    every: float = 2.0,
+    scale: float = 24.0,
+    frame_ms: int = 100,
+) -> bytes:
     """An animated GIF of a logged game: a frame every `every` seconds of game time."""
     from PIL import Image, ImageDraw, ImageFont
+
     canvas = FieldCanvas(field, scale, 0, 16)
     w, h = canvas.size
     font = ImageFont.load_default()
@@ -57,26 +63,44 @@ def game_gif(events: list[dict], field: FieldConfig, every: float = 2.0, scale: 
                 if role == "out":
                     continue
                 colour = TEAM_COLOURS[team] if not fallen else (120, 120, 120)
-                canvas.dot(d, x, y, max(3, field.ball_diameter * scale * 2), colour,
-                           outline=(255, 255, 0) if role == "chaser" else (0, 0, 0))
+                canvas.dot(
+                    d,
+                    x,
+                    y,
+                    max(3, field.ball_diameter * scale * 2),
+                    colour,
+                    outline=(255, 255, 0) if role == "chaser" else (0, 0, 0),
+                )
                 cx, cy = canvas.px(x, y)
                 d.line([cx, cy, cx + 7 * np.cos(th), cy - 7 * np.sin(th)], fill=(0, 0, 0))
         canvas.dot(d, e["ball"][0], e["ball"][1], 3, BALL, outline=(0, 0, 0))
         minute, sec = divmod(int(e["t"]), 60)
-        d.text((4, 2), f"home {score[0]} : {score[1]} away   {minute:02d}:{sec:02d}",
-               fill=(0, 0, 0), font=font)
+        d.text(
+            (4, 2),
+            f"home {score[0]} : {score[1]} away   {minute:02d}:{sec:02d}",
+            fill=(0, 0, 0),
+            font=font,
+        )
         frames.append(img.convert("P", palette=Image.ADAPTIVE, colors=32))
     if not frames:
         raise ValueError("the log has no state events to draw")
     buf = io.BytesIO()
-    frames[0].save(buf, format="GIF", save_all=True, append_images=frames[1:],
-                   duration=frame_ms, loop=0, optimize=False)
+    frames[0].save(
+        buf,
+        format="GIF",
+        save_all=True,
+        append_images=frames[1:],
+        duration=frame_ms,
+        loop=0,
+        optimize=False,
+    )
     return buf.getvalue()
 
 
 def heat_map_png(heat: np.ndarray, field: FieldConfig, title: str, scale: float = 60.0) -> bytes:
     """Where the ball was, the tested team attacking to the right (PNG)."""
     from PIL import Image, ImageDraw, ImageFont
+
     canvas = FieldCanvas(field, scale, 0, 24)
     w, h = canvas.size
     img = Image.new("RGB", (w, h + 24), (250, 250, 250))
@@ -85,7 +109,7 @@ def heat_map_png(heat: np.ndarray, field: FieldConfig, title: str, scale: float 
     if heat.max() > 0:
         nx, ny = heat.shape
         cw, ch = field.length / nx, field.width / ny
-        top = max(float(np.percentile(heat[heat > 0], 98)), 1.0)   # the kickoff spot saturates
+        top = max(float(np.percentile(heat[heat > 0], 98)), 1.0)  # the kickoff spot saturates
         overlay = Image.new("RGBA", img.size, (0, 0, 0, 0))
         od = ImageDraw.Draw(overlay)
         for i in range(nx):
@@ -104,8 +128,9 @@ def heat_map_png(heat: np.ndarray, field: FieldConfig, title: str, scale: float 
     return buf.getvalue()
 
 
-def camera_frames(events: list[dict], config, team: str, number: int, every: int = 1,
-                  limit: int = 200):
+def camera_frames(
+    events: list[dict], config, team: str, number: int, every: int = 1, limit: int = 200
+):
     """(time, PNG bytes) of one robot's logged camera looks, re-rendered from the logged poses,
     with the candidates it scored boxed: selected green, others labelled with their fitness."""
     from PIL import Image, ImageDraw, ImageFont
@@ -113,6 +138,7 @@ def camera_frames(events: list[dict], config, team: str, number: int, every: int
     from ..config.scene import VenueFile
     from ..scene.render import Shape, _pose, robot_shapes
     from .vision import BALL_ID, ROBOT_ID0, VisionPerception
+
     header = events[0]
     if header.get("perception") != "vision":
         raise ValueError("the log was not recorded with --perception vision: it holds no looks")
@@ -122,8 +148,9 @@ def camera_frames(events: list[dict], config, team: str, number: int, every: int
     if det is None:
         raise ValueError("the config tree has no detector to re-render with")
     vp = VisionPerception(config.field, sim.vision, venue, {"home": det, "away": det})
-    looks = [e for e in events if e["type"] == "look" and e["team"] == team
-             and e["robot"] == number][::every][:limit]
+    looks = [
+        e for e in events if e["type"] == "look" and e["team"] == team and e["robot"] == number
+    ][::every][:limit]
     if not looks:
         raise ValueError(f"no looks of {team}:{number} in the log")
     rng = np.random.default_rng(0)
@@ -132,8 +159,16 @@ def camera_frames(events: list[dict], config, team: str, number: int, every: int
         cam = vp._camera(e["camera"], e["head"][0], e["head"][1])
         pose = _pose(*e["pose"]) @ cam.pose
         shapes: list[Shape] = list(vp.static_shapes)
-        shapes.append(Shape(BALL_ID, "sphere", np.array([e["ball"][0], e["ball"][1], vp.radius]),
-                            (255, 110, 0), radius=vp.radius, material="ball"))
+        shapes.append(
+            Shape(
+                BALL_ID,
+                "sphere",
+                np.array([e["ball"][0], e["ball"][1], vp.radius]),
+                (255, 110, 0),
+                radius=vp.radius,
+                material="ball",
+            )
+        )
         for i, (side, _n, x, y, th) in enumerate(e["robots"]):
             shapes += robot_shapes(ROBOT_ID0 + i, x, y, th, sim.vision.jerseys[side])
         rgb, _, _ = vp.renderer.draw(pose, shapes, rng)
@@ -144,8 +179,12 @@ def camera_frames(events: list[dict], config, team: str, number: int, every: int
             d.rectangle([x0, y0, x1 - 1, y1 - 1], outline=colour, width=2 if sel else 1)
             d.text((x0, max(0, y0 - 11)), f"{fit:.2f}", fill=colour, font=font)
         tag = "found" if e["found"] else "FALSE BALL" if e["false"] else ""
-        d.text((3, 3), f"{team}:{number} t={e['t']:.1f}s {e['camera']} {tag}",
-               fill=(255, 255, 255), font=font)
+        d.text(
+            (3, 3),
+            f"{team}:{number} t={e['t']:.1f}s {e['camera']} {tag}",
+            fill=(255, 255, 255),
+            font=font,
+        )
         buf = io.BytesIO()
         img.save(buf, format="PNG")
         yield e["t"], buf.getvalue()

@@ -18,28 +18,29 @@ class Robot:
 
     team: str
     number: int
-    out_until: float = -1.0            # penalised or failed until then
-    out_kind: str | None = None        # 'penalty' or 'failure'
+    out_until: float = -1.0  # penalised or failed until then
+    out_kind: str | None = None  # 'penalty' or 'failure'
     fallen_until: float = -1.0
-    kick: dict | None = None           # a kick under way
+    kick: dict | None = None  # a kick under way
     decision: RobotDecision | None = None
     ball_seen_at: float = -1e9
-    ball_estimate: tuple[float, float] | None = None    # team frame
+    ball_estimate: tuple[float, float] | None = None  # team frame
     obstacle_seen_at: float | None = None
     seen_opponents: dict = field(default_factory=dict)  # robot key -> (time, (x, y)) team frame
     pose_estimate: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    velocity: tuple[float, float] = (0.0, 0.0)          # commanded, world frame
-    pose_bias: tuple[float, float] = (0.0, 0.0)        # drifting localisation error, m
+    velocity: tuple[float, float] = (0.0, 0.0)  # commanded, world frame
+    pose_bias: tuple[float, float] = (0.0, 0.0)  # drifting localisation error, m
     bias_at: float = -1e9
-    ball_false: bool = False          # the ball estimate came from a false detection (vision)
-    last_selection: tuple[float, float] | None = None   # world frame, vision velocity
+    ball_false: bool = False  # the ball estimate came from a false detection (vision)
+    last_selection: tuple[float, float] | None = None  # world frame, vision velocity
     last_look: float | None = None
 
     def forget_sightings(self, t: float, memory: float) -> None:
         """Drop opponent sightings older than `memory` seconds."""
         if self.seen_opponents:
-            self.seen_opponents = {k: v for k, v in self.seen_opponents.items()
-                                   if t - v[0] <= memory}
+            self.seen_opponents = {
+                k: v for k, v in self.seen_opponents.items() if t - v[0] <= memory
+            }
 
 
 @dataclass
@@ -65,13 +66,13 @@ class Team:
         self.strategy = Strategy(config, formation)
         self.formation = self.strategy.formation
         self.robots = {n: Robot(name, n) for n in range(1, players + 1)}
-        self.side = 1.0                 # +1: attacks +x in the world frame
+        self.side = 1.0  # +1: attacks +x in the world frame
         self.previous: Decision | None = None
-        self.inbox: dict[int, RobotState] = {}      # last message received from each robot
+        self.inbox: dict[int, RobotState] = {}  # last message received from each robot
         self.heard_at: dict[int, float] = {}
-        self.outbox: dict[int, RobotState] = {}     # sent this decision, received next
+        self.outbox: dict[int, RobotState] = {}  # sent this decision, received next
         self.stats = TeamStats()
-        self.waiting_refill: list[float] = []       # times a robot left, critical role unfilled
+        self.waiting_refill: list[float] = []  # times a robot left, critical role unfilled
         self.kickoff: str | None = None
         self.set_play: str | None = None
         self.last_world: WorldSnapshot | None = None
@@ -87,5 +88,3 @@ class Team:
         return th if self.side > 0 else wrap(th + math.pi)
 
     heading_to_world = heading_to_team
-
-

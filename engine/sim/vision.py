@@ -24,7 +24,7 @@ from ..vision.detect import measure_frame, select
 from ..vision.images import Frame, rgb_to_yuv
 from ..vision.run import iou
 
-BALL_ID = 1000           # object ids of the simulated ball and robots in the id buffer
+BALL_ID = 1000  # object ids of the simulated ball and robots in the id buffer
 ROBOT_ID0 = 1001
 
 
@@ -32,15 +32,15 @@ ROBOT_ID0 = 1001
 class Look:
     """What one look saw (world frame, metres) and how it compares with the truth."""
 
-    ball: tuple[float, float] | None          # the selected ball on the field, or None
+    ball: tuple[float, float] | None  # the selected ball on the field, or None
     opponents: list[tuple[float, float]]
-    in_view: bool                             # the true ball was visible in the image
-    correct: bool                             # the selection is the true ball
-    false: bool                               # a ball was selected that is not the ball
-    candidates: list[list]                    # [x0, y0, x1, y1, fitness, selected] for replays
+    in_view: bool  # the true ball was visible in the image
+    correct: bool  # the selection is the true ball
+    false: bool  # a ball was selected that is not the ball
+    candidates: list[list]  # [x0, y0, x1, y1, fitness, selected] for replays
     camera: str
     head: tuple[float, float]
-    position: tuple[float, float] | None = None   # robot frame, for the next look's velocity
+    position: tuple[float, float] | None = None  # robot frame, for the next look's velocity
 
 
 @dataclass
@@ -61,18 +61,27 @@ def team_detector(det: DetectorConfig, opponent_class: str) -> DetectorConfig:
 
 
 class VisionPerception:
-    def __init__(self, field_cfg: FieldConfig, settings: VisionSettings, venue: VenueFile,
-                 detectors: dict[str, DetectorConfig]):
+    def __init__(
+        self,
+        field_cfg: FieldConfig,
+        settings: VisionSettings,
+        venue: VenueFile,
+        detectors: dict[str, DetectorConfig],
+    ):
         import cv2
-        cv2.setNumThreads(1)   # one core per game: --jobs spreads games over processes
+
+        cv2.setNumThreads(1)  # one core per game: --jobs spreads games over processes
         self.field, self.settings = field_cfg, settings
         cls = settings.jersey_classes
-        self.detectors = {"home": team_detector(detectors["home"], cls["away"]),
-                          "away": team_detector(detectors["away"], cls["home"])}
-        scene = SceneConfig(camera=SceneCamera(size=settings.size), venue=venue.venue,
-                            objects=venue.objects)
+        self.detectors = {
+            "home": team_detector(detectors["home"], cls["away"]),
+            "away": team_detector(detectors["away"], cls["home"]),
+        }
+        scene = SceneConfig(
+            camera=SceneCamera(size=settings.size), venue=venue.venue, objects=venue.objects
+        )
         self.renderer = Renderer(scene, field_cfg, settings.size)
-        self.static_shapes, _ = self.renderer.shapes(0.0)   # clutter and goal posts
+        self.static_shapes, _ = self.renderer.shapes(0.0)  # clutter and goal posts
         self.k = self.renderer.k
         self.radius = field_cfg.ball_diameter / 2
         self.cameras: dict[tuple, object] = {}
@@ -90,27 +99,45 @@ class VisionPerception:
             self.cameras[key] = cam
         return cam
 
-    def look(self, team: str, key, pose: tuple[float, float, float], t: float,
-             ball: tuple[float, float], robots: dict, rng: np.random.Generator,
-             previous: tuple[float, float] | None, dt: float | None) -> Look:
+    def look(
+        self,
+        team: str,
+        key,
+        pose: tuple[float, float, float],
+        t: float,
+        ball: tuple[float, float],
+        robots: dict,
+        rng: np.random.Generator,
+        previous: tuple[float, float] | None,
+        dt: float | None,
+    ) -> Look:
         """One look of robot `key` (team, number) at world `pose` at game time t."""
         s = self.settings
-        phase = 0.37 * key[1]              # robots scan out of step
+        phase = 0.37 * key[1]  # robots scan out of step
         yaw = s.head_yaw_amplitude * math.sin(2 * math.pi * t / s.head_scan_period + phase)
         self.count += 1
         name = s.camera if s.camera != "alternate" else ("top", "bottom")[self.count % 2]
         cam = self._camera(name, yaw, s.head_pitch)
         true_pose = _pose(*pose) @ cam.pose @ self.renderer.jitter(rng)
         shapes: list[Shape] = list(self.static_shapes)
-        shapes.append(Shape(BALL_ID, "sphere", np.array([ball[0], ball[1], self.radius]),
-                            (255, 110, 0), radius=self.radius, material="ball"))
+        shapes.append(
+            Shape(
+                BALL_ID,
+                "sphere",
+                np.array([ball[0], ball[1], self.radius]),
+                (255, 110, 0),
+                radius=self.radius,
+                material="ball",
+            )
+        )
         for i, (other, (x, y, th)) in enumerate(sorted(robots.items())):
             if other != key:
                 shapes += robot_shapes(ROBOT_ID0 + i, x, y, th, s.jerseys[other[0]])
         rgb, ids, _ = self.renderer.draw(true_pose, shapes, rng)
         det = self.detectors[team]
-        frame = Frame(f"{team}{key[1]}@{t:.2f}", rgb_to_yuv(rgb), self.k, cam, "sim",
-                      robot_pose=pose, time=t)
+        frame = Frame(
+            f"{team}{key[1]}@{t:.2f}", rgb_to_yuv(rgb), self.k, cam, "sim", robot_pose=pose, time=t
+        )
         objects = ("ball", "robot") if det.robot is not None else ("ball",)
         m = measure_frame(frame, det, self.field, objects)
         cands = m.candidates.get("ball", [])
@@ -125,8 +152,11 @@ class VisionPerception:
             world_ball = (pose[0] + c * px - sn * py, pose[1] + sn * px + c * py)
         correct = best is not None and (
             (truth is not None and iou(best.bbox, truth) > 0.3)
-            or (world_ball is not None and math.hypot(world_ball[0] - ball[0],
-                                                      world_ball[1] - ball[1]) < 0.3))
+            or (
+                world_ball is not None
+                and math.hypot(world_ball[0] - ball[0], world_ball[1] - ball[1]) < 0.3
+            )
+        )
         opponents = []
         if det.robot is not None:
             rc = m.candidates.get("robot", [])
@@ -140,8 +170,14 @@ class VisionPerception:
         st.in_view += in_view
         st.found += bool(in_view and correct)
         st.false += bool(best is not None and not correct)
-        return Look(world_ball, opponents, in_view, bool(correct), bool(best is not None and
-                                                                        not correct),
-                    [[*c_.bbox, round(c_.fitness, 3), int(c_.selected)] for c_ in cands[:12]],
-                    name, (round(yaw, 3), s.head_pitch),
-                    best.measured.position if best is not None else None)
+        return Look(
+            world_ball,
+            opponents,
+            in_view,
+            bool(correct),
+            bool(best is not None and not correct),
+            [[*c_.bbox, round(c_.fitness, 3), int(c_.selected)] for c_ in cands[:12]],
+            name,
+            (round(yaw, 3), s.head_pitch),
+            best.measured.position if best is not None else None,
+        )

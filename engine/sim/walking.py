@@ -15,6 +15,7 @@ from .teams import Robot, Team
 if TYPE_CHECKING:
     from .game import Game
 
+
 def control(game: Game, cdt: float) -> None:
     """One walking-control tick for every robot on the field (cdt s)."""
     poses, ball = game.poses(), game.physics.ball_xy()
@@ -45,12 +46,12 @@ def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) ->
     reach = prof.radius + game.field.ball_diameter / 2 + prof.ball_margin
     dist_ball = math.hypot(ball[0] - x, ball[1] - y)
     if d.role == "chaser":
-        bx, by = ball                         # the robot walks to what it sees: the ball
+        bx, by = ball  # the robot walks to what it sees: the ball
         ex, ey = team.to_world(*(r.ball_estimate or d.target[:2]))
         if math.hypot(ex - bx, ey - by) > prof.servo_error:
             bx, by = ex, ey
         ux, uy = math.cos(tth), math.sin(tth)
-        ax, ay = bx - reach * ux, by - reach * uy             # stand behind the ball
+        ax, ay = bx - reach * ux, by - reach * uy  # stand behind the ball
         # in front of the ball: walk around it first
         if (x - bx) * ux + (y - by) * uy > -0.05 and math.hypot(x - bx, y - by) < 0.6:
             side = 1.0 if (x - bx) * -uy + (y - by) * ux > 0 else -1.0
@@ -58,9 +59,12 @@ def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) ->
             ax, ay = bx - back * ux - side * aside * uy, by - back * uy + side * aside * ux
         tx, ty = ax, ay
         err = wrap(tth - th)
-        if d.kick is not None and dist_ball <= reach + prof.kick_reach and \
-                abs(err) <= prof.kick_alignment and math.hypot(ax - x, ay - y) < \
-                prof.approach_tolerance:
+        if (
+            d.kick is not None
+            and dist_ball <= reach + prof.kick_reach
+            and abs(err) <= prof.kick_alignment
+            and math.hypot(ax - x, ay - y) < prof.approach_tolerance
+        ):
             start_kick(game, team, r, d)
     dx, dy = tx - x, ty - y
     dist = math.hypot(dx, dy)
@@ -74,8 +78,10 @@ def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) ->
     # desired velocity in the robot frame, limited to the walk's speed ellipse
     c, s = math.cos(th), math.sin(th)
     speed = min(prof.forward_speed, prof.slow_down * dist)
-    vfx, vfy = (c * dx + s * dy) / max(dist, 1e-9) * speed, (-s * dx + c * dy) / max(
-        dist, 1e-9) * speed
+    vfx, vfy = (
+        (c * dx + s * dy) / max(dist, 1e-9) * speed,
+        (-s * dx + c * dy) / max(dist, 1e-9) * speed,
+    )
     fmax = prof.forward_speed if vfx >= 0 else prof.backward_speed
     scale = math.hypot(vfx / fmax, vfy / prof.side_speed)
     if scale > 1.0:
@@ -90,8 +96,9 @@ def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) ->
     game.physics.drive(key, wx, wy, nth)
 
 
-def steer_around(game: Game, key, x: float, y: float, dx: float, dy: float, dist: float,
-                  avoid: float) -> tuple[float, float]:
+def steer_around(
+    game: Game, key, x: float, y: float, dx: float, dy: float, dist: float, avoid: float
+) -> tuple[float, float]:
     """The walk direction bent sideways around robots ahead within `avoid` m (the sonar
     obstacle avoidance of a Nao's walking behaviour)."""
     ux, uy = dx / dist, dy / dist
@@ -103,7 +110,7 @@ def steer_around(game: Game, key, x: float, y: float, dx: float, dy: float, dist
         ahead = rx * ux + ry * uy
         if ahead <= 0 or ahead > min(avoid, dist) + 0.3:
             continue
-        side = -rx * uy + ry * ux        # > 0: the robot is to the left of the path
+        side = -rx * uy + ry * ux  # > 0: the robot is to the left of the path
         if abs(side) > 0.35:
             continue
         w = 1.0 - ahead / (avoid + 0.3)
@@ -116,8 +123,13 @@ def steer_around(game: Game, key, x: float, y: float, dx: float, dy: float, dist
 
 def start_kick(game: Game, team: Team, r: Robot, d: RobotDecision) -> None:
     prof = team.config.kick_profiles[d.kick.kick]
-    r.kick = {"name": d.kick.kick, "contact": game.t + prof.time, "slow": prof.slow,
-              "goal": d.kick.goal, "pass": d.kick.receiver is not None}
+    r.kick = {
+        "name": d.kick.kick,
+        "contact": game.t + prof.time,
+        "slow": prof.slow,
+        "goal": d.kick.goal,
+        "pass": d.kick.receiver is not None,
+    }
 
 
 def continue_kick(game: Game, team: Team, r: Robot, key, pose, ball) -> None:
@@ -144,8 +156,16 @@ def continue_kick(game: Game, team: Team, r: Robot, key, pose, ball) -> None:
     st.kicks += 1
     st.shots += kick["goal"]
     st.passes += kick["pass"]
-    game.pass_in_flight = (team.name, r.number, game.physics.touches, game.t) \
-        if kick["pass"] else None
-    game.event("kick", team=team.name, robot=r.number, kick=kick["name"],
-                heading=round(wrap(heading), 3), distance=round(dist, 3), shot=kick["goal"],
-                pass_=kick["pass"])
+    game.pass_in_flight = (
+        (team.name, r.number, game.physics.touches, game.t) if kick["pass"] else None
+    )
+    game.event(
+        "kick",
+        team=team.name,
+        robot=r.number,
+        kick=kick["name"],
+        heading=round(wrap(heading), 3),
+        distance=round(dist, 3),
+        shot=kick["goal"],
+        pass_=kick["pass"],
+    )

@@ -28,9 +28,11 @@ def chaser_bid(robot: RobotState, bid: ChaserBid, keeper: Keeper) -> float:
     bx, by = robot.ball  # type: ignore[misc]
     dx, dy = bx - x, by - y
     bearing = abs(wrap(math.atan2(dy, dx) - theta))
-    cost = (bid.distance_weight * math.hypot(dx, dy)
-            + bid.bearing_weight * max(0.0, bearing - bid.bearing_dead_zone)
-            + min(max(x - bx, 0.0), bid.downfield_max))
+    cost = (
+        bid.distance_weight * math.hypot(dx, dy)
+        + bid.bearing_weight * max(0.0, bearing - bid.bearing_dead_zone)
+        + min(max(x - bx, 0.0), bid.downfield_max)
+    )
     if robot.obstacle_age is not None and robot.obstacle_age <= bid.obstacle_memory:
         cost += bid.obstacle_penalty
     if robot.number == keeper.number:
@@ -38,8 +40,9 @@ def chaser_bid(robot: RobotState, bid: ChaserBid, keeper: Keeper) -> float:
     return cost
 
 
-def elect_chaser(world: WorldSnapshot, bid: ChaserBid, keeper: Keeper,
-                 previous_chaser: int | None) -> tuple[int | None, dict[int, float], str | None]:
+def elect_chaser(
+    world: WorldSnapshot, bid: ChaserBid, keeper: Keeper, previous_chaser: int | None
+) -> tuple[int | None, dict[int, float], str | None]:
     """The chaser (or None), every bid, and a note when hysteresis kept the previous chaser."""
     live = {r.number: chaser_bid(r, bid, keeper) for r in world.robots if may_chase(r, bid, keeper)}
     bids = {r.number: live.get(r.number, bid.no_bid) for r in world.robots}
@@ -48,7 +51,12 @@ def elect_chaser(world: WorldSnapshot, bid: ChaserBid, keeper: Keeper,
     best = min(live, key=lambda n: (live[n], n))
     if previous_chaser in live and previous_chaser != best:
         if live[best] > live[previous_chaser] - bid.hysteresis:
-            return previous_chaser, bids, (
-                f"chaser {previous_chaser} kept: {best} bids {live[best]:.2f} m, not "
-                f"{bid.hysteresis:.2f} m better than {live[previous_chaser]:.2f} m")
+            return (
+                previous_chaser,
+                bids,
+                (
+                    f"chaser {previous_chaser} kept: {best} bids {live[best]:.2f} m, not "
+                    f"{bid.hysteresis:.2f} m better than {live[previous_chaser]:.2f} m"
+                ),
+            )
     return best, bids, None

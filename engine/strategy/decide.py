@@ -23,8 +23,15 @@ from .kicking import KickTable, choose_kick
 from .placement import kickoff_position, separate
 from .roles import Plan, apply_rules, assign, keeper_target, pick_area, role_target
 from .set_plays import choose_set_play, current_trigger
-from .world import (Decision, KickPlan, PassIntention, PreviousDecision, RobotDecision,
-                    RobotState, WorldSnapshot)
+from .world import (
+    Decision,
+    KickPlan,
+    PassIntention,
+    PreviousDecision,
+    RobotDecision,
+    RobotState,
+    WorldSnapshot,
+)
 
 
 @dataclass(frozen=True)
@@ -35,7 +42,7 @@ class Support:
     keeper: int | None
     role_of: dict[int, str]
     target_of: dict[str, tuple[float, float]]
-    priority: list[str]             # the roles in order of importance
+    priority: list[str]  # the roles in order of importance
 
 
 @dataclass(frozen=True)
@@ -67,27 +74,34 @@ class Strategy:
     def __init__(self, config: TeamConfig, formation: str | None = None):
         name = formation or config.team.formation
         if name not in config.formations:
-            raise KeyError(f"unknown formation '{name}'; known: {', '.join(sorted(config.formations))}")
+            raise KeyError(
+                f"unknown formation '{name}'; known: {', '.join(sorted(config.formations))}"
+            )
         self.config = config
         self.name = name
         self.formation = config.formations[name]
         self.field = config.field
-        self.kick_tables = {n: KickTable.build(s, config.kick_profiles)
-                            for n, s in config.kick_strategies.items()}
+        self.kick_tables = {
+            n: KickTable.build(s, config.kick_profiles) for n, s in config.kick_strategies.items()
+        }
 
-    def decide(self, world: WorldSnapshot, previous: Decision | PreviousDecision | None = None,
-               seed: int = 0) -> Decision:
+    def decide(
+        self,
+        world: WorldSnapshot,
+        previous: Decision | PreviousDecision | None = None,
+        seed: int = 0,
+    ) -> Decision:
         f = self.formation
-        prev = previous.summary() if isinstance(previous, Decision) else (
-            previous or world.previous)
+        prev = (
+            previous.summary() if isinstance(previous, Decision) else (previous or world.previous)
+        )
         notes: list[str] = []
         plan = apply_rules(f, world.game)
         ball = world.ball or _freshest_ball(world)
         if ball is None:
             notes.append("ball unknown: roles placed for a ball at the centre")
         b = ball or (0.0, 0.0)
-        chaser, bids, note = elect_chaser(world, f.chaser, f.keeper,
-                                          prev.chaser if prev else None)
+        chaser, bids, note = elect_chaser(world, f.chaser, f.keeper, prev.chaser if prev else None)
         notes += [note] if note else []
         support = plan_support(f, plan, world, b, chaser, prev, self.field)
         kick = plan_kick(self, plan, world, b, chaser, support, prev)
@@ -98,19 +112,33 @@ class Strategy:
             kick = play.kick
         robots = place_robots(f, self.field, world, b, ball, chaser, support, kick, play.moves)
         return Decision(
-            robots=robots, chaser=chaser, bids=bids, area=support.area, rules=plan.rules,
-            kick_strategy=plan.kick_strategy, set_play=play.name, set_play_scores=play.scores,
-            pass_intention=kick.pass_intention, notes=notes)
+            robots=robots,
+            chaser=chaser,
+            bids=bids,
+            area=support.area,
+            rules=plan.rules,
+            kick_strategy=plan.kick_strategy,
+            set_play=play.name,
+            set_play_scores=play.scores,
+            pass_intention=kick.pass_intention,
+            notes=notes,
+        )
 
 
 def available(world: WorldSnapshot, f: FormationConfig) -> list[RobotState]:
     """Robots on the field that the team has heard from recently."""
-    return [r for r in world.robots
-            if not r.penalised and r.last_heard <= f.chaser.not_heard_after]
+    return [r for r in world.robots if not r.penalised and r.last_heard <= f.chaser.not_heard_after]
 
 
-def plan_support(f: FormationConfig, plan: Plan, world: WorldSnapshot, ball: tuple[float, float],
-                 chaser: int | None, prev: PreviousDecision | None, field) -> Support:
+def plan_support(
+    f: FormationConfig,
+    plan: Plan,
+    world: WorldSnapshot,
+    ball: tuple[float, float],
+    chaser: int | None,
+    prev: PreviousDecision | None,
+    field,
+) -> Support:
     """The keeper, the area's roles cut to the supporters there are, and who takes which."""
     live = available(world, f)
     keeper = next((r for r in live if r.number == f.keeper.number and r.number != chaser), None)
@@ -122,10 +150,11 @@ def plan_support(f: FormationConfig, plan: Plan, world: WorldSnapshot, ball: tup
         area = pick_area(plan.areas, ball, prev.area if prev else None, f.area_hysteresis)
         area_name, role_list, offsets = area.name, list(area.roles), dict(area.offsets)
     spare = [r for r in plan.roles if r not in role_list]
-    wanted = (role_list + spare)[:len(support)]
-    targets = [(name, *role_target(plan.roles[name], ball, field, offsets.get(name)))
-               for name in wanted]
-    players = [(r.number, r.pose[0], r.pose[1]) for r in support[:len(targets)]]
+    wanted = (role_list + spare)[: len(support)]
+    targets = [
+        (name, *role_target(plan.roles[name], ball, field, offsets.get(name))) for name in wanted
+    ]
+    players = [(r.number, r.pose[0], r.pose[1]) for r in support[: len(targets)]]
     role_of = assign(players, targets, f.assignment)
     target_of = {name: (x, y) for name, x, y in targets}
     if f.role_hysteresis > 0 and prev is not None:
@@ -133,8 +162,15 @@ def plan_support(f: FormationConfig, plan: Plan, world: WorldSnapshot, ball: tup
     return Support(area_name, keeper.number if keeper else None, role_of, target_of, wanted)
 
 
-def plan_kick(s: Strategy, plan: Plan, world: WorldSnapshot, ball: tuple[float, float],
-              chaser: int | None, support: Support, prev: PreviousDecision | None) -> KickChoice:
+def plan_kick(
+    s: Strategy,
+    plan: Plan,
+    world: WorldSnapshot,
+    ball: tuple[float, float],
+    chaser: int | None,
+    support: Support,
+    prev: PreviousDecision | None,
+) -> KickChoice:
     """The chaser's kick within planning range (committed to its previous kick while that stays
     good), passes aimed at the supporters where they stand."""
     if chaser is None:
@@ -143,43 +179,84 @@ def plan_kick(s: Strategy, plan: Plan, world: WorldSnapshot, ball: tuple[float, 
     kicker = next(r.pose for r in world.robots if r.number == chaser)
     dist = math.hypot(ball[0] - kicker[0], ball[1] - kicker[1])
     if dist > f.kick_planning_range:
-        return KickChoice(None, math.atan2(-ball[1], s.field.length / 2 - ball[0]), None, [
-            f"chaser {chaser} is {dist:.2f} m from the ball: kick chosen within "
-            f"{f.kick_planning_range:.2f} m"])
+        return KickChoice(
+            None,
+            math.atan2(-ball[1], s.field.length / 2 - ball[0]),
+            None,
+            [
+                f"chaser {chaser} is {dist:.2f} m from the ball: kick chosen within "
+                f"{f.kick_planning_range:.2f} m"
+            ],
+        )
     keep = prev.kick if prev is not None and prev.chaser == chaser else None
-    mates = [(r.number, r.pose[0], r.pose[1]) for r in world.robots
-             if r.number in support.role_of and not r.fallen]
+    mates = [
+        (r.number, r.pose[0], r.pose[1])
+        for r in world.robots
+        if r.number in support.role_of and not r.fallen
+    ]
     opponents = np.array(world.opponents, dtype=float).reshape(-1, 2)
-    kp, notes = choose_kick(s.kick_tables[plan.kick_strategy], s.field, ball, opponents, kicker,
-                            keep, mates)
+    kp, notes = choose_kick(
+        s.kick_tables[plan.kick_strategy], s.field, ball, opponents, kicker, keep, mates
+    )
     intent = None if kp.receiver is None else PassIntention(chaser, kp.receiver, kp.landing)
     return KickChoice(kp, None, intent, notes)
 
 
-def plan_set_play(s: Strategy, world: WorldSnapshot, ball: tuple[float, float],
-                  chaser: int | None, support: Support, prev: PreviousDecision | None,
-                  rng: random.Random) -> SetPlayChoice:
+def plan_set_play(
+    s: Strategy,
+    world: WorldSnapshot,
+    ball: tuple[float, float],
+    chaser: int | None,
+    support: Support,
+    prev: PreviousDecision | None,
+    rng: random.Random,
+) -> SetPlayChoice:
     """At a set piece, the best valid play of the formation and the kick it starts with."""
     trigger = current_trigger(world.game)
     if trigger is None or chaser is None:
         return SetPlayChoice(None, {}, None, {}, [])
     play, scores, notes = choose_set_play(
-        s.formation.set_plays, s.config.set_plays, trigger, world, ball, support.role_of, chaser,
-        s.config.kick_profiles, prev.set_play if prev else None, rng)
+        s.formation.set_plays,
+        s.config.set_plays,
+        trigger,
+        world,
+        ball,
+        support.role_of,
+        chaser,
+        s.config.kick_profiles,
+        prev.set_play if prev else None,
+        rng,
+    )
     if play is None:
         return SetPlayChoice(None, scores, None, {}, notes)
     prof = s.config.kick_profiles[play.kicker_kick]
-    kp = KickPlan(kick=play.kicker_kick, heading=wrap(play.heading),
-                  robot_heading=wrap(play.heading - prof.heading), landing=play.landing,
-                  blocked=False, goal=False, fallback="none", receiver=play.receiver)
+    kp = KickPlan(
+        kick=play.kicker_kick,
+        heading=wrap(play.heading),
+        robot_heading=wrap(play.heading - prof.heading),
+        landing=play.landing,
+        blocked=False,
+        goal=False,
+        fallback="none",
+        receiver=play.receiver,
+    )
     intent = None if play.receiver is None else PassIntention(chaser, play.receiver, play.landing)
-    return SetPlayChoice(play.name, scores, KickChoice(kp, None, intent, []), dict(play.moves),
-                         notes)
+    return SetPlayChoice(
+        play.name, scores, KickChoice(kp, None, intent, []), dict(play.moves), notes
+    )
 
 
-def place_robots(f: FormationConfig, field, world: WorldSnapshot, b: tuple[float, float],
-                 ball: tuple[float, float] | None, chaser: int | None, support: Support,
-                 kick: KickChoice, moves: dict[int, tuple[float, float]]) -> list[RobotDecision]:
+def place_robots(
+    f: FormationConfig,
+    field,
+    world: WorldSnapshot,
+    b: tuple[float, float],
+    ball: tuple[float, float] | None,
+    chaser: int | None,
+    support: Support,
+    kick: KickChoice,
+    moves: dict[int, tuple[float, float]],
+) -> list[RobotDecision]:
     """Every robot's role and target (x, y, theta) for the game state: the chaser at the ball,
     a pass receiver at the landing point, robots waiting for a kickoff in legal places; no two
     targets closer than the formation's `min_separation`, in order of importance."""
@@ -196,7 +273,9 @@ def place_robots(f: FormationConfig, field, world: WorldSnapshot, b: tuple[float
         if n == chaser:
             roles[n], (tx, ty) = "chaser", b
             if hold:  # wait for the whistle behind the ball, or outside the circle
-                back = ko.behind_ball if own else field.center_circle_diameter / 2 + ko.circle_margin
+                back = (
+                    ko.behind_ball if own else field.center_circle_diameter / 2 + ko.circle_margin
+                )
                 tx, ty = tx - back * math.cos(facing or 0.0), ty - back * math.sin(facing or 0.0)
         elif n == support.keeper:
             roles[n], (tx, ty) = "keeper", keeper_target(f.keeper, ball, field)
@@ -210,10 +289,23 @@ def place_robots(f: FormationConfig, field, world: WorldSnapshot, b: tuple[float
         goals[n] = (tx, ty)
     rank = {name: i for i, name in enumerate(support.priority)}
     receiver = kick.pass_intention.receiver if kick.pass_intention else None
-    order = sorted(goals, key=lambda n: (n != chaser, n != support.keeper, n != receiver,
-                                         rank.get(roles[n], len(rank)), n))
-    placed = separate([goals[n] for n in order], f.min_separation, field,
-                      opponent_kickoff=hold and not own, kickoff=ko if hold else None)
+    order = sorted(
+        goals,
+        key=lambda n: (
+            n != chaser,
+            n != support.keeper,
+            n != receiver,
+            rank.get(roles[n], len(rank)),
+            n,
+        ),
+    )
+    placed = separate(
+        [goals[n] for n in order],
+        f.min_separation,
+        field,
+        opponent_kickoff=hold and not own,
+        kickoff=ko if hold else None,
+    )
     where = dict(zip(order, placed))
     robots = []
     for r in world.robots:
@@ -224,13 +316,17 @@ def place_robots(f: FormationConfig, field, world: WorldSnapshot, b: tuple[float
         if r.number == chaser:
             robots.append(RobotDecision(r.number, "chaser", (tx, ty, facing), kick.plan))
         else:
-            robots.append(RobotDecision(r.number, roles[r.number],
-                                        (tx, ty, math.atan2(b[1] - ty, b[0] - tx)), None))
+            robots.append(
+                RobotDecision(
+                    r.number, roles[r.number], (tx, ty, math.atan2(b[1] - ty, b[0] - tx)), None
+                )
+            )
     return robots
 
 
-def _keep_roles(new: dict[int, str], prev: PreviousDecision, players: list, target_of: dict,
-                margin: float) -> dict[int, str]:
+def _keep_roles(
+    new: dict[int, str], prev: PreviousDecision, players: list, target_of: dict, margin: float
+) -> dict[int, str]:
     """The previous assignment when it covers the same robots and roles and its total walk is
     within `margin` of the new one's (role hysteresis)."""
     before = {n: r for n, r in prev.roles.items() if n in new}
@@ -239,8 +335,10 @@ def _keep_roles(new: dict[int, str], prev: PreviousDecision, players: list, targ
     pos = {n: (x, y) for n, x, y in players}
 
     def walk(mapping: dict[int, str]) -> float:
-        return sum(math.hypot(pos[n][0] - target_of[r][0], pos[n][1] - target_of[r][1])
-                   for n, r in mapping.items())
+        return sum(
+            math.hypot(pos[n][0] - target_of[r][0], pos[n][1] - target_of[r][1])
+            for n, r in mapping.items()
+        )
 
     return before if walk(before) <= walk(new) + margin else new
 
@@ -255,9 +353,13 @@ def _freshest_ball(world: WorldSnapshot) -> tuple[float, float] | None:
 _CACHE: dict[tuple[int, str | None], tuple[TeamConfig, Strategy]] = {}
 
 
-def decide(config: TeamConfig, world: WorldSnapshot,
-           previous: Decision | PreviousDecision | None = None, seed: int = 0,
-           formation: str | None = None) -> Decision:
+def decide(
+    config: TeamConfig,
+    world: WorldSnapshot,
+    previous: Decision | PreviousDecision | None = None,
+    seed: int = 0,
+    formation: str | None = None,
+) -> Decision:
     """One team decision: a pure function of its arguments (the compiled formation is cached).
     Without `previous`, the world's own `previous` (from a world file) is used."""
     key = (id(config), formation)

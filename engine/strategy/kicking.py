@@ -44,52 +44,64 @@ class KickTable:
     points each (distance x (1 -+ sd), heading -+ sd)."""
 
     names: tuple[str, ...]
-    distance: np.ndarray          # (K,) m
-    heading: np.ndarray           # (K,) rad, kick direction relative to the robot
-    slow: np.ndarray              # (K,) bool
-    clearance: np.ndarray         # (K,) m
-    passes: np.ndarray            # (K,) bool: the kick may be used for a pass
-    land_dist: np.ndarray         # (K, 1, 4) m
-    spread_cos: np.ndarray        # (K, 1, 4) cos/sin of the heading spread of the four points
+    distance: np.ndarray  # (K,) m
+    heading: np.ndarray  # (K,) rad, kick direction relative to the robot
+    slow: np.ndarray  # (K,) bool
+    clearance: np.ndarray  # (K,) m
+    passes: np.ndarray  # (K,) bool: the kick may be used for a pass
+    land_dist: np.ndarray  # (K, 1, 4) m
+    spread_cos: np.ndarray  # (K, 1, 4) cos/sin of the heading spread of the four points
     spread_sin: np.ndarray
     strategy: KickStrategy
     default: KickProfile
 
     @classmethod
-    def build(cls, strategy: KickStrategy, profiles: dict[str, KickProfile]) -> "KickTable":
+    def build(cls, strategy: KickStrategy, profiles: dict[str, KickProfile]) -> KickTable:
         ks = [profiles[n] for n in strategy.kicks]
         dist = np.array([k.distance for k in ks])
         dsd = np.array([k.distance_sd for k in ks])
         hsd = np.array([k.heading_sd for k in ks])
-        dh = np.stack([-hsd, -hsd, hsd, hsd], -1)[:, None, :]            # (K, 1, 4)
+        dh = np.stack([-hsd, -hsd, hsd, hsd], -1)[:, None, :]  # (K, 1, 4)
         dd = np.stack([1 - dsd, 1 + dsd, 1 - dsd, 1 + dsd], -1)[:, None, :]
-        clear = [strategy.clearance_overrides.get(n, strategy.slow_kick_clearance)
-                 for n in strategy.kicks]
+        clear = [
+            strategy.clearance_overrides.get(n, strategy.slow_kick_clearance)
+            for n in strategy.kicks
+        ]
         p = strategy.passing
         passes = [n in p.kicks if p.kicks else True for n in strategy.kicks]
-        return cls(tuple(strategy.kicks), dist, np.array([k.heading for k in ks]),
-                   np.array([k.slow for k in ks]), np.array(clear), np.array(passes),
-                   dist[:, None, None] * dd, np.cos(dh), np.sin(dh), strategy,
-                   profiles[strategy.default_kick])
+        return cls(
+            tuple(strategy.kicks),
+            dist,
+            np.array([k.heading for k in ks]),
+            np.array([k.slow for k in ks]),
+            np.array(clear),
+            np.array(passes),
+            dist[:, None, None] * dd,
+            np.cos(dh),
+            np.sin(dh),
+            strategy,
+            profiles[strategy.default_kick],
+        )
 
 
 @dataclass(frozen=True)
 class _Options:
     """Every kick in every candidate direction: (K, D) arrays, D = goal directions + passes."""
 
-    heading: np.ndarray      # (D,) ball direction, field frame
-    receiver: np.ndarray     # (D,) receiving player number, 0 for none
-    nx: np.ndarray           # (K, D) nominal landing point
+    heading: np.ndarray  # (D,) ball direction, field frame
+    receiver: np.ndarray  # (D,) receiving player number, 0 for none
+    nx: np.ndarray  # (K, D) nominal landing point
     ny: np.ndarray
     valid: np.ndarray
     goal: np.ndarray
     blocked: np.ndarray
-    usable: np.ndarray       # valid and not refused
-    reaches: np.ndarray      # a pass that lands near an open receiver (False elsewhere)
+    usable: np.ndarray  # valid and not refused
+    reaches: np.ndarray  # a pass that lands near an open receiver (False elsewhere)
 
 
-def _pass_directions(st: KickStrategy, ball: tuple[float, float],
-                     teammates: list[tuple[int, float, float]]) -> list[tuple[float, int, float, float]]:
+def _pass_directions(
+    st: KickStrategy, ball: tuple[float, float], teammates: list[tuple[int, float, float]]
+) -> list[tuple[float, int, float, float]]:
     """(direction, receiver, aim x, aim y) for each teammate ahead of the ball: at the teammate
     and `lead` ahead of it."""
     p = st.passing
@@ -103,9 +115,14 @@ def _pass_directions(st: KickStrategy, ball: tuple[float, float],
     return out
 
 
-def _options(table: KickTable, field: FieldConfig, ball: tuple[float, float],
-             opponents: np.ndarray, kicker: tuple[float, float, float],
-             teammates: list[tuple[int, float, float]]) -> _Options:
+def _options(
+    table: KickTable,
+    field: FieldConfig,
+    ball: tuple[float, float],
+    opponents: np.ndarray,
+    kicker: tuple[float, float, float],
+    teammates: list[tuple[int, float, float]],
+) -> _Options:
     st = table.strategy
     m = st.margins
     half_l, half_w = field.length / 2, field.width / 2
@@ -134,15 +151,19 @@ def _options(table: KickTable, field: FieldConfig, ball: tuple[float, float],
     # through the goal: beyond the goal line, crossing it (y = by + (L/2 - bx) uy/ux) between
     # the posts less the margin; written without the division, for ux > 0
     goal = (px >= half_l) & (np.abs(by * ux + (half_l - bx) * uy) < post * ux)
-    in_field = ((np.abs(py) <= half_w - m.sideline) & (px < half_l) & (px > -half_l)
-                & ((px + half_l) ** 2 + py ** 2 >= m.own_goal ** 2))
-    valid = (goal | in_field).all(-1)                                   # (K, D)
-    nx = bx + table.distance[:, None] * dcos[None, :]                  # nominal landing (K, D)
+    in_field = (
+        (np.abs(py) <= half_w - m.sideline)
+        & (px < half_l)
+        & (px > -half_l)
+        & ((px + half_l) ** 2 + py**2 >= m.own_goal**2)
+    )
+    valid = (goal | in_field).all(-1)  # (K, D)
+    nx = bx + table.distance[:, None] * dcos[None, :]  # nominal landing (K, D)
     ny = by + table.distance[:, None] * dsin[None, :]
     blocked = np.zeros(valid.shape, bool)
     refused = np.zeros((len(table.names), 1), bool)
     if len(opponents) and valid.any():
-        path = path_distance(ball, nx, ny, opponents)                  # (K, D, M)
+        path = path_distance(ball, nx, ny, opponents)  # (K, D, M)
         land = np.hypot(nx[..., None] - opponents[:, 0], ny[..., None] - opponents[:, 1])
         blocked = ((path < st.path_block_width) | (land < st.landing_block_radius)).any(-1)
         near = np.hypot(opponents[:, 0] - bx, opponents[:, 1] - by)
@@ -152,17 +173,24 @@ def _options(table: KickTable, field: FieldConfig, ball: tuple[float, float],
             kx, ky, kth = kicker
             to_opp = np.arctan2(opponents[:, 1] - ky, opponents[:, 0] - kx) - kth
             behind = np.cos(to_opp) < -math.cos(st.ignore_behind / 2)
-            crowd = (near[None, :] < table.clearance[:, None]) & ~behind[None, :]   # (K, M)
+            crowd = (near[None, :] < table.clearance[:, None]) & ~behind[None, :]  # (K, M)
             refused = (table.slow & crowd.any(-1))[:, None]
     reaches = np.zeros(valid.shape, bool)
     if aims:
         reaches[:, _DS:] = _reaches(table, ball, aims, nx, ny, opponents)
-    return _Options(heading, receiver, nx, ny, valid, goal.all(-1), blocked,
-                    valid & ~refused, reaches)
+    return _Options(
+        heading, receiver, nx, ny, valid, goal.all(-1), blocked, valid & ~refused, reaches
+    )
 
 
-def _reaches(table: KickTable, ball: tuple[float, float], aims: list, nx: np.ndarray,
-             ny: np.ndarray, opponents: np.ndarray) -> np.ndarray:
+def _reaches(
+    table: KickTable,
+    ball: tuple[float, float],
+    aims: list,
+    nx: np.ndarray,
+    ny: np.ndarray,
+    opponents: np.ndarray,
+) -> np.ndarray:
     """(K, P): the pass kick lands within reach of its aim point, the receiver nearer to the
     landing than any opponent by the open margin."""
     p = table.strategy.passing
@@ -176,11 +204,15 @@ def _reaches(table: KickTable, ball: tuple[float, float], aims: list, nx: np.nda
     return reach & table.passes[:, None]
 
 
-def choose_kick(table: KickTable, field: FieldConfig, ball: tuple[float, float],
-                opponents: np.ndarray, kicker: tuple[float, float, float],
-                keep: KickPlan | None = None,
-                teammates: list[tuple[int, float, float]] | None = None
-                ) -> tuple[KickPlan, list[str]]:
+def choose_kick(
+    table: KickTable,
+    field: FieldConfig,
+    ball: tuple[float, float],
+    opponents: np.ndarray,
+    kicker: tuple[float, float, float],
+    keep: KickPlan | None = None,
+    teammates: list[tuple[int, float, float]] | None = None,
+) -> tuple[KickPlan, list[str]]:
     """The kick for the chaser at pose `kicker` (x, y, theta), ranked by the strategy's `order`
     (module docstring), passes aimed at `teammates` (number, x, y). Returns the plan and the
     reasons each rejected kick was passed over.
@@ -193,17 +225,24 @@ def choose_kick(table: KickTable, field: FieldConfig, ball: tuple[float, float],
     st = table.strategy
     free = o.usable & ~o.blocked
     column = np.arange(free.shape[1])[None, :]
-    kinds = {"shot": free & o.goal & (column < _DS), "pass": free & o.reaches,
-             "kick": free & (column < _D0)}
+    kinds = {
+        "shot": free & o.goal & (column < _DS),
+        "pass": free & o.reaches,
+        "kick": free & (column < _D0),
+    }
 
     def plan(i: int, j: int, fallback: str) -> KickPlan:
         heading = wrap(float(o.heading[j]))
-        return KickPlan(kick=table.names[i], heading=heading,
-                        robot_heading=wrap(heading - float(table.heading[i])),
-                        landing=(float(o.nx[i, j]), float(o.ny[i, j])),
-                        blocked=fallback == "blocked", goal=bool(o.goal[i, j]),
-                        fallback=fallback,  # type: ignore[arg-type]
-                        receiver=int(o.receiver[j]) or None)
+        return KickPlan(
+            kick=table.names[i],
+            heading=heading,
+            robot_heading=wrap(heading - float(table.heading[i])),
+            landing=(float(o.nx[i, j]), float(o.ny[i, j])),
+            blocked=fallback == "blocked",
+            goal=bool(o.goal[i, j]),
+            fallback=fallback,  # type: ignore[arg-type]
+            receiver=int(o.receiver[j]) or None,
+        )
 
     best = None
     for kind in st.order:
@@ -215,17 +254,20 @@ def choose_kick(table: KickTable, field: FieldConfig, ball: tuple[float, float],
         i = table.names.index(keep.kick)
         rows = np.flatnonzero(o.receiver == (keep.receiver or 0))
         if len(rows):
-            j = int(rows[np.argmin(np.abs(np.angle(np.exp(1j * (o.heading[rows]
-                                                                - keep.heading)))))])
+            j = int(
+                rows[np.argmin(np.abs(np.angle(np.exp(1j * (o.heading[rows] - keep.heading)))))]
+            )
             # a kept kick may keep a shot's aim after it stopped scoring
             kept = {**kinds, "kick": free & (column < _DS)}
             kind = next((k for k in st.order if kept[k][i, j]), None)
             if kind is not None and (best is None or _RANK[kind] <= _RANK[best[0]]):
                 return plan(i, j, "none"), [f"kick {keep.kick} kept from the previous decision"]
     upto = best[1][0] if best is not None else len(table.names)
-    notes = [f"kick {name}: " + _why(o.valid[i, :_D0].tolist(), bool((o.valid[i] & ~o.usable[i])
-                                                                      .any()))
-             for i, name in enumerate(table.names[:upto]) if not kinds["kick"][i].any()]
+    notes = [
+        f"kick {name}: " + _why(o.valid[i, :_D0].tolist(), bool((o.valid[i] & ~o.usable[i]).any()))
+        for i, name in enumerate(table.names[:upto])
+        if not kinds["kick"][i].any()
+    ]
     if best is not None:
         return plan(*best[1], "none"), notes
     crowded = o.usable[:, :_D0] & o.blocked[:, :_D0]
@@ -234,9 +276,15 @@ def choose_kick(table: KickTable, field: FieldConfig, ball: tuple[float, float],
     d = table.default
     bx, by = ball
     heading = math.atan2(-by, field.length / 2 - bx)
-    return KickPlan(kick=st.default_kick, heading=heading, robot_heading=wrap(heading - d.heading),
-                    landing=(bx + d.distance * math.cos(heading), by + d.distance * math.sin(heading)),
-                    blocked=False, goal=False, fallback="default"), notes
+    return KickPlan(
+        kick=st.default_kick,
+        heading=heading,
+        robot_heading=wrap(heading - d.heading),
+        landing=(bx + d.distance * math.cos(heading), by + d.distance * math.sin(heading)),
+        blocked=False,
+        goal=False,
+        fallback="default",
+    ), notes
 
 
 def _first(mask: np.ndarray, search: str) -> tuple[int, int]:

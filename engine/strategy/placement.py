@@ -12,8 +12,9 @@ from ..config.formations import KickoffPlacement
 _RING = [(math.cos(math.radians(a)), math.sin(math.radians(a))) for a in range(0, 360, 15)]
 
 
-def kickoff_position(x: float, y: float, own_kickoff: bool, field: FieldConfig,
-                     ko: KickoffPlacement) -> tuple[float, float]:
+def kickoff_position(
+    x: float, y: float, own_kickoff: bool, field: FieldConfig, ko: KickoffPlacement
+) -> tuple[float, float]:
     """A legal place to wait for a kickoff: in the own half and, when the opponent kicks off,
     outside the centre circle (simplified SPL rules)."""
     x = min(x, -ko.own_half_margin)
@@ -24,9 +25,13 @@ def kickoff_position(x: float, y: float, own_kickoff: bool, field: FieldConfig,
     return x, y
 
 
-def separate(points: list[tuple[float, float]], min_separation: float, field: FieldConfig,
-             opponent_kickoff: bool = False, kickoff: KickoffPlacement | None = None
-             ) -> list[tuple[float, float]]:
+def separate(
+    points: list[tuple[float, float]],
+    min_separation: float,
+    field: FieldConfig,
+    opponent_kickoff: bool = False,
+    kickoff: KickoffPlacement | None = None,
+) -> list[tuple[float, float]]:
     """The points in order of importance, each later one moved as little as it takes to stand at
     least `min_separation` from every earlier one, inside the field and, while waiting for a
     kickoff, in a legal kickoff place. The first point never moves."""
@@ -43,8 +48,12 @@ def separate(points: list[tuple[float, float]], min_separation: float, field: Fi
         if i == 0 or all(math.dist(p, q) >= min_separation for q in out):
             out.append(tuple(p))  # type: ignore[arg-type]
             continue
-        candidates = [legal(q[0] + r * c, q[1] + r * s_) for q in out for c, s_ in _RING
-                      for r in (gap, 2 * gap)]
+        candidates = [
+            legal(q[0] + r * c, q[1] + r * s_)
+            for q in out
+            for c, s_ in _RING
+            for r in (gap, 2 * gap)
+        ]
         fits = [c for c in candidates if all(math.dist(c, q) >= min_separation for q in out)]
         out.append(min(fits, key=lambda c: math.dist(c, p)) if fits else tuple(p))  # type: ignore
     return out

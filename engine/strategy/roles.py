@@ -24,17 +24,25 @@ class Plan:
 
 def rule_holds(when: RuleCondition, game: GameInfo) -> bool:
     diff = game.score[0] - game.score[1]
-    checks = ((when.score_diff_max, lambda v: diff <= v), (when.score_diff_min, lambda v: diff >= v),
-              (when.seconds_remaining_max, lambda v: game.seconds_remaining <= v),
-              (when.seconds_remaining_min, lambda v: game.seconds_remaining >= v),
-              (when.half, lambda v: game.half == v), (when.state, lambda v: game.state == v))
+    checks = (
+        (when.score_diff_max, lambda v: diff <= v),
+        (when.score_diff_min, lambda v: diff >= v),
+        (when.seconds_remaining_max, lambda v: game.seconds_remaining <= v),
+        (when.seconds_remaining_min, lambda v: game.seconds_remaining >= v),
+        (when.half, lambda v: game.half == v),
+        (when.state, lambda v: game.state == v),
+    )
     return all(test(value) for value, test in checks if value is not None)
 
 
 def apply_rules(formation: FormationConfig, game: GameInfo) -> Plan:
     """Apply every rule that holds, in order (later rules override earlier ones)."""
-    areas, roles, strategy, fired = list(formation.areas), dict(formation.roles), \
-        formation.kick_strategy, []
+    areas, roles, strategy, fired = (
+        list(formation.areas),
+        dict(formation.roles),
+        formation.kick_strategy,
+        [],
+    )
     for rule in formation.rules:
         if not rule_holds(rule.when, game):
             continue
@@ -43,8 +51,10 @@ def apply_rules(formation: FormationConfig, game: GameInfo) -> Plan:
         if eff.areas is not None:
             areas = list(eff.areas)
         if eff.roles:
-            areas = [a.model_copy(update={"roles": eff.roles[a.name]}) if a.name in eff.roles
-                     else a for a in areas]
+            areas = [
+                a.model_copy(update={"roles": eff.roles[a.name]}) if a.name in eff.roles else a
+                for a in areas
+            ]
         for name, offset in (eff.offsets or {}).items():
             roles[name] = roles[name].model_copy(update={"offset": offset})
         if eff.kick_strategy is not None:
@@ -52,14 +62,22 @@ def apply_rules(formation: FormationConfig, game: GameInfo) -> Plan:
     return Plan(areas, roles, strategy, fired)
 
 
-def pick_area(areas: list[Area], ball: tuple[float, float], previous: str | None = None,
-              hysteresis: float = 0.0) -> Area:
+def pick_area(
+    areas: list[Area],
+    ball: tuple[float, float],
+    previous: str | None = None,
+    hysteresis: float = 0.0,
+) -> Area:
     """The first area containing the ball; the previous decision's area while the ball is
     within `hysteresis` (m, along x or y) of where that area would be picked."""
     if previous is not None and hysteresis > 0:
         bx, by = ball
-        for near in ((bx - hysteresis, by), (bx + hysteresis, by), (bx, by - hysteresis),
-                     (bx, by + hysteresis)):
+        for near in (
+            (bx - hysteresis, by),
+            (bx + hysteresis, by),
+            (bx, by - hysteresis),
+            (bx, by + hysteresis),
+        ):
             area = pick_area(areas, near)
             if area.name == previous:
                 return area
@@ -69,8 +87,12 @@ def pick_area(areas: list[Area], ball: tuple[float, float], previous: str | None
     return areas[-1]  # validation guarantees the last area matches any ball; kept for safety
 
 
-def role_target(role: Role, ball: tuple[float, float], field: FieldConfig,
-                offset: tuple[float, float] | None = None) -> tuple[float, float]:
+def role_target(
+    role: Role,
+    ball: tuple[float, float],
+    field: FieldConfig,
+    offset: tuple[float, float] | None = None,
+) -> tuple[float, float]:
     """Where a role stands for a ball position (field frame, m); `offset` replaces the role's
     own offset (an area's)."""
     bx, by = ball
@@ -80,8 +102,12 @@ def role_target(role: Role, ball: tuple[float, float], field: FieldConfig,
         x = min(x, bx + role.max_upfield)
     x = role.x_clamp.clamp(x)
     side = 1.0 if by >= 0 else -1.0
-    y = {"ball_side": side * abs(oy), "opposite_side": -side * abs(oy), "fixed": oy,
-         "follow_ball": by + oy}[role.y_rule]
+    y = {
+        "ball_side": side * abs(oy),
+        "opposite_side": -side * abs(oy),
+        "fixed": oy,
+        "follow_ball": by + oy,
+    }[role.y_rule]
     if role.goal_shadow:
         y = shadow_y(x, ball, field)
     y = role.y_clamp.clamp(y)
@@ -99,8 +125,9 @@ def shadow_y(x: float, ball: tuple[float, float], field: FieldConfig) -> float:
     return t * by
 
 
-def keeper_target(keeper: Keeper, ball: tuple[float, float] | None,
-                  field: FieldConfig) -> tuple[float, float]:
+def keeper_target(
+    keeper: Keeper, ball: tuple[float, float] | None, field: FieldConfig
+) -> tuple[float, float]:
     hx, hy = keeper.home
     if keeper.goal_shadow and ball is not None:
         limit = field.goal_width / 2
@@ -108,8 +135,9 @@ def keeper_target(keeper: Keeper, ball: tuple[float, float] | None,
     return hx, hy
 
 
-def assign(players: list[tuple[int, float, float]], targets: list[tuple[str, float, float]],
-           method: str) -> dict[int, str]:
+def assign(
+    players: list[tuple[int, float, float]], targets: list[tuple[str, float, float]], method: str
+) -> dict[int, str]:
     """Match players (number, x, y) to role targets (role, x, y), one to one.
     dominant_axis: both sorted by x along the field (the paper's method); min_max_walk: the
     assignment whose walks, sorted longest first, are lexicographically smallest."""
@@ -121,8 +149,10 @@ def assign(players: list[tuple[int, float, float]], targets: list[tuple[str, flo
         return {p[0]: t[0] for p, t in zip(ps, ts)}
     best_key, best = None, None
     for perm in itertools.permutations(range(len(targets))):
-        walks = sorted((math.hypot(p[1] - targets[j][1], p[2] - targets[j][2])
-                        for p, j in zip(players, perm)), reverse=True)
+        walks = sorted(
+            (math.hypot(p[1] - targets[j][1], p[2] - targets[j][2]) for p, j in zip(players, perm)),
+            reverse=True,
+        )
         key = [round(w, 9) for w in walks]
         if best_key is None or key < best_key:
             best_key, best = key, perm

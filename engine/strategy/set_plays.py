@@ -32,15 +32,23 @@ class PlannedPlay:
     name: str
     score: float
     kicker_kick: str
-    heading: float                    # ball direction, field frame (rad)
+    heading: float  # ball direction, field frame (rad)
     landing: tuple[float, float]
     receiver: int | None
     moves: dict[int, tuple[float, float]]
 
 
-def plan_set_play(name: str, play: SetPlayConfig, world: WorldSnapshot, ball: tuple[float, float],
-                  role_of_robot: dict[int, str], chaser: int, profiles: dict[str, KickProfile],
-                  rng: random.Random, repeat: bool) -> tuple[PlannedPlay | None, str]:
+def plan_set_play(
+    name: str,
+    play: SetPlayConfig,
+    world: WorldSnapshot,
+    ball: tuple[float, float],
+    role_of_robot: dict[int, str],
+    chaser: int,
+    profiles: dict[str, KickProfile],
+    rng: random.Random,
+    repeat: bool,
+) -> tuple[PlannedPlay | None, str]:
     """Instantiate and score one set play; (None, why) when it is not valid now."""
     positions = {r.number: (r.pose[0], r.pose[1]) for r in world.robots if not r.penalised}
     mates = [p for n, p in positions.items() if n != chaser]
@@ -79,11 +87,21 @@ def plan_set_play(name: str, play: SetPlayConfig, world: WorldSnapshot, ball: tu
         kick = act.kick
         d = profiles[kick].distance
         landing = (ball[0] + d * math.cos(heading), ball[1] + d * math.sin(heading))
-        if world.opponents and path_distance(ball, np.float64(landing[0]), np.float64(
-                landing[1]), np.asarray(world.opponents, float)).min() < sc.block_radius:
+        if (
+            world.opponents
+            and path_distance(
+                ball,
+                np.float64(landing[0]),
+                np.float64(landing[1]),
+                np.asarray(world.opponents, float),
+            ).min()
+            < sc.block_radius
+        ):
             score -= sc.blocked_kick_penalty
-        if receiver is not None and any(math.hypot(o[0] - landing[0], o[1] - landing[1])
-                                        < sc.block_radius for o in world.opponents):
+        if receiver is not None and any(
+            math.hypot(o[0] - landing[0], o[1] - landing[1]) < sc.block_radius
+            for o in world.opponents
+        ):
             score -= sc.blocked_receiver_penalty
     if kick is None:
         return None, f"set play {name}: the chaser has no kick"
@@ -92,10 +110,18 @@ def plan_set_play(name: str, play: SetPlayConfig, world: WorldSnapshot, ball: tu
     return PlannedPlay(name, score, kick, heading, landing, receiver, moves), ""
 
 
-def choose_set_play(names: list[str], plays: dict[str, SetPlayConfig], trigger: str,
-                    world: WorldSnapshot, ball: tuple[float, float], role_of_robot: dict[int, str],
-                    chaser: int, profiles: dict[str, KickProfile], previous: str | None,
-                    rng: random.Random) -> tuple[PlannedPlay | None, dict[str, float], list[str]]:
+def choose_set_play(
+    names: list[str],
+    plays: dict[str, SetPlayConfig],
+    trigger: str,
+    world: WorldSnapshot,
+    ball: tuple[float, float],
+    role_of_robot: dict[int, str],
+    chaser: int,
+    profiles: dict[str, KickProfile],
+    previous: str | None,
+    rng: random.Random,
+) -> tuple[PlannedPlay | None, dict[str, float], list[str]]:
     """The best valid set play for the trigger (or the chaser's announced one), all scores, and
     notes on the invalid ones."""
     planned: dict[str, PlannedPlay] = {}
@@ -104,8 +130,9 @@ def choose_set_play(names: list[str], plays: dict[str, SetPlayConfig], trigger: 
         play = plays[name]
         if play.trigger != trigger:
             continue
-        p, why = plan_set_play(name, play, world, ball, role_of_robot, chaser, profiles, rng,
-                               repeat=name == previous)
+        p, why = plan_set_play(
+            name, play, world, ball, role_of_robot, chaser, profiles, rng, repeat=name == previous
+        )
         if p is None:
             notes.append(why)
         else:

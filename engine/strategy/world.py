@@ -32,14 +32,19 @@ class RobotState:
     pose: Annotated[Pose, described("Position and heading (x, y, theta), field frame", "m, m, rad")]
     fallen: Annotated[bool, Field(description="The robot is on the ground")] = False
     penalised: Annotated[bool, Field(description="The robot is penalised (off the field)")] = False
-    ball: Annotated[Point | None, described("This robot's own ball estimate, field frame; null if "
-                                            "it has none", "m")] = None
-    ball_age: Annotated[Duration, described("Time since this robot last saw the ball", "s",
-                                            ge=0)] = 0.0
-    last_heard: Annotated[Duration, described("Time since the team last heard from this robot",
-                                              "s", ge=0)] = 0.0
-    obstacle_age: Annotated[Duration | None, described(
-        "Time since this robot last saw an obstacle; null if never", "s")] = None
+    ball: Annotated[
+        Point | None,
+        described("This robot's own ball estimate, field frame; null if it has none", "m"),
+    ] = None
+    ball_age: Annotated[
+        Duration, described("Time since this robot last saw the ball", "s", ge=0)
+    ] = 0.0
+    last_heard: Annotated[
+        Duration, described("Time since the team last heard from this robot", "s", ge=0)
+    ] = 0.0
+    obstacle_age: Annotated[
+        Duration | None, described("Time since this robot last saw an obstacle; null if never", "s")
+    ] = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -51,10 +56,14 @@ class GameInfo:
     half: Annotated[Literal[1, 2], Field(description="Half")] = 1
     seconds_remaining: Annotated[Duration, described("Time left in the half", "s", ge=0)] = 600.0
     score: Annotated[tuple[int, int], Field(description="Goals (own, opponent)")] = (0, 0)
-    kickoff: Annotated[Literal["own", "opponent", "drop_ball"] | None, Field(
-        description="Who kicks off (for the ready/set states)")] = None
-    set_play: Annotated[Trigger | None, Field(
-        description="A set play in progress, e.g. own_kickoff until the ball is played")] = None
+    kickoff: Annotated[
+        Literal["own", "opponent", "drop_ball"] | None,
+        Field(description="Who kicks off (for the ready/set states)"),
+    ] = None
+    set_play: Annotated[
+        Trigger | None,
+        Field(description="A set play in progress, e.g. own_kickoff until the ball is played"),
+    ] = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -70,9 +79,13 @@ class KickPlan:
     landing: Annotated[Point, described("Nominal landing point, field frame", "m")]
     blocked: Annotated[bool, Field(description="An opponent is on the path or near the landing")]
     goal: Annotated[bool, Field(description="All four landing points score")]
-    fallback: Annotated[Literal["none", "blocked", "default"], Field(
-        description="Why this kick: 'none' ranked first, 'blocked' the first valid blocked one, "
-                    "'default' the default kick")]
+    fallback: Annotated[
+        Literal["none", "blocked", "default"],
+        Field(
+            description="Why this kick: 'none' ranked first, 'blocked' the first valid blocked "
+            "one, 'default' the default kick"
+        ),
+    ]
     receiver: Annotated[int | None, Field(description="A pass: the teammate it is aimed at")] = None
 
 
@@ -84,7 +97,8 @@ class PreviousDecision:
     __pydantic_config__ = _STRICT
     chaser: Annotated[int | None, Field(description="Player number of the chaser")] = None
     roles: Annotated[dict[int, str], Field(description="Player number -> role")] = field(
-        default_factory=dict)
+        default_factory=dict
+    )
     set_play: Annotated[str | None, Field(description="Set play being run")] = None
     area: Annotated[str | None, Field(description="Field area of the decision")] = None
     kick: Annotated[KickPlan | None, Field(description="The chaser's kick")] = None
@@ -96,18 +110,26 @@ class WorldSnapshot:
 
     __pydantic_config__ = _STRICT
     robots: Annotated[list[RobotState], Field(description="Own robots")] = field(
-        default_factory=list)
-    opponents: Annotated[list[Point], described("Opponent positions (x, y), field frame", "m")] = \
+        default_factory=list
+    )
+    opponents: Annotated[list[Point], described("Opponent positions (x, y), field frame", "m")] = (
         field(default_factory=list)
-    ball: Annotated[Point | None, described("The team's ball estimate; null if nobody knows",
-                                            "m")] = None
-    ball_velocity: Annotated[tuple[float, float], described("Ball velocity (vx, vy)", "m/s")] = \
-        (0.0, 0.0)
+    )
+    ball: Annotated[
+        Point | None, described("The team's ball estimate; null if nobody knows", "m")
+    ] = None
+    ball_velocity: Annotated[tuple[float, float], described("Ball velocity (vx, vy)", "m/s")] = (
+        0.0,
+        0.0,
+    )
     game: Annotated[GameInfo, Field(description="Game state")] = field(default_factory=GameInfo)
-    announced_set_play: Annotated[str | None, Field(
-        description="Set play the chaser announced; teammates follow it")] = None
-    previous: Annotated[PreviousDecision | None, Field(
-        description="The team's previous decision (null: decide as if there were none)")] = None
+    announced_set_play: Annotated[
+        str | None, Field(description="Set play the chaser announced; teammates follow it")
+    ] = None
+    previous: Annotated[
+        PreviousDecision | None,
+        Field(description="The team's previous decision (null: decide as if there were none)"),
+    ] = None
 
 
 WORLD_ADAPTER = TypeAdapter(WorldSnapshot)
@@ -162,8 +184,13 @@ class Decision:
     def summary(self) -> PreviousDecision:
         """What the next decision needs to know of this one."""
         kick = self.robot(self.chaser).kick if self.chaser is not None else None
-        return PreviousDecision(chaser=self.chaser, roles={r.number: r.role for r in self.robots},
-                                set_play=self.set_play, area=self.area, kick=kick)
+        return PreviousDecision(
+            chaser=self.chaser,
+            roles={r.number: r.role for r in self.robots},
+            set_play=self.set_play,
+            area=self.area,
+            kick=kick,
+        )
 
 
 DECISION_ADAPTER = TypeAdapter(Decision)

@@ -15,7 +15,7 @@ class Blob:
     bbox: tuple[int, int, int, int]
     count: int
     centroid: tuple[float, float]
-    mask: np.ndarray          # (y1 - y0, x1 - x0) bool, this blob's pixels within its bbox
+    mask: np.ndarray  # (y1 - y0, x1 - x0) bool, this blob's pixels within its bbox
 
     @property
     def width(self) -> int:
@@ -29,8 +29,10 @@ class Blob:
         """(N, 2) pixel centres (u, v) on the blob's outer contour (holes inside the blob do
         not count), leaving out the image border, where a cut-off object has no real edge."""
         import cv2
-        contours, _ = cv2.findContours(self.mask.astype(np.uint8), cv2.RETR_EXTERNAL,
-                                       cv2.CHAIN_APPROX_NONE)
+
+        contours, _ = cv2.findContours(
+            self.mask.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE
+        )
         if not contours:
             return np.zeros((0, 2))
         pts = np.concatenate([c.reshape(-1, 2) for c in contours]).astype(float)
@@ -40,11 +42,17 @@ class Blob:
         return np.stack([u[keep] + 0.5, v[keep] + 0.5], -1)
 
 
-def find_blobs(class_map: np.ndarray, class_id: int, min_width: int = 1, min_height: int = 1,
-               max_blobs: int = 64) -> list[Blob]:
+def find_blobs(
+    class_map: np.ndarray,
+    class_id: int,
+    min_width: int = 1,
+    min_height: int = 1,
+    max_blobs: int = 64,
+) -> list[Blob]:
     """Components of `class_id`, largest first, at most `max_blobs`, smaller than the minimum
     size dropped."""
     import cv2
+
     mask = (class_map == class_id).astype(np.uint8)
     n, labels, stats, cents = cv2.connectedComponentsWithStats(mask, connectivity=8)
     blobs = []
@@ -53,7 +61,12 @@ def find_blobs(class_map: np.ndarray, class_id: int, min_width: int = 1, min_hei
         x, y, w, h, area = (int(v) for v in stats[i])
         if w < min_width or h < min_height:
             continue
-        blobs.append(Blob((x, y, x + w, y + h), area, (float(cents[i][0]) + 0.5,
-                                                       float(cents[i][1]) + 0.5),
-                          labels[y:y + h, x:x + w] == i))
+        blobs.append(
+            Blob(
+                (x, y, x + w, y + h),
+                area,
+                (float(cents[i][0]) + 0.5, float(cents[i][1]) + 0.5),
+                labels[y : y + h, x : x + w] == i,
+            )
+        )
     return blobs

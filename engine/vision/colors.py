@@ -14,14 +14,14 @@ import numpy as np
 
 from ..config.detectors import BoxColor, GaussianColor
 
-BITS = 6                      # bits per channel in the table
+BITS = 6  # bits per channel in the table
 SHIFT = 8 - BITS
 
 
 @dataclass(frozen=True)
 class ColorTable:
     names: tuple[str, ...]
-    lut: np.ndarray           # (2**(3*BITS),) uint8 class ids
+    lut: np.ndarray  # (2**(3*BITS),) uint8 class ids
 
     def id(self, name: str) -> int:
         return self.names.index(name) + 1
@@ -35,7 +35,7 @@ class ColorTable:
 
 
 def _centres() -> np.ndarray:
-    c = (np.arange(2 ** BITS) << SHIFT) + (2 ** SHIFT - 1) / 2
+    c = (np.arange(2**BITS) << SHIFT) + (2**SHIFT - 1) / 2
     g = np.stack(np.meshgrid(c, c, c, indexing="ij"), -1)
     return g.reshape(-1, 3)
 
@@ -50,7 +50,7 @@ def _scores(model, pts: np.ndarray) -> np.ndarray:
     hi = np.array([model.y[1], model.u[1], model.v[1]], dtype=float)
     half = np.maximum((hi - lo) / 2, 1e-9)
     # inside: within [lo, hi] on every axis (cell centres within a code value count)
-    out = np.abs(pts - (lo + hi) / 2) / (half + 2 ** SHIFT / 2)
+    out = np.abs(pts - (lo + hi) / 2) / (half + 2**SHIFT / 2)
     return out.max(-1)
 
 
@@ -62,8 +62,10 @@ def compile_colors(colors: dict[str, GaussianColor | BoxColor]) -> ColorTable:
 
 @functools.lru_cache(maxsize=16)
 def _compile(key: str) -> ColorTable:
-    models = {n: (GaussianColor if c["model"] == "gaussian" else BoxColor).model_validate(c)
-              for n, c in json.loads(key)}
+    models = {
+        n: (GaussianColor if c["model"] == "gaussian" else BoxColor).model_validate(c)
+        for n, c in json.loads(key)
+    }
     pts = _centres()
     best = np.full(len(pts), np.inf)
     lut = np.zeros(len(pts), np.uint8)

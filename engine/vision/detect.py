@@ -35,7 +35,7 @@ class Candidate:
     fitness: float = 0.0
     accepted: bool = False
     selected: bool = False
-    failed: str | None = None      # sequential method: first failing feature
+    failed: str | None = None  # sequential method: first failing feature
 
 
 @dataclass
@@ -48,12 +48,22 @@ class FrameMeasurement:
     candidates: dict[str, list[Candidate]]
 
 
-def measure_frame(frame: Frame, detector: DetectorConfig, field_cfg: FieldConfig,
-                  objects: tuple[str, ...] = OBJECTS) -> FrameMeasurement:
+def measure_frame(
+    frame: Frame,
+    detector: DetectorConfig,
+    field_cfg: FieldConfig,
+    objects: tuple[str, ...] = OBJECTS,
+) -> FrameMeasurement:
     """Every candidate of every requested object, measured (no velocity yet)."""
     colors = compile_colors(detector.colors)
-    scene = Scene(colors.classify(frame.yuv), colors, frame.intrinsics, frame.camera, field_cfg,
-                  frame.robot_pose)
+    scene = Scene(
+        colors.classify(frame.yuv),
+        colors,
+        frame.intrinsics,
+        frame.camera,
+        field_cfg,
+        frame.robot_pose,
+    )
     radius = (detector.ball_diameter or field_cfg.ball_diameter) / 2
     out: dict[str, list[Candidate]] = {}
     for obj in objects:
@@ -62,8 +72,7 @@ def measure_frame(frame: Frame, detector: DetectorConfig, field_cfg: FieldConfig
             continue
         pre = od.prefilter
         cands = []
-        for blob in find_blobs(scene.class_map, colors.id(od.color), pre.min_width,
-                               pre.min_height):
+        for blob in find_blobs(scene.class_map, colors.id(od.color), pre.min_width, pre.min_height):
             if blob.count / (blob.width * blob.height) < pre.min_color_fraction:
                 continue
             if obj == "ball":
@@ -75,8 +84,7 @@ def measure_frame(frame: Frame, detector: DetectorConfig, field_cfg: FieldConfig
                 m = cross_features(blob, scene)
             cands.append(Candidate(blob.bbox, blob.count, m))
         out[obj] = cands
-    return FrameMeasurement(frame.name, frame.frame, frame.time, frame.pose_source, frame.size,
-                            out)
+    return FrameMeasurement(frame.name, frame.frame, frame.time, frame.pose_source, frame.size, out)
 
 
 def unscored(cands: list[Candidate]) -> list[Candidate]:
@@ -84,9 +92,13 @@ def unscored(cands: list[Candidate]) -> list[Candidate]:
     return [Candidate(c.bbox, c.pixels, c.measured) for c in cands]
 
 
-def select(cands: list[Candidate], od: ObjectDetector, method: str,
-           previous: tuple[float, float] | None = None, dt: float | None = None
-           ) -> Candidate | None:
+def select(
+    cands: list[Candidate],
+    od: ObjectDetector,
+    method: str,
+    previous: tuple[float, float] | None = None,
+    dt: float | None = None,
+) -> Candidate | None:
     """Score candidates and pick one: gaussian - the best fitness above the threshold;
     sequential - the first candidate in blob order whose features all lie within k sd. The
     velocity feature (m/s) is the movement from `previous`, the last frame's selected position
@@ -94,11 +106,15 @@ def select(cands: list[Candidate], od: ObjectDetector, method: str,
     best = None
     for c in cands:
         values = c.measured.values
-        if ("velocity" in values and c.measured.position is not None and previous is not None
-                and dt is not None and dt > 0):
+        if (
+            "velocity" in values
+            and c.measured.position is not None
+            and previous is not None
+            and dt is not None
+            and dt > 0
+        ):
             p = c.measured.position
-            values = {**values, "velocity": math.hypot(p[0] - previous[0], p[1] - previous[1])
-                      / dt}
+            values = {**values, "velocity": math.hypot(p[0] - previous[0], p[1] - previous[1]) / dt}
         c.fitness, c.scores = score_features(values, c.measured.distance, od.features)
         if method == "gaussian":
             c.accepted = c.fitness > od.threshold

@@ -35,8 +35,16 @@ class Scene:
     def size(self) -> tuple[int, int]:
         return self.class_map.shape[1], self.class_map.shape[0]
 
-    def fraction(self, x0: float, y0: float, x1: float, y1: float, ids: tuple[int, ...],
-                 min_visible: float = 0.0, v_max: float = math.inf) -> float | None:
+    def fraction(
+        self,
+        x0: float,
+        y0: float,
+        x1: float,
+        y1: float,
+        ids: tuple[int, ...],
+        min_visible: float = 0.0,
+        v_max: float = math.inf,
+    ) -> float | None:
         """Fraction of the pixels of a box (clipped to the image and to rows above v_max) whose
         class is in `ids`; None when less than `min_visible` of the box remains (or none)."""
         w, h = self.size
@@ -94,8 +102,7 @@ def outside_carpet(p: tuple[float, float], field: FieldConfig) -> float:
     return math.hypot(dx, dy)
 
 
-def ball_features(blob: Blob, scene: Scene, color: str, radius: float, own_feet: float
-                  ) -> Measured:
+def ball_features(blob: Blob, scene: Scene, color: str, radius: float, own_feet: float) -> Measured:
     """Orange fraction, green/white below (the band 2 radii tall under the ball, stopping at the
     robot's own feet; unavailable when under a quarter of it is on the field), circle deviation,
     world height, distance discrepancy, distance outside the field. Velocity (m/s) needs the
@@ -114,15 +121,17 @@ def ball_features(blob: Blob, scene: Scene, color: str, radius: float, own_feet:
         toe = scene.camera.project(np.array([own_feet, 0.0, 0.0]))
         feet_v = float(toe[1]) if np.isfinite(toe[1]) else math.inf
     v: dict[str, float | list[float] | None] = {
-        "orange_fraction": scene.fraction(cx - side / 2, cy - side / 2, cx + side / 2,
-                                          cy + side / 2, scene.ids(color)),
-        "below_green_white_fraction": scene.fraction(cx - r, cy + r, cx + r, cy + 3 * r,
-                                                     scene.ids("green", "white"), 0.25, feet_v),
+        "orange_fraction": scene.fraction(
+            cx - side / 2, cy - side / 2, cx + side / 2, cy + side / 2, scene.ids(color)
+        ),
+        "below_green_white_fraction": scene.fraction(
+            cx - r, cy + r, cx + r, cy + 3 * r, scene.ids("green", "white"), 0.25, feet_v
+        ),
         "circle_deviation": dev,
         "velocity": None,
     }
     f = (scene.intrinsics.fx + scene.intrinsics.fy) / 2
-    d_width = radius / math.sin(math.atan(r / f))            # camera to ball centre, from size
+    d_width = radius / math.sin(math.atan(r / f))  # camera to ball centre, from size
     cam = scene.camera
     distance, position = d_width, None
     if cam is None:
@@ -133,8 +142,9 @@ def ball_features(blob: Blob, scene: Scene, color: str, radius: float, own_feet:
     hit = cam.ground_point(np.array([cx, cy]), height=radius)
     d_kin = float(np.linalg.norm(hit - cam.position)) if np.isfinite(hit[0]) else math.inf
     v["world_height"] = float(by_width[2] - radius)
-    v["distance_discrepancy"] = (1.0 if math.isinf(d_kin)
-                                 else abs(d_kin - d_width) / (d_kin + d_width))
+    v["distance_discrepancy"] = (
+        1.0 if math.isinf(d_kin) else abs(d_kin - d_width) / (d_kin + d_width)
+    )
     ground = hit if np.isfinite(hit[0]) else by_width
     position = (float(ground[0]), float(ground[1]))
     distance = math.hypot(*position)
@@ -163,8 +173,12 @@ def robot_features(blob: Blob, scene: Scene, color: str, chest_height: float) ->
     feet_v = y1 + 4 * h  # without a pose: about where the feet of an upright robot appear
     distance, position = d_w, None
     if cam is None:
-        v.update(kinematic_over_width_distance=None, kinematic_over_height_distance=None,
-                 chest_height=None, torso_feet_discrepancy=None)
+        v.update(
+            kinematic_over_width_distance=None,
+            kinematic_over_height_distance=None,
+            chest_height=None,
+            torso_feet_discrepancy=None,
+        )
     else:
         hit = cam.ground_point(np.array([cx, cy]), height=chest_height)
         d_k = float(np.linalg.norm(hit - cam.position)) if np.isfinite(hit[0]) else math.inf
@@ -179,14 +193,16 @@ def robot_features(blob: Blob, scene: Scene, color: str, chest_height: float) ->
         position = (float(chest[0]), float(chest[1]))
         distance = math.hypot(*position)
         v["torso_feet_discrepancy"] = _feet_discrepancy(blob, scene, white, position)
-    v["robot_color_fraction"] = scene.fraction(x0 - w / 4, y0 - h, x1 + w / 4, feet_v,
-                                               jersey + white + green)
+    v["robot_color_fraction"] = scene.fraction(
+        x0 - w / 4, y0 - h, x1 + w / 4, feet_v, jersey + white + green
+    )
     v["white_fraction"] = scene.fraction(x0 - w / 4, y0 - h, x1 + w / 4, feet_v, white)
     return Measured(v, distance, position)
 
 
-def _feet_discrepancy(blob: Blob, scene: Scene, white: tuple[int, ...],
-                      chest: tuple[float, float]) -> float | None:
+def _feet_discrepancy(
+    blob: Blob, scene: Scene, white: tuple[int, ...], chest: tuple[float, float]
+) -> float | None:
     """|torso distance - feet distance| / their sum, the feet being the lowest white row below
     the jersey (on the ground)."""
     x0, _, x1, y1 = blob.bbox
@@ -234,8 +250,9 @@ def cross_features(blob: Blob, scene: Scene) -> Measured:
     on_field = scene.to_field(np.array(position)) if position else None
     if on_field is not None:
         cross_x = scene.field.length / 2 - scene.field.penalty_cross_distance
-        v["cross_distance"] = min(math.hypot(on_field[0] - sx * cross_x, on_field[1])
-                                  for sx in (-1, 1))
+        v["cross_distance"] = min(
+            math.hypot(on_field[0] - sx * cross_x, on_field[1]) for sx in (-1, 1)
+        )
     else:
         v["cross_distance"] = None
     return Measured(v, math.hypot(*position) if position else None, position)

@@ -13,8 +13,14 @@ from .images import FrameError, image_files, load_frame, sequence_order
 from .run import frame_interval, iou, matches
 
 
-def fit_detector(folder: Path, labels: dict, detector: DetectorConfig, field_cfg: FieldConfig,
-                 obj: str, size: tuple[int, int] | None = None) -> tuple[dict, int, list[str]]:
+def fit_detector(
+    folder: Path,
+    labels: dict,
+    detector: DetectorConfig,
+    field_cfg: FieldConfig,
+    obj: str,
+    size: tuple[int, int] | None = None,
+) -> tuple[dict, int, list[str]]:
     """The object's detector section with means and sds fitted to the labelled detections, the
     number of detections used, and errors for unreadable images. The velocity sample is the
     movement since the previous labelled frame's detection."""
@@ -52,8 +58,9 @@ def fit_detector(folder: Path, labels: dict, detector: DetectorConfig, field_cfg
         f.pop("samples", None)
     section = od.model_dump(exclude_none=True)
     section["features"] = features
-    counts = {f.name: len([v for v in samples.get(f.name, []) if v is not None])
-              for f in od.features}
+    counts = {
+        f.name: len([v for v in samples.get(f.name, []) if v is not None]) for f in od.features
+    }
     for f in section["features"]:
         f["samples"] = counts.get(f["name"], 0)
     return section, used, errors

@@ -30,8 +30,9 @@ def _z(x: float, f: Feature, sd: float) -> float:
     return z
 
 
-def score_features(values: dict, distance: float | None, features: list[Feature]
-                   ) -> tuple[float, list[FeatureScore]]:
+def score_features(
+    values: dict, distance: float | None, features: list[Feature]
+) -> tuple[float, list[FeatureScore]]:
     """Fitness in [0, 1] and the per-feature breakdown."""
     fitness = 1.0
     out = []
@@ -65,5 +66,3 @@ def passes_sequential(scores: list[FeatureScore], k: float) -> tuple[bool, str |
         if any(not math.isfinite(z) or abs(z) > k for z in zs):
             return False, s.name
     return True, None
-
-

@@ -28,8 +28,9 @@ class FrameError(Exception):
 
 class FovIntrinsics(BaseModel):
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
-    fov_deg: tuple[Annotated[float, Field(gt=0, lt=180)], Annotated[float, Field(gt=0, lt=180)]] = \
+    fov_deg: tuple[Annotated[float, Field(gt=0, lt=180)], Annotated[float, Field(gt=0, lt=180)]] = (
         Field(description="Horizontal and vertical field of view [degrees]")
+    )
 
 
 class PinholeIntrinsics(BaseModel):
@@ -46,18 +47,20 @@ class Sidecar(BaseModel):
     model_config = ConfigDict(extra="ignore", allow_inf_nan=False)
     camera: Literal["top", "bottom"] | None = Field(default=None, description="Which camera")
     camera_pose: list[list[float]] | None = Field(
-        default=None, description="4x4 camera frame in the robot frame [m]; camera x forward")
+        default=None, description="4x4 camera frame in the robot frame [m]; camera x forward"
+    )
     joints: dict[str, float] | None = Field(default=None, description="Joint angles [rad]")
     fsr: dict[str, float] | None = Field(default=None, description="FSR readings [N]")
     intrinsics: FovIntrinsics | PinholeIntrinsics | None = Field(default=None)
     robot_pose: tuple[float, float, float] | None = Field(
-        default=None, description="Robot pose (x, y, theta) in the field frame [m, rad]")
+        default=None, description="Robot pose (x, y, theta) in the field frame [m, rad]"
+    )
     frame: int | None = Field(default=None, description="Frame number")
     time: float | None = Field(default=None, description="Time stamp [s]")
     size: tuple[int, int] | None = Field(default=None, description="Raw image size (W, H) [px]")
 
     @model_validator(mode="after")
-    def _pose(self) -> "Sidecar":
+    def _pose(self) -> Sidecar:
         if self.camera_pose is not None:
             m = np.asarray(self.camera_pose, dtype=float)
             if m.shape != (4, 4):
@@ -70,10 +73,10 @@ class Frame:
     """One image: YUV pixels, its camera model (None when no pose is known) and metadata."""
 
     name: str
-    yuv: np.ndarray                 # (H, W, 3) uint8
+    yuv: np.ndarray  # (H, W, 3) uint8
     intrinsics: Intrinsics
     camera: CameraModel | None
-    pose_source: str                # 'sidecar', 'joints', 'default' or 'none'
+    pose_source: str  # 'sidecar', 'joints', 'default' or 'none'
     robot_pose: tuple[float, float, float] | None = None
     frame: int | None = None
     time: float | None = None
@@ -89,12 +92,14 @@ class Frame:
 def rgb_to_yuv(rgb: np.ndarray) -> np.ndarray:
     """(H, W, 3) uint8 RGB -> YUV (BT.601 full range, as JPEG)."""
     import cv2
+
     ycc = cv2.cvtColor(np.ascontiguousarray(rgb, dtype=np.uint8), cv2.COLOR_RGB2YCrCb)
     return ycc[..., [0, 2, 1]]
 
 
 def yuv_to_rgb(yuv: np.ndarray) -> np.ndarray:
     import cv2
+
     return cv2.cvtColor(np.ascontiguousarray(yuv[..., [0, 2, 1]]), cv2.COLOR_YCrCb2RGB)
 
 
@@ -130,8 +135,9 @@ def read_sidecar(path: Path) -> Sidecar | None:
     except (OSError, UnicodeDecodeError) as exc:
         raise FrameError(f"{side}: cannot read the sidecar ({exc.__class__.__name__})") from None
     except json.JSONDecodeError as exc:
-        raise FrameError(f"{side}:{exc.lineno}:{exc.colno}: sidecar is not valid JSON: "
-                         f"{exc.msg}") from None
+        raise FrameError(
+            f"{side}:{exc.lineno}:{exc.colno}: sidecar is not valid JSON: {exc.msg}"
+        ) from None
     try:
         return Sidecar.model_validate(data)
     except ValidationError as exc:
@@ -145,13 +151,16 @@ def load_pixels(path: Path, size: tuple[int, int] | None, sidecar: Sidecar | Non
     if path.suffix.lower() in RAW_SUFFIXES:
         wh = size or (sidecar.size if sidecar else None)
         if wh is None:
-            raise FrameError(f"{path}: raw YUYV needs its size: pass --size WxH or put "
-                             f"\"size\": [W, H] in the sidecar")
+            raise FrameError(
+                f"{path}: raw YUYV needs its size: pass --size WxH or put "
+                f'"size": [W, H] in the sidecar'
+            )
         try:
             return decode_yuyv(path.read_bytes(), *wh)
         except (OSError, ValueError) as exc:
             raise FrameError(f"{path}: {exc}") from None
     import cv2
+
     try:
         raw = np.fromfile(path, dtype=np.uint8)
     except OSError as exc:
@@ -164,16 +173,20 @@ def load_pixels(path: Path, size: tuple[int, int] | None, sidecar: Sidecar | Non
     return cv2.cvtColor(bgr, cv2.COLOR_BGR2YCrCb)[..., [0, 2, 1]]
 
 
-def camera_for(sidecar: Sidecar | None, size: tuple[int, int], default: Any) -> tuple[
-        Intrinsics, CameraModel | None, str]:
+def camera_for(
+    sidecar: Sidecar | None, size: tuple[int, int], default: Any
+) -> tuple[Intrinsics, CameraModel | None, str]:
     """The camera model from a sidecar, or the detector config's default standing camera."""
     w, h = size
     k = None
     name = (sidecar.camera if sidecar else None) or default.name
     if sidecar is not None and sidecar.intrinsics is not None:
         i = sidecar.intrinsics
-        k = (Intrinsics.from_fov(math.radians(i.fov_deg[0]), math.radians(i.fov_deg[1]), w, h)
-             if isinstance(i, FovIntrinsics) else Intrinsics(i.fx, i.fy, i.cx, i.cy, w, h))
+        k = (
+            Intrinsics.from_fov(math.radians(i.fov_deg[0]), math.radians(i.fov_deg[1]), w, h)
+            if isinstance(i, FovIntrinsics)
+            else Intrinsics(i.fx, i.fy, i.cx, i.cy, w, h)
+        )
     if k is None:
         k = Intrinsics.from_fov(*(default.fov or NAO_FOV), w, h)
     if sidecar is not None and sidecar.camera_pose is not None:
@@ -203,8 +216,16 @@ def load_frame(path: Path, default_camera: Any, size: tuple[int, int] | None = N
         k, camera, source = camera_for(sidecar, (yuv.shape[1], yuv.shape[0]), default_camera)
     except FrameError as exc:
         raise FrameError(f"{path.with_suffix('.json')}: {exc}") from None
-    return Frame(path.name, yuv, k, camera, source, sidecar.robot_pose if sidecar else None,
-                 sidecar.frame if sidecar else None, sidecar.time if sidecar else None)
+    return Frame(
+        path.name,
+        yuv,
+        k,
+        camera,
+        source,
+        sidecar.robot_pose if sidecar else None,
+        sidecar.frame if sidecar else None,
+        sidecar.time if sidecar else None,
+    )
 
 
 def _natural(name: str) -> list:
@@ -213,12 +234,16 @@ def _natural(name: str) -> list:
 
 def image_files(folder: Path) -> list[Path]:
     """Images of a folder (PNG, JPEG, raw YUYV), unordered."""
-    return [p for p in folder.iterdir()
-            if p.is_file() and p.suffix.lower() in IMAGE_SUFFIXES + RAW_SUFFIXES]
+    return [
+        p
+        for p in folder.iterdir()
+        if p.is_file() and p.suffix.lower() in IMAGE_SUFFIXES + RAW_SUFFIXES
+    ]
 
 
 def sequence_order(paths: list[Path]) -> list[Path]:
     """Order a folder's images by frame number, then time, then natural file name."""
+
     def key(p: Path):
         try:
             s = read_sidecar(p)
@@ -227,4 +252,5 @@ def sequence_order(paths: list[Path]) -> list[Path]:
         frame = s.frame if s and s.frame is not None else math.inf
         t = s.time if s and s.time is not None else math.inf
         return (frame, t, _natural(p.name))
+
     return sorted(paths, key=key)

@@ -5,16 +5,15 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Iterator
 
 from ..config.detectors import DetectorConfig
 from ..config.field import FieldConfig
 from ..parallel import ordered_map
 from .detect import OBJECTS, Candidate, FrameMeasurement, measure_frame, select, unscored
 from .images import FrameError, image_files, load_frame, sequence_order
-
 
 
 @dataclass
@@ -29,21 +28,39 @@ class Selection:
     candidates: list[Candidate]
 
     def as_dict(self) -> dict:
-        return {"image": self.image, "object": self.object, "method": self.method,
-                "pose": self.pose,
-                "selected": None if self.selected is None else {
-                    "bbox": list(self.selected.bbox), "fitness": round(self.selected.fitness, 6)},
-                "candidates": [candidate_dict(c) for c in self.candidates]}
+        return {
+            "image": self.image,
+            "object": self.object,
+            "method": self.method,
+            "pose": self.pose,
+            "selected": None
+            if self.selected is None
+            else {"bbox": list(self.selected.bbox), "fitness": round(self.selected.fitness, 6)},
+            "candidates": [candidate_dict(c) for c in self.candidates],
+        }
 
 
 def candidate_dict(c: Candidate) -> dict:
     m = c.measured
-    return {"bbox": list(c.bbox), "pixels": c.pixels, "fitness": round(c.fitness, 6),
-            "accepted": c.accepted, "selected": c.selected, "failed": c.failed,
-            "distance": None if m.distance is None else round(m.distance, 4),
-            "position": None if m.position is None else [round(v, 4) for v in m.position],
-            "features": {s.name: {"value": _r(s.value), "sd": round(s.sd, 6), "z": _r(s.z),
-                                  "factor": _r(s.factor)} for s in c.scores}}
+    return {
+        "bbox": list(c.bbox),
+        "pixels": c.pixels,
+        "fitness": round(c.fitness, 6),
+        "accepted": c.accepted,
+        "selected": c.selected,
+        "failed": c.failed,
+        "distance": None if m.distance is None else round(m.distance, 4),
+        "position": None if m.position is None else [round(v, 4) for v in m.position],
+        "features": {
+            s.name: {
+                "value": _r(s.value),
+                "sd": round(s.sd, 6),
+                "z": _r(s.z),
+                "factor": _r(s.factor),
+            }
+            for s in c.scores
+        },
+    }
 
 
 def _r(x):
@@ -59,8 +76,12 @@ def _r(x):
 _WORKER: dict = {}
 
 
-def _init(detector: DetectorConfig, field_cfg: FieldConfig, objects: tuple[str, ...],
-          size: tuple[int, int] | None) -> None:
+def _init(
+    detector: DetectorConfig,
+    field_cfg: FieldConfig,
+    objects: tuple[str, ...],
+    size: tuple[int, int] | None,
+) -> None:
     _WORKER.update(detector=detector, field=field_cfg, objects=objects, size=size)
 
 
@@ -73,12 +94,18 @@ def _measure(path: Path) -> FrameMeasurement | str:
     return measure_frame(frame, w["detector"], w["field"], w["objects"])
 
 
-def measure_all(paths: list[Path], detector: DetectorConfig, field_cfg: FieldConfig,
-                objects: tuple[str, ...], size: tuple[int, int] | None, jobs: int
-                ) -> Iterator[FrameMeasurement | str]:
+def measure_all(
+    paths: list[Path],
+    detector: DetectorConfig,
+    field_cfg: FieldConfig,
+    objects: tuple[str, ...],
+    size: tuple[int, int] | None,
+    jobs: int,
+) -> Iterator[FrameMeasurement | str]:
     """Measurements (or one-line error strings) in the order of `paths`."""
-    yield from ordered_map(_measure, paths, jobs, _init, (detector, field_cfg, objects, size),
-                           chunksize=8)
+    yield from ordered_map(
+        _measure, paths, jobs, _init, (detector, field_cfg, objects, size), chunksize=8
+    )
 
 
 @dataclass
@@ -88,10 +115,17 @@ class DirectoryResult:
     images: int = 0
 
 
-def score_directory(folder: Path, detector: DetectorConfig, field_cfg: FieldConfig,
-                    objects: tuple[str, ...] = OBJECTS, methods: tuple[str, ...] = ("gaussian",),
-                    jobs: int = 1, size: tuple[int, int] | None = None, strict: bool = False,
-                    on_progress: Callable[[int], None] | None = None) -> DirectoryResult:
+def score_directory(
+    folder: Path,
+    detector: DetectorConfig,
+    field_cfg: FieldConfig,
+    objects: tuple[str, ...] = OBJECTS,
+    methods: tuple[str, ...] = ("gaussian",),
+    jobs: int = 1,
+    size: tuple[int, int] | None = None,
+    strict: bool = False,
+    on_progress: Callable[[int], None] | None = None,
+) -> DirectoryResult:
     """Score every image of a folder, in sequence order."""
     objects = tuple(o for o in objects if getattr(detector, o) is not None)
     paths = sequence_order(image_files(folder))
@@ -124,8 +158,7 @@ def score_directory(folder: Path, detector: DetectorConfig, field_cfg: FieldConf
     return result
 
 
-def frame_interval(last: FrameMeasurement | None, m: FrameMeasurement, fps: float
-                   ) -> float | None:
+def frame_interval(last: FrameMeasurement | None, m: FrameMeasurement, fps: float) -> float | None:
     """Seconds between two frames: from time stamps, else frame numbers at `fps`, else one
     frame; None when there is no previous frame."""
     if last is None:
@@ -151,8 +184,10 @@ def read_labels(path: Path) -> dict[str, tuple[int, int, int, int] | None]:
             box = d["bbox"]
             out[str(d["image"])] = None if box is None else tuple(int(v) for v in box)
         except (json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
-            raise ValueError(f"{path}:{i}: expected {{\"image\": NAME, \"bbox\": [x0, y0, x1, y1] "
-                             f"or null}} ({exc.__class__.__name__})") from None
+            raise ValueError(
+                f'{path}:{i}: expected {{"image": NAME, "bbox": [x0, y0, x1, y1] '
+                f"or null}} ({exc.__class__.__name__})"
+            ) from None
     return out
 
 
@@ -218,6 +253,7 @@ def annotate(frame_rgb, selections: list[Selection]):
     """The frame with every candidate boxed and labelled with its fitness: selected green,
     accepted yellow, rejected red (a PIL image)."""
     from PIL import Image, ImageDraw, ImageFont
+
     img = Image.fromarray(frame_rgb)
     d = ImageDraw.Draw(img)
     font = ImageFont.load_default()
@@ -226,7 +262,10 @@ def annotate(frame_rgb, selections: list[Selection]):
             colour = (40, 220, 40) if c.selected else (240, 220, 0) if c.accepted else (230, 40, 40)
             x0, y0, x1, y1 = c.bbox
             d.rectangle([x0, y0, x1 - 1, y1 - 1], outline=colour, width=2 if c.selected else 1)
-            tag = f"{s.object[0]} {c.fitness:.2f}" if s.method == "gaussian" else \
-                f"{s.object[0]} {'ok' if c.accepted else c.failed}"
+            tag = (
+                f"{s.object[0]} {c.fitness:.2f}"
+                if s.method == "gaussian"
+                else f"{s.object[0]} {'ok' if c.accepted else c.failed}"
+            )
             d.text((x0, max(0, y0 - 11)), tag, fill=colour, font=font)
     return img
