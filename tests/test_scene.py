@@ -115,6 +115,7 @@ def test_pipeline_finds_the_ball_and_rejects_off_field_orange_clutter():
     assert all(c.measured.values["field_distance"] > 1.0 for c in in_shirt)
 
 
+@pytest.mark.slow
 def test_table1_shows_what_the_paper_shows():
     det = calibrate_for_renders(CONFIG.detector, CONFIG.field, 0)
     rows = {e: run_experiment(e, det, CONFIG.field, 40, i) for i, e in enumerate(EXPERIMENTS)}

@@ -3,6 +3,7 @@
 import json
 
 import numpy as np
+import pytest
 from click.testing import CliRunner
 from conftest import REPO
 
@@ -22,6 +23,7 @@ def perception(venue: str, detector: str = "default") -> VisionPerception:
     )
 
 
+@pytest.mark.slow
 def test_clean_venue_vision_finds_the_ball_when_it_is_in_view():
     g = Game(HOME, BASELINE, seed=4, minutes=0.12, perception="vision", venue="clean")
     r = g.run()
@@ -63,6 +65,7 @@ def test_a_decoy_off_the_field_fools_a_detector_without_the_field_distance_only(
     assert shipped is not None and shipped.ball is None and not shipped.false
 
 
+@pytest.mark.slow
 def test_vision_game_logs_looks_and_replays_the_camera(tmp_path):
     g = Game(
         HOME,
@@ -90,6 +93,7 @@ def test_vision_game_logs_looks_and_replays_the_camera(tmp_path):
     assert r.exit_code == 2
 
 
+@pytest.mark.slow
 def test_vision_determinism():
     a = Game(HOME, BASELINE, seed=3, minutes=0.03, perception="vision")
     b = Game(HOME, BASELINE, seed=3, minutes=0.03, perception="vision")
@@ -97,6 +101,7 @@ def test_vision_determinism():
     assert a.log_text() == b.log_text()
 
 
+@pytest.mark.slow
 def test_cli_compares_two_detectors_on_the_same_seeds():
     r = CliRunner().invoke(
         cli,
