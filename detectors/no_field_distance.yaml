@@ -46,6 +46,8 @@ colors:
 ball:
   color: orange
   threshold: 0.3
+  chroma_tolerance: 3.0   # sd, the colour classes' own cut-off, on chroma alone
+  velocity: {min_dt: 0.03}  # a 30 fps camera: consecutive frames (timed exactly)
   prefilter: {min_width: 2, min_height: 2, min_color_fraction: 0.25}
   features:
     - {name: orange_fraction,            mean: 1.0, sd: 0.5,  one_sided: above}
@@ -55,7 +57,7 @@ ball:
     - {name: distance_discrepancy,       mean: 0.0, sd: 0.4,  one_sided: below}
     - {name: field_distance,             mean: 0.0, sd: 0.1,  sd_per_distance: 0.2, one_sided: below,
        enabled: false}
-    - {name: velocity,                   mean: 0.0, sd: 3.0,  sd_per_distance: 3.0, one_sided: below}  # m/s
+    - {name: velocity,                   mean: 0.0, sd: 3.0,  one_sided: below}  # m/s; position noise adds (velocity:)
 
 robot:
   color: blue

@@ -25,3 +25,27 @@ def path_distance(
     t = np.clip(along, 0.0, 1.0)
     d = np.hypot(apx - t * abx, apy - t * aby)
     return np.where(along > 0.0, d, np.inf)
+
+
+# A detection is correct when it overlaps a true box by at least this IoU, or its centre lies in
+# the true box (a ball split by a line gives half a box)
+MATCH_IOU = 0.3
+
+Box = tuple[int, int, int, int]  # pixels (x0, y0, x1, y1), x1 and y1 exclusive
+
+
+def iou(a, b) -> float:
+    """Intersection over union of two pixel boxes."""
+    ix = max(0, min(a[2], b[2]) - max(a[0], b[0]))
+    iy = max(0, min(a[3], b[3]) - max(a[1], b[1]))
+    inter = ix * iy
+    union = (a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter
+    return inter / union if union > 0 else 0.0
+
+
+def box_matches(detected, truth) -> bool:
+    """The detection matches the true box (IoU >= MATCH_IOU or its centre inside)."""
+    if iou(detected, truth) >= MATCH_IOU:
+        return True
+    cx, cy = (detected[0] + detected[2]) / 2, (detected[1] + detected[3]) / 2
+    return truth[0] <= cx < truth[2] and truth[1] <= cy < truth[3]

@@ -11,7 +11,7 @@ from pathlib import Path
 import click
 
 from engine.files import write_atomic  # standard library only: keeps start-up light
-from villa_cli.main import choose, cli, fail, load_config, write_out
+from villa_cli.main import choose, cli, fail, fail_invalid, load_config, write_out
 
 OBJECT_CHOICES = {
     "ball": ("ball",),
@@ -36,9 +36,39 @@ def parse_size(value: str | None) -> tuple[int, int] | None:
 
 
 def pick_detector(config, name: str | None):
-    """(name, config) of the named detector, or of the team's."""
+    """(name, config) of the named detector, of a detector file given by its path (validated
+    over the tree's colours and features), or of the team's."""
+    if name and (name.endswith((".yaml", ".yml")) or "/" in name):
+        from engine.config import ConfigInvalid
+        from engine.config.detectors import DetectorConfig
+        from engine.config.tree import load_validated
+
+        path = Path(name)
+        if not path.is_file():
+            fail(f"{name}: no such detector file")
+        try:
+            det, _ = load_validated(path, DetectorConfig)
+        except ConfigInvalid as exc:
+            fail_invalid(exc, f"in {name}")
+        for obj in ("ball", "robot", "penalty_cross"):
+            od = getattr(det, obj)
+            if od is not None and od.color not in det.colors:
+                fail(
+                    f"{name}: {obj}.color: unknown colour class '{od.color}'; the file defines "
+                    f"{', '.join(det.colors) or 'none'}"
+                )
+        return path.stem, det
     name = choose(name or config.team.detector or "", config.detectors, "detector", "--detector")
     return name, config.detectors[name]
+
+
+MAX_PIXELS_OPTION = click.option(
+    "--max-pixels",
+    type=click.IntRange(min=1),
+    default=16_000_000,
+    show_default=True,
+    help="Refuse an image (or mask) whose header claims more pixels, before decoding it.",
+)
 
 
 @cli.command("score-detections")
@@ -48,17 +78,29 @@ def pick_detector(config, name: str | None):
 )
 @click.option(
     "--method",
-    type=click.Choice(["gaussian", "sequential", "both"]),
+    type=click.Choice(["gaussian", "sequential", "naive", "both", "all"]),
     default="gaussian",
     show_default=True,
-    help="Gaussian fitness, the sequential cut-offs, or both.",
+    help="Gaussian fitness, the sequential cut-offs, the naive largest blob of the object's "
+    "colour (a baseline), both (gaussian and sequential) or all three.",
 )
-@click.option("--detector", help="Detector config name (default: the team's).")
+@click.option(
+    "--detector", help="Detector config name, or a detector file's path (default: the team's)."
+)
 @click.option(
     "--out",
     type=click.Path(dir_okay=False, path_type=Path),
     help="Write results: .jsonl (a line per image and method) or .csv (a row per candidate).",
 )
+@click.option(
+    "--pose",
+    type=click.Choice(["sidecar", "default", "none"]),
+    default="sidecar",
+    show_default=True,
+    help="Camera pose: the sidecar's (else the detector's default camera, reported), always the "
+    "detector's default camera, or none (every pose feature unavailable).",
+)
+@MAX_PIXELS_OPTION
 @click.option(
     "--annotate",
     "annotate_dir",
@@ -69,6 +111,17 @@ def pick_detector(config, name: str | None):
     "--labels",
     type=click.Path(exists=True, dir_okay=False, path_type=Path),
     help="Ground truth JSON lines: report precision and recall.",
+)
+@click.option(
+    "--full-only",
+    is_flag=True,
+    help="With --labels: leave out images whose object is cut by the border (labels' partial).",
+)
+@click.option(
+    "--explain-misses",
+    is_flag=True,
+    help="With --labels: for each labelled object missed, whether a candidate overlapped it and "
+    "which feature pulled it under the threshold.",
 )
 @click.option("--jobs", type=click.IntRange(1, 64), default=1, show_default=True)
 @click.option("--size", help="Size of raw YUYV frames without a sidecar size, WxH.")
@@ -81,8 +134,12 @@ def score_detections(
     method: str,
     detector: str | None,
     out: Path | None,
+    pose: str,
+    max_pixels: int,
     annotate_dir: Path | None,
     labels: Path | None,
+    full_only: bool,
+    explain_misses: bool,
     jobs: int,
     size: str | None,
     strict: bool,
@@ -101,7 +158,11 @@ def score_detections(
             truth = read_labels(labels)
         except (ValueError, OSError, UnicodeDecodeError) as exc:
             fail(str(exc))
-    methods = ("gaussian", "sequential") if method == "both" else (method,)
+    methods = {"both": ("gaussian", "sequential"), "all": ("gaussian", "sequential", "naive")}.get(
+        method, (method,)
+    )
+    if (full_only or explain_misses) and truth is None:
+        raise click.UsageError("--full-only and --explain-misses need --labels")
     objects = OBJECT_CHOICES[obj]
     missing = [o for o in objects if getattr(det, o) is None]
     if missing and len(missing) == len(objects):
@@ -114,7 +175,17 @@ def score_detections(
     show = sys.stderr.isatty()
     with click.progressbar(length=total, label="scoring", file=sys.stderr, hidden=not show) as bar:
         result = score_directory(
-            folder, det, config.field, objects, methods, jobs, wh, strict, bar.update
+            folder,
+            det,
+            config.field,
+            objects,
+            methods,
+            jobs,
+            wh,
+            strict,
+            bar.update,
+            pose,
+            max_pixels,
         )
     for e in result.errors:
         click.echo(f"villa: {e}", err=True)
@@ -127,7 +198,9 @@ def score_detections(
         )
     if annotate_dir is not None:
         _annotate(folder, annotate_dir, result.selections, det, wh)
-    _summary(result, objects, methods, truth, det_name)
+    _summary(result, objects, methods, truth, det_name, full_only)
+    if explain_misses:
+        _explain(result, objects, methods, truth, full_only)
     if result.errors:
         sys.exit(1)
 
@@ -202,13 +275,36 @@ def _annotate(folder: Path, outdir: Path, selections, det, wh) -> None:
         write_atomic(outdir / f"{Path(image).stem}_{method}.png", buf.getvalue())
 
 
-def _summary(result, objects, methods, truth, det_name) -> None:
+def _summary(result, objects, methods, truth, det_name, full_only) -> None:
     from engine.vision.run import evaluate
 
-    click.echo(f"detector {det_name}: {result.images} images, {len(result.errors)} unreadable")
+    click.echo(
+        f"detector {det_name}: {_n(result.images, 'image')}, {len(result.errors)} unreadable"
+    )
+    poses = result.poses()
+    measured = sum(poses.values())
+    if poses.get("default"):
+        click.echo(
+            f"{poses['default']} of {_n(measured, 'image')} had no camera pose in a sidecar: "
+            "the detector's default camera was used"
+        )
+    if poses.get("none"):
+        click.echo(
+            f"{poses['none']} of {_n(measured, 'image')}: no camera pose (pose features "
+            "unavailable)"
+        )
+    if truth is not None:
+        names = {s.image for s in result.selections}
+        matched = sum(1 for n in names if n in truth)
+        click.echo(f"labels: {matched} of {_n(len(names), 'image')} have a label")
+        if matched == 0:
+            click.echo(
+                "villa: warning: no label matches an image name: precision and recall are n/a",
+                err=True,
+            )
     head = f"{'object':<14}{'method':<12}{'images':>7}{'selected':>9}{'cands/img':>10}"
     if truth is not None:
-        head += f"{'TP':>5}{'FP':>5}{'FN':>5}{'TN':>5}{'precision':>10}{'recall':>8}"
+        head += f"{'TP':>5}{'FP':>5}{'FN':>5}{'TN':>5}{'precision':>10}{'recall':>8}{'F1':>7}"
     click.echo(head)
     for obj in objects:
         for method in methods:
@@ -220,12 +316,52 @@ def _summary(result, objects, methods, truth, det_name) -> None:
                 f"{sum(len(s.candidates) for s in sel) / len(sel):>10.1f}"
             )
             if truth is not None:
-                ev = evaluate(result.selections, truth, obj, method)
+                ev = evaluate(result.selections, truth, obj, method, full_only)
                 line += (
-                    f"{ev.tp:>5}{ev.fp:>5}{ev.fn:>5}{ev.tn:>5}{ev.precision:>10.3f}"
-                    f"{ev.recall:>8.3f}"
+                    f"{ev.tp:>5}{ev.fp:>5}{ev.fn:>5}{ev.tn:>5}{_rate(ev.precision):>10}"
+                    f"{_rate(ev.recall):>8}{_rate(ev.f1):>7}"
                 )
             click.echo(line)
+    if truth is not None and full_only:
+        ev = evaluate(result.selections, truth, objects[0], methods[0], True)
+        click.echo(f"left out: {_n(ev.partial, 'image')} whose object is cut by the border")
+
+
+def _n(count: int, noun: str) -> str:
+    return f"{count} {noun}{'' if count == 1 else 's'}"
+
+
+def _rate(v: float | None) -> str:
+    return "n/a" if v is None else f"{v:.3f}"
+
+
+def _explain(result, objects, methods, truth, full_only) -> None:
+    from engine.vision.run import explain_misses
+
+    for obj in objects:
+        for method in methods:
+            misses = explain_misses(result.selections, truth, obj, method, full_only)
+            click.echo(f"{obj} {method}: {_n(len(misses), 'miss').replace('misss', 'misses')}")
+            for m in misses:
+                box = ",".join(map(str, m.truth))
+                if m.candidate is None:
+                    why = "no candidate overlapped it"
+                elif (
+                    m.fitness is not None
+                    and m.feature is not None
+                    and m.factor is not None
+                    and m.factor < 1.0
+                ):
+                    value = m.value if not isinstance(m.value, float) else round(m.value, 3)
+                    why = (
+                        f"candidate fitness {m.fitness:.3f}: {m.feature} = {value} "
+                        f"(factor {m.factor:.3f})"
+                    )
+                else:
+                    why = f"candidate fitness {m.fitness:.3f}"
+                if m.selected_instead is not None:
+                    why += f"; selected instead {','.join(map(str, m.selected_instead))}"
+                click.echo(f"  {m.image} [{box}]: {why}")
 
 
 @cli.command("calibrate-colors")
@@ -241,8 +377,9 @@ def _summary(result, objects, methods, truth, det_name) -> None:
 @click.option(
     "--max-mahalanobis", type=click.FloatRange(min=0, min_open=True), default=3.0, show_default=True
 )
+@MAX_PIXELS_OPTION
 def calibrate_colors(
-    images: Path, masks: Path, classes: str, out: Path, max_mahalanobis: float
+    images: Path, masks: Path, classes: str, out: Path, max_mahalanobis: float, max_pixels: int
 ) -> None:
     """Fit Gaussian colour classes from images and masks of the same names (a mask pixel's value
     names its colour class); writes a detector file holding the colours."""
@@ -251,7 +388,13 @@ def calibrate_colors(
     from PIL import Image
 
     from engine.vision.calibrate import fit_colors
-    from engine.vision.images import FrameError, image_files, load_pixels
+    from engine.vision.images import (
+        FrameError,
+        check_pixels,
+        header_size,
+        image_files,
+        load_pixels,
+    )
 
     names = [c.strip() for c in classes.split(",") if c.strip()]
     pairs = []
@@ -263,11 +406,20 @@ def calibrate_colors(
             click.echo(f"villa: warning: {img.name}: no mask in {masks}; skipped", err=True)
             continue
         try:
-            yuv = load_pixels(img, None, None)
+            yuv = load_pixels(img, None, None, max_pixels)
+            check_pixels(mask_path, *header_size(mask_path), max_pixels)
             with Image.open(mask_path) as m:
                 mask = np.asarray(m.convert("L") if m.mode not in ("L", "P") else m)
         except (FrameError, OSError) as exc:
-            fail(str(exc))
+            click.echo(f"villa: warning: {exc}; skipped", err=True)
+            continue
+        if mask.shape != yuv.shape[:2]:
+            click.echo(
+                f"villa: warning: {mask_path}: mask is {mask.shape[1]} x {mask.shape[0]}, its "
+                f"image {img.name} {yuv.shape[1]} x {yuv.shape[0]}; skipped",
+                err=True,
+            )
+            continue
         pairs.append((yuv, mask))
     if not pairs:
         fail(f"no image in {images} has a mask in {masks}")
@@ -305,9 +457,17 @@ def calibrate_colors(
 @click.option("--detector", help="Detector whose colours and features serve as the template.")
 @click.option("--out", type=click.Path(dir_okay=False, path_type=Path), required=True)
 @click.option("--size", help="Size of raw YUYV frames, WxH.")
+@MAX_PIXELS_OPTION
 @click.pass_context
 def fit_detector(
-    ctx, labels: Path, folder: Path, obj: str, detector: str | None, out: Path, size: str | None
+    ctx,
+    labels: Path,
+    folder: Path,
+    obj: str,
+    detector: str | None,
+    out: Path,
+    size: str | None,
+    max_pixels: int,
 ) -> None:
     """Measure the features of labelled true detections and write their means and sds."""
     import yaml
@@ -324,7 +484,9 @@ def fit_detector(
         truth = read_labels(labels)
     except (ValueError, OSError, UnicodeDecodeError) as exc:
         fail(str(exc))
-    fitted, used, errors = fit(folder, truth, det, config.field, target, parse_size(size))
+    fitted, used, errors = fit(
+        folder, truth, det, config.field, target, parse_size(size), max_pixels
+    )
     for e in errors:
         click.echo(f"villa: {e}", err=True)
     if used == 0:

@@ -7,7 +7,7 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from .base import ConfigModel
-from .quantities import Angle, Length, Number, described
+from .quantities import Angle, Duration, Length, Number, described
 
 # The measurements the vision engine computes, per object type (paper Section III-A; the robot list
 # adds the 2013 code's torso/feet discrepancy and white fraction, spl-facts section 5).
@@ -73,6 +73,26 @@ class PreFilter(ConfigModel):
     )
 
 
+class VelocityGate(ConfigModel):
+    """The velocity feature is measured only between consecutive frames of one sequence (same
+    name prefix, consecutive frame numbers, time stamps) this far apart; otherwise it is
+    unavailable."""
+
+    min_dt: Duration = described("Shortest interval", "s", default=0.1, ge=0)
+    max_dt: Duration = described("Longest interval", "s", default=0.5, gt=0)
+    position_sd: Length = described(
+        "Position uncertainty of a selection: max(this, position_sd_per_m x distance); over the "
+        "interval dt it adds uncertainty / dt to the velocity's sd (after spl-facts 5: the "
+        "2013 per-frame tolerance max(0.1 m, 0.1 x distance))",
+        "m",
+        default=0.1,
+        ge=0,
+    )
+    position_sd_per_m: Number = described(
+        "Growth of the position uncertainty with distance", "m per m", default=0.1, ge=0
+    )
+
+
 class ObjectDetector(ConfigModel):
     """Fitness scoring for one object type."""
 
@@ -91,6 +111,18 @@ class ObjectDetector(ConfigModel):
         default_factory=PreFilter, description="Hard rejects before scoring"
     )
     features: list[Feature] = Field(min_length=1, description="Measurements in order")
+    chroma_tolerance: Number = described(
+        "Ball: pixels whose chroma (U, V) lies within this Mahalanobis distance of a colour "
+        "class count for it whatever their brightness: each blob grows over the ball's dark "
+        "side and blurred rim, and shaded carpet below the ball counts as green (0: off)",
+        "sd",
+        default=0.0,
+        ge=0,
+    )
+    velocity: VelocityGate = Field(
+        default_factory=VelocityGate,
+        description="When the velocity feature is measured between two frames",
+    )
 
 
 class GaussianColor(ConfigModel):

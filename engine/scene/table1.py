@@ -18,11 +18,12 @@ import numpy as np
 from ..config.detectors import DetectorConfig
 from ..config.field import FieldConfig
 from ..config.scene import BallObject, BoxObject, SceneCamera, SceneConfig, SoccerBallObject
+from ..geometry import iou
 from ..kinematics import Intrinsics
-from ..vision.detect import Candidate, measure_frame, select, unscored
+from ..vision.detect import Candidate, SelectionHistory, measure_frame, select, unscored
+from ..vision.features import Measured
 from ..vision.images import Frame as VisionFrame
 from ..vision.images import rgb_to_yuv
-from ..vision.run import iou
 from .render import Renderer
 
 EXPERIMENTS = ("baseline", "velocity", "height", "size")
@@ -143,10 +144,10 @@ def run_experiment(
     selected_left = sequential_left = 0
     # the detector has settled on the left ball (the paper: "after ranking detections based on
     # the first frame of data, the detector settles on the left ball")
-    previous = {
-        "gaussian": (ROBOT[0] + DISTANCE - ROBOT[0], SPREAD),
-        "sequential": (ROBOT[0] + DISTANCE - ROBOT[0], SPREAD),
-    }
+    settled = Measured({}, None, (ROBOT[0] + DISTANCE - ROBOT[0], SPREAD))
+    history = {m: SelectionHistory() for m in ("gaussian", "sequential")}
+    for h in history.values():
+        h.push(-od.velocity.min_dt, settled)
     dt = 1.0 / scene.camera.fps
     for i in range(frames):
         frame = renderer.render(rng, i * dt)
@@ -164,9 +165,10 @@ def run_experiment(
         cands = measure_frame(vf, det, field, ("ball",)).candidates["ball"]
         for method in ("gaussian", "sequential"):
             mine = cands if method == "gaussian" else unscored(cands)
-            best = select(mine, od, method, previous[method] if use_velocity else None, dt)
+            ref, gap = history[method].reference(i * dt, od.velocity)
+            best = select(mine, od, method, ref if use_velocity else None, gap)
             if best is not None and best.measured.position is not None:
-                previous[method] = best.measured.position
+                history[method].push(i * dt, best.measured)
             is_left = best is not None and best is _match(mine, boxes.get("left"))
             if method == "gaussian":
                 lc, rc = _match(mine, boxes.get("left")), _match(mine, boxes.get("right"))

@@ -18,11 +18,11 @@ from ..config.detectors import DetectorConfig
 from ..config.field import FieldConfig
 from ..config.scene import SceneCamera, SceneConfig, VenueFile
 from ..config.sim import VisionSettings
+from ..geometry import iou
 from ..kinematics import nao_camera
 from ..scene.render import Renderer, Shape, _pose, robot_shapes, visible_box
 from ..vision.detect import measure_frame, select
 from ..vision.images import Frame, rgb_to_yuv
-from ..vision.run import iou
 
 BALL_ID = 1000  # object ids of the simulated ball and robots in the id buffer
 ROBOT_ID0 = 1001

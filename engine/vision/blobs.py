@@ -42,6 +42,33 @@ class Blob:
         return np.stack([u[keep] + 0.5, v[keep] + 0.5], -1)
 
 
+def grow_blob(blob: Blob, near, size: tuple[int, int], margin: int) -> Blob:
+    """The blob with the pixels that `near(x0, y0, x1, y1)` (a bool window) marks and that are
+    connected to it within `margin` pixels of its box added: the same object's darker or blurred
+    pixels. `size` is the image's (W, H)."""
+    import cv2
+
+    w, h = size
+    x0, y0, x1, y1 = blob.bbox
+    a, b, c, d = max(0, x0 - margin), max(0, y0 - margin), min(w, x1 + margin), min(h, y1 + margin)
+    win = near(a, b, c, d).copy()
+    win[y0 - b : y1 - b, x0 - a : x1 - a] |= blob.mask
+    n, labels = cv2.connectedComponents(win.astype(np.uint8), connectivity=8)
+    seed = labels[y0 - b : y1 - b, x0 - a : x1 - a][blob.mask]
+    keep = np.isin(labels, np.unique(seed[seed > 0]))
+    ys, xs = np.nonzero(keep)
+    if len(xs) == 0:
+        return blob
+    bx0, by0, bx1, by1 = xs.min(), ys.min(), xs.max() + 1, ys.max() + 1
+    mask = keep[by0:by1, bx0:bx1]
+    return Blob(
+        (int(bx0 + a), int(by0 + b), int(bx1 + a), int(by1 + b)),
+        int(mask.sum()),
+        (float(xs.mean() + a), float(ys.mean() + b)),
+        mask,
+    )
+
+
 def find_blobs(
     class_map: np.ndarray,
     class_id: int,

@@ -22,9 +22,25 @@ SHIFT = 8 - BITS
 class ColorTable:
     names: tuple[str, ...]
     lut: np.ndarray  # (2**(3*BITS),) uint8 class ids
+    chroma: tuple = ()  # per class: (U, V) mean and inverse covariance, or (lo, hi) box bounds
 
     def id(self, name: str) -> int:
         return self.names.index(name) + 1
+
+    def chroma_near(self, yuv: np.ndarray, class_id: int, limit: float) -> np.ndarray:
+        """(H, W) bool: pixels whose chroma (U, V) lies within `limit` Mahalanobis units of the
+        class (within the box's U and V ranges widened by limit/3 of their half-width), whatever
+        their brightness."""
+        kind, a, b = self.chroma[class_id - 1]
+        uv = yuv[..., 1:].astype(np.float32)
+        if kind == "gaussian":
+            d = uv - a
+            m2 = d[..., 0] * (b[0, 0] * d[..., 0] + b[0, 1] * d[..., 1]) + d[..., 1] * (
+                b[1, 0] * d[..., 0] + b[1, 1] * d[..., 1]
+            )
+            return m2 <= limit * limit
+        half = (b - a) / 2 * (1 + limit / 3)
+        return (np.abs(uv - (a + b) / 2) <= half).all(-1)
 
     def classify(self, yuv: np.ndarray) -> np.ndarray:
         """(H, W, 3) uint8 YUV -> (H, W) uint8 class ids."""
@@ -74,4 +90,15 @@ def _compile(key: str) -> ColorTable:
         take = (s <= 1.0) & (s < best)
         lut[take] = i
         best[take] = s[take]
-    return ColorTable(tuple(models), lut)
+    return ColorTable(tuple(models), lut, tuple(_chroma(m) for m in models.values()))
+
+
+def _chroma(model) -> tuple:
+    if isinstance(model, GaussianColor):
+        cov = np.asarray(model.covariance, dtype=float)[1:, 1:]
+        return "gaussian", np.asarray(model.mean[1:], np.float32), np.linalg.inv(cov)
+    return (
+        "box",
+        np.array([model.u[0], model.v[0]], float),
+        np.array([model.u[1], model.v[1]], float),
+    )

@@ -10,17 +10,19 @@ frame's selection.
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass, field
 
-from ..config.detectors import DetectorConfig, ObjectDetector
+from ..config.detectors import DetectorConfig, ObjectDetector, VelocityGate
 from ..config.field import FieldConfig
-from .blobs import find_blobs
+from .blobs import find_blobs, grow_blob
 from .colors import compile_colors
 from .features import Measured, Scene, ball_features, cross_features, robot_features
 from .fitness import FeatureScore, passes_sequential, score_features
 from .images import Frame
 
 OBJECTS = ("ball", "robot", "penalty_cross")
+METHODS = ("gaussian", "sequential", "naive")
 
 
 @dataclass
@@ -63,6 +65,8 @@ def measure_frame(
         frame.camera,
         field_cfg,
         frame.robot_pose,
+        frame.yuv,
+        detector.ball.chroma_tolerance if detector.ball is not None else 0.0,
     )
     radius = (detector.ball_diameter or field_cfg.ball_diameter) / 2
     out: dict[str, list[Candidate]] = {}
@@ -72,11 +76,23 @@ def measure_frame(
             continue
         pre = od.prefilter
         cands = []
-        for blob in find_blobs(scene.class_map, colors.id(od.color), pre.min_width, pre.min_height):
+        cid = colors.id(od.color)
+        for blob in find_blobs(scene.class_map, cid, pre.min_width, pre.min_height):
             if blob.count / (blob.width * blob.height) < pre.min_color_fraction:
                 continue
+            if obj == "ball" and od.chroma_tolerance > 0:
+                blob = grow_blob(
+                    blob,
+                    lambda a, b, c, d, k=cid, g=od.chroma_tolerance: colors.chroma_near(
+                        frame.yuv[b:d, a:c], k, g
+                    ),
+                    scene.size,
+                    max(2, max(blob.width, blob.height) // 2),
+                )
             if obj == "ball":
-                m = ball_features(blob, scene, od.color, radius, detector.own_feet)
+                m = ball_features(
+                    blob, scene, od.color, radius, detector.own_feet, od.chroma_tolerance > 0
+                )
             elif obj == "robot":
                 chest = next((f.mean for f in od.features if f.name == "chest_height"), 0.38)
                 m = robot_features(blob, scene, od.color, chest)
@@ -96,27 +112,28 @@ def select(
     cands: list[Candidate],
     od: ObjectDetector,
     method: str,
-    previous: tuple[float, float] | None = None,
+    previous: Measured | tuple[float, float] | None = None,
     dt: float | None = None,
 ) -> Candidate | None:
     """Score candidates and pick one: gaussian - the best fitness above the threshold;
-    sequential - the first candidate in blob order whose features all lie within k sd. The
-    velocity feature (m/s) is the movement from `previous`, the last frame's selected position
-    (robot frame, m), over `dt` seconds."""
+    sequential - the first candidate in blob order whose features all lie within k sd; naive -
+    the largest blob of the object's colour, whatever its features (the baseline). The
+    velocity feature (m/s) is the movement from `previous`, the last frame's selection, over
+    `dt` seconds (see `velocity`)."""
     best = None
     for c in cands:
         values = c.measured.values
-        if (
-            "velocity" in values
-            and c.measured.position is not None
-            and previous is not None
-            and dt is not None
-            and dt > 0
-        ):
-            p = c.measured.position
-            values = {**values, "velocity": math.hypot(p[0] - previous[0], p[1] - previous[1]) / dt}
-        c.fitness, c.scores = score_features(values, c.measured.distance, od.features)
-        if method == "gaussian":
+        extra = None
+        if "velocity" in values:
+            speed, extra_sd = velocity(c.measured, previous, dt, od.velocity)
+            values = {**values, "velocity": speed}
+            extra = {"velocity": extra_sd}
+        c.fitness, c.scores = score_features(values, c.measured.distance, od.features, extra)
+        if method == "naive":
+            c.accepted, c.failed = True, None
+            if best is None or c.pixels > best.pixels:
+                best = c
+        elif method == "gaussian":
             c.accepted = c.fitness > od.threshold
             c.failed = None
             if c.accepted and (best is None or c.fitness > best.fitness):
@@ -129,3 +146,47 @@ def select(
     if best is not None:
         best.selected = True
     return best
+
+
+def velocity(
+    m: Measured,
+    previous: Measured | tuple[float, float] | None,
+    dt: float | None,
+    gate: VelocityGate,
+) -> tuple[float | None, float]:
+    """Speed (m/s) from the previous selection (or its position in the current robot frame) and
+    the sd (m/s) its position uncertainty adds: max(position_sd, position_sd_per_m x distance)
+    over dt, so the displacement allowed grows with dt and with the uncertainty. None
+    (unavailable) without a previous selection, outside the gate's interval or without
+    positions. Field positions are used when both frames have the robot's pose (the robot's own
+    motion then does not count)."""
+    if previous is None or dt is None or not gate.min_dt <= dt <= gate.max_dt or dt <= 0:
+        return None, 0.0
+    if isinstance(previous, tuple):
+        a, b = m.position, previous
+    else:
+        a, b = m.field_position, previous.field_position
+        if a is None or b is None:
+            a, b = m.position, previous.position
+    if a is None or b is None:
+        return None, 0.0
+    sd = max(gate.position_sd, gate.position_sd_per_m * (m.distance or 0.0))
+    return math.hypot(a[0] - b[0], a[1] - b[1]) / dt, sd / dt
+
+
+class SelectionHistory:
+    """Recent selections of one object by one method, with their times (s): the velocity's
+    reference is the latest selection at least the gate's min_dt old (frames closer together
+    than that would turn position noise into speed)."""
+
+    def __init__(self) -> None:
+        self.items: deque[tuple[float, Measured]] = deque(maxlen=64)
+
+    def push(self, t: float, measured: Measured) -> None:
+        self.items.append((t, measured))
+
+    def reference(self, t: float, gate: VelocityGate) -> tuple[Measured | None, float | None]:
+        for ti, mi in reversed(self.items):
+            if t - ti >= gate.min_dt - 1e-9:  # frame times are sums of float intervals
+                return (mi, t - ti) if t - ti <= gate.max_dt else (None, None)
+        return None, None

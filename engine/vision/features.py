@@ -30,6 +30,8 @@ class Scene:
     camera: CameraModel | None
     field: FieldConfig
     robot_pose: tuple[float, float, float] | None
+    yuv: np.ndarray | None = None  # the image, for chroma tests
+    chroma_tolerance: float = 0.0  # > 0: a pixel of a class's chroma counts for it (any brightness)
 
     @property
     def size(self) -> tuple[int, int]:
@@ -44,6 +46,7 @@ class Scene:
         ids: tuple[int, ...],
         min_visible: float = 0.0,
         v_max: float = math.inf,
+        shade: bool = False,
     ) -> float | None:
         """Fraction of the pixels of a box (clipped to the image and to rows above v_max) whose
         class is in `ids`; None when less than `min_visible` of the box remains (or none)."""
@@ -55,7 +58,11 @@ class Scene:
         if (c - a) * (d - b) < min_visible * max(x1 - x0, 1) * max(y1 - y0, 1):
             return None
         win = self.class_map[b:d, a:c]
-        return float(np.isin(win, ids).mean()) if len(ids) > 1 else float((win == ids[0]).mean())
+        hit = np.isin(win, ids) if len(ids) > 1 else win == ids[0]
+        if shade and self.yuv is not None and self.chroma_tolerance > 0:
+            for k in ids:  # shaded pixels of the classes' chroma count too
+                hit |= self.colors.chroma_near(self.yuv[b:d, a:c], k, self.chroma_tolerance)
+        return float(hit.mean())
 
     def ids(self, *names: str) -> tuple[int, ...]:
         return tuple(self.colors.id(n) for n in names if n in self.colors.names)
@@ -76,6 +83,8 @@ class Measured:
     values: dict[str, float | list[float] | None]
     distance: float | None
     position: tuple[float, float] | None
+    field_position: tuple[float, float] | None = None  # with the robot's pose, field frame
+    partial: bool = False  # cut by the image border
 
 
 def fit_circle(points: np.ndarray) -> tuple[float, float, float, float] | None:
@@ -102,12 +111,19 @@ def outside_carpet(p: tuple[float, float], field: FieldConfig) -> float:
     return math.hypot(dx, dy)
 
 
-def ball_features(blob: Blob, scene: Scene, color: str, radius: float, own_feet: float) -> Measured:
+def ball_features(
+    blob: Blob, scene: Scene, color: str, radius: float, own_feet: float, grown: bool = False
+) -> Measured:
     """Orange fraction, green/white below (the band 2 radii tall under the ball, stopping at the
     robot's own feet; unavailable when under a quarter of it is on the field), circle deviation,
     world height, distance discrepancy, distance outside the field. Velocity (m/s) needs the
-    previous frame and is filled in at selection."""
+    previous frame and is filled in at selection. A ball cut by the image border is partial:
+    its width cannot be trusted, so the width-based features are unavailable and its distance
+    comes from the camera ray to the ground. A grown blob's own pixels give the orange
+    fraction (its dark side is not in the colour class)."""
     size = scene.size
+    bx0, by0, bx1, by1 = blob.bbox
+    partial = bx0 <= 0 or by0 <= 0 or bx1 >= size[0] or by1 >= size[1]
     fit = fit_circle(blob.edge_points(size))
     if fit is None:
         x0, y0, x1, y1 = blob.bbox
@@ -120,12 +136,21 @@ def ball_features(blob: Blob, scene: Scene, color: str, radius: float, own_feet:
     if scene.camera is not None:
         toe = scene.camera.project(np.array([own_feet, 0.0, 0.0]))
         feet_v = float(toe[1]) if np.isfinite(toe[1]) else math.inf
+    square = (cx - side / 2, cy - side / 2, cx + side / 2, cy + side / 2)
     v: dict[str, float | list[float] | None] = {
-        "orange_fraction": scene.fraction(
-            cx - side / 2, cy - side / 2, cx + side / 2, cy + side / 2, scene.ids(color)
-        ),
+        "orange_fraction": _mask_fraction(blob, size, *square)
+        if grown
+        else scene.fraction(*square, scene.ids(color)),
+        # the band starts below the ball's own pixels as well as below its fitted circle
         "below_green_white_fraction": scene.fraction(
-            cx - r, cy + r, cx + r, cy + 3 * r, scene.ids("green", "white"), 0.25, feet_v
+            cx - r,
+            max(cy + r, by1),
+            cx + r,
+            max(cy + r, by1) + 2 * r,
+            scene.ids("green", "white"),
+            0.25,
+            feet_v,
+            shade=True,
         ),
         "circle_deviation": dev,
         "velocity": None,
@@ -136,21 +161,45 @@ def ball_features(blob: Blob, scene: Scene, color: str, radius: float, own_feet:
     distance, position = d_width, None
     if cam is None:
         v.update(world_height=None, distance_discrepancy=None, field_distance=None)
-        return Measured(v, distance, position)
+        return Measured(v, None if partial else distance, position, partial=partial)
     ray = cam.pixel_to_ray(np.array([cx, cy]))
     by_width = cam.position + ray * d_width
     hit = cam.ground_point(np.array([cx, cy]), height=radius)
     d_kin = float(np.linalg.norm(hit - cam.position)) if np.isfinite(hit[0]) else math.inf
-    v["world_height"] = float(by_width[2] - radius)
-    v["distance_discrepancy"] = (
-        1.0 if math.isinf(d_kin) else abs(d_kin - d_width) / (d_kin + d_width)
-    )
-    ground = hit if np.isfinite(hit[0]) else by_width
+    if partial:
+        v["world_height"] = v["distance_discrepancy"] = None
+    else:
+        v["world_height"] = float(by_width[2] - radius)
+        v["distance_discrepancy"] = (
+            1.0 if math.isinf(d_kin) else abs(d_kin - d_width) / (d_kin + d_width)
+        )
+    ground = hit if np.isfinite(hit[0]) else (None if partial else by_width)
+    if ground is None:  # cut by the border and above the horizon: nowhere on the ground
+        v["field_distance"] = None
+        return Measured(v, None, None, partial=True)
     position = (float(ground[0]), float(ground[1]))
     distance = math.hypot(*position)
     on_field = scene.to_field(np.array(position))
     v["field_distance"] = outside_carpet(on_field, scene.field) if on_field else None
-    return Measured(v, distance, position)
+    return Measured(v, distance, position, on_field, partial)
+
+
+def _mask_fraction(
+    blob: Blob, size: tuple[int, int], x0: float, y0: float, x1: float, y1: float
+) -> float | None:
+    """Share of a box (clipped to the image) covered by the blob's own pixels."""
+    a, b = max(0, int(math.floor(x0))), max(0, int(math.floor(y0)))
+    c, d = min(size[0], int(math.ceil(x1))), min(size[1], int(math.ceil(y1)))
+    if c <= a or d <= b:
+        return None
+    bx0, by0, bx1, by1 = blob.bbox
+    ia, ib, ic, id_ = max(a, bx0), max(b, by0), min(c, bx1), min(d, by1)
+    inside = (
+        0
+        if ic <= ia or id_ <= ib
+        else int(blob.mask[ib - by0 : id_ - by0, ia - bx0 : ic - bx0].sum())
+    )
+    return inside / ((c - a) * (d - b))
 
 
 def robot_features(blob: Blob, scene: Scene, color: str, chest_height: float) -> Measured:

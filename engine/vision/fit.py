@@ -7,19 +7,21 @@ from pathlib import Path
 
 from ..config.detectors import DetectorConfig
 from ..config.field import FieldConfig
+from ..geometry import box_matches, iou
 from .calibrate import fit_features
 from .detect import measure_frame
-from .images import FrameError, image_files, load_frame, sequence_order
-from .run import frame_interval, iou, matches
+from .images import MAX_PIXELS, FrameError, image_files, load_frame, sequence_order
+from .run import Label, frame_interval
 
 
 def fit_detector(
     folder: Path,
-    labels: dict,
+    labels: dict[str, Label],
     detector: DetectorConfig,
     field_cfg: FieldConfig,
     obj: str,
     size: tuple[int, int] | None = None,
+    max_pixels: int = MAX_PIXELS,
 ) -> tuple[dict, int, list[str]]:
     """The object's detector section with means and sds fitted to the labelled detections, the
     number of detections used, and errors for unreadable images. The velocity sample is the
@@ -29,30 +31,42 @@ def fit_detector(
     used, errors = 0, []
     previous = last = None
     for path in sequence_order(image_files(folder)):
-        truth = labels.get(path.name)
-        if truth is None:
+        label = labels.get(path.name)
+        if label is None or not label.boxes:
             previous = last = None
             continue
         try:
-            frame = load_frame(path, detector.camera, size)
+            frame = load_frame(path, detector.camera, size, max_pixels=max_pixels)
         except FrameError as exc:
             errors.append(str(exc))
             continue
         m = measure_frame(frame, detector, field_cfg, (obj,))
-        hits = [c for c in m.candidates.get(obj, []) if matches(c.bbox, truth)]
-        if not hits:
+        found = []
+        for truth in label.boxes:
+            hits = [c for c in m.candidates.get(obj, []) if box_matches(c.bbox, truth)]
+            if hits:
+                found.append(max(hits, key=lambda c, t=truth: iou(c.bbox, t)))
+        if not found:
             previous = last = None
             continue
-        best = max(hits, key=lambda c: iou(c.bbox, truth))
-        values = dict(best.measured.values)
-        pos = best.measured.position
         dt = frame_interval(last, m, detector.camera.fps)
-        if "velocity" in values and pos is not None and previous is not None and dt:
-            values["velocity"] = math.hypot(pos[0] - previous[0], pos[1] - previous[1]) / dt
-        previous, last = pos, m
-        for name, v in values.items():
-            samples.setdefault(name, []).append(v)
-        used += 1
+        for best in found:
+            values = dict(best.measured.values)
+            pos = best.measured.position
+            # velocity only from a single object followed from the previous labelled frame
+            if (
+                "velocity" in values
+                and pos is not None
+                and previous is not None
+                and dt
+                and len(found) == 1
+            ):
+                values["velocity"] = math.hypot(pos[0] - previous[0], pos[1] - previous[1]) / dt
+            for name, v in values.items():
+                samples.setdefault(name, []).append(v)
+            used += 1
+        previous = found[0].measured.position if len(found) == 1 else None
+        last = m
     features = fit_features(samples, od.features)
     for f in features:
         f.pop("samples", None)

@@ -31,9 +31,13 @@ def _z(x: float, f: Feature, sd: float) -> float:
 
 
 def score_features(
-    values: dict, distance: float | None, features: list[Feature]
+    values: dict,
+    distance: float | None,
+    features: list[Feature],
+    extra_sd: dict[str, float] | None = None,
 ) -> tuple[float, list[FeatureScore]]:
-    """Fitness in [0, 1] and the per-feature breakdown."""
+    """Fitness in [0, 1] and the per-feature breakdown; `extra_sd` adds to a feature's sd (the
+    velocity's position uncertainty over the frame interval)."""
     fitness = 1.0
     out = []
     for f in features:
@@ -42,6 +46,8 @@ def score_features(
         sd = f.sd
         if f.sd_per_distance is not None and distance is not None and math.isfinite(distance):
             sd = max(sd, f.sd_per_distance * distance)
+        if extra_sd:
+            sd += extra_sd.get(f.name, 0.0)
         x = values.get(f.name)
         if x is None:
             out.append(FeatureScore(f.name, None, sd, None, None))

@@ -146,8 +146,41 @@ def read_sidecar(path: Path) -> Sidecar | None:
         raise FrameError(f"{side}: {where}: {e['msg']}") from None
 
 
-def load_pixels(path: Path, size: tuple[int, int] | None, sidecar: Sidecar | None) -> np.ndarray:
-    """YUV pixels of one image file (PNG, JPEG or raw YUYV)."""
+MAX_PIXELS = 16_000_000  # default limit on an image's pixels, checked before decoding
+
+
+def check_pixels(path: Path, width: int, height: int, max_pixels: int) -> None:
+    if width * height > max_pixels:
+        raise FrameError(
+            f"{path}: {width} x {height} pixels is over the limit of {max_pixels:,} "
+            "(--max-pixels); not decoded"
+        )
+
+
+def header_size(path: Path) -> tuple[int, int]:
+    """(W, H) from a PNG or JPEG header, without decoding the pixels."""
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        with Image.open(path) as im:
+            return im.size
+    except Image.DecompressionBombError:
+        raise FrameError(
+            f"{path}: the header claims an image far over any pixel limit (--max-pixels); "
+            "not decoded"
+        ) from None
+    except (UnidentifiedImageError, OSError, ValueError, SyntaxError):
+        raise FrameError(f"{path}: not a readable image (PNG or JPEG expected)") from None
+
+
+def load_pixels(
+    path: Path,
+    size: tuple[int, int] | None,
+    sidecar: Sidecar | None,
+    max_pixels: int = MAX_PIXELS,
+) -> np.ndarray:
+    """YUV pixels of one image file (PNG, JPEG or raw YUYV); an image whose header claims more
+    than `max_pixels` is refused before decoding."""
     if path.suffix.lower() in RAW_SUFFIXES:
         wh = size or (sidecar.size if sidecar else None)
         if wh is None:
@@ -155,12 +188,14 @@ def load_pixels(path: Path, size: tuple[int, int] | None, sidecar: Sidecar | Non
                 f"{path}: raw YUYV needs its size: pass --size WxH or put "
                 f'"size": [W, H] in the sidecar'
             )
+        check_pixels(path, *wh, max_pixels)
         try:
             return decode_yuyv(path.read_bytes(), *wh)
         except (OSError, ValueError) as exc:
             raise FrameError(f"{path}: {exc}") from None
     import cv2
 
+    check_pixels(path, *header_size(path), max_pixels)
     try:
         raw = np.fromfile(path, dtype=np.uint8)
     except OSError as exc:
@@ -174,9 +209,11 @@ def load_pixels(path: Path, size: tuple[int, int] | None, sidecar: Sidecar | Non
 
 
 def camera_for(
-    sidecar: Sidecar | None, size: tuple[int, int], default: Any
+    sidecar: Sidecar | None, size: tuple[int, int], default: Any, pose: str = "sidecar"
 ) -> tuple[Intrinsics, CameraModel | None, str]:
-    """The camera model from a sidecar, or the detector config's default standing camera."""
+    """The camera model and where it came from: `pose` 'sidecar' - the sidecar's camera pose
+    or joints, else the detector config's default standing camera ('default'); 'default' - the
+    default camera always; 'none' - no camera pose (pose features unavailable)."""
     w, h = size
     k = None
     name = (sidecar.camera if sidecar else None) or default.name
@@ -189,18 +226,18 @@ def camera_for(
         )
     if k is None:
         k = Intrinsics.from_fov(*(default.fov or NAO_FOV), w, h)
-    if sidecar is not None and sidecar.camera_pose is not None:
+    if pose == "none":
+        return k, None, "none"
+    if pose == "sidecar" and sidecar is not None and sidecar.camera_pose is not None:
         try:
             return k, CameraModel(k, np.asarray(sidecar.camera_pose, dtype=float)), "sidecar"
         except ValueError as exc:
             raise FrameError(f"camera_pose: {exc}") from None
-    if sidecar is not None and sidecar.joints is not None:
+    if pose == "sidecar" and sidecar is not None and sidecar.joints is not None:
         try:
             return k, nao_camera(name, sidecar.joints, sidecar.fsr, intrinsics=k), "joints"
         except ValueError as exc:
             raise FrameError(f"joints: {exc}") from None
-    if sidecar is not None and (sidecar.frame is not None or sidecar.time is not None):
-        return k, None, "none"  # a logged frame without a pose: do not pretend to know it
     c, s = math.cos(default.pitch), math.sin(default.pitch)
     pose = np.eye(4)
     pose[:3, :3] = [[c, 0, s], [0, 1, 0], [-s, 0, c]]
@@ -208,12 +245,19 @@ def camera_for(
     return k, CameraModel(k, pose), "default"
 
 
-def load_frame(path: Path, default_camera: Any, size: tuple[int, int] | None = None) -> Frame:
-    """An image with its sidecar; raises FrameError with a one-line message naming the file."""
+def load_frame(
+    path: Path,
+    default_camera: Any,
+    size: tuple[int, int] | None = None,
+    pose: str = "sidecar",
+    max_pixels: int = MAX_PIXELS,
+) -> Frame:
+    """An image with its sidecar (`pose`: see `camera_for`); raises FrameError with a one-line
+    message naming the file."""
     sidecar = read_sidecar(path)
-    yuv = load_pixels(path, size, sidecar)
+    yuv = load_pixels(path, size, sidecar, max_pixels)
     try:
-        k, camera, source = camera_for(sidecar, (yuv.shape[1], yuv.shape[0]), default_camera)
+        k, camera, source = camera_for(sidecar, (yuv.shape[1], yuv.shape[0]), default_camera, pose)
     except FrameError as exc:
         raise FrameError(f"{path.with_suffix('.json')}: {exc}") from None
     return Frame(

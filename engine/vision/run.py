@@ -5,15 +5,25 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..config.detectors import DetectorConfig
 from ..config.field import FieldConfig
+from ..geometry import Box, box_matches
 from ..parallel import ordered_map
-from .detect import OBJECTS, Candidate, FrameMeasurement, measure_frame, select, unscored
-from .images import FrameError, image_files, load_frame, sequence_order
+from .detect import (
+    OBJECTS,
+    Candidate,
+    FrameMeasurement,
+    SelectionHistory,
+    measure_frame,
+    select,
+    unscored,
+)
+from .images import MAX_PIXELS, FrameError, image_files, load_frame, sequence_order
 
 
 @dataclass
@@ -81,14 +91,23 @@ def _init(
     field_cfg: FieldConfig,
     objects: tuple[str, ...],
     size: tuple[int, int] | None,
+    pose: str = "sidecar",
+    max_pixels: int = MAX_PIXELS,
 ) -> None:
-    _WORKER.update(detector=detector, field=field_cfg, objects=objects, size=size)
+    _WORKER.update(
+        detector=detector,
+        field=field_cfg,
+        objects=objects,
+        size=size,
+        pose=pose,
+        max_pixels=max_pixels,
+    )
 
 
 def _measure(path: Path) -> FrameMeasurement | str:
     w = _WORKER
     try:
-        frame = load_frame(path, w["detector"].camera, w["size"])
+        frame = load_frame(path, w["detector"].camera, w["size"], w["pose"], w["max_pixels"])
     except FrameError as exc:
         return str(exc)
     return measure_frame(frame, w["detector"], w["field"], w["objects"])
@@ -101,11 +120,12 @@ def measure_all(
     objects: tuple[str, ...],
     size: tuple[int, int] | None,
     jobs: int,
+    pose: str = "sidecar",
+    max_pixels: int = MAX_PIXELS,
 ) -> Iterator[FrameMeasurement | str]:
     """Measurements (or one-line error strings) in the order of `paths`."""
-    yield from ordered_map(
-        _measure, paths, jobs, _init, (detector, field_cfg, objects, size), chunksize=8
-    )
+    args = (detector, field_cfg, objects, size, pose, max_pixels)
+    yield from ordered_map(_measure, paths, jobs, _init, args, chunksize=8)
 
 
 @dataclass
@@ -113,6 +133,17 @@ class DirectoryResult:
     selections: list[Selection] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)
     images: int = 0
+
+    def poses(self) -> dict[str, int]:
+        """How many images got their camera pose from where ('sidecar', 'joints', 'default',
+        'none'), counted once per image."""
+        seen: dict[str, str] = {}
+        for s in self.selections:
+            seen.setdefault(s.image, s.pose)
+        out: dict[str, int] = {}
+        for source in seen.values():
+            out[source] = out.get(source, 0) + 1
+        return out
 
 
 def score_directory(
@@ -125,14 +156,16 @@ def score_directory(
     size: tuple[int, int] | None = None,
     strict: bool = False,
     on_progress: Callable[[int], None] | None = None,
+    pose: str = "sidecar",
+    max_pixels: int = MAX_PIXELS,
 ) -> DirectoryResult:
-    """Score every image of a folder, in sequence order."""
+    """Score every image of a folder, in sequence order (`pose`: see `images.camera_for`)."""
     objects = tuple(o for o in objects if getattr(detector, o) is not None)
     paths = sequence_order(image_files(folder))
     result = DirectoryResult(images=len(paths))
-    previous: dict[tuple[str, str], tuple[float, float]] = {}
+    history: dict[tuple[str, str], SelectionHistory] = {}
     last: FrameMeasurement | None = None
-    for m in measure_all(paths, detector, field_cfg, objects, size, jobs):
+    for m in measure_all(paths, detector, field_cfg, objects, size, jobs, pose, max_pixels):
         if on_progress:
             on_progress(1)
         if isinstance(m, str):
@@ -141,109 +174,211 @@ def score_directory(
             if strict:
                 break
             continue
-        dt = frame_interval(last, m, detector.camera.fps)
+        t = frame_time(m, detector.camera.fps)
+        if t is None or last is None or not same_sequence(last, m, detector.camera.fps):
+            history.clear()
         for obj in objects:
             od = getattr(detector, obj)
             for method in methods:
                 cands = m.candidates.get(obj, [])
                 if method != methods[0]:  # each method gets its own copy of the scores
                     cands = unscored(cands)
-                best = select(cands, od, method, previous.get((obj, method)), dt)
-                if best is not None and best.measured.position is not None:
-                    previous[(obj, method)] = best.measured.position
-                else:
-                    previous.pop((obj, method), None)
+                h = history.setdefault((obj, method), SelectionHistory())
+                ref, dt = h.reference(t, od.velocity) if t is not None else (None, None)
+                best = select(cands, od, method, ref, dt)
+                if best is not None and best.measured.position is not None and t is not None:
+                    h.push(t, best.measured)
                 result.selections.append(Selection(m.name, obj, method, m.pose_source, best, cands))
         last = m
     return result
 
 
+def sequence_of(name: str) -> str:
+    """The sequence a frame belongs to: its file name without the trailing frame number."""
+    return re.sub(r"\d+$", "", Path(name).stem)
+
+
+def frame_time(m: FrameMeasurement, fps: float) -> float | None:
+    """A frame's time (s): its time stamp, else its frame number at `fps`, else None."""
+    if m.time is not None:
+        return m.time
+    return None if m.frame is None else m.frame / fps
+
+
+def same_sequence(last: FrameMeasurement, m: FrameMeasurement, fps: float) -> bool:
+    """Two frames follow each other in one sequence: the same name prefix and, by frame number
+    or time, the later one next (a gap, a jump back or another log starts a new sequence)."""
+    if sequence_of(last.name) != sequence_of(m.name):
+        return False
+    if last.frame is not None and m.frame is not None:
+        return m.frame == last.frame + 1
+    return last.time is not None and m.time is not None and m.time > last.time
+
+
 def frame_interval(last: FrameMeasurement | None, m: FrameMeasurement, fps: float) -> float | None:
-    """Seconds between two frames: from time stamps, else frame numbers at `fps`, else one
-    frame; None when there is no previous frame."""
-    if last is None:
+    """Seconds since the previous frame of the same sequence (None: not one sequence)."""
+    if last is None or not same_sequence(last, m, fps):
         return None
-    if last.time is not None and m.time is not None and m.time > last.time:
-        return m.time - last.time
-    if last.frame is not None and m.frame is not None and m.frame > last.frame:
-        return (m.frame - last.frame) / fps
-    return 1.0 / fps
+    t0, t1 = frame_time(last, fps), frame_time(m, fps)
+    return None if t0 is None or t1 is None else t1 - t0
 
 
 # -- labels -----------------------------------------------------------------------------------
 
 
-def read_labels(path: Path) -> dict[str, tuple[int, int, int, int] | None]:
-    """Image name -> ground-truth bbox (or None: no object in the frame) from JSON lines."""
+@dataclass(frozen=True)
+class Label:
+    """The truth for one image: the objects' boxes (none: no object) and whether the object is
+    cut by the image border."""
+
+    boxes: tuple[Box, ...]
+    partial: bool = False
+
+
+def read_labels(path: Path) -> dict[str, Label]:
+    """Image name -> Label from JSON lines: {"image": NAME, "bbox": [x0, y0, x1, y1] or null}
+    or {"image": NAME, "bboxes": [[...], ...]} (several objects), optional "partial": bool."""
     out = {}
-    for i, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+    text = path.read_bytes().decode("utf-8", errors="strict")
+    for i, line in enumerate(text.splitlines(), start=1):
         if not line.strip():
             continue
         try:
             d = json.loads(line)
-            box = d["bbox"]
-            out[str(d["image"])] = None if box is None else tuple(int(v) for v in box)
+            if "bboxes" in d:
+                raw = d["bboxes"] or []
+            else:
+                raw = [] if d["bbox"] is None else [d["bbox"]]
+            boxes = tuple(_box(b) for b in raw)
+            out[str(d["image"])] = Label(boxes, bool(d.get("partial", False)))
         except (json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
             raise ValueError(
-                f'{path}:{i}: expected {{"image": NAME, "bbox": [x0, y0, x1, y1] '
-                f"or null}} ({exc.__class__.__name__})"
+                f'{path}:{i}: expected {{"image": NAME, "bbox": [x0, y0, x1, y1] or null}} or '
+                f'{{"image": NAME, "bboxes": [[x0, y0, x1, y1], ...]}} ({exc.__class__.__name__})'
             ) from None
     return out
 
 
-def iou(a, b) -> float:
-    ix = max(0, min(a[2], b[2]) - max(a[0], b[0]))
-    iy = max(0, min(a[3], b[3]) - max(a[1], b[1]))
-    inter = ix * iy
-    union = (a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter
-    return inter / union if union > 0 else 0.0
-
-
-def matches(selected, truth) -> bool:
-    """A detection matches the truth when they overlap by IoU >= 0.3 or the detection's centre
-    lies in the true box (a ball split by a line gives half a box)."""
-    if iou(selected, truth) >= 0.3:
-        return True
-    cx, cy = (selected[0] + selected[2]) / 2, (selected[1] + selected[3]) / 2
-    return truth[0] <= cx < truth[2] and truth[1] <= cy < truth[3]
+def _box(b) -> Box:
+    x0, y0, x1, y1 = (int(v) for v in b)
+    if not (x1 > x0 and y1 > y0) or min(x0, y0) < 0 or max(x1, y1) > 1_000_000:
+        raise ValueError("not a box")
+    return x0, y0, x1, y1
 
 
 @dataclass
 class Evaluation:
+    """Counts over labelled images; precision and recall are None (n/a) without any case."""
+
     tp: int = 0
     fp: int = 0
     fn: int = 0
     tn: int = 0
-    unlabelled: int = 0
+    labelled: int = 0  # images compared with a label
+    unlabelled: int = 0  # images without a line in the labels
+    partial: int = 0  # images whose object is cut by the border, left out (full_only)
 
     @property
-    def precision(self) -> float:
-        return self.tp / (self.tp + self.fp) if self.tp + self.fp else 1.0
+    def precision(self) -> float | None:
+        return self.tp / (self.tp + self.fp) if self.tp + self.fp else None
 
     @property
-    def recall(self) -> float:
-        return self.tp / (self.tp + self.fn) if self.tp + self.fn else 1.0
+    def recall(self) -> float | None:
+        return self.tp / (self.tp + self.fn) if self.tp + self.fn else None
+
+    @property
+    def f1(self) -> float | None:
+        p, r = self.precision, self.recall
+        return None if p is None or r is None or p + r == 0 else 2 * p * r / (p + r)
 
 
-def evaluate(selections: list[Selection], labels: dict, obj: str, method: str) -> Evaluation:
+def evaluate(
+    selections: list[Selection],
+    labels: dict[str, Label],
+    obj: str,
+    method: str,
+    full_only: bool = False,
+) -> Evaluation:
+    """Compare one object's and method's selections with the labels; a selection matching any
+    of an image's boxes is correct. `full_only` leaves out images whose object is partial."""
     ev = Evaluation()
     for s in selections:
         if s.object != obj or s.method != method:
             continue
-        if s.image not in labels:
+        label = labels.get(s.image)
+        if label is None:
             ev.unlabelled += 1
             continue
-        truth = labels[s.image]
+        if full_only and label.partial:
+            ev.partial += 1
+            continue
+        ev.labelled += 1
         got = s.selected.bbox if s.selected else None
-        if truth is None:
+        if not label.boxes:
             ev.fp += got is not None
             ev.tn += got is None
-        elif got is not None and matches(got, truth):
+        elif got is not None and any(box_matches(got, b) for b in label.boxes):
             ev.tp += 1
         else:
             ev.fn += 1
             ev.fp += got is not None
     return ev
+
+
+@dataclass(frozen=True)
+class Miss:
+    """Why a labelled object was missed: no candidate overlapped it, or the one that did was
+    pulled under the threshold by `feature` (its value and factor), or another candidate won."""
+
+    image: str
+    truth: Box
+    candidate: Box | None
+    fitness: float | None
+    feature: str | None
+    value: float | list[float] | None
+    factor: float | None
+    selected_instead: Box | None
+
+
+def explain_misses(
+    selections: list[Selection],
+    labels: dict[str, Label],
+    obj: str,
+    method: str,
+    full_only: bool = False,
+) -> list[Miss]:
+    """Every labelled object the method missed, with the reason."""
+    out = []
+    for s in selections:
+        label = labels.get(s.image)
+        if s.object != obj or s.method != method or label is None or not label.boxes:
+            continue
+        if full_only and label.partial:
+            continue
+        got = s.selected.bbox if s.selected else None
+        if got is not None and any(box_matches(got, b) for b in label.boxes):
+            continue
+        truth = label.boxes[0]
+        hits = [c for c in s.candidates if any(box_matches(c.bbox, b) for b in label.boxes)]
+        if not hits:
+            out.append(Miss(s.image, truth, None, None, None, None, None, got))
+            continue
+        best = max(hits, key=lambda c: c.fitness)
+        scored = [f for f in best.scores if f.factor is not None]
+        worst = min(scored, key=lambda f: f.factor, default=None)
+        out.append(
+            Miss(
+                s.image,
+                truth,
+                best.bbox,
+                best.fitness,
+                worst.name if worst else None,
+                worst.value if worst else None,
+                worst.factor if worst else None,
+                got,
+            )
+        )
+    return out
 
 
 # -- annotation -------------------------------------------------------------------------------

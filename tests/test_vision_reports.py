@@ -1,0 +1,261 @@
+"""Real-frames vision (issue 12): labels with several boxes and partial balls, honest reports, the
+naive baseline, explained misses, pixel limits, explicit poses, gated velocity, balls grown over
+their dark side and cut by the border."""
+
+import json
+import math
+import struct
+import zlib
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+from conftest import REPO
+from PIL import Image, ImageDraw
+from test_vision import DET, GREEN, ORANGE, R, camera, draw_ball, frame_of
+from test_vision_cli import write_scene
+
+from engine.config import load_tree
+from engine.config.detectors import VelocityGate
+from engine.vision.colors import compile_colors
+from engine.vision.detect import (
+    Candidate,
+    FrameMeasurement,
+    SelectionHistory,
+    measure_frame,
+    select,
+    velocity,
+)
+from engine.vision.features import Measured
+from engine.vision.images import rgb_to_yuv, yuv_to_rgb
+from engine.vision.run import Label, Selection, evaluate, frame_interval, read_labels
+from villa_cli.main import cli
+
+
+def run(*args):
+    return CliRunner().invoke(cli, [str(a) for a in args])
+
+
+def png_header(path, w, h):
+    """A PNG whose header claims w x h pixels (a decompression bomb's header)."""
+
+    def chunk(t, d):
+        return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xFFFFFFFF)
+
+    ihdr = struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0)
+    path.write_bytes(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IEND", b""))
+
+
+@pytest.fixture
+def frames(tmp_path):
+    folder = tmp_path / "frames"
+    folder.mkdir()
+    boxes = [write_scene(folder, f"f{i}.png", (1.0 + 0.05 * i, 0.2), frame=i) for i in range(4)]
+    return folder, boxes
+
+
+def test_labels_with_several_boxes_and_partial_balls(tmp_path):
+    f = tmp_path / "l.jsonl"
+    f.write_text(
+        '{"image": "a.png", "bboxes": [[0, 0, 10, 10], [20, 20, 30, 30]]}\n'
+        '{"image": "b.png", "bbox": null}\n'
+        '{"image": "c.png", "bbox": [5, 5, 9, 9], "partial": true}\n'
+    )
+    labels = read_labels(f)
+    assert labels["a.png"].boxes == ((0, 0, 10, 10), (20, 20, 30, 30))
+    assert labels["b.png"] == Label(())
+    assert labels["c.png"].partial
+    f.write_text('{"image": "a.png", "bbox": [0, 0, 1e30, 1e30]}\n')
+    with pytest.raises(ValueError, match=r"l.jsonl:1"):
+        read_labels(f)
+
+    def sel(image, box):
+        m = Measured({}, None, None)
+        c = Candidate(box, 10, m) if box else None
+        return Selection(image, "ball", "gaussian", "sidecar", c, [c] if c else [])
+
+    sels = [sel("a.png", (21, 21, 30, 30)), sel("b.png", None), sel("c.png", None)]
+    ev = evaluate(sels, read_labels_text(tmp_path), "ball", "gaussian")
+    # the second box of a.png matches; c.png's partial ball is missed unless left out
+    assert (ev.tp, ev.fn, ev.tn, ev.fp) == (1, 1, 1, 0)
+    full = evaluate(sels, read_labels_text(tmp_path), "ball", "gaussian", full_only=True)
+    assert (full.tp, full.fn, full.partial) == (1, 0, 1)
+    none = evaluate(sels, {}, "ball", "gaussian")
+    assert none.precision is None and none.recall is None and none.unlabelled == 3
+
+
+def read_labels_text(tmp_path):
+    f = tmp_path / "m.jsonl"
+    f.write_text(
+        '{"image": "a.png", "bboxes": [[0, 0, 10, 10], [20, 20, 30, 30]]}\n'
+        '{"image": "b.png", "bbox": null}\n'
+        '{"image": "c.png", "bbox": [5, 5, 9, 9], "partial": true}\n'
+    )
+    return read_labels(f)
+
+
+def test_labels_that_match_no_image_report_na_and_warn(frames, tmp_path):
+    folder, _ = frames
+    lab = tmp_path / "other.jsonl"
+    lab.write_text('{"image": "nosuch.png", "bbox": [0, 0, 5, 5]}\n')
+    r = run("score-detections", folder, "--labels", lab)
+    assert "labels: 0 of 4 images have a label" in r.stdout
+    assert "n/a" in r.stdout and "1.000" not in r.stdout
+    assert "no label matches an image name" in r.stderr
+
+
+def test_naive_method_and_explained_misses(frames, tmp_path):
+    folder, boxes = frames
+    lab = tmp_path / "l.jsonl"
+    # f1's label points elsewhere: a miss with no overlapping candidate
+    rows = [{"image": f"f{i}.png", "bbox": b} for i, b in enumerate(boxes)]
+    rows[1]["bbox"] = [0, 0, 8, 8]
+    lab.write_text("".join(json.dumps(x) + "\n" for x in rows))
+    r = run("score-detections", folder, "--labels", lab, "--method", "all", "--explain-misses")
+    assert r.exit_code == 0, r.output
+    lines = {
+        ln.split()[1]: ln.split()
+        for ln in r.stdout.splitlines()
+        if ln.startswith("ball ") and len(ln.split()) > 10
+    }
+    assert set(lines) == {"gaussian", "sequential", "naive"}
+    assert lines["naive"][5:9] == ["3", "1", "1", "0"]  # TP FP FN TN
+    assert "f1.png [0,0,8,8]: no candidate overlapped it" in r.stdout
+
+
+def test_naive_selects_the_largest_blob():
+    cam = camera()
+    img = Image.new("RGB", (640, 480), GREEN)
+    d = ImageDraw.Draw(img)
+    d.rectangle([10, 10, 60, 30], fill=ORANGE)  # a big orange thing off the ground
+    u, v, rp = draw_ball(d, cam, (1.0, 0.0, R))
+    m = measure_frame(frame_of(np.asarray(img), cam), DET, load_tree(REPO).field, ("ball",))
+    cands = m.candidates["ball"]
+    naive = select(cands, DET.ball, "naive")
+    gauss = select([Candidate(c.bbox, c.pixels, c.measured) for c in cands], DET.ball, "gaussian")
+    assert naive.bbox[:2] == (10, 10) and naive.pixels == max(c.pixels for c in cands)
+    assert abs((gauss.bbox[0] + gauss.bbox[2]) / 2 - u) < 2
+
+
+def test_an_image_over_the_pixel_limit_is_refused_and_the_rest_scored(frames):
+    folder, _ = frames
+    png_header(folder / "f9.png", 60000, 60000)
+    png_header(folder / "f8.png", 5000, 4000)
+    r = run("score-detections", folder, "--max-pixels", 16_000_000)
+    assert r.exit_code == 1 and "Traceback" not in r.output
+    assert "f8.png: 5000 x 4000 pixels is over the limit" in r.stderr
+    assert "f9.png: the header claims an image far over any pixel limit" in r.stderr
+    assert "detector default: 6 images, 2 unreadable" in r.stdout
+    assert "ball          gaussian          4        4" in r.stdout
+
+
+def test_pose_option_and_the_default_camera_is_reported(frames):
+    folder, _ = frames
+    (folder / "f0.json").unlink()
+    r = run("score-detections", folder)
+    assert "1 of 4 images had no camera pose in a sidecar: the detector's default camera" in (
+        r.stdout
+    )
+    r = run("score-detections", folder, "--pose", "none", "--out", folder.parent / "o.jsonl")
+    assert "4 of 4 images: no camera pose" in r.stdout
+    rows = [json.loads(x) for x in (folder.parent / "o.jsonl").read_text().splitlines()]
+    feats = rows[1]["candidates"][0]["features"]
+    assert feats["world_height"]["value"] is None and feats["field_distance"]["value"] is None
+
+
+def test_detector_by_path(frames, tmp_path):
+    folder, _ = frames
+    r = run("score-detections", folder, "--detector", REPO / "detectors" / "default.yaml")
+    assert r.exit_code == 0 and "detector default:" in r.stdout
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(
+        (REPO / "detectors" / "default.yaml")
+        .read_text()
+        .replace("color: orange", "color: orang", 1)
+    )
+    r = run("score-detections", folder, "--detector", bad)
+    assert r.exit_code == 1 and "unknown colour class 'orang'" in r.output
+
+
+def fm(name, frame=None, time=None):
+    return FrameMeasurement(name, frame, time, "sidecar", (320, 240), {})
+
+
+def test_velocity_only_within_one_sequence_and_the_interval():
+    fps = 30.0
+    assert frame_interval(fm("log_001.png", 1), fm("log_002.png", 2), fps) == pytest.approx(1 / 30)
+    assert frame_interval(fm("log_001.png", 1), fm("log_009.png", 9), fps) is None  # a gap
+    assert frame_interval(fm("a_001.png", 1), fm("b_002.png", 2), fps) is None  # other log
+    assert frame_interval(fm("x.png"), fm("y.png"), fps) is None  # no time
+    assert frame_interval(fm("s1.png", time=1.0), fm("s2.png", time=1.25), fps) == 0.25
+    gate = VelocityGate(min_dt=0.1, max_dt=0.5, position_sd=0.1, position_sd_per_m=0.1)
+    now = Measured({}, 2.0, (2.0, 0.0))
+    before = Measured({}, 2.0, (1.8, 0.0))
+    speed, extra = velocity(now, before, 0.2, gate)
+    # 0.2 m in 0.2 s; the position's uncertainty max(0.1, 0.1 x 2 m) = 0.2 m over 0.2 s
+    assert speed == pytest.approx(1.0) and extra == pytest.approx(1.0)
+    assert velocity(now, before, 0.05, gate) == (None, 0.0)  # too close in time
+    assert velocity(now, before, 0.8, gate) == (None, 0.0)  # too far apart
+    # with the robot's pose both ways: field positions, the robot's own turn does not count
+    turned = Measured({}, 2.0, (0.0, 2.0), field_position=(2.0, 0.0))
+    still = Measured({}, 2.0, (2.0, 0.0), field_position=(2.0, 0.0))
+    assert velocity(turned, still, 0.2, gate)[0] == pytest.approx(0.0)
+
+
+def test_history_gives_the_latest_selection_at_least_min_dt_old():
+    gate = VelocityGate(min_dt=0.1, max_dt=0.5)
+    h = SelectionHistory()
+    for i in range(10):
+        h.push(i / 30, Measured({}, 1.0, (float(i), 0.0)))
+    ref, dt = h.reference(10 / 30, gate)
+    assert ref.position == (7.0, 0.0) and dt == pytest.approx(0.1)
+    assert h.reference(10.0, gate) == (None, None)
+
+
+def shaded_ball():
+    """A ball whose lower half is darker: the orange class's mean chroma at a brightness that
+    leaves the class."""
+    cam = camera()
+    img = Image.new("RGB", (640, 480), GREEN)
+    d = ImageDraw.Draw(img)
+    u, v, rp = draw_ball(d, cam, (1.0, 0.0, R))
+    c, table = DET.colors["orange"], compile_colors(DET.colors)
+    k = table.id("orange")
+    for y in range(int(c.mean[0]), 0, -2):  # the brightest such shade that leaves the class
+        dark = yuv_to_rgb(np.array([[[y, c.mean[1], c.mean[2]]]], np.uint8))
+        back = rgb_to_yuv(dark)
+        if table.classify(back)[0, 0] != k and table.chroma_near(back, k, 3.0)[0, 0]:
+            break
+    dark = dark[0, 0]
+    d.chord([u - rp, v - rp, u + rp, v + rp], 0, 180, fill=tuple(int(x) for x in dark))
+    return np.asarray(img), cam, (u, v, rp)
+
+
+def test_a_blob_grows_over_the_balls_dark_side():
+    rgb, cam, (u, v, rp) = shaded_ball()
+    field = load_tree(REPO).field
+    strict = DET.model_copy(update={"ball": DET.ball.model_copy(update={"chroma_tolerance": 0.0})})
+    core = measure_frame(frame_of(rgb, cam), strict, field, ("ball",)).candidates["ball"][0]
+    grown = measure_frame(frame_of(rgb, cam), DET, field, ("ball",)).candidates["ball"][0]
+    assert DET.ball.chroma_tolerance > 0
+    table = compile_colors(DET.colors)
+    dark = rgb_to_yuv(rgb[int(v + rp / 2) : int(v + rp / 2) + 1, int(u) : int(u) + 1])
+    assert table.classify(dark)[0, 0] != table.id("orange")  # outside the class ...
+    assert table.chroma_near(dark, table.id("orange"), DET.ball.chroma_tolerance)[0, 0]  # ... near
+    # the lit half alone ends at the ball's equator; grown, the blob reaches its bottom
+    assert core.bbox[3] <= v + 2 and abs(grown.bbox[3] - (v + rp)) <= 2
+    assert grown.measured.values["orange_fraction"] > 0.9
+
+
+def test_a_ball_cut_by_the_border_is_partial_and_ranged_by_the_ground_ray():
+    cam = camera()
+    img = Image.new("RGB", (640, 480), GREEN)
+    d = ImageDraw.Draw(img)
+    u, v, rp = draw_ball(d, cam, (1.0, 0.64, R))  # cut by the left border
+    assert u - rp < 0 < u + rp
+    m = measure_frame(frame_of(np.asarray(img), cam), DET, load_tree(REPO).field, ("ball",))
+    c = m.candidates["ball"][0].measured
+    assert c.partial
+    assert c.values["world_height"] is None and c.values["distance_discrepancy"] is None
+    # the distance of the ground point under the ball centre the circle fit finds
+    assert c.distance == pytest.approx(math.hypot(1.0, 0.64), rel=0.1)
