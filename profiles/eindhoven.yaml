@@ -8,4 +8,6 @@ overrides:
       medium_straight: {distance: 2.1}
   detectors/default.yaml:
     colors:
-      orange: {mean: [160, 48, 200]}
+      # a hall 20% brighter: Y and the chroma offsets (U - 128, V - 128) of the fitted orange
+      # (104.8, 69.4, 188.6) grow by the gain 1.2
+      orange: {mean: [125.8, 57.7, 200.7]}

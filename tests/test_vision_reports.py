@@ -259,3 +259,75 @@ def test_a_ball_cut_by_the_border_is_partial_and_ranged_by_the_ground_ray():
     assert c.values["world_height"] is None and c.values["distance_discrepancy"] is None
     # the distance of the ground point under the ball centre the circle fit finds
     assert c.distance == pytest.approx(math.hypot(1.0, 0.64), rel=0.1)
+
+
+def test_every_shipped_profile_keeps_the_render_example_detected(tmp_path):
+    out = tmp_path / "frames"
+    r = run(
+        "render",
+        REPO / "scenes" / "two_balls.yaml",
+        "--frames",
+        8,
+        "--out",
+        out,
+        "--seed",
+        1,
+        "--size",
+        "320x240",
+    )
+    assert r.exit_code == 0, r.output
+    profiles = sorted(p.stem for p in (REPO / "profiles").glob("*.yaml"))
+    assert "eindhoven" in profiles
+    for name in ["base", *profiles]:
+        r = run("--profile", name, "score-detections", out, "--labels", out / "labels.jsonl")
+        assert r.exit_code == 0, (name, r.output)
+        row = next(ln.split() for ln in r.stdout.splitlines() if ln.startswith("ball "))
+        tp, fp, fn = int(row[5]), int(row[6]), int(row[7])
+        assert tp >= 7 and fp == 0 and fn <= 1, (name, row)
+
+
+def test_detector_new_writes_a_valid_detector(tree, tmp_path):
+    import yaml
+
+    colours = tmp_path / "colours.yaml"
+    nao = yaml.safe_load((REPO / "detectors" / "nao2009.yaml").read_text())
+    colours.write_text(yaml.safe_dump({"colors": nao["colors"]}))
+    r = run(
+        "--root",
+        tree,
+        "detector",
+        "new",
+        "ours",
+        "--colors",
+        colours,
+        "--from",
+        "default",
+        "--ball-diameter",
+        0.086,
+        "--fov",
+        "45.07,34.58",
+        "--camera-height",
+        0.49,
+        "--camera-pitch",
+        3,
+    )
+    assert r.exit_code == 0, r.output
+    written = yaml.safe_load((tree / "detectors" / "ours.yaml").read_text())
+    assert written["ball_diameter"] == 0.086 and written["colors"] == nao["colors"]
+    assert written["camera"]["fov"] == pytest.approx([math.radians(45.07), math.radians(34.58)])
+    assert written["camera"]["pitch"] == pytest.approx(math.radians(3))
+    # the default detector's ball statistics; its robot section needs colour classes not given
+    default = yaml.safe_load((REPO / "detectors" / "default.yaml").read_text())
+    assert written["ball"]["features"][0]["sd"] == default["ball"]["features"][0]["sd"]
+    assert "robot" not in written and "left out robot" in r.stdout
+    assert run("--root", tree, "validate").exit_code == 0
+    r = run("--root", tree, "detector", "new", "ours", "--colors", colours)
+    assert r.exit_code == 1 and "exists; pass --force" in r.output
+    r = run("--root", tree, "detector", "new", "blind", "--colors", colours, "--camera", "unknown")
+    assert r.exit_code == 0
+    assert (
+        yaml.safe_load((tree / "detectors" / "blind.yaml").read_text())["camera"]["known"] is False
+    )
+    colours.write_text("nothing: here\n")
+    r = run("--root", tree, "detector", "new", "x", "--colors", colours)
+    assert r.exit_code == 1 and "no colors: section" in r.output

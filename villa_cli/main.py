@@ -134,6 +134,7 @@ def main() -> None:  # pragma: no cover
 # the commands register themselves on `cli`
 from villa_cli import (  # noqa: F401
     config_cmds,
+    detector_cmds,
     kinematics_cmds,
     run_cmds,
     scene_cmds,

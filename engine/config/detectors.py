@@ -193,6 +193,11 @@ class CameraDefaults(ConfigModel):
     fps: Number = described(
         "Frame rate, for velocities between frames without time stamps", "Hz", default=30.0, gt=0
     )
+    known: bool = Field(
+        default=True,
+        description="False: the standing camera's pose is unknown, so an image without a pose "
+        "in its sidecar gets no camera (pose features unavailable) instead of this one",
+    )
 
 
 class DetectorConfig(ConfigModel):

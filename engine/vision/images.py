@@ -238,6 +238,8 @@ def camera_for(
             return k, nao_camera(name, sidecar.joints, sidecar.fsr, intrinsics=k), "joints"
         except ValueError as exc:
             raise FrameError(f"joints: {exc}") from None
+    if pose == "sidecar" and not default.known:
+        return k, None, "none"
     c, s = math.cos(default.pitch), math.sin(default.pitch)
     pose = np.eye(4)
     pose[:3, :3] = [[c, 0, s], [0, 1, 0], [-s, 0, c]]

@@ -1,0 +1,51 @@
+"""A detector file for a new robot and hall: its colours, ball size and camera, with the feature
+statistics of an existing detector (`villa detector new`)."""
+
+from __future__ import annotations
+
+import math
+
+from ..config.detectors import DetectorConfig
+
+
+def new_detector(
+    colors: dict,
+    template: DetectorConfig,
+    ball_diameter: float | None,
+    camera: dict | None,
+) -> dict:
+    """The new detector as plain data: `colors` (a colours file's `colors:`), the template's
+    objects and statistics (only objects whose colour class the new colours define), the ball
+    diameter (m; None: the field's) and the camera (name, fov rad, height m, pitch rad; None:
+    unknown, so frames without a pose in their sidecar get no pose features)."""
+    out: dict = {}
+    if ball_diameter is not None:
+        out["ball_diameter"] = ball_diameter
+    cam = template.camera.model_dump()
+    if camera is None:
+        cam["known"] = False
+    else:
+        cam.update({k: v for k, v in camera.items() if v is not None}, known=True)
+    cam["fov"] = list(cam["fov"])
+    out["camera"] = cam
+    out["own_feet"] = template.own_feet
+    out["colors"] = colors
+    for obj in ("ball", "robot", "penalty_cross"):
+        od = template.__dict__.get(obj)
+        if od is not None and od.color in colors:
+            out[obj] = od.model_dump(exclude_defaults=False)
+    return out
+
+
+def describe_camera(camera: dict | None) -> str:
+    if camera is None:
+        return "camera unknown (frames need their poses in sidecars)"
+    fov = camera.get("fov")
+    parts = [f"{camera.get('name', 'top')} camera"]
+    if fov:
+        parts.append(f"fov {math.degrees(fov[0]):.1f} x {math.degrees(fov[1]):.1f} deg")
+    if camera.get("height") is not None:
+        parts.append(f"height {camera['height']:.3f} m")
+    if camera.get("pitch") is not None:
+        parts.append(f"pitch {math.degrees(camera['pitch']):.1f} deg")
+    return ", ".join(parts)

@@ -1,0 +1,135 @@
+"""`villa detector new`: a detector file for a new robot and hall."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import click
+
+from villa_cli.main import cli, fail, fail_invalid, load_config, root_of, write_out
+from villa_cli.vision_cmds import pick_detector
+
+
+@cli.group("detector")
+def detector() -> None:
+    """Detector files for a new robot and hall."""
+
+
+def _fov(value: str | None) -> tuple[float, float] | None:
+    if value is None:
+        return None
+    try:
+        h, v = (float(x) for x in value.split(","))
+        if not (0 < h < 180 and 0 < v < 180):
+            raise ValueError
+    except ValueError:
+        raise click.BadParameter(f"'{value}' is not H,V in degrees, e.g. 60.97,47.64") from None
+    return math.radians(h), math.radians(v)
+
+
+@detector.command("new")
+@click.argument("name")
+@click.option(
+    "--colors",
+    "colors_file",
+    type=click.Path(exists=True, dir_okay=False, path_type=Path),
+    required=True,
+    help="A file with a `colors:` section, e.g. written by `villa calibrate-colors`.",
+)
+@click.option(
+    "--from",
+    "template",
+    help="Detector (name or path) whose objects and feature statistics are used (default: the "
+    "team's).",
+)
+@click.option(
+    "--ball-diameter",
+    type=click.FloatRange(0.03, 0.3),
+    help="Ball diameter, m (default: the template's, else the field's).",
+)
+@click.option(
+    "--camera",
+    type=click.Choice(["top", "bottom", "unknown"]),
+    default="top",
+    show_default=True,
+    help="The camera the frames come from; unknown: frames need their poses in sidecars.",
+)
+@click.option("--fov", help="Field of view H,V in degrees (default: the template's).")
+@click.option(
+    "--camera-height", type=click.FloatRange(0.05, 2.0), help="Standing camera height, m."
+)
+@click.option("--camera-pitch", type=click.FloatRange(-90, 90), help="Camera pitch down, deg.")
+@click.option(
+    "--out",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="Write here instead of detectors/NAME.yaml in the tree.",
+)
+@click.option("--force", is_flag=True, help="Replace an existing file.")
+@click.pass_context
+def new(
+    ctx,
+    name: str,
+    colors_file: Path,
+    template: str | None,
+    ball_diameter: float | None,
+    camera: str,
+    fov: str | None,
+    camera_height: float | None,
+    camera_pitch: float | None,
+    out: Path | None,
+    force: bool,
+) -> None:
+    """Write a detector file NAME from a colours file, the ball's size, the camera and the
+    statistics of an existing detector, then validate it."""
+    import yaml
+    from pydantic import ValidationError
+
+    from engine.config import ConfigInvalid, default_root
+    from engine.config.detectors import DetectorConfig
+    from engine.config.tree import load_validated
+    from engine.vision.builder import describe_camera, new_detector
+
+    if not re.fullmatch(r"[A-Za-z0-9_][A-Za-z0-9_.-]*", name):
+        raise click.BadParameter("use letters, digits, '_', '-' and '.'", param_hint="NAME")
+    config = load_config(ctx)
+    _, tmpl = pick_detector(config, template)
+    try:
+        text = colors_file.read_text(encoding="utf-8")
+        colors = (yaml.safe_load(text) or {}).get("colors")
+    except (OSError, UnicodeDecodeError, yaml.YAMLError, AttributeError) as exc:
+        fail(f"{colors_file}: not a YAML file with a colors: section ({exc.__class__.__name__})")
+    if not isinstance(colors, dict) or not colors:
+        fail(f"{colors_file}: no colors: section; write one with `villa calibrate-colors`")
+    cam = None
+    if camera != "unknown":
+        cam = {
+            "name": camera,
+            "fov": _fov(fov),
+            "height": camera_height,
+            "pitch": None if camera_pitch is None else math.radians(camera_pitch),
+        }
+    diameter = ball_diameter if ball_diameter is not None else tmpl.ball_diameter
+    data = new_detector(colors, tmpl, diameter, cam)
+    try:
+        DetectorConfig.model_validate(data)
+    except ValidationError as exc:
+        e = exc.errors(include_url=False)[0]
+        fail(f"{colors_file}: {'.'.join(map(str, e['loc']))}: {e['msg']}")
+    missing = [o for o in ("ball", "robot", "penalty_cross") if getattr(tmpl, o) and o not in data]
+    target = out or (root_of(ctx) or default_root()) / "detectors" / f"{name}.yaml"
+    if target.exists() and not force:
+        fail(f"{target} exists; pass --force to replace it")
+    head = (
+        f"# Written by `villa detector new {name}`: colours from {colors_file}, statistics "
+        f"from the template detector; {describe_camera(cam)}.\n"
+    )
+    write_out(target, head + yaml.safe_dump(data, sort_keys=False))
+    try:
+        load_validated(target, DetectorConfig)
+    except ConfigInvalid as exc:
+        fail_invalid(exc, f"in {target}")
+    for o in missing:
+        click.echo(f"left out {o}: its colour class is not in {colors_file}")
+    click.echo(f"valid: {target}")
