@@ -76,6 +76,47 @@ def main() -> None:
         f"ball pipeline, 640x480, decoding excluded: {sorted(rates)[1]:,.0f} frames/s "
         f"(target >= 200)"
     )
+    raw_yuyv(frames, det, config, k, cam)
+
+
+def raw_yuyv(frames, det, config, k, cam) -> None:
+    """Issue 12: from raw YUYV bytes, CPU time on one core, beside the limit measured in the same
+    run: a bare colour-table lookup + connected components of the ball colour."""
+    import cv2
+
+    from engine.vision.colors import compile_colors
+    from engine.vision.images import decode_yuyv, encode_yuyv
+
+    raws = [encode_yuyv(f.yuv) for f in frames]
+    table = compile_colors(det.colors)
+    orange = table.id(det.ball.color)
+
+    def pipeline() -> None:
+        for i, raw in enumerate(raws):
+            f = Frame(f"f{i}", decode_yuyv(raw, 640, 480), k, cam, "sidecar")
+            m = measure_frame(f, det, config.field, ("ball",))
+            select(m.candidates["ball"], det.ball, "gaussian")
+
+    def bare() -> None:
+        for raw in raws:
+            mask = (table.classify(decode_yuyv(raw, 640, 480)) == orange).astype(np.uint8)
+            cv2.connectedComponentsWithStats(mask, connectivity=8)
+
+    for name, fn in (("pipeline", pipeline), ("bare", bare)):
+        fn()  # warm-up
+    out = {}
+    for name, fn in (("pipeline", pipeline), ("bare", bare)):
+        cpu = []
+        for _ in range(3):
+            t0 = time.process_time()
+            fn()
+            cpu.append(time.process_time() - t0)
+        out[name] = len(raws) / sorted(cpu)[1]
+    print(
+        f"ball pipeline from raw YUYV 640x480, CPU time: {out['pipeline']:,.0f} frames/s "
+        f"(target >= 200); bare colour table + components, same run: {out['bare']:,.0f} "
+        f"frames/s; ratio {out['bare'] / out['pipeline']:.2f} (target <= 1.5)"
+    )
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         frames_640(500, folder)

@@ -30,7 +30,6 @@ from .world import KickPlan
 # Candidate ball directions relative to the direction of the opponent goal centre, in order of
 # preference: straight at the goal first, then wider and wider.
 DIRECTION_OFFSETS = np.radians([0, 15, -15, 30, -30, 45, -45, 60, -60, 90, -90, 135, -135, 180])
-_OFF_COS, _OFF_SIN = np.cos(DIRECTION_OFFSETS), np.sin(DIRECTION_OFFSETS)
 # Shots also aim at these points across the goal mouth, as fractions of the half-width between
 # the posts less the margin (the centre is DIRECTION_OFFSETS[0])
 SHOT_AIMS = np.array([0.5, -0.5, 0.9, -0.9])
@@ -128,21 +127,17 @@ def _options(
     half_l, half_w = field.length / 2, field.width / 2
     bx, by = ball
     goal_dir = math.atan2(-by, half_l - bx)
-    cg, sg = math.cos(goal_dir), math.sin(goal_dir)
-    dcos, dsin = cg * _OFF_COS - sg * _OFF_SIN, sg * _OFF_COS + cg * _OFF_SIN
-    heading = goal_dir + DIRECTION_OFFSETS
     # shots also aim across the goal mouth, not only at its centre (where the keeper stands)
     post = field.goal_width / 2 - m.goal_post
-    shots = np.arctan2(SHOT_AIMS * post - by, half_l - bx)
-    dcos, dsin = np.concatenate([dcos, np.cos(shots)]), np.concatenate([dsin, np.sin(shots)])
-    heading = np.concatenate([heading, shots])
-    receiver = np.zeros(len(heading), int)
     aims = _pass_directions(st, ball, teammates) if "pass" in st.order else []
+    heading = np.empty(_DS + len(aims))
+    np.add(DIRECTION_OFFSETS, goal_dir, out=heading[:_D0])
+    np.arctan2(SHOT_AIMS * post - by, half_l - bx, out=heading[_D0:_DS])
+    receiver = np.zeros(len(heading), int)
     if aims:
-        a = np.array([x[0] for x in aims])
-        dcos, dsin = np.concatenate([dcos, np.cos(a)]), np.concatenate([dsin, np.sin(a)])
-        heading = np.concatenate([heading, a])
-        receiver = np.concatenate([receiver, [x[1] for x in aims]])
+        heading[_DS:] = [x[0] for x in aims]
+        receiver[_DS:] = [x[1] for x in aims]
+    dcos, dsin = np.cos(heading), np.sin(heading)
 
     # the four landing points of every kick in every direction: (K, D, 4)
     ux = dcos[None, :, None] * table.spread_cos - dsin[None, :, None] * table.spread_sin

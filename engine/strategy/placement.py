@@ -43,17 +43,33 @@ def separate(
             x, y = kickoff_position(x, y, not opponent_kickoff, field, kickoff)
         return min(max(x, -half_l), half_l), min(max(y, -half_w), half_w)
 
+    def fits(c: tuple[float, float]) -> bool:
+        for q in out:
+            if (c[0] - q[0]) ** 2 + (c[1] - q[1]) ** 2 < min2:
+                return False
+        return True
+
+    min2 = min_separation * min_separation
     out: list[tuple[float, float]] = []
     for i, p in enumerate(points):
-        if i == 0 or all(math.dist(p, q) >= min_separation for q in out):
-            out.append(tuple(p))  # type: ignore[arg-type]
+        p = (p[0], p[1])
+        if i == 0 or fits(p):
+            out.append(p)
             continue
+        # usually stepping straight away from the one robot in the way is enough
+        near = min(out, key=lambda q: (p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2)
+        d = math.dist(p, near)
+        if d > 1e-9:
+            step = legal(near[0] + gap * (p[0] - near[0]) / d, near[1] + gap * (p[1] - near[1]) / d)
+            if fits(step):
+                out.append(step)
+                continue
         candidates = [
             legal(q[0] + r * c, q[1] + r * s_)
             for q in out
             for c, s_ in _RING
             for r in (gap, 2 * gap)
         ]
-        fits = [c for c in candidates if all(math.dist(c, q) >= min_separation for q in out)]
-        out.append(min(fits, key=lambda c: math.dist(c, p)) if fits else tuple(p))  # type: ignore
+        good = [c for c in candidates if fits(c)]
+        out.append(min(good, key=lambda c: math.dist(c, p)) if good else p)
     return out

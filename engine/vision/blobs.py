@@ -80,7 +80,7 @@ def find_blobs(
     size dropped."""
     import cv2
 
-    mask = (class_map == class_id).astype(np.uint8)
+    mask = np.equal(class_map, class_id).view(np.uint8)
     n, labels, stats, cents = cv2.connectedComponentsWithStats(mask, connectivity=8)
     blobs = []
     order = np.argsort(-stats[1:, cv2.CC_STAT_AREA]) + 1

@@ -30,24 +30,21 @@ class ColorTable:
     def chroma_near(self, yuv: np.ndarray, class_id: int, limit: float) -> np.ndarray:
         """(H, W) bool: pixels whose chroma (U, V) lies within `limit` Mahalanobis units of the
         class (within the box's U and V ranges widened by limit/3 of their half-width), whatever
-        their brightness."""
-        kind, a, b = self.chroma[class_id - 1]
-        uv = yuv[..., 1:].astype(np.float32)
-        if kind == "gaussian":
-            d = uv - a
-            m2 = d[..., 0] * (b[0, 0] * d[..., 0] + b[0, 1] * d[..., 1]) + d[..., 1] * (
-                b[1, 0] * d[..., 0] + b[1, 1] * d[..., 1]
-            )
-            return m2 <= limit * limit
-        half = (b - a) / 2 * (1 + limit / 3)
-        return (np.abs(uv - (a + b) / 2) <= half).all(-1)
+        their brightness; by a 256 x 256 lookup table of (U, V) (chroma classes are narrow: no
+        coarser cells)."""
+        table = _chroma_table(self.chroma[class_id - 1], float(limit))
+        idx = np.left_shift(yuv[..., 1], 8, dtype=np.uint16)
+        idx |= yuv[..., 2]
+        return table.take(idx)
 
     def classify(self, yuv: np.ndarray) -> np.ndarray:
         """(H, W, 3) uint8 YUV -> (H, W) uint8 class ids."""
-        y = (yuv[..., 0] >> SHIFT).astype(np.int32)
-        u = (yuv[..., 1] >> SHIFT).astype(np.int32)
-        v = (yuv[..., 2] >> SHIFT).astype(np.int32)
-        return self.lut.take((y << (2 * BITS)) | (u << BITS) | v)
+        q = np.right_shift(yuv, SHIFT)
+        idx = np.empty(q.shape[:2], np.uint32)  # built in place: 4x fewer temporaries
+        np.left_shift(q[..., 0], 2 * BITS, out=idx, dtype=np.uint32)
+        idx |= np.left_shift(q[..., 1], BITS, dtype=np.uint32)
+        idx |= q[..., 2]
+        return self.lut.take(idx)
 
 
 def _centres() -> np.ndarray:
@@ -91,6 +88,30 @@ def _compile(key: str) -> ColorTable:
         lut[take] = i
         best[take] = s[take]
     return ColorTable(tuple(models), lut, tuple(_chroma(m) for m in models.values()))
+
+
+_CHROMA_TABLES: dict = {}
+
+
+def _chroma_table(chroma: tuple, limit: float) -> np.ndarray:
+    """(256 * 256,) bool over (U, V): inside the class's chroma within `limit`."""
+    key = (id(chroma), limit)
+    hit = _CHROMA_TABLES.get(key)
+    if hit is not None and hit[0] is chroma:
+        return hit[1]
+    c = np.arange(256, dtype=float)
+    uv = np.stack(np.meshgrid(c, c, indexing="ij"), -1).reshape(-1, 2)
+    kind, a, b = chroma
+    if kind == "gaussian":
+        d = uv - a
+        inside = np.einsum("ni,ij,nj->n", d, b, d) <= limit * limit
+    else:
+        half = (b - a) / 2 * (1 + limit / 3)
+        inside = (np.abs(uv - (a + b) / 2) <= half).all(-1)
+    if len(_CHROMA_TABLES) > 64:
+        _CHROMA_TABLES.clear()
+    _CHROMA_TABLES[key] = (chroma, inside)
+    return inside
 
 
 def _chroma(model) -> tuple:

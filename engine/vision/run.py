@@ -206,9 +206,11 @@ def frame_time(m: FrameMeasurement, fps: float) -> float | None:
 
 
 def same_sequence(last: FrameMeasurement, m: FrameMeasurement, fps: float) -> bool:
-    """Two frames follow each other in one sequence: the same name prefix and, by frame number
-    or time, the later one next (a gap, a jump back or another log starts a new sequence)."""
-    if sequence_of(last.name) != sequence_of(m.name):
+    """Two frames follow each other in one sequence: the same name prefix, camera poses from the
+    same source (positions from a guessed default camera and from a logged pose do not compare)
+    and, by frame number or time, the later one next (a gap, a jump back or another log starts a
+    new sequence)."""
+    if sequence_of(last.name) != sequence_of(m.name) or last.pose_source != m.pose_source:
         return False
     if last.frame is not None and m.frame is not None:
         return m.frame == last.frame + 1
