@@ -189,7 +189,7 @@ def test_velocity_only_within_one_sequence_and_the_interval():
     assert frame_interval(fm("x.png"), fm("y.png"), fps) is None  # no time
     assert frame_interval(fm("s1.png", time=1.0), fm("s2.png", time=1.25), fps) == 0.25
     guessed = FrameMeasurement("log_002.png", 2, None, "default", (320, 240), {})
-    assert frame_interval(fm("log_001.png", 1), guessed, fps) is None   # pose from elsewhere
+    assert frame_interval(fm("log_001.png", 1), guessed, fps) is None  # pose from elsewhere
     gate = VelocityGate(min_dt=0.1, max_dt=0.5, position_sd=0.1, position_sd_per_m=0.1)
     now = Measured({}, 2.0, (2.0, 0.0))
     before = Measured({}, 2.0, (1.8, 0.0))
