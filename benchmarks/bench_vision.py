@@ -102,7 +102,7 @@ def raw_yuyv(frames, det, config, k, cam) -> None:
             mask = (table.classify(decode_yuyv(raw, 640, 480)) == orange).astype(np.uint8)
             cv2.connectedComponentsWithStats(mask, connectivity=8)
 
-    for name, fn in (("pipeline", pipeline), ("bare", bare)):
+    for fn in (pipeline, bare):
         fn()  # warm-up
     out = {}
     for name, fn in (("pipeline", pipeline), ("bare", bare)):
