@@ -1,25 +1,26 @@
 # The 2013 team's ball statistics (the same as detectors/default.yaml) for the shared 2009 camera
 # log (../shared/data/nao2009): an 86 mm ball, the Nao V3 camera (fx = fy = 385.54 px at 320x240,
 # about 45 x 35 deg), and colour classes fitted to that log by scripts/calibrate_nao2009.py
-# (`villa calibrate-colors` on masks from every 8th frame).
+# (`villa calibrate-colors` on masks from every 8th frame: each labelled region weighs the same,
+# outliers trimmed).
 ball_diameter: 0.086
 camera: {name: top, fov: [45.07deg, 34.58deg], height: 0.49, pitch: 3deg}
 
 colors:
   orange:
     model: gaussian
-    mean: [128.88, 88.86, 177.41]
-    covariance: [[176.861, -14.444, -3.834], [-14.444, 17.064, -4.702], [-3.834, -4.702, 9.812]]
+    mean: [125.4, 90.98, 175.82]
+    covariance: [[184.283, -21.376, 0.882], [-21.376, 21.101, -8.315], [0.882, -8.315, 12.306]]
     max_mahalanobis: 3.0
   green:
     model: gaussian
-    mean: [85.32, 117.43, 119.12]
-    covariance: [[344.243, -20.107, 11.962], [-20.107, 17.348, 6.297], [11.962, 6.297, 14.179]]
+    mean: [92.62, 120.63, 122.5]
+    covariance: [[865.469, 0.444, 27.673], [0.444, 20.547, 12.099], [27.673, 12.099, 23.851]]
     max_mahalanobis: 3.0
   white:
     model: gaussian
-    mean: [180.55, 119.1, 129.32]
-    covariance: [[212.781, -5.338, -0.86], [-5.338, 7.422, -1.227], [-0.86, -1.227, 5.534]]
+    mean: [172.82, 118.94, 128.53]
+    covariance: [[196.316, -7.828, -5.076], [-7.828, 11.148, -1.978], [-5.076, -1.978, 10.872]]
     max_mahalanobis: 3.0
 
 ball:

@@ -326,7 +326,7 @@ BROKEN = [
         1,
         None,
         "colors.orange",
-        "'gaussian', 'box'",
+        "'gaussian', 'mixture', 'box'",
     ),
     (
         "detectors/d.yaml",

@@ -373,63 +373,71 @@ def _explain(result, objects, methods, truth, full_only) -> None:
     show_default=True,
     help="Colour class names for mask values 1, 2, 3 ... (0 is unlabelled).",
 )
+@click.option(
+    "--cutouts",
+    is_flag=True,
+    help="MASKS holds cut-outs: MASKS/CLASS/NAME.png or MASKS/NAME_CLASS.png, whose pixels that "
+    "are neither white nor transparent are that class.",
+)
 @click.option("--out", type=click.Path(dir_okay=False, path_type=Path), required=True)
 @click.option(
     "--max-mahalanobis", type=click.FloatRange(min=0, min_open=True), default=3.0, show_default=True
 )
+@click.option(
+    "--max-components",
+    type=click.IntRange(1, 4),
+    default=2,
+    show_default=True,
+    help="Gaussians a class may take where one does not cover its objects (lit and shaded).",
+)
 @MAX_PIXELS_OPTION
 def calibrate_colors(
-    images: Path, masks: Path, classes: str, out: Path, max_mahalanobis: float, max_pixels: int
+    images: Path,
+    masks: Path,
+    classes: str,
+    cutouts: bool,
+    out: Path,
+    max_mahalanobis: float,
+    max_components: int,
+    max_pixels: int,
 ) -> None:
-    """Fit Gaussian colour classes from images and masks of the same names (a mask pixel's value
-    names its colour class); writes a detector file holding the colours."""
-    import numpy as np
+    """Fit colour classes from images and masks of the same names (a mask pixel's value names
+    its colour class) or cut-outs; each labelled region weighs the same. Writes a detector file
+    holding the colours and reports how each class covers its objects."""
     import yaml
-    from PIL import Image
 
     from engine.vision.calibrate import fit_colors
-    from engine.vision.images import (
-        FrameError,
-        check_pixels,
-        header_size,
-        image_files,
-        load_pixels,
-    )
+    from engine.vision.images import FrameError, image_files, load_pixels
 
     names = [c.strip() for c in classes.split(",") if c.strip()]
     pairs = []
     for img in sorted(image_files(images)):
-        mask_path = next(
-            (p for p in (masks / img.name, masks / f"{img.stem}.png") if p.exists()), None
-        )
-        if mask_path is None:
-            click.echo(f"villa: warning: {img.name}: no mask in {masks}; skipped", err=True)
-            continue
         try:
             yuv = load_pixels(img, None, None, max_pixels)
-            check_pixels(mask_path, *header_size(mask_path), max_pixels)
-            with Image.open(mask_path) as m:
-                mask = np.asarray(m.convert("L") if m.mode not in ("L", "P") else m)
-        except (FrameError, OSError) as exc:
+            mask = (_cutout_mask if cutouts else _index_mask)(img, masks, names, yuv, max_pixels)
+        except (FrameError, OSError, ValueError) as exc:
             click.echo(f"villa: warning: {exc}; skipped", err=True)
             continue
-        if mask.shape != yuv.shape[:2]:
-            click.echo(
-                f"villa: warning: {mask_path}: mask is {mask.shape[1]} x {mask.shape[0]}, its "
-                f"image {img.name} {yuv.shape[1]} x {yuv.shape[0]}; skipped",
-                err=True,
-            )
+        if mask is None:
+            click.echo(f"villa: warning: {img.name}: no mask in {masks}; skipped", err=True)
             continue
         pairs.append((yuv, mask))
     if not pairs:
         fail(f"no image in {images} has a mask in {masks}")
-    try:
-        colors, counts = fit_colors(pairs, names, max_mahalanobis)
-    except ValueError as exc:
-        fail(str(exc))
-    for n in names:
-        state = "fitted" if n in colors else "too few pixels, left out"
-        click.echo(f"{n:<10} {counts[n]:>9} pixels  {state}")
+    colors, fits = fit_colors(pairs, names, max_mahalanobis, max_components)
+    click.echo(
+        f"{'class':<10}{'objects':>8}{'pixels':>10}  {'model':<14}{'covers':>7}{'worst':>7}"
+        "  takes of the other classes"
+    )
+    for f in fits:
+        if f.coverage is None:
+            click.echo(f"{f.name:<10}{f.objects:>8}{f.pixels:>10}  too few pixels, left out")
+            continue
+        takes = ", ".join(f"{o} {v:.0%}" for o, v in f.takes.items()) or "-"
+        click.echo(
+            f"{f.name:<10}{f.objects:>8}{f.pixels:>10}  {f.model:<14}{f.coverage:>7.0%}"
+            f"{f.worst:>7.0%}  {takes}"
+        )
     if not colors:
         fail("no colour class had enough labelled pixels")
     text = (
@@ -437,6 +445,50 @@ def calibrate_colors(
         f"{len(pairs)} image(s) in {images}\n" + yaml.safe_dump({"colors": colors}, sort_keys=False)
     )
     write_out(out, text)
+
+
+def _read_mask(path: Path, max_pixels: int, channels: bool):
+    import numpy as np
+    from PIL import Image
+
+    from engine.vision.images import check_pixels, header_size
+
+    check_pixels(path, *header_size(path), max_pixels)
+    with Image.open(path) as m:
+        if channels:
+            return np.asarray(m.convert("RGBA"))
+        return np.asarray(m.convert("L") if m.mode not in ("L", "P") else m)
+
+
+def _size_check(path: Path, mask, yuv, image: Path) -> None:
+    if mask.shape[:2] != yuv.shape[:2]:
+        raise ValueError(
+            f"{path}: mask is {mask.shape[1]} x {mask.shape[0]}, its image "
+            f"{image.name} {yuv.shape[1]} x {yuv.shape[0]}"
+        )
+
+
+def _index_mask(img: Path, masks: Path, names, yuv, max_pixels: int):
+    path = next((p for p in (masks / img.name, masks / f"{img.stem}.png") if p.exists()), None)
+    if path is None:
+        return None
+    mask = _read_mask(path, max_pixels, channels=False)
+    _size_check(path, mask, yuv, img)
+    return mask
+
+
+def _cutout_mask(img: Path, masks: Path, names, yuv, max_pixels: int):
+    from engine.vision.calibrate import cutout_mask
+
+    found = {}
+    for k, name in enumerate(names, start=1):
+        for path in (masks / name / f"{img.stem}.png", masks / f"{img.stem}_{name}.png"):
+            if path.exists():
+                cut = _read_mask(path, max_pixels, channels=True)
+                _size_check(path, cut, yuv, img)
+                found[k] = cut
+                break
+    return cutout_mask(found, yuv.shape[:2]) if found else None
 
 
 @cli.command("fit-detector")

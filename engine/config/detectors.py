@@ -159,6 +159,16 @@ class GaussianColor(ConfigModel):
         return self
 
 
+class MixtureColor(ConfigModel):
+    """A colour class as several Gaussians in YUV (e.g. lit and shaded carpet, the ball's lit and
+    dark side): a pixel belongs to the class when it lies within the cut-off of any of them."""
+
+    model: Literal["mixture"] = Field(description="Colour model kind")
+    components: list[GaussianColor] = Field(
+        min_length=1, max_length=4, description="The Gaussians (each with model: gaussian)"
+    )
+
+
 class BoxColor(ConfigModel):
     """A colour class as a box in YUV."""
 
@@ -176,7 +186,7 @@ class BoxColor(ConfigModel):
         return self
 
 
-ColorClass = Annotated[GaussianColor | BoxColor, Field(discriminator="model")]
+ColorClass = Annotated[GaussianColor | MixtureColor | BoxColor, Field(discriminator="model")]
 
 
 class CameraDefaults(ConfigModel):

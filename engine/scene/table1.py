@@ -94,7 +94,9 @@ def calibrate_for_renders(
     """The detector with its orange, green and white classes fitted to rendered frames of the
     baseline scene, as a team calibrates in a new hall (`villa calibrate-colors`): the masks come
     from the renderer's ground truth. Feature statistics are untouched."""
-    from ..config.detectors import GaussianColor
+    from pydantic import TypeAdapter
+
+    from ..config.detectors import ColorClass
     from ..vision.calibrate import fit_colors
     from .render import MATERIALS
 
@@ -110,8 +112,9 @@ def calibrate_for_renders(
         pairs.append((rgb_to_yuv(f.rgb), mask))
     fitted, _ = fit_colors(pairs, ["orange", "green", "white"])
     colors = dict(detector.colors)
+    adapter = TypeAdapter(ColorClass)
     for name, c in fitted.items():
-        colors[name] = GaussianColor.model_validate(c)
+        colors[name] = adapter.validate_python(c)
     return detector.model_copy(update={"colors": colors})
 
 

@@ -1,52 +1,192 @@
 """Fitting colour classes and detector statistics from labelled data.
 
-`fit_colors`: Gaussian colour models (mean, covariance) from images and masks whose pixel values
-name colour classes. `fit_features`: feature means and sds from labelled true detections, with
-bounded features given their optimal value as the mean (paper Section III-A).
+`fit_colors`: Gaussian colour models (mean, covariance; or a mixture of two) from images and masks
+whose pixel values name colour classes, weighted per labelled object and trimmed of outliers.
+`fit_features`: feature means and sds from labelled true detections, with bounded features given
+their optimal value as the mean (paper Section III-A).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..config.detectors import Feature
 
 MIN_PIXELS = 20
+TRIM_D2 = 11.34  # chi-square, 3 degrees of freedom, 99%: pixels beyond are seams and highlights
+
+
+@dataclass
+class ClassFit:
+    """How a fitted colour class covers its labelled objects."""
+
+    name: str
+    objects: int
+    pixels: int
+    model: str  # 'gaussian', 'mixture of 2', or 'too few pixels'
+    coverage: float | None  # mean over objects of the share of its pixels inside the class
+    worst: float | None  # the least covered object's share
+    takes: dict[str, float] = field(default_factory=dict)  # other class -> share taken
+
+
+MIN_OBJECT = 20  # px: smaller regions (specks of a painted or thresholded mask) are pooled
+
+
+def _objects(mask: np.ndarray, k: int) -> list[np.ndarray]:
+    """The pixel masks of each connected region labelled k (8-connected); regions under
+    MIN_OBJECT pixels are pooled into one."""
+    import cv2
+
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(
+        (mask == k).astype(np.uint8), connectivity=8
+    )
+    big = [i for i in range(1, n) if stats[i, cv2.CC_STAT_AREA] >= MIN_OBJECT]
+    out = [labels == i for i in big]
+    specks = (labels > 0) & ~np.isin(labels, big)
+    if specks.any():
+        out.append(specks)
+    return out
+
+
+def _weighted_gaussian(px: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Weighted mean and covariance, trimmed of outliers (three rounds): robust to seams."""
+    keep = np.ones(len(px), bool)
+    for _ in range(3):
+        ww = w * keep
+        mean = (px * ww[:, None]).sum(0) / ww.sum()
+        d = px - mean
+        cov = (d * ww[:, None]).T @ d / ww.sum() + np.eye(3)  # +1: quantisation, invertible
+        d2 = np.einsum("ni,ij,nj->n", d, np.linalg.inv(cov), d)
+        new = d2 <= TRIM_D2
+        if new.sum() < MIN_PIXELS or (new == keep).all():
+            break
+        keep = new
+    return mean, cov
+
+
+def _inside(px: np.ndarray, parts: list, limit: float) -> np.ndarray:
+    out = np.zeros(len(px), bool)
+    for mean, cov in parts:
+        d = px - mean
+        out |= np.einsum("ni,ij,nj->n", d, np.linalg.inv(cov), d) <= limit * limit
+    return out
+
+
+def _two_gaussians(px: np.ndarray, w: np.ndarray) -> list:
+    """Two Gaussians by a weighted 2-means in YUV started from a brightness split (the lit and
+    the shaded part of a surface)."""
+    lab = px[:, 0] > np.median(px[:, 0])
+    for _ in range(8):
+        if lab.all() or not lab.any():
+            break
+        c = [np.average(px[lab == j], 0, w[lab == j]) for j in (False, True)]
+        new = ((px - c[1]) ** 2).sum(1) < ((px - c[0]) ** 2).sum(1)
+        if (new == lab).all():
+            break
+        lab = new
+    parts = []
+    for j in (False, True):
+        sel = lab == j
+        if sel.sum() >= MIN_PIXELS:
+            parts.append(_weighted_gaussian(px[sel], w[sel]))
+    return parts
 
 
 def fit_colors(
-    pairs: list[tuple[np.ndarray, np.ndarray]], classes: list[str], max_mahalanobis: float = 3.0
-) -> tuple[dict[str, dict], dict[str, int]]:
-    """Gaussian colour classes from (yuv image, mask) pairs; mask value k (1-based) is
-    classes[k-1], 0 is unlabelled. Returns the colour entries for a detector file and the number
-    of pixels each was fitted on."""
+    pairs: list[tuple[np.ndarray, np.ndarray]],
+    classes: list[str],
+    max_mahalanobis: float = 3.0,
+    max_components: int = 2,
+) -> tuple[dict[str, dict], list[ClassFit]]:
+    """Colour classes from (yuv image, mask) pairs; mask value k (1-based) is classes[k-1], 0 is
+    unlabelled. Each labelled region (object) weighs the same, however many pixels it has, so
+    far and small objects shape the class as much as near ones; outliers are trimmed; a class
+    gets two Gaussians where one does not fit (two cover clearly more, or as much in under half
+    the colour space). Returns the colour entries for a detector file and how each class covers its objects
+    and takes the other classes' pixels."""
     samples: dict[str, list[np.ndarray]] = {c: [] for c in classes}
+    weights: dict[str, list[np.ndarray]] = {c: [] for c in classes}
+    owners: dict[str, list[np.ndarray]] = {c: [] for c in classes}
+    count = 0
     for yuv, mask in pairs:
         if mask.shape != yuv.shape[:2]:
             raise ValueError(
                 f"mask size {mask.shape[::-1]} differs from image size {yuv.shape[1::-1]}"
             )
         for k, name in enumerate(classes, start=1):
-            px = yuv[mask == k]
-            if len(px):
-                samples[name].append(px.reshape(-1, 3).astype(float))
-    colors, counts = {}, {}
-    for name, parts in samples.items():
-        px = np.concatenate(parts) if parts else np.zeros((0, 3))
-        counts[name] = len(px)
+            for obj in _objects(mask, k):
+                px = yuv[obj].reshape(-1, 3).astype(float)
+                samples[name].append(px)
+                weights[name].append(np.full(len(px), 1.0 / len(px)))
+                owners[name].append(np.full(len(px), count))
+                count += 1
+    colors, fits, models = {}, [], {}
+    for name in classes:
+        px = np.concatenate(samples[name]) if samples[name] else np.zeros((0, 3))
+        n_obj = len(samples[name])
         if len(px) < MIN_PIXELS:
+            fits.append(ClassFit(name, n_obj, len(px), "too few pixels", None, None))
             continue
-        mean = px.mean(0)
-        cov = np.cov(px.T) + np.eye(3) * 1.0  # +1 code value^2: quantisation, keeps it invertible
-        colors[name] = {
+        w, own = np.concatenate(weights[name]), np.concatenate(owners[name])
+        parts = [_weighted_gaussian(px, w)]
+        cover = _coverage(px, own, parts, max_mahalanobis)
+        if max_components > 1:
+            two = _two_gaussians(px, w)
+            if len(two) == 2:
+                cover2 = _coverage(px, own, two, max_mahalanobis)
+                # two where one does not fit: it covers clearly less, or it covers as much only
+                # by being far wider than two (a bimodal class: lit and shaded)
+                if cover2[0] > cover[0] + 0.05 or (
+                    cover2[0] >= cover[0] - 0.02 and _volume(two) < 0.5 * _volume(parts)
+                ):
+                    parts, cover = two, cover2
+        models[name] = parts
+        colors[name] = _entry(parts, max_mahalanobis)
+        fits.append(
+            ClassFit(
+                name,
+                n_obj,
+                len(px),
+                "gaussian" if len(parts) == 1 else f"mixture of {len(parts)}",
+                *cover,
+            )
+        )
+    for f in fits:
+        if f.name not in models:
+            continue
+        for other in classes:
+            if other != f.name and samples[other]:
+                opx = np.concatenate(samples[other])
+                f.takes[other] = float(_inside(opx, models[f.name], max_mahalanobis).mean())
+    return colors, fits
+
+
+def _volume(parts: list) -> float:
+    """The colour space a model's Gaussians take (sum of sqrt det covariance)."""
+    return float(sum(math.sqrt(max(np.linalg.det(c), 0.0)) for _, c in parts))
+
+
+def _coverage(px, own, parts, limit) -> tuple[float, float]:
+    inside = _inside(px, parts, limit)
+    shares = [float(inside[own == o].mean()) for o in np.unique(own)]
+    return float(np.mean(shares)), float(np.min(shares))
+
+
+def _entry(parts: list, limit: float) -> dict:
+    def one(mean, cov) -> dict:
+        return {
             "model": "gaussian",
             "mean": [round(float(v), 2) for v in mean],
             "covariance": [[round(float(v), 3) for v in row] for row in cov],
-            "max_mahalanobis": max_mahalanobis,
+            "max_mahalanobis": limit,
         }
-    return colors, counts
+
+    if len(parts) == 1:
+        return one(*parts[0])
+    return {"model": "mixture", "components": [one(m, c) for m, c in parts]}
 
 
 # features whose range is bounded on one side: the optimal value becomes the mean
@@ -89,3 +229,21 @@ def fit_features(samples: dict[str, list[float]], template: list[Feature]) -> li
                 entry["one_sided"] = side
         out.append(entry)
     return out
+
+
+def cutout_mask(cutouts: dict[int, np.ndarray], shape: tuple[int, int]) -> np.ndarray:
+    """An index mask from cut-outs: per class value k, an (H, W, 3 or 4) image whose pixels that
+    are neither white (all channels >= 245) nor transparent (alpha 0) are class k. Where cut-outs
+    overlap, the later class wins."""
+    mask = np.zeros(shape, np.uint8)
+    for k, img in cutouts.items():
+        if img.shape[:2] != shape:
+            raise ValueError(
+                f"cut-out size {img.shape[1::-1]} differs from the image's {shape[::-1]}"
+            )
+        rgb = img[..., :3]
+        keep = ~(rgb >= 245).all(-1)
+        if img.shape[-1] == 4:
+            keep &= img[..., 3] > 0
+        mask[keep] = k
+    return mask

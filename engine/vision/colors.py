@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config.detectors import BoxColor, GaussianColor
+from ..config.detectors import BoxColor, GaussianColor, MixtureColor
 
 BITS = 6  # bits per channel in the table
 SHIFT = 8 - BITS
@@ -55,6 +55,8 @@ def _centres() -> np.ndarray:
 
 def _scores(model, pts: np.ndarray) -> np.ndarray:
     """Normalised distance of each point (<= 1 inside the class)."""
+    if isinstance(model, MixtureColor):
+        return np.min([_scores(c, pts) for c in model.components], axis=0)
     if isinstance(model, GaussianColor):
         inv = np.linalg.inv(np.asarray(model.covariance, dtype=float))
         d = pts - np.asarray(model.mean, dtype=float)
@@ -67,7 +69,7 @@ def _scores(model, pts: np.ndarray) -> np.ndarray:
     return out.max(-1)
 
 
-def compile_colors(colors: dict[str, GaussianColor | BoxColor]) -> ColorTable:
+def compile_colors(colors: dict[str, GaussianColor | MixtureColor | BoxColor]) -> ColorTable:
     """The lookup table for a detector config's colour classes (cached by content)."""
     key = json.dumps([[n, c.model_dump()] for n, c in colors.items()])
     return _compile(key)
@@ -75,10 +77,8 @@ def compile_colors(colors: dict[str, GaussianColor | BoxColor]) -> ColorTable:
 
 @functools.lru_cache(maxsize=16)
 def _compile(key: str) -> ColorTable:
-    models = {
-        n: (GaussianColor if c["model"] == "gaussian" else BoxColor).model_validate(c)
-        for n, c in json.loads(key)
-    }
+    kinds = {"gaussian": GaussianColor, "mixture": MixtureColor, "box": BoxColor}
+    models = {n: kinds[c["model"]].model_validate(c) for n, c in json.loads(key)}
     pts = _centres()
     best = np.full(len(pts), np.inf)
     lut = np.zeros(len(pts), np.uint8)
@@ -101,20 +101,27 @@ def _chroma_table(chroma: tuple, limit: float) -> np.ndarray:
         return hit[1]
     c = np.arange(256, dtype=float)
     uv = np.stack(np.meshgrid(c, c, indexing="ij"), -1).reshape(-1, 2)
-    kind, a, b = chroma
-    if kind == "gaussian":
-        d = uv - a
-        inside = np.einsum("ni,ij,nj->n", d, b, d) <= limit * limit
-    else:
-        half = (b - a) / 2 * (1 + limit / 3)
-        inside = (np.abs(uv - (a + b) / 2) <= half).all(-1)
+    inside = _chroma_inside(chroma, uv, limit)
     if len(_CHROMA_TABLES) > 64:
         _CHROMA_TABLES.clear()
     _CHROMA_TABLES[key] = (chroma, inside)
     return inside
 
 
+def _chroma_inside(chroma: tuple, uv: np.ndarray, limit: float) -> np.ndarray:
+    kind, a, b = chroma
+    if kind == "mixture":
+        return np.any([_chroma_inside(part, uv, limit) for part in a], axis=0)
+    if kind == "gaussian":
+        d = uv - a
+        return np.einsum("ni,ij,nj->n", d, b, d) <= limit * limit
+    half = (b - a) / 2 * (1 + limit / 3)
+    return (np.abs(uv - (a + b) / 2) <= half).all(-1)
+
+
 def _chroma(model) -> tuple:
+    if isinstance(model, MixtureColor):
+        return "mixture", [_chroma(c) for c in model.components], None
     if isinstance(model, GaussianColor):
         cov = np.asarray(model.covariance, dtype=float)[1:, 1:]
         return "gaussian", np.asarray(model.mean[1:], np.float32), np.linalg.inv(cov)
