@@ -105,8 +105,8 @@ def fit_colors(
     unlabelled. Each labelled region (object) weighs the same, however many pixels it has, so
     far and small objects shape the class as much as near ones; outliers are trimmed; a class
     gets two Gaussians where one does not fit (two cover clearly more, or as much in under half
-    the colour space). Returns the colour entries for a detector file and how each class covers its objects
-    and takes the other classes' pixels."""
+    the colour space). Returns the colour entries for a detector file and how each class covers
+    its objects and takes the other classes' pixels."""
     samples: dict[str, list[np.ndarray]] = {c: [] for c in classes}
     weights: dict[str, list[np.ndarray]] = {c: [] for c in classes}
     owners: dict[str, list[np.ndarray]] = {c: [] for c in classes}
