@@ -39,6 +39,8 @@ colors:
     covariance: [[16.716, -5.14, 12.914], [-5.14, 5.578, -3.904], [12.914, -3.904, 21.878]]
     max_mahalanobis: 3.0
 
+auto_gain: {reference: green}  # follow the hall's brightness frame by frame
+
 ball:
   color: orange
   threshold: 0.3

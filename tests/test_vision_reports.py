@@ -280,8 +280,25 @@ def test_every_shipped_profile_keeps_the_render_example_detected(tmp_path):
     assert r.exit_code == 0, r.output
     profiles = sorted(p.stem for p in (REPO / "profiles").glob("*.yaml"))
     assert "eindhoven" in profiles
+    # the scene's two balls are equal: either is the ball
+    lines = [json.loads(x) for x in (out / "labels.jsonl").read_text().splitlines()]
+    both = tmp_path / "both.jsonl"
+    both.write_text(
+        "".join(
+            json.dumps(
+                {
+                    "image": x["image"],
+                    "bboxes": [
+                        o["bbox"] for o in x["objects"] if o["kind"] == "ball" and o["bbox"]
+                    ],
+                }
+            )
+            + "\n"
+            for x in lines
+        )
+    )
     for name in ["base", *profiles]:
-        r = run("--profile", name, "score-detections", out, "--labels", out / "labels.jsonl")
+        r = run("--profile", name, "score-detections", out, "--labels", both)
         assert r.exit_code == 0, (name, r.output)
         row = next(ln.split() for ln in r.stdout.splitlines() if ln.startswith("ball "))
         tp, fp, fn = int(row[5]), int(row[6]), int(row[7])
@@ -333,3 +350,32 @@ def test_detector_new_writes_a_valid_detector(tree, tmp_path):
     colours.write_text("nothing: here\n")
     r = run("--root", tree, "detector", "new", "x", "--colors", colours)
     assert r.exit_code == 1 and "no colors: section" in r.output
+
+
+def test_auto_gain_follows_a_dimmer_or_brighter_hall():
+    from engine.config.detectors import AutoGain
+    from engine.vision.colors import estimate_gain, scaled_colors
+
+    green = DET.colors["green"]
+    scaled = scaled_colors({"green": green}, 0.6)["green"]
+    y, u, v = green.mean
+    # by hand: Y and the chroma offsets scale by the gain, covariances by its square
+    assert scaled.mean == pytest.approx((0.6 * y, 128 + 0.6 * (u - 128), 128 + 0.6 * (v - 128)))
+    assert scaled.covariance[0][0] == pytest.approx(0.36 * green.covariance[0][0])
+    rng = np.random.default_rng(0)
+    for gain in (0.6, 1.0, 1.4):
+        yuv = np.empty((120, 160, 3), np.uint8)
+        mean = np.array([gain * y, 128 + gain * (u - 128), 128 + gain * (v - 128)])
+        yuv[:] = np.clip(mean + rng.normal(0, 2, (120, 160, 3)), 0, 255)
+        assert estimate_gain(yuv, green, AutoGain()) == pytest.approx(gain, abs=0.051)
+    # nothing like the carpet in view: no estimate
+    assert estimate_gain(np.full((40, 40, 3), 128, np.uint8), green, AutoGain()) == 1.0
+
+
+def test_auto_gain_reference_must_be_a_colour_class(tree):
+    p = tree / "detectors" / "default.yaml"
+    p.write_text(
+        p.read_text().replace("auto_gain: {reference: green}", "auto_gain: {reference: gren}")
+    )
+    r = run("--root", tree, "validate")
+    assert r.exit_code == 1 and "unknown colour class 'gren'" in r.output and "green" in r.output

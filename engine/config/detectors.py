@@ -189,6 +189,19 @@ class BoxColor(ConfigModel):
 ColorClass = Annotated[GaussianColor | MixtureColor | BoxColor, Field(discriminator="model")]
 
 
+class AutoGain(ConfigModel):
+    """Follow the hall's brightness frame by frame: the frame's lighting gain is estimated from
+    the pixels of the reference class's colour scaled by a gain (a gain scales Y and the chroma
+    offsets U - 128, V - 128 alike), and every colour class is scaled by it before classifying."""
+
+    reference: str = Field(default="green", description="Colour class the gain is measured on")
+    min: Number = described("Lowest gain followed", "factor", default=0.5, gt=0)
+    max: Number = described("Highest gain followed", "factor", default=1.8, gt=0)
+    step: Number = described(
+        "Gains are rounded to this (each gain compiles a table once)", "factor", default=0.05, gt=0
+    )
+
+
 class CameraDefaults(ConfigModel):
     """Camera used for images without a sidecar."""
 
@@ -231,6 +244,9 @@ class DetectorConfig(ConfigModel):
         ge=0,
     )
     colors: dict[str, ColorClass] = Field(min_length=1, description="Colour classes by name")
+    auto_gain: AutoGain | None = Field(
+        default=None, description="Follow the hall's brightness per frame (null: off)"
+    )
     ball: ObjectDetector | None = Field(default=None, description="Ball detector")
     robot: ObjectDetector | None = Field(default=None, description="Robot (jersey) detector")
     penalty_cross: ObjectDetector | None = Field(default=None, description="Penalty cross detector")

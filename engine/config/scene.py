@@ -36,7 +36,17 @@ class SceneCamera(ConfigModel):
 class Variation(ConfigModel):
     """Per-frame changes, all drawn from the seed."""
 
-    gain_sd: Number = described("Sd of the lighting gain around 1", "fraction", default=0.03, ge=0)
+    gain: Number = described(
+        "Mean lighting gain (1: the hall the colours were fitted in; 0.6 a dim hall, 1.4 a "
+        "bright one)",
+        "factor",
+        default=1.0,
+        gt=0,
+        le=3,
+    )
+    gain_sd: Number = described(
+        "Sd of the lighting gain around its mean", "fraction", default=0.03, ge=0
+    )
     noise_sd: Number = described(
         "Sd of the sensor noise per pixel and channel", "0..255", default=3.0, ge=0
     )

@@ -600,6 +600,14 @@ def _cross_checks(
         det = m.get(p)
         if not isinstance(det, DetectorConfig):
             continue
+        if det.auto_gain is not None:
+            ref(
+                docs[p],
+                ("auto_gain", "reference"),
+                "colour class",
+                det.auto_gain.reference,
+                det.colors,
+            )
         for obj in FEATURES:
             od = getattr(det, obj)
             if od is None:

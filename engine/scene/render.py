@@ -333,7 +333,7 @@ class Renderer:
         colour = self.palette.take(material, axis=0)  # take: ~6x faster than fancy indexing
         for where, cols in painted:
             colour[where] = cols
-        gain = np.float32(1.0 + rng.normal(0.0, var.gain_sd))
+        gain = np.float32(var.gain * (1.0 + rng.normal(0.0, var.gain_sd)))
         off = int(rng.integers(0, len(self.noise_bank) - 3 * n))
         noise = self.noise_bank[off : off + 3 * n].reshape(n, 3)
         img = colour * gain + noise * np.float32(var.noise_sd)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import functools
 import json
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -75,7 +76,7 @@ def compile_colors(colors: dict[str, GaussianColor | MixtureColor | BoxColor]) -
     return _compile(key)
 
 
-@functools.lru_cache(maxsize=16)
+@functools.lru_cache(maxsize=64)
 def _compile(key: str) -> ColorTable:
     kinds = {"gaussian": GaussianColor, "mixture": MixtureColor, "box": BoxColor}
     models = {n: kinds[c["model"]].model_validate(c) for n, c in json.loads(key)}
@@ -130,3 +131,50 @@ def _chroma(model) -> tuple:
         np.array([model.u[0], model.v[0]], float),
         np.array([model.u[1], model.v[1]], float),
     )
+
+
+def scaled_colors(colors: dict, gain: float) -> dict:
+    """The colour classes as seen under a lighting gain: Y and the chroma offsets (U - 128,
+    V - 128) of every mean (box: every bound) scale by the gain, covariances by its square."""
+    if gain == 1.0:
+        return colors
+
+    def one(c):
+        if isinstance(c, MixtureColor):
+            return c.model_copy(update={"components": [one(x) for x in c.components]})
+        if isinstance(c, GaussianColor):
+            y, u, v = c.mean
+            cov = tuple(tuple(gain * gain * x for x in row) for row in c.covariance)
+            mean = (gain * y, 128 + gain * (u - 128), 128 + gain * (v - 128))
+            return c.model_copy(update={"mean": mean, "covariance": cov})
+        return c.model_copy(
+            update={
+                "y": tuple(min(255.0, gain * b) for b in c.y),
+                "u": tuple(128 + gain * (b - 128) for b in c.u),
+                "v": tuple(128 + gain * (b - 128) for b in c.v),
+            }
+        )
+
+    return {n: one(c) for n, c in colors.items()}
+
+
+def estimate_gain(yuv: np.ndarray, reference, auto) -> float:
+    """The frame's lighting gain relative to the reference class (Gaussian or mixture: its first
+    component), from every 4th pixel: for pixel brightness Y the gain Y / mean Y predicts its
+    chroma; pixels whose chroma matches the prediction within 3 sd (scaled) vote; the median
+    vote, rounded to the step and clamped. 1.0 when under 2% of the pixels vote."""
+    ref = reference.components[0] if isinstance(reference, MixtureColor) else reference
+    if not isinstance(ref, GaussianColor):
+        return 1.0
+    px = yuv[::4, ::4].reshape(-1, 3).astype(np.float32)
+    my, mu, mv = ref.mean[0], ref.mean[1] - 128, ref.mean[2] - 128
+    g = px[:, 0] / max(my, 1.0)
+    du, dv = px[:, 1] - 128 - g * mu, px[:, 2] - 128 - g * mv
+    su, sv = math.sqrt(ref.covariance[1][1]), math.sqrt(ref.covariance[2][2])
+    gy = np.maximum(g, 0.2)
+    vote = (np.abs(du) <= 3 * su * gy) & (np.abs(dv) <= 3 * sv * gy)
+    vote &= (g >= auto.min) & (g <= auto.max)
+    if vote.sum() < 0.02 * len(px):
+        return 1.0
+    gain = float(np.median(g[vote]))
+    return min(auto.max, max(auto.min, round(gain / auto.step) * auto.step))

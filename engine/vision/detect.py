@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from ..config.detectors import DetectorConfig, ObjectDetector, VelocityGate
 from ..config.field import FieldConfig
 from .blobs import find_blobs, grow_blob
-from .colors import compile_colors
+from .colors import compile_colors, estimate_gain, scaled_colors
 from .features import Measured, Scene, ball_features, cross_features, robot_features
 from .fitness import FeatureScore, passes_sequential, score_features
 from .images import Frame
@@ -57,7 +57,11 @@ def measure_frame(
     objects: tuple[str, ...] = OBJECTS,
 ) -> FrameMeasurement:
     """Every candidate of every requested object, measured (no velocity yet)."""
-    colors = compile_colors(detector.colors)
+    gain = 1.0
+    if detector.auto_gain is not None and detector.auto_gain.reference in detector.colors:
+        ref = detector.colors[detector.auto_gain.reference]
+        gain = estimate_gain(frame.yuv, ref, detector.auto_gain)
+    colors = compile_colors(scaled_colors(detector.colors, gain))
     scene = Scene(
         colors.classify(frame.yuv),
         colors,
