@@ -34,6 +34,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/bench_kinematics.py
 	$(PY) benchmarks/bench_strategy.py
 	$(PY) benchmarks/bench_vision.py
+	$(PY) benchmarks/bench_ball_scenes.py
 	$(PY) benchmarks/bench_sim.py
 	$(PY) benchmarks/bench_render.py
 	$(PY) benchmarks/bench_sim_vision.py
