@@ -47,6 +47,13 @@ ball:
   chroma_tolerance: 3.0   # sd, the colour classes' own cut-off, on chroma alone
   velocity: {min_dt: 0.03}  # a 30 fps camera: consecutive frames (timed exactly)
   prefilter: {min_width: 2, min_height: 2, min_color_fraction: 0.25}
+  # the 2012 sequential detector (paper ref. [2]): binary checks in order, no velocity; the
+  # cut-offs are assumed (plausible hand-set values of that time), each says why
+  checks:
+    - {feature: orange_fraction, min: 0.5, source: "assumed: half the inscribed square orange"}
+    - {feature: below_green_white_fraction, min: 0.3, source: "assumed: some field below"}
+    - {feature: distance_discrepancy, max: 0.25, source: "assumed: width vs kinematic distance within a factor 1.67"}
+    - {feature: world_height, min: -0.1, max: 0.05, source: "assumed: on the ground, a ball radius above at most"}
   features:
     - {name: orange_fraction,            mean: 1.0, sd: 0.5,  one_sided: above}
     - {name: below_green_white_fraction, mean: 1.0, sd: 0.4,  one_sided: above}

@@ -122,6 +122,13 @@ def test_table1_shows_what_the_paper_shows():
     assert abs(rows["baseline"].p_g - 0.5) < 0.35  # close to even
     for e in ("velocity", "height", "size"):
         assert rows[e].p_g > 0.99 and rows[e].left_selected > 0.95
+    # the baseline balls score high and tightly; the 2012 checks reject the soccer ball, have no
+    # velocity check (no stickiness) and take the raised ball now and then
+    base = rows["baseline"].stats
+    assert min(base[0], base[2]) >= 0.8 and max(base[1], base[3]) <= 0.08
+    assert rows["height"].stats[2] >= 0.5
+    assert rows["size"].p_s >= 0.95 and rows["velocity"].p_s <= 0.9
+    assert 0.6 <= rows["height"].p_s <= 1.0
     text = csv_text(list(rows.values()))
     assert text.splitlines()[0] == (
         "experiment,mu_left,sd_left,mu_right,sd_right,p_g,left_selected,p_s"

@@ -379,3 +379,30 @@ def test_auto_gain_reference_must_be_a_colour_class(tree):
     )
     r = run("--root", tree, "validate")
     assert r.exit_code == 1 and "unknown colour class 'gren'" in r.output and "green" in r.output
+
+
+def test_the_2012_sequential_checks_each_fail_on_their_own():
+    from engine.vision.fitness import passes_checks
+
+    checks = DET.ball.checks
+    assert [c.feature for c in checks] == [
+        "orange_fraction",
+        "below_green_white_fraction",
+        "distance_discrepancy",
+        "world_height",
+    ]
+    good = {
+        "orange_fraction": 0.9,
+        "below_green_white_fraction": 0.8,
+        "distance_discrepancy": 0.05,
+        "world_height": 0.0,
+        "velocity": 50.0,
+    }
+    assert passes_checks(good, checks) == (True, None)  # no velocity check in 2012
+    for c in checks:
+        bad = dict(good)
+        bad[c.feature] = (c.min - 0.01) if c.min is not None else (c.max + 0.01)
+        assert passes_checks(bad, checks) == (False, c.feature)
+    # unavailable passes, not-a-number fails
+    assert passes_checks({**good, "world_height": None}, checks) == (True, None)
+    assert passes_checks({**good, "world_height": float("nan")}, checks)[0] is False

@@ -86,7 +86,7 @@ def table1(ctx, frames: int, seed: int, out: Path, detector: str | None, size: s
         for i, e in enumerate(EXPERIMENTS):
             rows.append(run_experiment(e, det, config.field, frames, seed + i, wh, bar.update))
     write_atomic(out / "table1.csv", csv_text(rows))
-    write_atomic(out / "table1.png", plot_png(rows))
+    write_atomic(out / "table1.png", plot_png(rows, det.ball.threshold))
     click.echo(f"Table 1 ({frames} frames per experiment, detector {name}, seed {seed})")
     click.echo(
         f"{'experiment':<10} {'mu,sd (left)':>14} {'mu,sd (right)':>14} {'P_G':>8} "

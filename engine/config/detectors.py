@@ -93,6 +93,16 @@ class VelocityGate(ConfigModel):
     )
 
 
+class Check(ConfigModel):
+    """One binary sanity check of the 2012 sequential detector: the measurement must lie within
+    [min, max] (either end open); an unavailable measurement passes."""
+
+    feature: str = Field(description="Feature name (as in `features`)")
+    min: Number | None = described("Lowest value that passes", "feature unit", default=None)
+    max: Number | None = described("Highest value that passes", "feature unit", default=None)
+    source: str = Field(default="assumed", description="Where the cut-off comes from")
+
+
 class ObjectDetector(ConfigModel):
     """Fitness scoring for one object type."""
 
@@ -106,6 +116,11 @@ class ObjectDetector(ConfigModel):
     )
     sequential_k: Number = described(
         "Sequential baseline: a feature fails beyond k sd from its mean", "sd", default=1.5, gt=0
+    )
+    checks: list[Check] = Field(
+        default_factory=list,
+        description="The 2012 sequential method: binary checks in order, the first candidate in "
+        "blob order passing all of them wins (empty: each feature within sequential_k sd)",
     )
     prefilter: PreFilter = Field(
         default_factory=PreFilter, description="Hard rejects before scoring"

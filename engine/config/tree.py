@@ -613,6 +613,14 @@ def _cross_checks(
             if od is None:
                 continue
             ref(docs[p], (obj, "color"), "colour class", od.color, det.colors)
+            for i, chk in enumerate(od.checks):
+                ref(
+                    docs[p],
+                    (obj, "checks", i, "feature"),
+                    f"{obj} feature",
+                    chk.feature,
+                    FEATURES[obj],
+                )
             seen: set[str] = set()
             for i, feat in enumerate(od.features):
                 ref(

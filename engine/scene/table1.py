@@ -196,13 +196,14 @@ def csv_text(rows: list[Row]) -> str:
     return "\n".join(out) + "\n"
 
 
-def plot_png(rows: list[Row]) -> bytes:
-    """Fitness histograms of the left (blue) and right (red) ball, one panel per experiment."""
+def plot_png(rows: list[Row], threshold: float = 0.3) -> bytes:
+    """Fitness histograms of the left (blue) and right (red) ball, one panel per experiment:
+    x the fitness, y the share of frames, the detector's threshold dashed."""
     from PIL import Image, ImageDraw, ImageFont
 
     font = ImageFont.load_default()
     pw, ph, pad, bins = 300, 180, 30, 40
-    img = Image.new("RGB", (pad + len(rows) * (pw + pad), ph + 3 * pad), (255, 255, 255))
+    img = Image.new("RGB", (pad + len(rows) * (pw + pad), ph + 3 * pad + 16), (255, 255, 255))
     d = ImageDraw.Draw(img)
     for i, r in enumerate(rows):
         x0, y0 = pad + i * (pw + pad), 2 * pad
@@ -226,9 +227,22 @@ def plot_png(rows: list[Row]) -> bytes:
             fill=(0, 0, 0),
             font=font,
         )
-        for v in (0.0, 0.3, 0.5, 1.0):
+        tx = x0 + threshold * pw
+        for yy in range(int(y0), int(y0 + ph), 6):
+            d.line([tx, yy, tx, yy + 3], fill=(0, 150, 0), width=1)
+        d.text((tx + 3, y0 + 2), f"threshold {threshold:g}", fill=(0, 130, 0), font=font)
+        d.text(
+            (x0 + 2, y0 + 14), f"{top / len(r.left):.0%} of frames", fill=(90, 90, 90), font=font
+        )
+        for v in (0.0, 0.5, 1.0):
             d.text((x0 + v * pw - 6, y0 + ph + 4), f"{v:.1f}", fill=(0, 0, 0), font=font)
-    d.text((pad, ph + 2 * pad + 18), "fitness (the threshold is 0.3)", fill=(0, 0, 0), font=font)
+    d.text(
+        (pad, ph + 2 * pad + 18),
+        f"x: fitness of the left (blue) and right (red) ball; y: share of the {len(rows[0].left)} "
+        f"frames per bin (the top of a panel is its fullest bin); dashed: the detector's threshold",
+        fill=(0, 0, 0),
+        font=font,
+    )
     buf = io.BytesIO()
     img.save(buf, format="PNG")
     return buf.getvalue()

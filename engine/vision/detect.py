@@ -18,7 +18,7 @@ from ..config.field import FieldConfig
 from .blobs import find_blobs, grow_blob
 from .colors import compile_colors, estimate_gain, scaled_colors
 from .features import Measured, Scene, ball_features, cross_features, robot_features
-from .fitness import FeatureScore, passes_sequential, score_features
+from .fitness import FeatureScore, passes_checks, passes_sequential, score_features
 from .images import Frame
 
 OBJECTS = ("ball", "robot", "penalty_cross")
@@ -143,7 +143,11 @@ def select(
             if c.accepted and (best is None or c.fitness > best.fitness):
                 best = c
         else:
-            c.accepted, c.failed = passes_sequential(c.scores, od.sequential_k)
+            c.accepted, c.failed = (
+                passes_checks(c.measured.values, od.checks)
+                if od.checks
+                else passes_sequential(c.scores, od.sequential_k)
+            )
             if c.accepted and best is None:
                 best = c
         c.selected = False

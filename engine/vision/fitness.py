@@ -72,3 +72,21 @@ def passes_sequential(scores: list[FeatureScore], k: float) -> tuple[bool, str |
         if any(not math.isfinite(z) or abs(z) > k for z in zs):
             return False, s.name
     return True, None
+
+
+def passes_checks(values: dict, checks) -> tuple[bool, str | None]:
+    """The 2012 sequential method: each check in order; a measured value outside its [min, max]
+    fails the candidate (not a number fails too; unavailable passes). Returns (passed, the first
+    failing feature)."""
+    for chk in checks:
+        x = values.get(chk.feature)
+        if x is None:
+            continue
+        for v in x if isinstance(x, list) else [x]:
+            if (
+                not math.isfinite(v)
+                or (chk.min is not None and v < chk.min)
+                or (chk.max is not None and v > chk.max)
+            ):
+                return False, chk.feature
+    return True, None
