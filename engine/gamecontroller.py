@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 HEADER = b"RGme"
 PORT = 3838
 STATES = ("initial", "ready", "set", "playing", "finished", "standby")
+V18_PUSHING = 2  # RoboCupGameControlData.h v18: PENALTY_SPL_PLAYER_PUSHING (5 is illegal position)
 SET_PLAYS = ("none", "goal_kick", "pushing_free_kick", "corner_kick", "kick_in", "penalty_kick")
 GAME_PHASES = ("normal", "penalty_shootout", "overtime", "timeout")
 V7_SIZE, V18_SIZE = 116, 118
@@ -207,7 +208,7 @@ def build(
             out += b"".join(
                 struct.pack(
                     "<BB",
-                    5 if p + 1 in penalised.get(number, ()) else 0,
+                    V18_PUSHING if p + 1 in penalised.get(number, ()) else 0,
                     30 if p + 1 in penalised.get(number, ()) else 0,
                 )
                 for p in range(V18_PLAYERS)

@@ -137,3 +137,25 @@ def test_length_fields_name_their_unit_in_the_schema():
     chaser = json_schemas()["formations"]["$defs"]["ChaserBid"]["properties"]
     assert "seconds" in chaser["ball_lost_after"]["description"]
     assert "radians" in chaser["bearing_dead_zone"]["description"]
+
+
+def test_global_options_after_the_command(tmp_path):
+    from villa_cli.main import hoist_global_options
+
+    commands = {"validate": None, "config": None, "summary": None}
+    assert hoist_global_options(["validate", "--root", "D", "a.yaml"], commands) == [
+        "--root",
+        "D",
+        "validate",
+        "a.yaml",
+    ]
+    assert hoist_global_options(["summary", "--profile=x"], commands) == ["--profile=x", "summary"]
+    # config's own subcommands have --profile: left where it is
+    assert hoist_global_options(["config", "show", "--profile", "p"], commands) == [
+        "config",
+        "show",
+        "--profile",
+        "p",
+    ]
+    r = CliRunner().invoke(cli, ["validate", "--root", str(tmp_path / "nosuch")])
+    assert "No such option" not in r.output

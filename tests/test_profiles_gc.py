@@ -311,6 +311,11 @@ def test_build_matches_the_layouts():
     assert parse(build(7, "ready", True, 600, 12, ((12, 0), (34, 1)))).kicking_team == 12
     s = parse(build(18, "finished", False, 0, None, ((1, 3), (2, 4)), {1: [5]}))
     assert (s.state, s.half, s.kicking_team, s.team(1).penalised(5)) == ("finished", 2, None, True)
+    # the penalty code itself, read by hand from the v18 layout (spl-facts 7): the first team's
+    # 50 bytes start at byte 18, its players' (penalty u8, secs u8) after 10 bytes; pushing is 2
+    raw = build(18, "playing", True, 300, None, ((1, 0), (2, 0)), {1: [5]})
+    player5 = 18 + 10 + 2 * 4
+    assert raw[player5] == 2 and raw[player5 + 1] == 30
 
 
 @pytest.mark.parametrize(

@@ -10,9 +10,45 @@ from pathlib import Path
 
 import click
 
+GLOBAL_OPTIONS = ("--root", "--profile")
+
+
+def hoist_global_options(args: list[str], commands) -> list[str]:
+    """`villa validate --root DIR` as `villa --root DIR validate`: the global options may follow
+    the command too (users type them there), except where the command has an option of that
+    name itself (`config show --profile P`)."""
+    at = next((i for i, a in enumerate(args) if a in commands), None)
+    if at is None:
+        return args
+    own = {"config": ("--profile",)}.get(args[at], ())
+    head, tail, moved = list(args[:at]), [], []
+    rest = args[at:]
+    i = 0
+    while i < len(rest):
+        a = rest[i]
+        name = a.split("=", 1)[0]
+        if name in GLOBAL_OPTIONS and name not in own and "--" not in rest[:i]:
+            if "=" in a:
+                moved.append(a)
+                i += 1
+                continue
+            if i + 1 < len(rest):
+                moved += [a, rest[i + 1]]
+                i += 2
+                continue
+        tail.append(a)
+        i += 1
+    return head + moved + tail
+
 
 class VillaGroup(click.Group):
-    """Turns any unexpected exception into one line on stderr (no traceback) and exit code 3."""
+    """Turns any unexpected exception into one line on stderr (no traceback) and exit code 3;
+    accepts the global options after the command as well as before it."""
+
+    def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
+        if ctx.parent is None:
+            args = hoist_global_options(args, self.commands)
+        return super().parse_args(ctx, args)
 
     def invoke(self, ctx: click.Context):
         try:
