@@ -12,8 +12,8 @@ from pathlib import Path
 
 from .config import ConfigInvalid, TeamConfig
 from .config import profiles as prof
+from .config.tree import config_hash
 from .gamecontroller import GameState, Receiver
-from .sim.game import config_hash
 from .strategy import GameInfo, Strategy, WorldSnapshot
 from .strategy.io import load_world
 from .strategy.world import DECISION_ADAPTER

@@ -618,3 +618,38 @@ def test_empty_document_raises_yaml_problem(tmp_path):
     p.write_text("# only a comment\n")
     with pytest.raises(YamlProblem):
         load_document(p)
+
+
+def test_references_are_declared_on_the_fields(tree):
+    from engine.config.references import refs_in
+    from engine.config.tree import load_tree
+
+    config = load_tree(tree)
+    found = {(path, r.table) for path, r, _ in refs_in(config.formation)}
+    assert (("kick_strategy",), "kick_strategies") in found
+    assert (("areas", 0, "roles", 0), "roles") in found
+    assert (("set_plays", 0), "set_plays") in found
+    # a new reference (an area's role offsets) is checked by the same walker, at its line
+    p = tree / "formations" / "default.yaml"
+    p.write_text(
+        p.read_text().replace(
+            "{name: attack,      ball_x: {min: 2.25},",
+            "{name: attack,      ball_x: {min: 2.25}, offsets: {suporter: [0.5, 0.5]},",
+            1,
+        )
+    )
+    errs = [str(e) for e in check_paths([p])]
+    assert any("unknown role 'suporter'; did you mean 'supporter'?" in e for e in errs), errs
+
+
+def test_the_config_hash_covers_every_family(tree):
+    from engine.config.tree import load_tree
+
+    before = load_tree(tree).content_hash()
+    v = tree / "venues" / "hall.yaml"
+    v.write_text(v.read_text() + "\n# a comment changes nothing\n")
+    assert load_tree(tree).content_hash() == before
+    text = v.read_text()
+    assert "gain" in text or "description" in text
+    v.write_text(text.replace("description:", "description: changed -", 1))
+    assert load_tree(tree).content_hash() != before

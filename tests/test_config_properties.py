@@ -7,7 +7,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from engine.config import check_paths
-from engine.config.tree import FAMILIES, ROOT_FILES, validate_document
+from engine.config.locate import validate_document
+from engine.config.tree import FAMILIES, ROOT_FILES
 from engine.config.yaml_loader import Document, YamlProblem, load_document
 
 scalars = st.one_of(

@@ -9,9 +9,10 @@ from click.testing import CliRunner
 from conftest import REPO
 
 from engine.config import load_tree
+from engine.config.tree import config_hash
 from engine.sim import perception, referee
 from engine.sim.batch import mean_ci, play_batch, summarize
-from engine.sim.game import Game, config_hash
+from engine.sim.game import Game
 from engine.sim.physics import Physics
 from villa_cli.main import cli
 

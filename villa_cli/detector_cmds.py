@@ -88,7 +88,7 @@ def new(
 
     from engine.config import ConfigInvalid, default_root
     from engine.config.detectors import DetectorConfig
-    from engine.config.tree import load_validated
+    from engine.config.documents import load_validated
     from engine.vision.builder import describe_camera, new_detector
 
     if not re.fullmatch(r"[A-Za-z0-9_][A-Za-z0-9_.-]*", name):

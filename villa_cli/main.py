@@ -106,7 +106,7 @@ def fail_invalid(exc, what: str) -> None:
 def choose(name: str, table, kind: str, hint: str) -> str:
     """`name` if `table` has it, else a usage error naming the known ones (exit 2)."""
     if name not in table:
-        from engine.config.tree import did_you_mean
+        from engine.config.errors import did_you_mean
 
         raise click.BadParameter(
             f"unknown {kind} '{name}'; {did_you_mean(name, table)}", param_hint=hint

@@ -41,7 +41,7 @@ def pick_detector(config, name: str | None):
     if name and (name.endswith((".yaml", ".yml")) or "/" in name):
         from engine.config import ConfigInvalid
         from engine.config.detectors import DetectorConfig
-        from engine.config.tree import load_validated
+        from engine.config.documents import load_validated
 
         path = Path(name)
         if not path.is_file():

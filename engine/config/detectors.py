@@ -8,6 +8,7 @@ from pydantic import Field, model_validator
 
 from .base import ConfigModel
 from .quantities import Angle, Duration, Length, Number, described
+from .references import Ref
 
 # The measurements the vision engine computes, per object type (paper Section III-A; the robot list
 # adds the 2013 code's torso/feet discrepancy and white fraction, spl-facts section 5).
@@ -106,7 +107,9 @@ class Check(ConfigModel):
 class ObjectDetector(ConfigModel):
     """Fitness scoring for one object type."""
 
-    color: str = Field(description="Colour class whose blobs are the candidates")
+    color: Annotated[str, Ref("colors", "colour class", local=True)] = Field(
+        description="Colour class whose blobs are the candidates"
+    )
     threshold: Number = described(
         "A candidate is accepted when its fitness exceeds this",
         "fitness 0..1",
@@ -209,7 +212,9 @@ class AutoGain(ConfigModel):
     the pixels of the reference class's colour scaled by a gain (a gain scales Y and the chroma
     offsets U - 128, V - 128 alike), and every colour class is scaled by it before classifying."""
 
-    reference: str = Field(default="green", description="Colour class the gain is measured on")
+    reference: Annotated[str, Ref("colors", "colour class", local=True)] = Field(
+        default="green", description="Colour class the gain is measured on"
+    )
     min: Number = described("Lowest gain followed", "factor", default=0.5, gt=0)
     max: Number = described("Highest gain followed", "factor", default=1.8, gt=0)
     step: Number = described(

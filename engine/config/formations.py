@@ -6,12 +6,13 @@ Paper Section V-A; the shipped values are the 2013 team's (spl-facts section 6).
 from __future__ import annotations
 
 import math
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import Field
 
 from .base import ConfigModel, Range
 from .quantities import Angle, Duration, Length, Number, described
+from .references import Ref
 
 GameState = Literal["initial", "ready", "set", "playing", "finished"]
 
@@ -49,8 +50,10 @@ class Area(ConfigModel):
     name: str = Field(description="Area name, shown in `villa decide` output")
     ball_x: Range = Field(default_factory=Range, description="Ball x interval for this area [m]")
     ball_y: Range = Field(default_factory=Range, description="Ball y interval for this area [m]")
-    roles: list[str] = Field(min_length=1, description="Role names, most important first")
-    offsets: dict[str, tuple[Length, Length]] = Field(
+    roles: list[Annotated[str, Ref("roles", "role", local=True)]] = Field(
+        min_length=1, description="Role names, most important first"
+    )
+    offsets: dict[Annotated[str, Ref("roles", "role", local=True)], tuple[Length, Length]] = Field(
         default_factory=dict,
         description="Role offsets from the ball used in this area instead of the role's own "
         "(role -> (x, y) m): the paper's role locations adjusted by the ball's region",
@@ -78,13 +81,15 @@ class RuleEffect(ConfigModel):
     """What a rule changes."""
 
     areas: list[Area] | None = Field(default=None, description="Replace the field areas")
-    roles: dict[str, list[str]] | None = Field(
+    roles: dict[str, list[Annotated[str, Ref("roles", "role", local=True)]]] | None = Field(
         default=None, description="Replace the role list of named areas (area name -> roles)"
     )
-    offsets: dict[str, tuple[Length, Length]] | None = Field(
-        default=None, description="Replace the ball offset of named roles (role -> (x, y) m)"
+    offsets: (
+        dict[Annotated[str, Ref("roles", "role", local=True)], tuple[Length, Length]] | None
+    ) = Field(default=None, description="Replace the ball offset of named roles (role -> (x, y) m)")
+    kick_strategy: Annotated[str, Ref("kick_strategies", "kick strategy")] | None = Field(
+        default=None, description="Use this kick strategy"
     )
-    kick_strategy: str | None = Field(default=None, description="Use this kick strategy")
 
 
 class Rule(ConfigModel):
@@ -173,7 +178,9 @@ class FormationConfig(ConfigModel):
     """One file under `formations/`: a complete team formation."""
 
     description: str = Field(default="", description="Free text for the coach")
-    kick_strategy: str = Field(default="default", description="Kick strategy name from `kicks/`")
+    kick_strategy: Annotated[str, Ref("kick_strategies", "kick strategy")] = Field(
+        default="default", description="Kick strategy name from `kicks/`"
+    )
     decision_rate: Number = described("Role decisions per second", "Hz", default=6.0, gt=0, le=100)
     kick_planning_range: Length = described(
         "The chaser chooses its kick within this distance of the ball; farther away it "
@@ -218,10 +225,10 @@ class FormationConfig(ConfigModel):
         min_length=1,
         description="Field areas, first match wins; the last must match any ball position",
     )
-    kickoff_roles: list[str] = Field(
+    kickoff_roles: list[Annotated[str, Ref("roles", "role", local=True)]] = Field(
         default_factory=list, description="Roles in order of importance for the own kickoff"
     )
     rules: list[Rule] = Field(default_factory=list, description="Score and time rules, in order")
-    set_plays: list[str] = Field(
+    set_plays: list[Annotated[str, Ref("set_plays", "set play")]] = Field(
         default_factory=list, description="Set play names from `set_plays/`"
     )

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import Field
 
 from .base import ConfigModel
 from .quantities import Angle, Duration, Length, Number, described
+from .references import Ref
 
 
 class KickProfile(ConfigModel):
@@ -59,7 +60,7 @@ class FieldMargins(ConfigModel):
 class Passing(ConfigModel):
     """Passes in open play: kicks aimed at a teammate ahead of the ball, or ahead of it."""
 
-    kicks: list[str] = Field(
+    kicks: list[Annotated[str, Ref("kick_profiles", "kick")]] = Field(
         default_factory=list,
         description="Kick names that may be used for a pass (empty: any kick of the strategy)",
     )
@@ -87,13 +88,17 @@ class Passing(ConfigModel):
 class KickStrategy(ConfigModel):
     """An ordered list of usable kicks and the rules for choosing among them."""
 
-    kicks: list[str] = Field(min_length=1, description="Kick profile names in order of preference")
-    default_kick: str = Field(description="Kick taken when no kick in the list is valid")
+    kicks: list[Annotated[str, Ref("kick_profiles", "kick")]] = Field(
+        min_length=1, description="Kick profile names in order of preference"
+    )
+    default_kick: Annotated[str, Ref("kick_profiles", "kick")] = Field(
+        description="Kick taken when no kick in the list is valid"
+    )
     margins: FieldMargins = Field(default_factory=FieldMargins, description="Valid landing region")
     slow_kick_clearance: Length = described(
         "No slow kick when an opponent is within this distance of the ball", "m", default=0.25, ge=0
     )
-    clearance_overrides: dict[str, Length] = Field(
+    clearance_overrides: dict[Annotated[str, Ref("kick_profiles", "kick")], Length] = Field(
         default_factory=dict,
         description="Per-kick clearance in metres replacing slow_kick_clearance (kick name -> m)",
     )

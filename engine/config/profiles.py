@@ -17,7 +17,6 @@ import contextlib
 import copy
 import difflib
 import fcntl
-import hashlib
 import json
 import os
 import time
@@ -31,19 +30,9 @@ from pydantic import Field
 
 from ..files import write_atomic
 from .base import ConfigModel
-from .errors import ConfigError, ConfigInvalid, format_path
-from .tree import (
-    FAMILIES,
-    ROOT_FILES,
-    Layer,
-    TeamConfig,
-    cached_document,
-    check_tree_docs,
-    did_you_mean,
-    display_path,
-    load_validated,
-    tree_files,
-)
+from .documents import Layer, cached_document, display_path, load_validated
+from .errors import ConfigError, ConfigInvalid, did_you_mean, format_path
+from .tree import FAMILIES, ROOT_FILES, TeamConfig, check_tree_docs, digest, tree_files
 from .yaml_loader import Document, YamlProblem
 
 PROFILES = "profiles"
@@ -331,9 +320,8 @@ def diff(root: Path, a: str | None, b: str | None) -> list[tuple[str, str, Any, 
 
 
 def content_hash(files: dict[str, Any]) -> str:
-    return hashlib.sha256(
-        json.dumps(files, sort_keys=True, separators=(",", ":")).encode()
-    ).hexdigest()
+    """The bundle's hash: `digest` of its resolved files' data."""
+    return digest(files)
 
 
 def bundle_text(root: Path, profile: str | None) -> str:

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
 from .base import ConfigModel, Range
 from .quantities import Angle, Length, Number, described
+from .references import Ref
 
 Trigger = Literal[
     "own_kickoff", "goal_kick", "corner_kick", "kick_in", "pushing_free_kick", "penalty_kick"
@@ -50,7 +51,9 @@ class Precondition(ConfigModel):
 class Action(ConfigModel):
     """What one participant does: a kick (aimed by heading, target or pass_to) or a walk."""
 
-    kick: str | None = Field(default=None, description="Kick profile name to take")
+    kick: Annotated[str, Ref("kick_profiles", "kick")] | None = Field(
+        default=None, description="Kick profile name to take"
+    )
     heading: Angle | None = described(
         "Ball direction in the field frame; with pass_to, mirrored to the receiver's side",
         "rad",

@@ -3,12 +3,13 @@ faults for the 2D match simulator."""
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import Field
 
 from .base import ConfigModel
 from .quantities import Angle, Duration, Length, Number, described
+from .references import Ref
 
 
 class RobotProfile(ConfigModel):
@@ -222,7 +223,7 @@ class VisionSettings(ConfigModel):
     head_pitch: Angle = described(
         "HeadPitch during the scan", "rad", default=0.25, ge=-0.67, le=0.51
     )
-    venue: str = Field(
+    venue: Annotated[str, Ref("venues", "venue")] = Field(
         default="clean", description="Venue from `venues/`: hall colours and off-field clutter"
     )
     jerseys: dict[str, tuple[int, int, int]] = Field(

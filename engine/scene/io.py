@@ -5,9 +5,9 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from ..config.documents import load_validated
 from ..config.field import FieldConfig
 from ..config.scene import SceneConfig
-from ..config.tree import load_validated
 from ..files import write_atomic
 from .render import label_line, render_sequence, sidecar
 

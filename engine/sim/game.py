@@ -15,7 +15,6 @@ at the sideline of their own half after `penalty_time`.
 
 from __future__ import annotations
 
-import hashlib
 import json
 from collections.abc import Callable, Iterator
 
@@ -23,6 +22,7 @@ import numpy as np
 
 from ..config import TeamConfig
 from ..config.sim import SimConfig
+from ..config.tree import config_hash
 from ..strategy import RobotState, WorldSnapshot
 from ..strategy.world import Decision
 from . import faults, perception, referee, walking
@@ -30,18 +30,6 @@ from .physics import Physics
 from .teams import Team
 
 STATE_EVERY = 0.5  # s between logged states (replays, GIFs)
-
-
-def config_hash(config: TeamConfig) -> str:
-    """A content hash of a whole config tree (hex, 16 characters)."""
-    parts = {"team": config.team.model_dump(), "field": config.field.model_dump()}
-    for fam in ("detectors", "formations", "set_plays", "sims"):
-        parts[fam] = {k: v.model_dump() for k, v in sorted(getattr(config, fam).items())}
-    parts["kicks"] = {k: v.model_dump() for k, v in sorted(config.kick_profiles.items())}
-    parts["kick_strategies"] = {
-        k: v.model_dump() for k, v in sorted(config.kick_strategies.items())
-    }
-    return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()[:16]
 
 
 class Game:

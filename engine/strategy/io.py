@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..config import ConfigInvalid, TeamConfig
-from ..config.tree import load_validated
+from ..config.documents import load_validated
 from .world import WorldSnapshot
 
 
