@@ -43,6 +43,11 @@ def iou(a, b) -> float:
     return inter / union if union > 0 else 0.0
 
 
+# A selection whose ground position lies within this of the true ball (m) is correct too, where
+# a robot's own camera knows the truth (the simulator): an occluded or cut ball's box may not match
+MATCH_DISTANCE = 0.3
+
+
 def box_matches(detected, truth) -> bool:
     """The detection matches the true box (IoU >= MATCH_IOU or its centre inside)."""
     if iou(detected, truth) >= MATCH_IOU:

@@ -188,7 +188,8 @@ def _rot(roll: float, pitch: float, yaw: float) -> np.ndarray:
     )
 
 
-def _pose(x: float, y: float, th: float) -> np.ndarray:
+def field_pose(x: float, y: float, th: float) -> np.ndarray:
+    """The 4x4 pose of a robot standing at (x, y) with heading th on the field (m, rad)."""
     m = np.eye(4)
     m[:3, :3] = _rot(0, 0, th)
     m[0, 3], m[1, 3] = x, y
@@ -290,7 +291,7 @@ class Renderer:
     def render(self, rng: np.random.Generator, t: float = 0.0) -> Frame:
         """The scene at time t, seen with this frame's pose jitter, gain and noise."""
         cam = self.scene.camera
-        true_pose = _pose(*cam.robot_pose) @ self.camera.pose @ self.jitter(rng)
+        true_pose = field_pose(*cam.robot_pose) @ self.camera.pose @ self.jitter(rng)
         shapes, info = self.shapes(t)
         rgb, ids, material = self.draw(true_pose, shapes, rng)
         for i, item in enumerate(info):

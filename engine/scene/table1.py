@@ -18,7 +18,7 @@ import numpy as np
 from ..config.detectors import DetectorConfig
 from ..config.field import FieldConfig
 from ..config.scene import BallObject, BoxObject, SceneCamera, SceneConfig, SoccerBallObject
-from ..geometry import iou
+from ..geometry import MATCH_IOU, iou
 from ..kinematics import Intrinsics
 from ..vision.detect import Candidate, SelectionHistory, measure_frame, select, unscored
 from ..vision.features import Measured
@@ -85,7 +85,7 @@ def _match(cands: list[Candidate], box) -> Candidate | None:
     if box is None:
         return None
     best = max(cands, key=lambda c: iou(c.bbox, box), default=None)
-    return best if best is not None and iou(best.bbox, box) > 0.3 else None
+    return best if best is not None and iou(best.bbox, box) >= MATCH_IOU else None
 
 
 def calibrate_for_renders(

@@ -136,7 +136,7 @@ def camera_frames(
     from PIL import Image, ImageDraw, ImageFont
 
     from ..config.scene import VenueFile
-    from ..scene.render import Shape, _pose, robot_shapes
+    from ..scene.render import Shape, field_pose, robot_shapes
     from .vision import BALL_ID, ROBOT_ID0, VisionPerception
 
     header = events[0]
@@ -157,7 +157,7 @@ def camera_frames(
     font = ImageFont.load_default()
     for e in looks:
         cam = vp._camera(e["camera"], e["head"][0], e["head"][1])
-        pose = _pose(*e["pose"]) @ cam.pose
+        pose = field_pose(*e["pose"]) @ cam.pose
         shapes: list[Shape] = list(vp.static_shapes)
         shapes.append(
             Shape(

@@ -18,9 +18,9 @@ from ..config.detectors import DetectorConfig
 from ..config.field import FieldConfig
 from ..config.scene import SceneCamera, SceneConfig, VenueFile
 from ..config.sim import VisionSettings
-from ..geometry import iou
+from ..geometry import MATCH_DISTANCE, box_matches
 from ..kinematics import nao_camera
-from ..scene.render import Renderer, Shape, _pose, robot_shapes, visible_box
+from ..scene.render import Renderer, Shape, field_pose, robot_shapes, visible_box
 from ..vision.detect import measure_frame, select
 from ..vision.images import Frame, rgb_to_yuv
 
@@ -118,7 +118,7 @@ class VisionPerception:
         self.count += 1
         name = s.camera if s.camera != "alternate" else ("top", "bottom")[self.count % 2]
         cam = self._camera(name, yaw, s.head_pitch)
-        true_pose = _pose(*pose) @ cam.pose @ self.renderer.jitter(rng)
+        true_pose = field_pose(*pose) @ cam.pose @ self.renderer.jitter(rng)
         shapes: list[Shape] = list(self.static_shapes)
         shapes.append(
             Shape(
@@ -151,10 +151,10 @@ class VisionPerception:
             px, py = best.measured.position
             world_ball = (pose[0] + c * px - sn * py, pose[1] + sn * px + c * py)
         correct = best is not None and (
-            (truth is not None and iou(best.bbox, truth) > 0.3)
+            (truth is not None and box_matches(best.bbox, truth))
             or (
                 world_ball is not None
-                and math.hypot(world_ball[0] - ball[0], world_ball[1] - ball[1]) < 0.3
+                and math.hypot(world_ball[0] - ball[0], world_ball[1] - ball[1]) < MATCH_DISTANCE
             )
         )
         opponents = []
