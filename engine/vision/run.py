@@ -236,6 +236,10 @@ class Label:
     boxes: tuple[Box, ...]
     partial: bool = False
 
+    def matched_by(self, box: Box | None) -> bool:
+        """A detection with this box is correct: it matches any of the objects' boxes."""
+        return box is not None and any(box_matches(box, b) for b in self.boxes)
+
 
 def read_labels(path: Path) -> dict[str, Label]:
     """Image name -> Label from JSON lines: {"image": NAME, "bbox": [x0, y0, x1, y1] or null}
@@ -319,7 +323,7 @@ def evaluate(
         if not label.boxes:
             ev.fp += got is not None
             ev.tn += got is None
-        elif got is not None and any(box_matches(got, b) for b in label.boxes):
+        elif label.matched_by(got):
             ev.tp += 1
         else:
             ev.fn += 1
@@ -358,10 +362,10 @@ def explain_misses(
         if full_only and label.partial:
             continue
         got = s.selected.bbox if s.selected else None
-        if got is not None and any(box_matches(got, b) for b in label.boxes):
+        if label.matched_by(got):
             continue
         truth = label.boxes[0]
-        hits = [c for c in s.candidates if any(box_matches(c.bbox, b) for b in label.boxes)]
+        hits = [c for c in s.candidates if label.matched_by(c.bbox)]
         if not hits:
             out.append(Miss(s.image, truth, None, None, None, None, None, got))
             continue
