@@ -5,11 +5,13 @@ import textwrap
 from pathlib import Path
 
 import pytest
+from click.testing import CliRunner
 from conftest import REPO
 
 from engine.config import check_paths, check_tree, load_tree
 from engine.config.quantities import ExpressionError, evaluate
 from engine.config.yaml_loader import YamlProblem, load_document
+from villa_cli.main import cli
 
 
 def write(root: Path, rel: str, text: str) -> Path:
@@ -653,3 +655,49 @@ def test_the_config_hash_covers_every_family(tree):
     assert "gain" in text or "description" in text
     v.write_text(text.replace("description:", "description: changed -", 1))
     assert load_tree(tree).content_hash() != before
+
+
+def billion_laughs(levels=8):
+    lines = ['a: &a ["lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol"]']
+    prev = "a"
+    for n in "bcdefghij"[:levels]:
+        lines.append(f"{n}: &{n} [" + ", ".join([f"*{prev}"] * 9) + "]")
+        prev = n
+    return "\n".join(lines) + "\n"
+
+
+def test_small_hostile_files_are_refused_quickly(tmp_path, monkeypatch):
+    import os
+    import time
+
+    from engine.config import yaml_loader
+
+    bomb = tmp_path / "bomb.yaml"
+    bomb.write_text(billion_laughs())
+    assert bomb.stat().st_size < 2048
+    t0 = time.process_time()
+    errs = [str(e) for e in check_paths([bomb], family="kicks")]
+    assert time.process_time() - t0 < 2.0
+    assert len(errs) == 1 and "expands to more than" in errs[0] and "bomb.yaml:" in errs[0]
+    fifo = tmp_path / "pipe.yaml"
+    os.mkfifo(fifo)
+    zero = tmp_path / "zero.yaml"
+    zero.symlink_to("/dev/zero")
+    for p in (fifo, zero):
+        errs = [str(e) for e in check_paths([p], family="kicks")]
+        assert errs == [
+            f"{p}: is not a regular file (a FIFO, device or socket?); villa reads only plain files"
+        ]
+    monkeypatch.setattr(yaml_loader, "MAX_FILE_BYTES", 100)
+    big = tmp_path / "big.yaml"
+    big.write_text("profiles: {}\n" + "# padding\n" * 20)
+    errs = [str(e) for e in check_paths([big], family="kicks")]
+    assert len(errs) == 1 and "over the 100-byte limit" in errs[0]
+
+
+def test_a_fifo_inside_a_tree_does_not_block_validate(tree):
+    import os
+
+    os.mkfifo(tree / "kicks" / "stuck.yaml")
+    r = CliRunner().invoke(cli, ["--root", str(tree), "validate"])
+    assert r.exit_code == 1 and "stuck.yaml: is not a regular file" in r.output

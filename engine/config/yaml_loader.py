@@ -7,6 +7,8 @@ sequences are built here so that each node's position is recorded and duplicate 
 
 from __future__ import annotations
 
+import os
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -16,6 +18,19 @@ import yaml
 from .errors import ConfigError, format_path
 
 Mark = tuple[int, int]  # (line, column), 1-based
+
+
+def _limit(name: str, default: int) -> int:
+    try:
+        return max(1, int(os.environ.get(name, default)))
+    except ValueError:
+        return default
+
+
+# what one YAML file may cost: bytes read, and values built (YAML aliases can repeat a subtree
+# exponentially: a 2 KB "billion laughs" file expands to 9^8 values); settable by environment
+MAX_FILE_BYTES = _limit("VILLA_MAX_FILE_BYTES", 1 << 20)
+MAX_YAML_VALUES = _limit("VILLA_MAX_YAML_VALUES", 200_000)
 
 
 @dataclass
@@ -82,12 +97,22 @@ class _Builder:
         self.key_marks: dict[tuple, Mark] = {}
         self.active: set[int] = set()
         self.problems: list[ConfigError] = []
+        self.built = 0
 
     def fail(self, node: yaml.Node, path: tuple, message: str) -> None:
         line, col = _mark(node)
         raise YamlProblem(ConfigError(self.file, line, col, format_path(path), message))
 
     def build(self, node: yaml.Node, path: tuple) -> Any:
+        self.built += 1
+        if self.built > MAX_YAML_VALUES:
+            self.fail(
+                node,
+                path,
+                f"expands to more than {MAX_YAML_VALUES:,} values (YAML aliases "
+                "repeating a subtree?); a config file is far smaller "
+                "(limit: VILLA_MAX_YAML_VALUES)",
+            )
         self.marks.setdefault(path, _mark(node))
         if isinstance(node, yaml.ScalarNode):
             value = self.loader.construct_object(node, deep=True)
@@ -147,6 +172,26 @@ class _Builder:
         return result
 
 
+def _read_plain_file(path: Path, problem) -> bytes:
+    """The bytes of a regular file of at most MAX_FILE_BYTES; a FIFO, a device (a link to
+    /dev/zero) or an oversized file is refused before it is read."""
+    st = path.stat()
+    if not stat.S_ISREG(st.st_mode):
+        raise problem(
+            "is not a regular file (a FIFO, device or socket?); villa reads only plain files"
+        )
+    if st.st_size > MAX_FILE_BYTES:
+        raise problem(
+            f"is {st.st_size:,} bytes, over the {MAX_FILE_BYTES:,}-byte limit for a "
+            "config file (limit: VILLA_MAX_FILE_BYTES)"
+        )
+    with open(path, "rb") as f:
+        raw = f.read(MAX_FILE_BYTES + 1)
+    if len(raw) > MAX_FILE_BYTES:
+        raise problem(f"is over the {MAX_FILE_BYTES:,}-byte limit for a config file")
+    return raw
+
+
 def load_document(
     path: Path | str, text: str | None = None, display: str | None = None
 ) -> Document:
@@ -163,7 +208,7 @@ def load_document(
                 "is a directory, not a YAML file; pass the file or let villa walk the tree"
             )
         try:
-            raw = path.read_bytes()
+            raw = _read_plain_file(path, problem)
         except FileNotFoundError:
             raise problem("no such file; check the path") from None
         except OSError as exc:
