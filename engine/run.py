@@ -137,7 +137,18 @@ class RunLoop:
         if stamp == self.state_stamp:
             return
         self.state_stamp = stamp
-        wanted = prof.active_profile(self.root)
+        try:
+            wanted = prof.active_profile(self.root)
+        except ConfigInvalid as exc:  # a damaged state: keep playing what runs, and say so
+            self.events.append(
+                {
+                    "type": "swap_refused",
+                    "profile": None,
+                    "running": self.profile or prof.BASE,
+                    "errors": [str(e) for e in exc.errors][:10],
+                }
+            )
+            return
         if wanted == self.profile:
             return
         try:

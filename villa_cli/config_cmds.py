@@ -139,10 +139,14 @@ def _profile_arg(name: str | None) -> str | None:
 @click.pass_context
 def config_list(ctx: click.Context) -> None:
     """List the profiles and show which is active."""
+    from engine.config import ConfigInvalid
     from engine.config.profiles import profile_names, read_state
 
     root = _root(ctx)
-    st = read_state(root)
+    try:
+        st = read_state(root)
+    except ConfigInvalid as exc:
+        fail_invalid(exc, "in the profile state")
     click.echo(f"{'*' if st.active is None else ' '} base")
     for name in profile_names(root):
         click.echo(f"{'*' if st.active == name else ' '} {name}")

@@ -10,6 +10,8 @@ from pathlib import Path
 
 import click
 
+from engine.files import WriteError  # standard library only: keeps start-up light
+
 GLOBAL_OPTIONS = ("--root", "--profile")
 
 
@@ -62,6 +64,9 @@ class VillaGroup(click.Group):
             devnull = os.open(os.devnull, os.O_WRONLY)
             os.dup2(devnull, sys.stdout.fileno())
             sys.exit(141)
+        except WriteError as exc:  # a full disk, a parent that is a file: one line, exit 1
+            click.echo(f"villa: {exc}", err=True)
+            sys.exit(1)
         except Exception as exc:  # noqa: BLE001 - the CLI's last line of defence
             if os.environ.get("VILLA_DEBUG"):
                 raise
@@ -79,12 +84,15 @@ def root_of(ctx: click.Context) -> Path | None:
 
 def profile_of(ctx: click.Context) -> str | None:
     """The profile to use: --profile / VILLA_PROFILE, else the tree's active profile."""
-    from engine.config import default_root
+    from engine.config import ConfigInvalid, default_root
     from engine.config.profiles import BASE, active_profile
 
     chosen = ctx.find_root().params.get("profile")
     if chosen is None:
-        return active_profile(root_of(ctx) or default_root())
+        try:
+            return active_profile(root_of(ctx) or default_root())
+        except ConfigInvalid as exc:
+            fail_invalid(exc, "in the profile state")
     return None if chosen == BASE else chosen
 
 

@@ -19,6 +19,7 @@ import difflib
 import fcntl
 import json
 import os
+import re
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -59,6 +60,27 @@ def profile_names(root: Path) -> list[str]:
     return sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
 
 
+PROFILE_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*")
+
+
+def check_profile_name(root: Path, name: str) -> None:
+    """A profile is a name of a file inside `profiles/`, nothing else (no path, no '..')."""
+    if not isinstance(name, str) or not PROFILE_NAME.fullmatch(name) or ".." in name:
+        raise ConfigInvalid(
+            [
+                ConfigError(
+                    str(Path(root) / PROFILES),
+                    0,
+                    0,
+                    "",
+                    f"'{name}' is not a profile name: a profile is a file profiles/NAME.yaml, "
+                    f"named by NAME alone (letters, digits, '_', '-', '.'); known: "
+                    f"{', '.join([BASE, *profile_names(root)])}",
+                )
+            ]
+        )
+
+
 def _valid_target(rel: str) -> bool:
     if rel in (f"{n}.yaml" for n in ROOT_FILES):
         return True
@@ -90,6 +112,7 @@ def layers_for(root: Path, name: str | None) -> tuple[dict[str, list[Layer]], li
                 ]
             )
         seen.append(current)
+        check_profile_name(root, current)
         path = root / PROFILES / f"{current}.yaml"
         if not path.exists():
             known = profile_names(root)
@@ -176,12 +199,41 @@ def state_path(root: Path) -> Path:
 
 
 def read_state(root: Path) -> State:
+    """The tree's profile state; none yet means base. A damaged state file is an error, not a
+    silent base (a robot would play the wrong config): ConfigInvalid naming the file."""
     p = state_path(root)
+    if not p.exists() and not p.parent.is_file():
+        return State()
+
+    def bad(why: str) -> ConfigInvalid:
+        return ConfigInvalid(
+            [
+                ConfigError(
+                    str(p),
+                    0,
+                    0,
+                    "",
+                    f"{why}; repair it with `villa config use PROFILE` (or `base`)",
+                )
+            ]
+        )
+
+    if p.parent.is_file():
+        raise bad(f"{p.parent} is a file, not the profile-state folder")
     try:
         d = json.loads(p.read_text(encoding="utf-8"))
-        return State(d.get("active"), d.get("previous"), d.get("changed_at"))
-    except (OSError, ValueError, AttributeError):
-        return State()
+    except (OSError, ValueError) as exc:
+        raise bad(f"the profile state is not readable JSON ({exc.__class__.__name__})") from None
+    if not isinstance(d, dict):
+        raise bad("the profile state is not a JSON object")
+    for key in ("active", "previous"):
+        v = d.get(key)
+        if v is not None and (not isinstance(v, str) or not PROFILE_NAME.fullmatch(v)):
+            raise bad(f"'{key}' is {v!r}, not a profile name")
+    t = d.get("changed_at")
+    if t is not None and not isinstance(t, (int, float)):
+        raise bad(f"'changed_at' is {t!r}, not a time")
+    return State(d.get("active"), d.get("previous"), t)
 
 
 def active_profile(root: Path) -> str | None:
@@ -192,6 +244,14 @@ def active_profile(root: Path) -> str | None:
 def locked(root: Path) -> Iterator[None]:
     """An exclusive lock on the tree's profile state (two swaps never interleave)."""
     folder = Path(root) / STATE_DIR
+    if folder.exists() and not folder.is_dir():
+        raise ConfigInvalid(
+            [
+                ConfigError(
+                    str(folder), 0, 0, "", "is a file, not the profile-state folder; move it away"
+                )
+            ]
+        )
     folder.mkdir(exist_ok=True)
     with open(folder / "lock", "a+") as fh:
         fcntl.flock(fh.fileno(), fcntl.LOCK_EX)
@@ -204,26 +264,36 @@ def locked(root: Path) -> Iterator[None]:
 def use(root: Path, name: str) -> State:
     """Make `name` (or 'base') the active profile if the resolved config is valid; raises
     ConfigInvalid (and changes nothing) otherwise."""
+    with locked(root):  # validated under the lock: an edit meanwhile cannot slip in
+        return _switch(root, name)
+
+
+def _switch(root: Path, name: str, old: State | None = None) -> State:
     target = None if name == BASE else name
+    if target is not None:
+        check_profile_name(root, target)
     _, errors, _ = resolve(root, target)
     if errors:
         raise ConfigInvalid(errors)
-    with locked(root):
-        old = read_state(root)
-        new = State(target, old.active, time.time())
-        write_atomic(state_path(root), json.dumps(new.as_dict(), indent=2) + "\n")
+    if old is None:
+        try:
+            old = read_state(root)
+        except ConfigInvalid:
+            old = State()  # a damaged state is replaced by this swap
+    new = State(target, old.active, time.time())
+    write_atomic(state_path(root), json.dumps(new.as_dict(), indent=2) + "\n")
     return new
 
 
 def rollback(root: Path) -> State:
     """Switch back to the previous profile (validated again first)."""
-    with locked(root):
+    with locked(root):  # read and switch under one lock
         old = read_state(root)
-    if old.changed_at is None:
-        raise ConfigInvalid(
-            [ConfigError(str(state_path(root)), 0, 0, "", "no profile swap to roll back")]
-        )
-    return use(root, old.previous or BASE)
+        if old.changed_at is None:
+            raise ConfigInvalid(
+                [ConfigError(str(state_path(root)), 0, 0, "", "no profile swap to roll back")]
+            )
+        return _switch(root, old.previous or BASE, old)
 
 
 # -- show, explain, diff, bundle ------------------------------------------------------------
