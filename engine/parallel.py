@@ -1,9 +1,23 @@
-"""Work spread over processes with results in input order, so `--jobs` never changes results."""
+"""Work spread over processes with results in input order, so `--jobs` never changes results.
+
+Workers ignore Ctrl-C and SIGTERM: the parent alone decides, and on either it terminates the pool
+(no worker tracebacks, no process left behind) and re-raises as KeyboardInterrupt."""
 
 from __future__ import annotations
 
+import signal
 from collections.abc import Callable, Iterator
 from typing import Any
+
+
+def _worker_init(init: Callable, initargs: tuple) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    init(*initargs)
+
+
+def _terminate(signum, frame) -> None:  # SIGTERM in the parent: end like Ctrl-C
+    raise KeyboardInterrupt
 
 
 def ordered_map(
@@ -18,5 +32,14 @@ def ordered_map(
     import multiprocessing as mp
 
     ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
-    with ctx.Pool(min(jobs, len(items)), initializer=init, initargs=initargs) as pool:
+    pool = ctx.Pool(min(jobs, len(items)), initializer=_worker_init, initargs=(init, initargs))
+    previous = signal.signal(signal.SIGTERM, _terminate)
+    try:
         yield from pool.imap(work, items, chunksize=chunksize)
+        pool.close()
+    except BaseException:
+        pool.terminate()
+        raise
+    finally:
+        pool.join()
+        signal.signal(signal.SIGTERM, previous)

@@ -82,3 +82,52 @@ def test_a_state_folder_that_is_a_file(tree):
     (tree / ".villa").write_text("oops")
     r = run("--root", tree, "config", "use", "base")
     assert r.exit_code == 1 and "is a file" in r.output and "internal error" not in r.output
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", ["TERM", "INT"])
+def test_a_signal_ends_a_batch_quickly_without_tracebacks_or_leftovers(sig):
+    import signal
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    villa = Path(sys.executable).with_name("villa")
+    seed = str(7_654_321 + len(sig))  # marks this test's processes
+    p = subprocess.Popen(
+        [
+            str(villa),
+            "simulate",
+            "formation",
+            "default",
+            "--games",
+            "8",
+            "--minutes",
+            "3",
+            "--jobs",
+            "2",
+            "--seed",
+            seed,
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
+    time.sleep(3.0)
+    t0 = time.monotonic()
+    os.killpg(p.pid, getattr(signal, f"SIG{sig}"))  # as a terminal's Ctrl-C reaches all
+    out, err = p.communicate(timeout=10)
+    assert time.monotonic() - t0 < 2.0
+    assert p.returncode != 0 and b"Traceback" not in err and b"interrupted" in err
+    time.sleep(0.3)
+    left = [d for d in os.listdir("/proc") if d.isdigit() and _cmdline(d).endswith(seed)]
+    assert left == []
+
+
+def _cmdline(pid: str) -> str:
+    try:
+        with open(f"/proc/{pid}/cmdline", "rb") as fh:
+            return fh.read().replace(b"\0", b" ").decode(errors="replace").strip()
+    except OSError:
+        return ""
