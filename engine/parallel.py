@@ -1,6 +1,6 @@
 """Work spread over processes with results in input order, so `--jobs` never changes results.
 
-Workers ignore Ctrl-C and SIGTERM: the parent alone decides, and on either it terminates the pool
+Workers ignore Ctrl-C and SIGTERM: the parent alone decides, and on either it kills the workers
 (no worker tracebacks, no process left behind) and re-raises as KeyboardInterrupt."""
 
 from __future__ import annotations
@@ -11,8 +11,9 @@ from typing import Any
 
 
 def _worker_init(init: Callable, initargs: tuple) -> None:
+    # a terminal's Ctrl-C or a group's SIGTERM reaches the workers too: only the parent acts
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
     init(*initargs)
 
 
@@ -38,6 +39,8 @@ def ordered_map(
         yield from pool.imap(work, items, chunksize=chunksize)
         pool.close()
     except BaseException:
+        for child in ctx.active_children():  # they ignore SIGTERM: end them for certain
+            child.kill()
         pool.terminate()
         raise
     finally:
