@@ -117,7 +117,13 @@ def test_a_signal_ends_a_batch_quickly_without_tracebacks_or_leftovers(sig):
     time.sleep(3.0)
     t0 = time.monotonic()
     os.killpg(p.pid, getattr(signal, f"SIG{sig}"))  # as a terminal's Ctrl-C reaches all
-    out, err = p.communicate(timeout=10)
+    try:
+        out, err = p.communicate(timeout=10)
+    finally:
+        try:
+            os.killpg(p.pid, signal.SIGKILL)  # whatever happened, leave nothing behind
+        except ProcessLookupError:
+            pass
     assert time.monotonic() - t0 < 2.0
     assert p.returncode != 0 and b"Traceback" not in err and b"interrupted" in err
     time.sleep(0.3)
