@@ -158,8 +158,15 @@ def test_batch_results_do_not_depend_on_jobs_and_sides_alternate():
 
 def test_mean_ci_uses_students_t():
     m, ci = mean_ci([1.0, 2.0, 3.0])
-    assert m == 2.0 and ci == pytest.approx(4.303 * 1.0 / math.sqrt(3))
+    assert m == 2.0 and ci == pytest.approx(4.3027 * 1.0 / math.sqrt(3), rel=1e-4)
     assert mean_ci([5.0]) == (5.0, 0.0)
+    from engine.sim.batch import share_interval, t975
+
+    # published two-sided 95% quantiles (t tables): beyond 30 degrees of freedom too
+    for df, q in ((1, 12.7062), (10, 2.2281), (31, 2.0395), (40, 2.0211), (120, 1.9799)):
+        assert t975(df) == pytest.approx(q, abs=1e-4)
+    assert share_interval(0.41, 1.77) == (0.0, 1.0)
+    assert share_interval(0.5, 0.1) == pytest.approx((0.4, 0.6))
 
 
 def test_cli_simulate_game_log_gif_and_replay(tmp_path):

@@ -349,7 +349,9 @@ def simulate_formation(
     click.echo(
         f"{'wins / draws / losses':<36}" + "".join(f"{wdl(sm):>20}" for _, sm, _ in summaries)
     )
-    click.echo("per game: mean +- 95% CI")
+    from engine.sim.batch import share_interval
+
+    click.echo("per game: mean +- 95% CI (shares: mean (95% interval))")
     for metric in s0["metrics"]:
         cells = []
         for _, sm, _ in summaries:
@@ -357,8 +359,12 @@ def simulate_formation(
             if v["n"] == 0:
                 cells.append(f"{'-':>20}")
                 continue
-            f_ = "{:.0%}" if metric in ("possession", "ball found when in view") else "{:.2f}"
-            cells.append(f"{f_.format(v['mean']) + ' +- ' + f_.format(v['ci95']):>20}")
+            if metric in ("possession", "ball found when in view"):
+                lo, hi = share_interval(v["mean"], v["ci95"])
+                text = f"{v['mean']:.0%} ({lo:.0%}-{hi:.0%})"
+            else:
+                text = f"{v['mean']:.2f} +- {v['ci95']:.2f}"
+            cells.append(f"{text:>20}")
         click.echo(f"{metric:<36}{''.join(cells)}")
 
 

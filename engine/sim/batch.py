@@ -13,44 +13,19 @@ from ..config import TeamConfig
 from ..parallel import ordered_map
 from .game import Game
 
-# two-sided 97.5% quantiles of Student's t for 1..30 degrees of freedom
-_T975 = [
-    12.706,
-    4.303,
-    3.182,
-    2.776,
-    2.571,
-    2.447,
-    2.365,
-    2.306,
-    2.262,
-    2.228,
-    2.201,
-    2.179,
-    2.160,
-    2.145,
-    2.131,
-    2.120,
-    2.110,
-    2.101,
-    2.093,
-    2.086,
-    2.080,
-    2.074,
-    2.069,
-    2.064,
-    2.060,
-    2.056,
-    2.052,
-    2.048,
-    2.045,
-    2.042,
-]
 HEAT_BINS = (45, 30)  # 0.2 m cells over the 9 x 6 m field
 
 
 def t975(df: int) -> float:
-    return _T975[df - 1] if df <= len(_T975) else 1.96
+    """The 97.5% quantile of Student's t with `df` degrees of freedom (exact, scipy)."""
+    from scipy.stats import t
+
+    return float(t.ppf(0.975, df))
+
+
+def share_interval(mean: float, ci: float) -> tuple[float, float]:
+    """A share's 95% interval, kept within 0..1 (a share cannot leave it)."""
+    return max(0.0, mean - ci), min(1.0, mean + ci)
 
 
 def mean_ci(values: list[float]) -> tuple[float, float]:
