@@ -4,12 +4,17 @@ rejected with PacketError; `Receiver` counts and drops such packets and never ra
 
 from __future__ import annotations
 
+import math
 import socket
 import struct
 from dataclasses import dataclass, field
 
 HEADER = b"RGme"
 PORT = 3838
+RETURN_HEADER = b"RGrt"
+RETURN_PORT = 3939  # robots send RoboCupGameControlReturnData here, about once a second
+RETURN_VERSION = 4
+RETURN_FORMAT = "<4sBBBB3ff2f"  # header, version, player, team, fallen, pose, ball age, ball
 STATES = ("initial", "ready", "set", "playing", "finished", "standby")
 V18_PUSHING = 2  # RoboCupGameControlData.h v18: PENALTY_SPL_PLAYER_PUSHING (5 is illegal position)
 SET_PLAYS = ("none", "goal_kick", "pushing_free_kick", "corner_kick", "kick_in", "penalty_kick")
@@ -228,6 +233,7 @@ class Receiver:
     dropped: int = 0
     drop_reasons: dict[str, int] = field(default_factory=dict)
     sock: socket.socket | None = None
+    source: str | None = None  # address of the last valid packet's sender
 
     def open(self) -> Receiver:
         s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
@@ -258,11 +264,75 @@ class Receiver:
         latest = None
         while self.sock is not None:
             try:
-                data, _ = self.sock.recvfrom(2048)
+                data, sender = self.sock.recvfrom(2048)
             except (BlockingIOError, InterruptedError):
                 break
             except OSError:
                 self.dropped += 1
                 break
-            latest = self.feed(data) or latest
+            state = self.feed(data)
+            if state is not None:
+                latest, self.source = state, sender[0]
         return latest
+
+
+def return_packet(
+    player: int,
+    team: int,
+    fallen: bool,
+    pose: tuple[float, float, float],
+    ball_age: float | None,
+    ball: tuple[float, float] | None,
+) -> bytes:
+    """A robot's return packet (RGrt version 4, 32 bytes): `pose` (x, y m, theta rad) in the
+    field frame of the team (+x towards the goal it attacks), `ball` relative to the robot (m),
+    `ball_age` seconds since it was seen (None: never, sent as -1). Lengths go out in mm."""
+    bx, by = ball if ball is not None else (0.0, 0.0)
+    return struct.pack(
+        RETURN_FORMAT,
+        RETURN_HEADER,
+        RETURN_VERSION,
+        player & 0xFF,
+        team & 0xFF,
+        int(bool(fallen)),
+        pose[0] * 1000.0,
+        pose[1] * 1000.0,
+        pose[2],
+        -1.0 if ball_age is None else float(ball_age),
+        bx * 1000.0,
+        by * 1000.0,
+    )
+
+
+class ReturnSender:
+    """Sends each robot's return packet to the GameController that last spoke, about once a
+    second (a GameController shows robots it does not hear from as offline)."""
+
+    def __init__(self, port: int = RETURN_PORT, every: float = 1.0):
+        self.port, self.every = port, every
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.last = -1e9
+        self.sent = 0
+
+    def maybe_send(self, now: float, address: str | None, team: int, world) -> None:
+        if address is None or world is None or now - self.last < self.every:
+            return
+        self.last = now
+        for r in world.robots:
+            x, y, th = r.pose
+            rel = None
+            if r.ball is not None:
+                dx, dy = r.ball[0] - x, r.ball[1] - y
+                c, s = math.cos(th), math.sin(th)
+                rel = (c * dx + s * dy, -s * dx + c * dy)
+            data = return_packet(
+                r.number, team, r.fallen, r.pose, r.ball_age if r.ball is not None else None, rel
+            )
+            try:
+                self.sock.sendto(data, (address, self.port))
+                self.sent += 1
+            except OSError:
+                pass  # no route yet: the next second tries again
+
+    def close(self) -> None:
+        self.sock.close()

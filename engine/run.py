@@ -13,7 +13,7 @@ from pathlib import Path
 from .config import ConfigInvalid, TeamConfig
 from .config import profiles as prof
 from .config.tree import config_hash
-from .gamecontroller import GameState, Receiver
+from .gamecontroller import GameState, Receiver, ReturnSender
 from .strategy import GameInfo, Strategy, WorldSnapshot
 from .strategy.io import load_world
 from .strategy.world import DECISION_ADAPTER
@@ -209,15 +209,24 @@ class RunLoop:
 
 
 def run(
-    loop: RunLoop, source, receiver: Receiver | None, rate: float, ticks: int | None, emit
+    loop: RunLoop,
+    source,
+    receiver: Receiver | None,
+    rate: float,
+    ticks: int | None,
+    emit,
+    returns: ReturnSender | None = None,
 ) -> None:
-    """Tick at `rate` Hz until `ticks` ticks (or forever), emitting every record."""
+    """Tick at `rate` Hz until `ticks` ticks (or forever), emitting every record; with `returns`,
+    each robot's return packet goes to the GameController about once a second."""
     period = 1.0 / rate
     next_at = time.monotonic()
     last_error = None
     while ticks is None or loop.tick_count < ticks:
         gc = receiver.poll() if receiver is not None else None
         world = source.read()
+        if returns is not None and receiver is not None:
+            returns.maybe_send(time.monotonic(), receiver.source, loop.team_number, world)
         if source.error != last_error and source.error is not None:
             emit({"type": "world_error", "tick": loop.tick_count, "error": source.error})
         last_error = source.error

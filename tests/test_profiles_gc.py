@@ -4,6 +4,7 @@ import json
 import multiprocessing as mp
 import random
 import socket
+import struct
 import textwrap
 
 import pytest
@@ -377,3 +378,51 @@ def test_receiver_over_udp_loopback():
     finally:
         tx.close()
         rx.close()
+
+
+def test_return_packet_byte_by_byte():
+    from engine.gamecontroller import return_packet
+
+    raw = return_packet(3, 12, True, (1.5, -0.25, 0.5), 0.75, (0.4, 0.1))
+    assert len(raw) == 32
+    # RoboCupGameControlReturnData v4, read by hand: "RGrt", version, player, team, fallen,
+    # pose x, y (mm) and theta (rad), ball age (s), ball x, y (mm, relative to the robot)
+    assert raw[:4] == b"RGrt" and raw[4] == 4 and raw[5] == 3 and raw[6] == 12 and raw[7] == 1
+    floats = struct.unpack("<6f", raw[8:32])
+    assert floats == pytest.approx((1500.0, -250.0, 0.5, 0.75, 400.0, 100.0))
+    never = return_packet(1, 12, False, (0.0, 0.0, 0.0), None, None)
+    assert never[7] == 0 and struct.unpack("<f", never[20:24])[0] == -1.0
+
+
+def test_villa_run_answers_the_gamecontroller_over_loopback(tmp_path):
+    import time
+
+    from engine.gamecontroller import Receiver, ReturnSender
+    from engine.run import FileWorld, RunLoop, run
+
+    def free_port():
+        s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+        s.close()
+        return port
+
+    gc_port, back_port = free_port(), free_port()
+    rx = Receiver(gc_port, "127.0.0.1").open()
+    gc = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    gc.bind(("127.0.0.1", back_port))
+    gc.settimeout(2.0)
+    returns = ReturnSender(port=back_port)
+    try:
+        gc.sendto(build(18, "playing", True, 300, None, ((7, 0), (9, 0))), ("127.0.0.1", gc_port))
+        time.sleep(0.05)
+        loop = RunLoop(REPO, follow_active=False, team_number=7)
+        world = FileWorld(REPO / "examples" / "world_midfield.yaml", loop.config)
+        run(loop, world, rx, 50.0, 3, lambda record: None, returns)
+        data, _ = gc.recvfrom(64)
+        assert data[:4] == b"RGrt" and data[4] == 4 and data[6] == 7
+        assert returns.sent == 5  # one per robot of the world, once
+    finally:
+        gc.close()
+        rx.close()
+        returns.close()

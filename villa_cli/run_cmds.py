@@ -107,15 +107,21 @@ def run_cmd(
         out.write(json.dumps(record, separators=(",", ":")) + "\n")
         out.flush()
 
+    returns = None
+    if receiver is not None:
+        from engine.gamecontroller import ReturnSender
+
+        returns = ReturnSender()
     try:
-        run(loop, source, receiver, rate, ticks, emit)
+        run(loop, source, receiver, rate, ticks, emit, returns)
     except KeyboardInterrupt:
         pass
     finally:
         if receiver is not None:
             click.echo(
                 f"villa run: {loop.tick_count} ticks; GameController packets "
-                f"{receiver.received} received, {receiver.dropped} dropped",
+                f"{receiver.received} received, {receiver.dropped} dropped; "
+                f"{returns.sent if returns else 0} return packets sent",
                 err=True,
             )
             receiver.close()
