@@ -33,6 +33,10 @@ class TeamInfo:
     colour: int
     score: int
     penalties: tuple[tuple[int, int], ...]  # per player (penalty code, seconds till unpenalised)
+    goalkeeper: int | None = None  # v18: the goalkeeper's player number
+    goalkeeper_colour: int | None = None  # v18
+    message_budget: int | None = None  # v18: team messages left in the game
+    single_shots: int | None = None  # v18: penalty shots, one bit each
 
     def penalised(self, player: int) -> bool:
         """Player numbers start at 1."""
@@ -51,6 +55,11 @@ class GameState:
     set_play: str = "none"
     game_phase: str = "normal"
     packet_number: int | None = None
+    competition_phase: str | None = None  # v18: 'round_robin' or 'playoff'
+    competition_type: str | None = None  # v18: 'normal' or 'most_passes'
+    secondary_time: int | None = None  # v18: s, e.g. the time left of a set play
+    drop_in_team: int | None = None  # v7: colour of the team that last caused a drop-in
+    drop_in_time: int | None = None  # v7: s since the last drop-in
 
     @property
     def half(self) -> int:
@@ -96,7 +105,7 @@ def parse(data: bytes) -> GameState:
 def _parse_v7(data: bytes) -> GameState:
     if len(data) != V7_SIZE:
         raise PacketError(f"a version 7 packet has {V7_SIZE} bytes, got {len(data)}")
-    players, state, first_half, kickoff, secondary, _, _, secs = struct.unpack_from(
+    players, state, first_half, kickoff, secondary, drop_team, drop_time, secs = struct.unpack_from(
         "<BBBBBBHI", data, 8
     )
     teams = []
@@ -119,6 +128,8 @@ def _parse_v7(data: bytes) -> GameState:
         (teams[0], teams[1]),
         players,
         game_phase=_pick(GAME_PHASES[:3], secondary, "secondary state"),
+        drop_in_team=drop_team,
+        drop_in_time=drop_time,
     )
 
 
@@ -129,23 +140,34 @@ def _parse_v18(data: bytes) -> GameState:
         _,
         packet,
         players,
-        _phase,
-        _ctype,
+        phase,
+        ctype,
         game_phase,
         state,
         set_play,
         first_half,
         kicking,
         secs,
-        _secondary,
+        secondary,
     ) = struct.unpack_from("<BBBBBBBBBBhh", data, 4)
     teams = []
     for off in (18, 68):
-        number, colour, _gk_colour, _keeper, score, _pshot, _single, _budget = struct.unpack_from(
+        number, colour, gk_colour, keeper, score, _pshot, single, budget = struct.unpack_from(
             "<BBBBBBHH", data, off
         )
         pens = struct.unpack_from("<" + "BB" * V18_PLAYERS, data, off + 10)
-        teams.append(TeamInfo(number, colour, score, tuple(zip(pens[0::2], pens[1::2]))))
+        teams.append(
+            TeamInfo(
+                number,
+                colour,
+                score,
+                tuple(zip(pens[0::2], pens[1::2])),
+                keeper,
+                gk_colour,
+                budget,
+                single,
+            )
+        )
     return GameState(
         18,
         _pick(STATES, state, "state"),
@@ -157,6 +179,9 @@ def _parse_v18(data: bytes) -> GameState:
         set_play=_pick(SET_PLAYS, set_play, "set play"),
         game_phase=_pick(GAME_PHASES, game_phase, "game phase"),
         packet_number=packet,
+        competition_phase=_pick(("round_robin", "playoff"), phase, "competition phase"),
+        competition_type=_pick(("normal", "most_passes"), ctype, "competition type"),
+        secondary_time=secondary,
     )
 
 

@@ -308,6 +308,32 @@ def test_version_18_packet_decodes():
     assert s.team(12).penalties[1] == (5, 17) and len(s.team(12).penalties) == 20
 
 
+def test_version_18_fields_a_strategy_may_need():
+    b = bytearray(v18_packet())
+    b[7], b[8] = 1, 1  # playoff, most passes
+    b[16:18] = (25).to_bytes(2, "little", signed=True)  # secondary time 25 s
+    b[18 + 3] = 1  # team 12: goalkeeper is player 1
+    b[18 + 2] = 6  # goalkeeper colour 6
+    b[18 + 6 : 18 + 8] = (3).to_bytes(2, "little")  # single shots bits
+    b[18 + 8 : 18 + 10] = (1150).to_bytes(2, "little")  # message budget 1150
+    s = parse(bytes(b))
+    assert (s.competition_phase, s.competition_type, s.secondary_time) == (
+        "playoff",
+        "most_passes",
+        25,
+    )
+    t = s.team(12)
+    assert (t.goalkeeper, t.goalkeeper_colour, t.single_shots, t.message_budget) == (1, 6, 3, 1150)
+    from villa_cli.run_cmds import describe
+
+    line = describe(s)
+    assert "1150 messages left" in line and "keeper 1" in line and "playoff" in line
+    v7 = bytearray(v7_packet())
+    v7[13], v7[14:16] = 1, (42).to_bytes(2, "little")  # drop-in by red, 42 s ago
+    s7 = parse(bytes(v7))
+    assert (s7.drop_in_team, s7.drop_in_time) == (1, 42)
+
+
 def test_build_matches_the_layouts():
     assert parse(build(7, "ready", True, 600, 12, ((12, 0), (34, 1)))).kicking_team == 12
     s = parse(build(18, "finished", False, 0, None, ((1, 3), (2, 4)), {1: [5]}))

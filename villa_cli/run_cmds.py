@@ -142,10 +142,18 @@ def describe(state) -> str:
             if any(p[0] for p in t.penalties)
             else ""
         )
+        + (f", keeper {t.goalkeeper}" if t.goalkeeper else "")
+        + (f", {t.message_budget} messages left" if t.message_budget is not None else "")
         for t in state.teams
     )
     kick = "drop ball" if state.kicking_team is None else f"team {state.kicking_team}"
     extra = f", set play {state.set_play}" if state.set_play != "none" else ""
+    if state.secondary_time:
+        extra += f" ({state.secondary_time} s)"
+    if state.competition_phase is not None:
+        extra += f", {state.competition_phase.replace('_', ' ')}"
+        if state.competition_type != "normal":
+            extra += f" ({state.competition_type.replace('_', ' ')})"
     return (
         f"v{state.version} {state.state:<8} half {state.half}  {state.secs_remaining:>4} s  "
         f"kickoff {kick}{extra}  |  {teams}"
