@@ -1,5 +1,6 @@
 import os
 import shutil
+import textwrap
 from pathlib import Path
 
 import pytest
@@ -44,3 +45,46 @@ def shared_data() -> Path:
     if not data.is_dir():
         pytest.skip(f"shared data folder {data} is absent")
     return data
+
+
+def write(path, text):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(textwrap.dedent(text).lstrip("\n"))
+    return path
+
+
+@pytest.fixture
+def ptree(tree):
+    write(
+        tree / "profiles" / "short.yaml",
+        """
+        description: short carpet
+        overrides:
+          kicks/default.yaml:
+            profiles:
+              long_straight: {distance: 3.0}
+          formations/default.yaml:
+            roles:
+              forward: {offset: [2.0, 0.5]}
+        """,
+    )
+    write(
+        tree / "profiles" / "shorter.yaml",
+        """
+        base: short
+        overrides:
+          kicks/default.yaml:
+            profiles:
+              long_straight: {distance: 2.8}
+        """,
+    )
+    write(
+        tree / "profiles" / "broken.yaml",
+        """
+        overrides:
+          kicks/default.yaml:
+            profiles:
+              long_straight: {distance: -1}
+        """,
+    )
+    return tree
