@@ -94,7 +94,8 @@ def summary(ctx: click.Context, fmt: str) -> None:
     )
     fm = s["formation"]
     click.echo(
-        f"formation {fm['name']} (of {', '.join(s['formations'])}): roles {', '.join(fm['roles'])}"
+        f"formation {fm['name']} (formations: {', '.join(s['formations'])}): roles "
+        f"{', '.join(fm['roles'])}"
     )
     for a in fm["areas"]:
         click.echo(f"  area {a['name']:<12} {' > '.join(a['roles'])}")

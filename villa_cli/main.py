@@ -78,6 +78,13 @@ class VillaGroup(click.Group):
             sys.exit(3)
 
 
+def plural(count: int, noun: str) -> str:
+    """'1 game', '2 games', '1 miss', '3 misses'."""
+    if count == 1:
+        return f"{count} {noun}"
+    return f"{count} {noun}es" if noun.endswith(("s", "sh", "ch", "x")) else f"{count} {noun}s"
+
+
 def root_of(ctx: click.Context) -> Path | None:
     return ctx.find_root().params.get("root")
 

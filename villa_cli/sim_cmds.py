@@ -8,7 +8,7 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import choose, cli, fail, fail_invalid, load_config, write_out
+from villa_cli.main import choose, cli, fail, fail_invalid, load_config, plural, write_out
 from villa_cli.strategy_cmds import check_formation
 
 BASELINE = Path(__file__).resolve().parents[1] / "baselines" / "simple"
@@ -168,7 +168,7 @@ def simulate_game(
         return
     h, a = result["home"], result["away"]
     click.echo(
-        f"home {h['goals']} : {a['goals']} away   ({result['minutes']:.0f} min, seed {seed})"
+        f"home {h['goals']} : {a['goals']} away   (2 x {result['minutes'] / 2:g} min, seed {seed})"
     )
     rows = [
         ("goals", "goals", "{:d}"),
@@ -288,7 +288,7 @@ def simulate_formation(
         variants.append((det_b, detector_of(config, det_b, "--vs-detectors")))
     summaries = []
     for label, det in variants:
-        with progress(games, f"{games} games" + (f" ({label})" if det_b else "")) as bar:
+        with progress(games, plural(games, "game") + (f" ({label})" if det_b else "")) as bar:
             try:
                 records = play_batch(
                     config,
@@ -315,7 +315,7 @@ def simulate_formation(
 
         heat = np.sum([r.heat for r in summaries[0][2]], axis=0)
         title = (
-            f"formation {name}: where the ball was over {games} games "
+            f"formation {name}: where the ball was over {plural(games, 'game')} "
             f"(attacking right)  W {s0['wins']} D {s0['draws']} L {s0['losses']}"
         )
         write_out(picture, heat_map_png(heat, config.field, title))
@@ -341,7 +341,7 @@ def simulate_formation(
         )
         return
     click.echo(
-        f"formation {name} vs {them.team.name} ({them.root}): {games} games, "
+        f"formation {name} vs {them.team.name} ({them.root}): {plural(games, 'game')}, "
         f"seed {seed}, perception {perception}"
     )
     head = "".join(f"{label[:18]:>20}" for label, _, _ in summaries)

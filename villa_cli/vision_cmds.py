@@ -11,7 +11,7 @@ from pathlib import Path
 import click
 
 from engine.files import write_atomic  # standard library only: keeps start-up light
-from villa_cli.main import choose, cli, fail, fail_invalid, load_config, write_out
+from villa_cli.main import choose, cli, fail, fail_invalid, load_config, plural, write_out
 
 OBJECT_CHOICES = {
     "ball": ("ball",),
@@ -279,24 +279,24 @@ def _summary(result, objects, methods, truth, det_name, full_only) -> None:
     from engine.vision.run import evaluate
 
     click.echo(
-        f"detector {det_name}: {_n(result.images, 'image')}, {len(result.errors)} unreadable"
+        f"detector {det_name}: {plural(result.images, 'image')}, {len(result.errors)} unreadable"
     )
     poses = result.poses()
     measured = sum(poses.values())
     if poses.get("default"):
         click.echo(
-            f"{poses['default']} of {_n(measured, 'image')} had no camera pose in a sidecar: "
+            f"{poses['default']} of {plural(measured, 'image')} had no camera pose in a sidecar: "
             "the detector's default camera was used"
         )
     if poses.get("none"):
         click.echo(
-            f"{poses['none']} of {_n(measured, 'image')}: no camera pose (pose features "
+            f"{poses['none']} of {plural(measured, 'image')}: no camera pose (pose features "
             "unavailable)"
         )
     if truth is not None:
         names = {s.image for s in result.selections}
         matched = sum(1 for n in names if n in truth)
-        click.echo(f"labels: {matched} of {_n(len(names), 'image')} have a label")
+        click.echo(f"labels: {matched} of {plural(len(names), 'image')} have a label")
         if matched == 0:
             click.echo(
                 "villa: warning: no label matches an image name: precision and recall are n/a",
@@ -324,11 +324,7 @@ def _summary(result, objects, methods, truth, det_name, full_only) -> None:
             click.echo(line)
     if truth is not None and full_only:
         ev = evaluate(result.selections, truth, objects[0], methods[0], True)
-        click.echo(f"left out: {_n(ev.partial, 'image')} whose object is cut by the border")
-
-
-def _n(count: int, noun: str) -> str:
-    return f"{count} {noun}{'' if count == 1 else 's'}"
+        click.echo(f"left out: {plural(ev.partial, 'image')} whose object is cut by the border")
 
 
 def _rate(v: float | None) -> str:
@@ -341,7 +337,7 @@ def _explain(result, objects, methods, truth, full_only) -> None:
     for obj in objects:
         for method in methods:
             misses = explain_misses(result.selections, truth, obj, method, full_only)
-            click.echo(f"{obj} {method}: {_n(len(misses), 'miss').replace('misss', 'misses')}")
+            click.echo(f"{obj} {method}: {plural(len(misses), 'miss')}")
             for m in misses:
                 box = ",".join(map(str, m.truth))
                 if m.candidate is None:
