@@ -159,3 +159,16 @@ def test_global_options_after_the_command(tmp_path):
     ]
     r = CliRunner().invoke(cli, ["validate", "--root", str(tmp_path / "nosuch")])
     assert "No such option" not in r.output
+
+
+def test_counts_read_as_english():
+    from villa_cli.main import plural
+
+    assert [plural(1, "game"), plural(2, "game"), plural(1, "miss"), plural(3, "miss")] == [
+        "1 game",
+        "2 games",
+        "1 miss",
+        "3 misses",
+    ]
+    r = CliRunner().invoke(cli, ["simulate", "game", "--minutes", "0.05", "--seed", "1"])
+    assert r.exit_code == 0 and "(2 x 0.05 min, seed 1)" in r.stdout
