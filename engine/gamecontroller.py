@@ -4,10 +4,11 @@ rejected with PacketError; `Receiver` counts and drops such packets and never ra
 
 from __future__ import annotations
 
-import math
 import socket
 import struct
 from dataclasses import dataclass, field
+
+from .geometry import to_robot_frame
 
 HEADER = b"RGme"
 PORT = 3838
@@ -344,12 +345,7 @@ class ReturnSender:
             return
         self.last = now
         for r in world.robots:
-            x, y, th = r.pose
-            rel = None
-            if r.ball is not None:
-                dx, dy = r.ball[0] - x, r.ball[1] - y
-                c, s = math.cos(th), math.sin(th)
-                rel = (c * dx + s * dy, -s * dx + c * dy)
+            rel = None if r.ball is None else to_robot_frame(r.pose, r.ball)
             data = return_packet(
                 r.number, team, r.fallen, r.pose, r.ball_age if r.ball is not None else None, rel
             )

@@ -12,6 +12,16 @@ def wrap(a: float) -> float:
     return math.atan2(math.sin(a), math.cos(a))
 
 
+def to_robot_frame(
+    pose: tuple[float, float, float], point: tuple[float, float]
+) -> tuple[float, float]:
+    """A point of the frame `pose` is given in, seen from the robot at `pose` (x forward, y
+    left; m)."""
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    dx, dy = point[0] - pose[0], point[1] - pose[1]
+    return c * dx + s * dy, -s * dx + c * dy
+
+
 def path_distance(
     a: tuple[float, float], bx: np.ndarray, by: np.ndarray, p: np.ndarray
 ) -> np.ndarray:

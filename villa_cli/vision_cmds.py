@@ -447,9 +447,9 @@ def _read_mask(path: Path, max_pixels: int, channels: bool):
     import numpy as np
     from PIL import Image
 
-    from engine.vision.images import check_pixels, header_size
+    from engine.vision.images import refuse_oversized
 
-    check_pixels(path, *header_size(path), max_pixels)
+    refuse_oversized(path, max_pixels)
     with Image.open(path) as m:
         if channels:
             return np.asarray(m.convert("RGBA"))

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..geometry import to_robot_frame
 from ..strategy import RobotState
 from .teams import Robot, Team
 
@@ -111,9 +112,7 @@ def vision_looks(game: Game, tick: int, every: int) -> None:
             pose = poses[key]
             prev, dt = None, None
             if r.last_selection is not None and r.last_look is not None:
-                c, s_ = math.cos(pose[2]), math.sin(pose[2])
-                dx, dy = r.last_selection[0] - pose[0], r.last_selection[1] - pose[1]
-                prev, dt = (c * dx + s_ * dy, -s_ * dx + c * dy), game.t - r.last_look
+                prev, dt = to_robot_frame(pose, r.last_selection), game.t - r.last_look
             look = game.vision.look(name, key, pose, game.t, ball, field_robots, game.rng, prev, dt)
             r.last_look = game.t
             r.last_selection = look.ball

@@ -39,6 +39,7 @@ class Support:
     """Stage 2: the support roles. role_of: player -> role; target_of: role -> (x, y) m."""
 
     area: str
+    available: list[RobotState]  # robots on the field the team has heard from
     keeper: int | None
     role_of: dict[int, str]
     target_of: dict[str, tuple[float, float]]
@@ -159,7 +160,7 @@ def plan_support(
     target_of = {name: (x, y) for name, x, y in targets}
     if f.role_hysteresis > 0 and prev is not None:
         role_of = _keep_roles(role_of, prev, players, target_of, f.role_hysteresis)
-    return Support(area_name, keeper.number if keeper else None, role_of, target_of, wanted)
+    return Support(area_name, live, keeper.number if keeper else None, role_of, target_of, wanted)
 
 
 def plan_kick(
@@ -268,7 +269,7 @@ def place_robots(
         moves = {**moves, kick.pass_intention.receiver: kick.pass_intention.target}
     roles: dict[int, str] = {}
     goals: dict[int, tuple[float, float]] = {}
-    for r in available(world, f):
+    for r in support.available:
         n = r.number
         if n == chaser:
             roles[n], (tx, ty) = "chaser", b

@@ -157,6 +157,11 @@ def check_pixels(path: Path, width: int, height: int, max_pixels: int) -> None:
         )
 
 
+def refuse_oversized(path: Path, max_pixels: int) -> None:
+    """FrameError when a PNG or JPEG header claims more than `max_pixels`; nothing is decoded."""
+    check_pixels(path, *header_size(path), max_pixels)
+
+
 def header_size(path: Path) -> tuple[int, int]:
     """(W, H) from a PNG or JPEG header, without decoding the pixels."""
     from PIL import Image, UnidentifiedImageError
@@ -195,7 +200,7 @@ def load_pixels(
             raise FrameError(f"{path}: {exc}") from None
     import cv2
 
-    check_pixels(path, *header_size(path), max_pixels)
+    refuse_oversized(path, max_pixels)
     try:
         raw = np.fromfile(path, dtype=np.uint8)
     except OSError as exc:
