@@ -21,6 +21,9 @@ chaser:
   ball_lost_after: 3s
   not_heard_after: 5s
   hysteresis: 0.15
+  # a chaser in a duel at the ball keeps it: the obstacle penalty would hand the ball to a
+  # teammate who walks into the same duel (assumed; off in the published rule)
+  keep_at_ball: 0.5
 
 keeper:
   number: 1

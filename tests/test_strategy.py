@@ -141,6 +141,30 @@ def test_hysteresis_keeps_the_chaser_unless_beaten_by_the_margin():
     assert decide(CONFIG, world(c, ball), d1).chaser == 3
 
 
+def test_a_chaser_at_the_ball_keeps_the_job_through_an_obstacle_penalty():
+    # the duel at the ball: an opponent on the sonar costs the chaser obstacle_penalty (0.5 m),
+    # which would hand the ball to a teammate 0.3 m further away (the published rule does)
+    keep = CONFIG.formation.chaser.keep_at_ball
+    assert keep >= 0.3
+    ball = (0.0, 0.0)
+    first = [robot(2, -0.2, 0, ball=ball), robot(3, -0.9, 0, ball=ball)]
+    d1 = decide(CONFIG, world(first, ball))
+    assert d1.chaser == 2
+    duel = [robot(2, -0.25, 0, ball=ball, obstacle_age=0.1), robot(3, -0.5, 0, ball=ball)]
+    kept = decide(CONFIG, world(duel, ball), d1)
+    assert kept.chaser == 2 and any("keep_at_ball" in n for n in kept.notes)
+    published = CONFIG.formation.model_copy(
+        update={"chaser": CONFIG.formation.chaser.model_copy(update={"keep_at_ball": 0.0})}
+    )
+    cfg = dataclasses.replace(CONFIG, formations={"default": published})
+    assert decide(cfg, world(duel, ball), d1).chaser == 3
+    # a fallen chaser, or one that has left the ball, gives the job up as before
+    fallen = [robot(2, -0.25, 0, ball=ball, fallen=True), robot(3, -0.5, 0, ball=ball)]
+    assert decide(CONFIG, world(fallen, ball), d1).chaser == 3
+    away = [robot(2, -(keep + 0.3), 0, ball=ball, obstacle_age=0.1), robot(3, -0.5, 0, ball=ball)]
+    assert decide(CONFIG, world(away, ball), d1).chaser == 3
+
+
 def test_desperation_rule_switches_the_kick_strategy():
     ball = (-0.5, 0.4)
     robots = team(3, ball)[:2] + [robot(3, -0.8, 0.4, ball=ball)]  # 3 at the ball: chooses a kick

@@ -143,6 +143,13 @@ class ChaserBid(ConfigModel):
     hysteresis: Length = described(
         "The current chaser keeps the job unless beaten by this", "m", default=0.15, ge=0
     )
+    keep_at_ball: Length = described(
+        "A chaser this near the ball keeps the job while it may chase, whatever the bids "
+        "(0: off, the published rule)",
+        "m",
+        default=0.0,
+        ge=0,
+    )
 
 
 class Keeper(ConfigModel):

@@ -49,6 +49,15 @@ def elect_chaser(
     if not live:
         return None, bids, None
     best = min(live, key=lambda n: (live[n], n))
+    if previous_chaser in live and previous_chaser != best and bid.keep_at_ball > 0:
+        r = next(r for r in world.robots if r.number == previous_chaser)
+        near = math.hypot(r.ball[0] - r.pose[0], r.ball[1] - r.pose[1])  # type: ignore[index]
+        if near <= bid.keep_at_ball:
+            return (
+                previous_chaser,
+                bids,
+                f"chaser {previous_chaser} kept: {near:.2f} m from the ball (keep_at_ball)",
+            )
     if previous_chaser in live and previous_chaser != best:
         if live[best] > live[previous_chaser] - bid.hysteresis:
             return (
