@@ -105,6 +105,7 @@ def test_schema_writes_one_file_per_family(tmp_path):
             "venues",
             "world",
             "scene",
+            "sweep",
         )
     )
     formations = json.loads((tmp_path / "schema" / "formations.schema.json").read_text())

@@ -191,5 +191,6 @@ from villa_cli import (  # noqa: F401
     scene_cmds,
     sim_cmds,
     strategy_cmds,
+    sweep_cmds,
     vision_cmds,
 )

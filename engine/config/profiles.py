@@ -88,6 +88,33 @@ def _valid_target(rel: str) -> bool:
     return len(parts) == 2 and parts[0] in FAMILIES and parts[1].endswith((".yaml", ".yml"))
 
 
+def override_errors(root: Path, doc: Document, at: tuple, overrides: dict) -> list[ConfigError]:
+    """Problems with the tree files that `overrides` (found at path `at` of `doc`) name."""
+    errors = []
+    existing = [f.relative_to(root).as_posix() for f in tree_files(root)]
+    for rel in overrides:
+        close = difflib.get_close_matches(rel, existing, n=1, cutoff=0.85)
+        if rel not in existing and close:
+            errors.append(
+                doc.error(
+                    at + (rel,),
+                    f"'{rel}' is not in the tree; did you mean '{close[0]}'? (overrides that "
+                    "add a file must give all of it)",
+                    key=True,
+                )
+            )
+        elif not _valid_target(rel):
+            errors.append(
+                doc.error(
+                    at + (rel,),
+                    f"'{rel}' is not a file of a config tree (team.yaml, field.yaml or "
+                    f"FAMILY/NAME.yaml with FAMILY one of {', '.join(FAMILIES)})",
+                    key=True,
+                )
+            )
+    return errors
+
+
 def layers_for(root: Path, name: str | None) -> tuple[dict[str, list[Layer]], list[str]]:
     """Profile layers by tree file, base-most first, and the chain of profile names; raises
     ConfigInvalid for a missing, invalid or circular profile."""
@@ -128,30 +155,7 @@ def layers_for(root: Path, name: str | None) -> tuple[dict[str, list[Layer]], li
                 ]
             )
         prof, doc = load_validated(path, ProfileFile)
-        errors = []
-        existing = [f.relative_to(root).as_posix() for f in tree_files(root)]
-        for rel in prof.overrides:
-            close = difflib.get_close_matches(rel, existing, n=1, cutoff=0.85)
-            if rel not in existing and close:
-                errors.append(
-                    doc.error(
-                        ("overrides", rel),
-                        f"'{rel}' is not in the tree; did "
-                        f"you mean '{close[0]}'? (a profile that adds a file "
-                        "must give all of it)",
-                        key=True,
-                    )
-                )
-            elif not _valid_target(rel):
-                errors.append(
-                    doc.error(
-                        ("overrides", rel),
-                        f"'{rel}' is not a file of a "
-                        "config tree (team.yaml, field.yaml or FAMILY/NAME.yaml"
-                        f" with FAMILY one of {', '.join(FAMILIES)})",
-                        key=True,
-                    )
-                )
+        errors = override_errors(root, doc, ("overrides",), prof.overrides)
         if errors:
             raise ConfigInvalid(errors)
         chain.append((current, doc))
@@ -304,6 +308,11 @@ def resolved_files(root: Path, profile: str | None) -> tuple[dict[str, Any], dic
     config, errors, docs = resolve(root, profile)
     if errors:
         raise ConfigInvalid(errors)
+    return files_of(root, docs)
+
+
+def files_of(root: Path, docs: dict[Path, Document]) -> tuple[dict[str, Any], dict[str, Document]]:
+    """Tree file -> data (a copy), and tree file -> document, of a checked tree's documents."""
     out, by_rel = {}, {}
     for path, doc in sorted(docs.items()):
         rel = Path(path).relative_to(root).as_posix()
@@ -408,8 +417,6 @@ def bundle_text(root: Path, profile: str | None) -> str:
 
 def load_bundle(path: Path, workdir: Path) -> TeamConfig:
     """A bundle checked against its hash, unpacked into `workdir` and loaded as a tree."""
-    from .tree import load_tree
-
     try:
         doc = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
@@ -434,9 +441,16 @@ def load_bundle(path: Path, workdir: Path) -> TeamConfig:
                 )
             ]
         )
-    for rel, data in doc["files"].items():
+    return unpack_files(doc["files"], workdir, str(path))
+
+
+def unpack_files(files: dict[str, Any], workdir: Path, source: str) -> TeamConfig:
+    """Resolved tree files (a bundle's) written into `workdir` and loaded as a tree."""
+    from .tree import load_tree
+
+    for rel, data in files.items():
         if not _valid_target(rel):
-            raise ConfigInvalid([ConfigError(str(path), 0, 0, f"files.{rel}", "not a tree file")])
+            raise ConfigInvalid([ConfigError(source, 0, 0, f"files.{rel}", "not a tree file")])
         target = Path(workdir) / rel
         target.parent.mkdir(parents=True, exist_ok=True)
         write_atomic(target, yaml.safe_dump(data, sort_keys=False))

@@ -11,12 +11,14 @@ from .tree import FAMILIES, ROOT_FILES
 def json_schemas() -> dict[str, dict]:
     """Family name -> JSON Schema (draft 2020-12) for its YAML files."""
     from ..strategy.world import WORLD_ADAPTER  # world snapshots for `villa decide`
+    from ..sweep.spec import SweepFile  # sweep files for `villa sweep`
 
     out = {}
     for name, model in {**ROOT_FILES, **FAMILIES}.items():
         out[name] = model.model_json_schema(mode="validation")
     out["world"] = WORLD_ADAPTER.json_schema(mode="validation")
     out["scene"] = SceneConfig.model_json_schema(mode="validation")
+    out["sweep"] = SweepFile.model_json_schema(mode="validation")
     for schema in out.values():
         schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     return out

@@ -87,26 +87,53 @@ def _init(
 
 
 def _play(args: tuple[int, int]) -> GameRecord:
-    index, seed = args
     j = _JOB
+    return play_game(
+        j["us"],
+        j["them"],
+        *args,
+        j["minutes"],
+        j["uf"],
+        j["tf"],
+        j["perception"],
+        j["venue"],
+        j["ud"],
+        j["td"],
+    )
+
+
+def play_game(
+    us: TeamConfig,
+    them: TeamConfig,
+    index: int,
+    seed: int,
+    minutes: float | None = None,
+    us_formation: str | None = None,
+    them_formation: str | None = None,
+    perception: str = "abstract",
+    venue: str | None = None,
+    us_detector=None,
+    them_detector=None,
+) -> GameRecord:
+    """Game `index` of a batch: the tested team is home in even games."""
     us_home = index % 2 == 0
-    home, away = (j["us"], j["them"]) if us_home else (j["them"], j["us"])
-    hf, af = (j["uf"], j["tf"]) if us_home else (j["tf"], j["uf"])
-    hd, ad = (j["ud"], j["td"]) if us_home else (j["td"], j["ud"])
+    home, away = (us, them) if us_home else (them, us)
+    hf, af = (us_formation, them_formation) if us_home else (them_formation, us_formation)
+    hd, ad = (us_detector, them_detector) if us_home else (them_detector, us_detector)
     game = Game(
         home,
         away,
         seed=seed,
-        minutes=j["minutes"],
+        minutes=minutes,
         home_formation=hf,
         away_formation=af,
-        perception=j["perception"],
-        venue=j["venue"],
+        perception=perception,
+        venue=venue,
         detectors={k: v for k, v in (("home", hd), ("away", ad)) if v is not None},
-        match=j["us"],
+        match=us,
     )
     result = game.run()
-    us, them = ("home", "away") if us_home else ("away", "home")
+    us_side, them_side = ("home", "away") if us_home else ("away", "home")
     heat = np.zeros(HEAT_BINS)
     f = game.field
     for e in game.events:
@@ -120,7 +147,7 @@ def _play(args: tuple[int, int]) -> GameRecord:
         k = int((y + f.width / 2) / f.width * HEAT_BINS[1])
         if 0 <= i < HEAT_BINS[0] and 0 <= k < HEAT_BINS[1]:
             heat[i, k] += 1
-    return GameRecord(index, seed, us_home, result[us], result[them], heat)
+    return GameRecord(index, seed, us_home, result[us_side], result[them_side], heat)
 
 
 def play_batch(

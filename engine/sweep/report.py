@@ -1,0 +1,93 @@
+"""A sweep's summary: per cell the batch summary of `simulate formation` (means with 95%
+confidence intervals, wins/draws/losses) and the paired difference in goal difference to the
+reference cell over the same seeds; and a picture of every cell's goal difference."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..sim.batch import HEAT_BINS, GameRecord, mean_ci, summarize
+
+
+def _record(r: dict) -> GameRecord:
+    return GameRecord(r["index"], r["seed"], r["us_home"], r["us"], r["them"], np.zeros(HEAT_BINS))
+
+
+def goal_difference(r: dict) -> int:
+    return r["us"]["goals"] - r["them"]["goals"]
+
+
+def sweep_summary(cells: list[str], reference: str, records: list[dict]) -> list[dict]:
+    """One row per cell, in cell order: name, games, summary, goal difference (mean, ci95) and
+    the paired difference to the reference (None for the reference itself). Depends only on
+    the records, never on their arrival order."""
+    by_cell: dict[str, dict[int, dict]] = {c: {} for c in cells}
+    for r in records:
+        by_cell[r["cell"]][r["index"]] = r
+    ref = by_cell[reference]
+    rows = []
+    for c in cells:
+        games = [by_cell[c][i] for i in sorted(by_cell[c])]
+        gd = mean_ci([goal_difference(r) for r in games])
+        paired = None
+        if c != reference:
+            common = sorted(set(by_cell[c]) & set(ref))
+            diffs = [goal_difference(by_cell[c][i]) - goal_difference(ref[i]) for i in common]
+            paired = (*mean_ci(diffs), len(common))
+        rows.append(
+            {
+                "cell": c,
+                "games": len(games),
+                "summary": summarize([_record(r) for r in games]),
+                "goal_difference": gd,
+                "vs_reference": paired,
+            }
+        )
+    return rows
+
+
+def sweep_png(rows: list[dict], title: str) -> bytes:
+    """Each cell's mean goal difference a game with its 95% interval (a horizontal bar chart)."""
+    import io
+
+    from PIL import Image, ImageDraw, ImageFont
+
+    font = ImageFont.load_default()
+    label_w, plot_w, row_h, pad = 260, 420, 24, 30
+    h = pad * 3 + row_h * len(rows)
+    img = Image.new("RGB", (label_w + plot_w + 2 * pad, h), (255, 255, 255))
+    d = ImageDraw.Draw(img)
+    lo = min([0.0] + [r["goal_difference"][0] - r["goal_difference"][1] for r in rows])
+    hi = max([0.0] + [r["goal_difference"][0] + r["goal_difference"][1] for r in rows])
+    span = max(hi - lo, 0.5)
+    lo, hi = lo - 0.1 * span, hi + 0.1 * span
+    x0 = label_w + pad
+
+    def sx(v: float) -> float:
+        return x0 + (v - lo) / (hi - lo) * plot_w
+
+    d.text((pad, 8), title, fill=(0, 0, 0), font=font)
+    top, bottom = 2 * pad, 2 * pad + row_h * len(rows)
+    d.line([sx(0), top - 4, sx(0), bottom], fill=(120, 120, 120))
+    for k, r in enumerate(rows):
+        m, ci = r["goal_difference"]
+        y = top + k * row_h + row_h / 2
+        d.text((pad, y - 6), f"{r['cell'][:40]} ({r['games']})", fill=(0, 0, 0), font=font)
+        colour = (30, 120, 30) if m - ci > 0 else (200, 40, 40) if m + ci < 0 else (60, 60, 60)
+        d.line([sx(m - ci), y, sx(m + ci), y], fill=colour, width=2)
+        for e in (m - ci, m + ci):
+            d.line([sx(e), y - 5, sx(e), y + 5], fill=colour, width=1)
+        d.ellipse([sx(m) - 4, y - 4, sx(m) + 4, y + 4], fill=colour)
+    step = next(s for s in (0.25, 0.5, 1.0, 2.0, 5.0, 10.0) if (hi - lo) / s <= 6)
+    for v in np.arange(np.ceil(lo / step) * step, hi, step):
+        d.line([sx(v), bottom, sx(v), bottom + 4], fill=(0, 0, 0))
+        d.text((sx(v) - 12, bottom + 6), f"{v:+.1f}", fill=(0, 0, 0), font=font)
+    d.text(
+        (x0, bottom + 18),
+        "goal difference a game, mean and 95% interval (green: above 0, red: below)",
+        fill=(0, 0, 0),
+        font=font,
+    )
+    buf = io.BytesIO()
+    img.save(buf, format="PNG")
+    return buf.getvalue()
