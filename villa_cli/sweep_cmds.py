@@ -100,3 +100,77 @@ def sweep(ctx, sweep_file, out, games, seed, cluster, workers, picture, fmt) -> 
             f"{gd:>+11.2f} +- {gd_ci:.2f}{vs_text:>26}"
         )
     click.echo("means a game with 95% confidence intervals; paired: the same seeds in both cells")
+
+
+@cli.command()
+@click.argument("tune_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option(
+    "--out",
+    type=click.Path(file_okay=False, path_type=Path),
+    required=True,
+    help="Folder for history.jsonl, best.yaml and convergence.png; an existing history of this "
+    "tune is resumed.",
+)
+@click.option(
+    "--budget",
+    type=click.IntRange(1, 10_000_000),
+    default=200,
+    show_default=True,
+    help="Games in all; whole generations are played.",
+)
+@click.option("--cluster", metavar="ADDR", help="A running Dask scheduler (default: local).")
+@click.option("--workers", type=click.IntRange(1, 256), default=2, show_default=True)
+@click.pass_context
+def tune(ctx, tune_file, out, budget, cluster, workers) -> None:
+    """Tune numbers of the config tree (YAML paths with ranges in TUNE_FILE) by CMA-ES on the
+    objective's games against the opponent; writes the best candidate as a profile."""
+    from engine.config import ConfigInvalid, default_root
+    from engine.files import write_atomic
+    from engine.sweep.report import convergence_png
+    from engine.sweep.run import ClusterUnreachable, StreamMismatch
+    from engine.sweep.tune import load_tune, profile_text, run_tune
+
+    root = root_of(ctx) or default_root()
+    try:
+        tn = load_tune(tune_file, root)
+    except ConfigInvalid as exc:
+        fail_invalid(exc, f"in the tune {tune_file}")
+    s = tn.spec
+    names = [p.name for p in s.parameters]
+    click.echo(
+        f"tune {tune_file.name}: {', '.join(names)}; {s.objective.metric} over "
+        f"{plural(s.objective.games, 'game')} a candidate vs {s.opponent.root}, seed {s.seed}"
+    )
+    click.echo(f"{'generation':>10}  {'best':>8}  {'mean':>8}  best candidate")
+
+    def shown(gen, total) -> None:
+        import math
+
+        objs = [o for o in gen.objectives if not math.isnan(o)]
+        pick = max if s.objective.maximize else min
+        b = pick(range(len(gen.objectives)), key=lambda k: gen.objectives[k])
+        vals = ", ".join(f"{n} {v:g}" for n, v in zip(names, gen.values[b]))
+        mean = sum(objs) / len(objs) if objs else float("nan")
+        click.echo(
+            f"{gen.index + 1:>5} / {total:<3} {gen.objectives[b]:>+8.3f}  {mean:>+8.3f}  {vals}"
+        )
+
+    try:
+        result = run_tune(tn, out, budget, cluster, workers, on_generation=shown)
+    except ConfigInvalid as exc:
+        fail_invalid(exc, "in a candidate config (narrow the parameter's range)")
+    except (StreamMismatch, ClusterUnreachable) as exc:
+        fail(str(exc))
+    write_atomic(out / "best.yaml", profile_text(tn, result))
+    title = f"tune {tune_file.name}, seed {s.seed}"
+    write_atomic(
+        out / "convergence.png",
+        convergence_png(result, s.objective.metric, s.objective.maximize, title),
+    )
+    best = ", ".join(f"{n} {v:g}" for n, v in zip(names, result.best_values))
+    click.echo(
+        f"best: {best} ({s.objective.metric} {result.best_objective:+.3f} a game, generation "
+        f"{result.best_generation + 1}; measured on the tuning seeds, so optimistic: check it "
+        "with `villa sweep` on other seeds)"
+    )
+    click.echo(f"wrote {out / 'history.jsonl'}, {out / 'best.yaml'}, {out / 'convergence.png'}")

@@ -1,8 +1,11 @@
-"""A sweep's summary: per cell the batch summary of `simulate formation` (means with 95%
-confidence intervals, wins/draws/losses) and the paired difference in goal difference to the
-reference cell over the same seeds; and a picture of every cell's goal difference."""
+"""Reports of sweeps and tunes: a sweep's summary (per cell the batch summary of `simulate
+formation`, means with 95% confidence intervals and wins/draws/losses, and the paired difference
+in goal difference to the reference cell over the same seeds), a picture of every cell's goal
+difference, and a tune's convergence plot."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -88,6 +91,59 @@ def sweep_png(rows: list[dict], title: str) -> bytes:
         fill=(0, 0, 0),
         font=font,
     )
+    buf = io.BytesIO()
+    img.save(buf, format="PNG")
+    return buf.getvalue()
+
+
+def convergence_png(result, metric: str, maximize: bool, title: str) -> bytes:
+    """Every candidate's objective by generation (grey), each generation's best (blue) and the
+    best so far (green)."""
+    import io
+
+    from PIL import Image, ImageDraw, ImageFont
+
+    font = ImageFont.load_default()
+    w, h, pad = 560, 300, 50
+    img = Image.new("RGB", (w + 2 * pad, h + 2 * pad), (255, 255, 255))
+    d = ImageDraw.Draw(img)
+    objs = [o for gen in result.generations for o in gen.objectives if not math.isnan(o)] or [0.0]
+    lo, hi = min(objs), max(objs)
+    lo, hi = (lo - 0.5, hi + 0.5) if hi - lo < 1e-9 else (lo, hi)
+    n = max(1, len(result.generations) - 1)
+
+    def pt(g: float, o: float) -> tuple[float, float]:
+        return pad + g / n * w, pad + h - (o - lo) / (hi - lo) * h
+
+    d.rectangle([pad, pad, pad + w, pad + h], outline=(0, 0, 0))
+    pick = max if maximize else min
+    best_gen, so_far, best = [], [], None
+    for gen in result.generations:
+        valid = [o for o in gen.objectives if not math.isnan(o)]
+        for o in valid:
+            x, y = pt(gen.index, o)
+            d.ellipse([x - 2, y - 2, x + 2, y + 2], fill=(160, 160, 160))
+        if valid:
+            best_gen.append(pt(gen.index, pick(valid)))
+            best = pick(valid) if best is None else pick(best, pick(valid))
+            so_far.append(pt(gen.index, best))
+    for line, colour in ((best_gen, (40, 90, 230)), (so_far, (30, 150, 30))):
+        if len(line) > 1:
+            d.line(line, fill=colour, width=2)
+        for x, y in line:
+            d.ellipse([x - 3, y - 3, x + 3, y + 3], outline=colour)
+    d.text((pad, 10), title, fill=(0, 0, 0), font=font)
+    d.text(
+        (pad, 24),
+        f"{metric} a game: candidates (grey), each generation's best (blue), best so far (green)",
+        fill=(0, 0, 0),
+        font=font,
+    )
+    for v in (lo, (lo + hi) / 2, hi):
+        d.text((4, pt(0, v)[1] - 6), f"{v:+.2f}", fill=(0, 0, 0), font=font)
+    d.text((pad + w / 2 - 30, pad + h + 8), "generation", fill=(0, 0, 0), font=font)
+    for g in range(len(result.generations)):
+        d.text((pt(g, lo)[0] - 3, pad + h + 22), str(g), fill=(0, 0, 0), font=font)
     buf = io.BytesIO()
     img.save(buf, format="PNG")
     return buf.getvalue()

@@ -10,12 +10,13 @@ import logging
 import os
 import tempfile
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from ..files import WriteError
-from .spec import Sweep
+from .spec import Cell, Sweep
 
 _CONFIGS: dict[str, Any] = {}  # on a worker: content hash -> TeamConfig
 
@@ -148,6 +149,86 @@ def _client(cluster: str | None, workers: int):
     return Client(local), local
 
 
+@dataclass(frozen=True)
+class Games:
+    """What every game of a sweep or a tune shares: the opponent, seeds and length."""
+
+    opponent: Cell
+    seed: int
+    minutes: float | None
+    formation: str | None
+    them_formation: str | None
+
+
+class Stream:
+    """A JSON-lines stream of game records under an identity header: existing records read
+    (after checking the identity), new ones appended and synced one by one."""
+
+    def __init__(self, path: Path, identity: dict):
+        self.path, self.identity = path, identity
+        self.records, self._valid = read_stream(path, identity)
+        self._f = None
+
+    def append(self, rec: dict) -> None:
+        if self._f is None:
+            self._f = _open_stream(self.path, self.identity, self._valid)
+        self._f.write(json.dumps(rec) + "\n")
+        self._f.flush()
+        os.fsync(self._f.fileno())
+        self.records.append(rec)
+
+    def close(self) -> None:
+        if self._f is not None:
+            self._f.close()
+            self._f = None
+
+
+@contextmanager
+def dask_client(cluster: str | None, workers: int) -> Iterator[Any]:
+    """A client of the scheduler at `cluster`, or of a local cluster of `workers` processes
+    started (and stopped) here."""
+    client, local = _client(cluster, workers)
+    try:
+        yield client
+    finally:
+        client.close()
+        if local is not None:
+            local.close()
+
+
+def play_on(client, games: Games, todo: list[tuple[Cell, int, dict]]) -> Iterator[dict]:
+    """Play game `index` of each (cell, index, extra fields) on the cluster; records (with the
+    extra fields) in the order they finish."""
+    from dask.distributed import as_completed
+
+    from ..sim.batch import game_seed
+
+    if not todo:
+        return
+    them = client.scatter(Bundle(games.opponent.hash, games.opponent.files), broadcast=True)
+    scattered = {}
+    for c, _, _ in todo:
+        if c.name not in scattered:
+            scattered[c.name] = client.scatter(Bundle(c.hash, c.files), broadcast=True)
+    futures = {
+        client.submit(
+            play_task,
+            c.name,
+            scattered[c.name],
+            them,
+            i,
+            game_seed(games.seed, i),
+            games.minutes,
+            games.formation,
+            games.them_formation,
+            pure=False,
+        ): extra
+        for c, i, extra in todo
+    }
+    for fut in as_completed(list(futures)):
+        yield {**fut.result(), **futures[fut]}
+
+
 def run_sweep(
     sweep: Sweep,
     out: Path,
@@ -160,59 +241,21 @@ def run_sweep(
     this sweep's first `games` games per cell, in cell and game order."""
     from ..sim.batch import game_seed
 
-    identity = sweep.identity()
-    done, valid = read_stream(out, identity)
-    have = {(r["cell"], r["index"]) for r in done}
-    todo = [(c, i) for c in sweep.cells for i in range(games) if (c.name, i) not in have]
-    f = _open_stream(out, identity, valid)
-    records = list(done)
+    stream = Stream(out, sweep.identity())
+    have = {(r["cell"], r["index"]) for r in stream.records}
+    todo = [(c, i, {}) for c in sweep.cells for i in range(games) if (c.name, i) not in have]
+    s = sweep.spec
+    shared = Games(sweep.opponent, s.seed, s.minutes, s.formation, s.opponent.formation)
     try:
-        for rec in _play_all(sweep, todo, cluster, workers):
-            f.write(json.dumps(rec) + "\n")
-            f.flush()
-            os.fsync(f.fileno())
-            records.append(rec)
-            if on_record is not None:
-                on_record(rec)
+        if todo:
+            with dask_client(cluster, workers) as client:
+                for rec in play_on(client, shared, todo):
+                    stream.append(rec)
+                    if on_record is not None:
+                        on_record(rec)
     finally:
-        f.close()
+        stream.close()
     order = {c.name: k for k, c in enumerate(sweep.cells)}
-    wanted = [r for r in records if r["cell"] in order and r["index"] < games]
-    assert all(r["seed"] == game_seed(sweep.spec.seed, r["index"]) for r in wanted)
+    wanted = [r for r in stream.records if r["cell"] in order and r["index"] < games]
+    assert all(r["seed"] == game_seed(s.seed, r["index"]) for r in wanted)
     return sorted(wanted, key=lambda r: (order[r["cell"]], r["index"]))
-
-
-def _play_all(sweep: Sweep, todo: list, cluster: str | None, workers: int) -> Iterator[dict]:
-    from dask.distributed import as_completed
-
-    from ..sim.batch import game_seed
-
-    if not todo:
-        return
-    client, local = _client(cluster, workers)
-    try:
-        bundles = {c.name: Bundle(c.hash, c.files) for c in sweep.cells}
-        them = client.scatter(Bundle(sweep.opponent.hash, sweep.opponent.files), broadcast=True)
-        scattered = {n: client.scatter(b, broadcast=True) for n, b in bundles.items()}
-        s = sweep.spec
-        futures = [
-            client.submit(
-                play_task,
-                c.name,
-                scattered[c.name],
-                them,
-                i,
-                game_seed(s.seed, i),
-                s.minutes,
-                s.formation,
-                s.opponent.formation,
-                pure=False,
-            )
-            for c, i in todo
-        ]
-        for fut in as_completed(futures):
-            yield fut.result()
-    finally:
-        client.close()
-        if local is not None:
-            local.close()
