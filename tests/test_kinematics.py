@@ -301,7 +301,9 @@ def test_villa_kinematics_errors_and_warnings(tmp_path):
     j = tmp_path / "j.json"
     j.write_text(json.dumps({"HeadYw": 0.1}))
     r = CliRunner().invoke(cli, ["kinematics", "--joints", str(j)])
-    assert r.exit_code == 1 and "unknown joint name(s) HeadYw" in r.stderr
+    assert (
+        r.exit_code == 1 and "unknown joint name(s) 'HeadYw' (did you mean 'HeadYaw'?)" in r.stderr
+    )
     j.write_text("{not json")
     r = CliRunner().invoke(cli, ["kinematics", "--joints", str(j)])
     assert r.exit_code == 1 and "not valid JSON" in r.stderr
@@ -311,4 +313,4 @@ def test_villa_kinematics_errors_and_warnings(tmp_path):
     f = tmp_path / "f.json"
     f.write_text(json.dumps({"LFsr": 1}))
     r = CliRunner().invoke(cli, ["kinematics", "--joints", str(j), "--fsr", str(f)])
-    assert r.exit_code == 1 and "unknown FSR name(s) LFsr" in r.stderr
+    assert r.exit_code == 1 and "unknown FSR name(s) 'LFsr'" in r.stderr

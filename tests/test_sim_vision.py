@@ -31,7 +31,8 @@ def test_clean_venue_vision_finds_the_ball_when_it_is_in_view():
         v = r[side]["vision"]
         assert v["looks"] > 100 and v["ball_in_view"] > 10
         assert v["recall"] >= 0.85  # nearly every time it is in view
-        assert v["false_per_min"] == 0.0 and v["chasing_not_ball_s"] == 0.0
+        assert v["false"] == 0 and v["chasing_not_ball_s"] == 0.0
+        assert v["false_per_min"] is None  # 0.24 min: too short for a rate a minute
 
 
 def look_at_the_next_field(vp: VisionPerception):
@@ -119,7 +120,7 @@ def test_cli_compares_two_detectors_on_the_same_seeds():
             "hall",
             "--detectors",
             "default",
-            "--vs-detectors",
+            "--compare-detectors",
             "no_field_distance",
         ],
     )

@@ -23,21 +23,43 @@ from villa_cli.main import cli, fail, fail_invalid, load_config, profile_of, roo
 )
 @click.option(
     "--family",
-    type=click.Choice(["detectors", "formations", "set_plays", "kicks", "sim", "field", "team"]),
-    help="Family of files outside a config tree.",
+    type=click.Choice(
+        [
+            "detectors",
+            "formations",
+            "set_plays",
+            "kicks",
+            "sim",
+            "venues",
+            "field",
+            "team",
+            "scene",
+            "world",
+            "sweep",
+            "tune",
+        ]
+    ),
+    help="Family of files outside a config tree, or a kind of document (scene, world, sweep, "
+    "tune; guessed from scenes/ and names like world_*.yaml).",
 )
 @click.pass_context
 def validate(ctx: click.Context, paths: tuple[Path, ...], fmt: str, family: str | None) -> None:
     """Check config files (default: the whole tree). Exit 0 valid, 1 invalid, 2 usage error."""
     from engine.config import check_paths, check_tree, default_root
-    from engine.config.profiles import profile_names, resolve
+    from engine.config.profiles import BASE, profile_names, resolve
 
     root = root_of(ctx)
     errors = check_paths(paths, root=root, family=family) if paths else check_tree(root)[1]
+    chosen = ctx.find_root().params.get("profile")
     if not paths and not errors:  # the whole tree: every profile, resolved, must be valid too
-        for name in profile_names(root or default_root()):
+        names = set(profile_names(root or default_root()))
+        if chosen is not None and chosen != BASE:
+            names.add(chosen)  # a profile asked for by name must exist
+        for name in sorted(names):
             errors = sorted(set(errors) | set(resolve(root or default_root(), name)[1]))
     checked = [str(p) for p in paths] or [str(root) if root else "the shipped config"]
+    if not paths and chosen is not None and chosen != BASE:
+        checked[0] += f" with profile {chosen}"
     if fmt == "json":
         click.echo(
             json.dumps(
@@ -176,7 +198,7 @@ def config_show(ctx: click.Context, profile: str | None, key: str | None, fmt: s
     import yaml
 
     from engine.config import ConfigInvalid
-    from engine.config.profiles import explain, resolved_files
+    from engine.config.profiles import explain, key_hint, resolved_files
 
     root = _root(ctx)
     name = _profile_arg(profile) if profile is not None else profile_of(ctx)
@@ -184,7 +206,7 @@ def config_show(ctx: click.Context, profile: str | None, key: str | None, fmt: s
         if key:
             found = explain(root, name, key)
             if not found:
-                fail(f"no value at '{key}' in the resolved config")
+                fail(f"no value at '{key}' in the resolved config; {key_hint(root, name, key)}")
             for f in found:
                 click.echo(f"{f['file']}: {f['key']} = {json.dumps(f['value'])}")
                 click.echo(f"  set by {f['set_by']}:{f['line']}")
@@ -194,7 +216,7 @@ def config_show(ctx: click.Context, profile: str | None, key: str | None, fmt: s
             return
         files, _ = resolved_files(root, name)
     except ConfigInvalid as exc:
-        fail_invalid(exc, "found; nothing was changed")
+        fail_invalid(exc, "found")
     if fmt == "json":
         click.echo(json.dumps({"profile": name or "base", "files": files}, indent=2))
         return
@@ -216,7 +238,7 @@ def config_diff(ctx: click.Context, a: str, b: str) -> None:
     try:
         rows = diff(_root(ctx), _profile_arg(a), _profile_arg(b))
     except ConfigInvalid as exc:
-        fail_invalid(exc, "found; nothing was changed")
+        fail_invalid(exc, "found")
     for rel, key, va, vb in rows:
         click.echo(f"{rel}: {key}: {json.dumps(va)} -> {json.dumps(vb)}")
     click.echo(f"{len(rows)} difference(s) between {a} and {b}", err=True)
@@ -268,6 +290,6 @@ def config_bundle(ctx: click.Context, out: Path, profile: str | None) -> None:
     try:
         text = bundle_text(_root(ctx), name)
     except ConfigInvalid as exc:
-        fail_invalid(exc, "found; nothing was changed")
+        fail_invalid(exc, "found")
     write_atomic(out, text)
     click.echo(f"wrote {out} (profile {name or 'base'})")

@@ -134,10 +134,16 @@ def load_config(ctx: click.Context):
     from engine.config import ConfigInvalid, default_root
     from engine.config.profiles import load
 
+    profile = profile_of(ctx)
     try:
-        return load(root_of(ctx) or default_root(), profile_of(ctx))
+        return load(root_of(ctx) or default_root(), profile)
     except ConfigInvalid as exc:
-        fail_invalid(exc, "in the config; fix them and run `villa validate`")
+        check = "villa validate" + (f" --profile {profile}" if profile else "")
+        fail_invalid(
+            exc,
+            f"in the config{f' with profile {profile}' if profile else ''}; fix them and check "
+            f"with `{check}`",
+        )
 
 
 @click.group(cls=VillaGroup, context_settings={"help_option_names": ["-h", "--help"]})

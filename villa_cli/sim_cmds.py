@@ -178,6 +178,7 @@ def simulate_game(
         ("passes intercepted", "passes_intercepted", "{:d}"),
         ("kicks", "kicks", "{:d}"),
         ("possession", "possession", "{:.0%}"),
+        ("role switches", "role_switches", "{:d}"),
         ("role switches / min", "role_switches_per_min", "{:.1f}"),
         ("critical role re-filled after (s)", "refill_s", "{:.1f}"),
         ("penalties", "penalties", "{:d}"),
@@ -192,6 +193,7 @@ def simulate_game(
         for label, key, spec in (
             ("camera looks", "looks", "{:d}"),
             ("ball found when in view", "recall", "{:.0%}"),
+            ("false ball detections", "false", "{:d}"),
             ("false ball detections / min", "false_per_min", "{:.1f}"),
             ("s chasing what is not the ball", "chasing_not_ball_s", "{:.1f}"),
         ):
@@ -199,6 +201,8 @@ def simulate_game(
                 "-" if x["vision"][key] is None else spec.format(x["vision"][key]) for x in (h, a)
             ]
             click.echo(f"{label:<36}{cells[0]:>10}{cells[1]:>10}")
+    if h["role_switches_per_min"] is None:
+        click.echo("(rates a minute need a game of at least 1 min; counts are shown)")
 
 
 @simulate.command("formation")
@@ -236,6 +240,12 @@ def simulate_game(
 @click.option("--detectors", "det_a", help="Our detector (vision; default: the team's).")
 @click.option(
     "--vs-detectors",
+    "det_them",
+    help="The opponent's detector, from our tree (vision; default: its own), as in "
+    "`simulate game`.",
+)
+@click.option(
+    "--compare-detectors",
     "det_b",
     help="A second detector for us: the batch is played again with it on the same "
     "seeds, and the two are compared.",
@@ -257,6 +267,7 @@ def simulate_formation(
     perception,
     venue,
     det_a,
+    det_them,
     det_b,
 ) -> None:
     """Play formation NAME in a batch of games against an opponent (sides swapped every other
@@ -280,12 +291,15 @@ def simulate_formation(
     if vs_formation is not None:
         check_formation(them, vs_formation)
     check_venue(config, venue, perception)
-    if (det_a or det_b) and perception != "vision":
-        raise click.UsageError("--detectors and --vs-detectors need --perception vision")
+    if (det_a or det_b or det_them) and perception != "vision":
+        raise click.UsageError(
+            "--detectors, --vs-detectors and --compare-detectors need --perception vision"
+        )
+    them_det = detector_of(config, det_them, "--vs-detectors")
     first = (det_a or config.team.detector or "team") if perception == "vision" else name
     variants = [(first, detector_of(config, det_a, "--detectors"))]
     if det_b is not None:
-        variants.append((det_b, detector_of(config, det_b, "--vs-detectors")))
+        variants.append((det_b, detector_of(config, det_b, "--compare-detectors")))
     summaries = []
     for label, det in variants:
         with progress(games, plural(games, "game") + (f" ({label})" if det_b else "")) as bar:
@@ -303,6 +317,7 @@ def simulate_formation(
                     perception=perception,
                     venue=venue,
                     us_detector=det,
+                    them_detector=them_det,
                 )
             except KeyError as exc:
                 fail(str(exc).strip("'\""))

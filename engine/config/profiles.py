@@ -150,7 +150,8 @@ def layers_for(root: Path, name: str | None) -> tuple[dict[str, list[Layer]], li
                         0,
                         0,
                         "",
-                        f"no profile '{current}'; {did_you_mean(current, known)}",
+                        f"no profile '{current}' in {root / PROFILES}; "
+                        f"{did_you_mean(current, [*known, BASE])}",
                     )
                 ]
             )
@@ -372,6 +373,22 @@ def explain(root: Path, profile: str | None, key: str) -> list[dict]:
             }
         )
     return out
+
+
+def key_hint(root: Path, profile: str | None, key: str) -> str:
+    """The resolved config's key nearest to a mistyped `--explain` key."""
+    files, _ = resolved_files(root, profile)
+    keys = [
+        f"{rel}:{'.'.join(str(p) for p in path)}"
+        for rel, data in files.items()
+        for path in _flatten(data)
+    ]
+    want = key if ":" in key else None
+    pool = keys if want else [k.split(":", 1)[1] for k in keys]
+    close = difflib.get_close_matches(key, pool, n=1, cutoff=0.6)
+    if close:
+        return f"did you mean '{close[0]}'?"
+    return "keys are FILE:dotted.key, e.g. kicks/default.yaml:profiles.long_straight.distance"
 
 
 def _flatten(data: Any, path: tuple = ()) -> dict[tuple, Any]:

@@ -340,9 +340,14 @@ def check_paths(
                 )
             )
             continue
-        fam = family or family_of(p)
+        from .kinds import DOCUMENTS, check_document, document_kind
+
+        fam = family or family_of(p) or document_kind(p)
         if not p.exists():
             errors.append(ConfigError(str(p), 0, 0, "", "no such file; check the path"))
+            continue
+        if fam in DOCUMENTS:
+            errors += check_document(p, fam, Path(root) if root is not None else default_root())
             continue
         if fam is None and p.parent.name == "profiles":  # a profile: resolved over its tree
             from .profiles import resolve
@@ -359,7 +364,8 @@ def check_paths(
                     "cannot tell which config family this file "
                     "is; put it under a family folder "
                     f"({', '.join(f + '/' for f in FAMILIES)}) "
-                    "or profiles/, or pass --family",
+                    "or profiles/, or pass --family (one of "
+                    f"{', '.join([*FAMILIES, *ROOT_FILES, *DOCUMENTS])})",
                 )
             )
             continue

@@ -8,6 +8,7 @@ request (`in_base`), so the hot path pays only for the parts it uses.
 
 from __future__ import annotations
 
+import difflib
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -269,7 +270,9 @@ def _named_values(
     """A vector in `names` order from a name -> number mapping; missing names are 0."""
     unknown = sorted(set(values) - set(names))
     if unknown:
-        raise UnknownName(f"unknown {what} name(s) {', '.join(unknown)}; known: {', '.join(names)}")
+        close = {u: difflib.get_close_matches(u, names, n=1, cutoff=0.6) for u in unknown}
+        hints = [f"'{u}' (did you mean '{c[0]}'?)" if c else f"'{u}'" for u, c in close.items()]
+        raise UnknownName(f"unknown {what} name(s) {', '.join(hints)}; known: {', '.join(names)}")
     out = np.zeros(len(names))
     for name, value in values.items():
         if (

@@ -30,6 +30,7 @@ from .physics import Physics
 from .teams import Team
 
 STATE_EVERY = 0.5  # s between logged states (replays, GIFs)
+RATE_MIN_MINUTES = 1.0  # per-minute rates of shorter games are None: a kickoff's switches dominate
 
 
 class Game:
@@ -332,6 +333,10 @@ class Game:
         minutes = 2 * self.half_seconds / 60.0
         total_poss = sum(t.stats.possession_time for t in self.teams.values()) or 1.0
         out = {"seed": self.seed, "minutes": minutes}
+
+        def rate(count: int) -> float | None:  # None: too short a game for a rate to mean much
+            return count / minutes if minutes >= RATE_MIN_MINUTES else None
+
         for name, t in self.teams.items():
             s = t.stats
             out[name] = {
@@ -342,7 +347,8 @@ class Game:
                 "passes_intercepted": s.passes_intercepted,
                 "kicks": s.kicks,
                 "possession": s.possession_time / total_poss,
-                "role_switches_per_min": s.role_switches / minutes,
+                "role_switches": s.role_switches,
+                "role_switches_per_min": rate(s.role_switches),
                 "refill_s": (sum(s.refill_times) / len(s.refill_times) if s.refill_times else None),
                 "penalties": s.penalties,
                 "failures": s.failures,
@@ -354,7 +360,8 @@ class Game:
                     "looks": v.looks,
                     "ball_in_view": v.in_view,
                     "recall": v.found / v.in_view if v.in_view else None,
-                    "false_per_min": v.false / minutes,
+                    "false": v.false,
+                    "false_per_min": rate(v.false),
                     "chasing_not_ball_s": round(v.chasing_not_ball, 2),
                 }
         return out

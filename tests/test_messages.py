@@ -1,0 +1,91 @@
+"""What a new user reads when a name is wrong or a file is of another kind: the hint names the
+closest right name and the command to check with; read-only commands do not claim to have
+protected anything."""
+
+import pytest
+from click.testing import CliRunner
+from conftest import REPO, write
+
+from villa_cli.main import cli
+
+
+def run(tree, *args):
+    return CliRunner().invoke(cli, ["--root", str(tree), *args])
+
+
+def test_an_unknown_profile_is_named_with_the_closest_one_and_base(ptree):
+    (ptree / "profiles" / "broken.yaml").unlink()
+    r = run(ptree, "config", "use", "shrt")
+    assert r.exit_code == 1
+    assert "did you mean 'short'?" in r.stderr
+    assert "known: base, short, shorter" in r.stderr and "nothing was changed" in r.stderr
+    r = run(ptree, "--profile", "shrt", "summary")
+    assert r.exit_code == 1 and "`villa validate --profile shrt`" in r.stderr
+    r = run(ptree, "--profile", "shrt", "validate")  # and that command does find the problem
+    assert r.exit_code == 1 and "no profile 'shrt'" in r.output + r.stderr
+    assert run(ptree, "--profile", "short", "validate").output.startswith(
+        f"valid: {ptree} with profile short"
+    )
+
+
+@pytest.mark.parametrize(
+    "cmd", [["config", "diff", "base", "shrt"], ["config", "show", "--profile", "shrt"]]
+)
+def test_read_only_commands_do_not_say_nothing_was_changed(ptree, cmd):
+    r = run(ptree, *cmd)
+    assert r.exit_code == 1 and "no profile 'shrt'" in r.stderr
+    assert "nothing was changed" not in r.stderr
+
+
+def test_explain_suggests_the_key_meant(ptree):
+    r = run(
+        ptree, "config", "show", "--explain", "kicks/default.yaml:profiles.long_straight.distnce"
+    )
+    assert r.exit_code == 1
+    assert "did you mean 'kicks/default.yaml:profiles.long_straight.distance'?" in r.stderr
+    r = run(ptree, "config", "show", "--explain", "slow_kick_clearnce")
+    assert "did you mean 'strategies.default.slow_kick_clearance'?" in r.stderr
+
+
+@pytest.mark.parametrize(
+    "kind, name, text, problem",
+    [
+        (
+            "world",
+            "world_x.yaml",
+            "robots:\n  - {number: 2, pose: [0, 0, 0], bal: [1, 1]}\n",
+            "'bal'",
+        ),
+        ("scene", "s.yaml", "frames: 3\nballs: nope\n", "balls"),
+        ("sweep", "sweep_x.yaml", "cells:\n  - {nam: a}\n", "nam"),
+        ("tune", "tune_x.yaml", "parameters: []\n", "parameters"),
+        ("venues", "v.yaml", "hall: {lighting: 3}\n", ""),
+    ],
+)
+def test_every_yaml_kind_validates_by_family_and_by_name(tmp_path, tree, kind, name, text, problem):
+    loose = write(tmp_path / "loose.yaml", text)
+    r = run(tree, "validate", "--family", kind, str(loose))
+    assert r.exit_code == 1, r.output
+    assert f"{loose}:" in r.output and problem in r.output
+    if kind in ("world", "sweep", "tune"):  # guessed from the name, like examples/world_*.yaml
+        named = write(tmp_path / name, text)
+        assert run(tree, "validate", str(named)).output == r.output.replace(str(loose), str(named))
+
+
+def test_the_shipped_examples_and_scenes_validate():
+    files = sorted(str(p) for p in (REPO / "examples").glob("*.yaml"))
+    files += sorted(str(p) for p in (REPO / "scenes").glob("*.yaml"))
+    r = CliRunner().invoke(cli, ["validate", *files])
+    assert r.exit_code == 0, r.output
+    r = CliRunner().invoke(cli, ["validate", str(REPO / "README.md")])
+    assert r.exit_code == 1 and "pass --family (one of" in r.output and "world" in r.output
+
+
+def test_a_game_too_short_for_rates_shows_counts_not_rates():
+    r = CliRunner().invoke(cli, ["simulate", "game", "--minutes", "0.001"])
+    assert r.exit_code == 0, r.output
+    rates = next(line for line in r.output.splitlines() if line.startswith("role switches / min"))
+    assert rates.split()[-2:] == ["-", "-"]
+    counts = next(line for line in r.output.splitlines() if line.startswith("role switches "))
+    assert counts.split()[-1].isdigit()
+    assert "need a game of at least 1 min" in r.output
