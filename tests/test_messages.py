@@ -2,6 +2,8 @@
 closest right name and the command to check with; read-only commands do not claim to have
 protected anything."""
 
+import json
+
 import pytest
 from click.testing import CliRunner
 from conftest import REPO, write
@@ -89,3 +91,46 @@ def test_a_game_too_short_for_rates_shows_counts_not_rates():
     counts = next(line for line in r.output.splitlines() if line.startswith("role switches "))
     assert counts.split()[-1].isdigit()
     assert "need a game of at least 1 min" in r.output
+
+
+def test_pictures_are_written_in_the_format_their_name_says(tmp_path):
+    jpg = tmp_path / "f.jpg"
+    r = CliRunner().invoke(cli, ["simulate", "formation", "default", "--static", "--out", str(jpg)])
+    assert r.exit_code == 0, r.output
+    assert jpg.read_bytes()[:3] == b"\xff\xd8\xff"  # JPEG, not PNG bytes under a .jpg name
+    bmp = tmp_path / "f.bmp"
+    r = CliRunner().invoke(cli, ["simulate", "formation", "default", "--static", "--out", str(bmp)])
+    assert r.exit_code == 1 and "name it .png or .jpg" in r.stderr and not bmp.exists()
+    r = CliRunner().invoke(
+        cli, ["simulate", "formation", "default", "--games", "1", "--out", str(tmp_path / "x.png")]
+    )
+    assert r.exit_code == 2 and "--out goes with --static" in r.output
+
+
+def test_replay_says_when_max_frames_cut_the_camera_frames(tmp_path):
+    log = tmp_path / "v.jsonl"
+    r = CliRunner().invoke(
+        cli,
+        ["simulate", "game", "--perception", "vision", "--minutes", "0.02", "--log", str(log)],
+    )
+    assert r.exit_code == 0, r.output
+    events = [json.loads(line) for line in log.read_text().splitlines()]
+    looks = sum(1 for e in events if e["type"] == "look" and (e["team"], e["robot"]) == ("away", 1))
+    assert looks > 1
+    r = CliRunner().invoke(
+        cli,
+        [
+            "replay",
+            str(log),
+            "--camera",
+            "away:1",
+            "--out",
+            str(tmp_path / "f"),
+            "--max-frames",
+            "1",
+        ],
+    )
+    assert r.exit_code == 0, r.output
+    assert "wrote 1 camera frame of away:1" in r.output
+    assert f"stopped at --max-frames 1 of {looks} looks" in r.output
+    assert len(list((tmp_path / "f").iterdir())) == 1

@@ -106,7 +106,12 @@ def profile_of(ctx: click.Context) -> str | None:
 def write_out(path: Path, data: bytes | str) -> None:
     """Write a result file atomically and say so."""
     from engine.files import write_atomic
+    from engine.pictures.encode import UnsupportedPicture, encoded_for
 
+    try:
+        data = encoded_for(path, data)
+    except UnsupportedPicture as exc:
+        fail(str(exc))
     write_atomic(path, data)
     click.echo(f"wrote {path}")
 

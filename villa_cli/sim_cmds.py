@@ -274,6 +274,8 @@ def simulate_formation(
     game), or, with --static, draw its role targets for a grid of ball positions."""
     config = load_config(ctx)
     name = check_formation(config, name)
+    if out is not None and not static:
+        raise click.UsageError("--out goes with --static; a batch's picture is --picture FILE.png")
     if static:
         if out is None:
             raise click.UsageError("--static needs --out FILE.png")
@@ -330,8 +332,8 @@ def simulate_formation(
 
         heat = np.sum([r.heat for r in summaries[0][2]], axis=0)
         title = (
-            f"formation {name}: where the ball was over {plural(games, 'game')} "
-            f"(attacking right)  W {s0['wins']} D {s0['draws']} L {s0['losses']}"
+            f"formation {name}, {plural(games, 'game')}: where the ball was, attacking to the "
+            f"right; W {s0['wins']} D {s0['draws']} L {s0['losses']}"
         )
         write_out(picture, heat_map_png(heat, config.field, title))
     if fmt == "json":
@@ -414,6 +416,13 @@ def simulate_formation(
     help="Folder for the --camera frames.",
 )
 @click.option("--max-frames", type=click.IntRange(min=1), default=200, show_default=True)
+@click.option(
+    "--scale",
+    type=click.FloatRange(4, 200),
+    default=24,
+    show_default=True,
+    help="GIF size: pixels a metre of field, border included.",
+)
 @click.pass_context
 def replay(
     ctx,
@@ -423,6 +432,7 @@ def replay(
     robot: str | None,
     out_dir: Path | None,
     max_frames: int,
+    scale: float,
 ) -> None:
     """Draw a logged game again: from above (--gif), or through one robot's camera (--camera)."""
     from engine.sim.replay import camera_frames, game_gif, read_log
@@ -436,24 +446,38 @@ def replay(
         config = load_config(ctx)
         if gif_file is not None:
             length, width = events[0].get("field", [9.0, 6.0])
-            write_out(
-                gif_file,
-                game_gif(
+            span = max((e["t"] for e in events if e.get("type") == "state"), default=0.0)
+            with progress(span / every + 1, "GIF frames") as bar:
+                gif = game_gif(
                     events,
                     config.field.model_copy(update={"length": length, "width": width}),
                     every,
-                ),
-            )
+                    scale,
+                    on_frame=lambda: bar.update(1),
+                )
+            write_out(gif_file, gif)
         if robot is not None:
             team, _, num = robot.partition(":")
             if team not in ("home", "away") or not num.isdigit():
                 raise click.BadParameter("use TEAM:N, e.g. home:3", param_hint="--camera")
             from engine.files import write_atomic
 
+            looks = sum(
+                1
+                for e in events
+                if e.get("type") == "look" and e.get("team") == team and e.get("robot") == int(num)
+            )
             n = 0
-            for t, png in camera_frames(events, config, team, int(num), limit=max_frames):
-                write_atomic(out_dir / f"{team}{num}_{t:08.2f}.png", png)
-                n += 1
-            click.echo(f"wrote {n} camera frame(s) of {team}:{num} to {out_dir}")
+            with progress(min(looks, max_frames), "camera frames") as bar:
+                for t, png in camera_frames(events, config, team, int(num), limit=max_frames):
+                    write_atomic(out_dir / f"{team}{num}_{t:08.2f}.png", png)
+                    n += 1
+                    bar.update(1)
+            click.echo(f"wrote {plural(n, 'camera frame')} of {team}:{num} to {out_dir}")
+            if looks > n:
+                click.echo(
+                    f"stopped at --max-frames {max_frames} of {looks} looks; raise --max-frames "
+                    "for the rest"
+                )
     except (ValueError, OSError, UnicodeDecodeError) as exc:
         fail(str(exc))

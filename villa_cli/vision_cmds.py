@@ -105,7 +105,12 @@ MAX_PIXELS_OPTION = click.option(
     "--annotate",
     "annotate_dir",
     type=click.Path(file_okay=False, path_type=Path),
-    help="Write each frame with its candidates boxed here.",
+    help="Write each frame with its candidates boxed here (accepted ones labelled).",
+)
+@click.option(
+    "--label-all",
+    is_flag=True,
+    help="With --annotate: label rejected candidates too.",
 )
 @click.option(
     "--labels",
@@ -137,6 +142,7 @@ def score_detections(
     pose: str,
     max_pixels: int,
     annotate_dir: Path | None,
+    label_all: bool,
     labels: Path | None,
     full_only: bool,
     explain_misses: bool,
@@ -197,7 +203,7 @@ def score_detections(
             else _csv(result.selections),
         )
     if annotate_dir is not None:
-        _annotate(folder, annotate_dir, result.selections, det, wh)
+        _annotate(folder, annotate_dir, result.selections, det, wh, label_all)
     _summary(result, objects, methods, truth, det_name, full_only)
     if explain_misses:
         _explain(result, objects, methods, truth, full_only)
@@ -261,7 +267,7 @@ def _csv(selections) -> str:
     return buf.getvalue()
 
 
-def _annotate(folder: Path, outdir: Path, selections, det, wh) -> None:
+def _annotate(folder: Path, outdir: Path, selections, det, wh, label_all: bool) -> None:
     from engine.vision.images import load_frame
     from engine.vision.run import annotate
 
@@ -271,7 +277,7 @@ def _annotate(folder: Path, outdir: Path, selections, det, wh) -> None:
     for (image, method), sels in by_image.items():
         frame = load_frame(folder / image, det.camera, wh)
         buf = io.BytesIO()
-        annotate(frame.rgb(), sels).save(buf, format="PNG")
+        annotate(frame.rgb(), sels, label_all).save(buf, format="PNG")
         write_atomic(outdir / f"{Path(image).stem}_{method}.png", buf.getvalue())
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import json
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -35,15 +36,39 @@ def game_gif(
     every: float = 2.0,
     scale: float = 24.0,
     frame_ms: int = 100,
+    on_frame: Callable[[], None] | None = None,
 ) -> bytes:
-    """An animated GIF of a logged game: a frame every `every` seconds of game time."""
+    """An animated GIF of a logged game: a frame every `every` seconds of game time, `scale`
+    pixels a metre, with a legend of the teams, the chaser ring, fallen robots and the ball."""
     from PIL import Image, ImageDraw, ImageFont
 
     canvas = FieldCanvas(field, scale, 0, 16)
     w, h = canvas.size
     font = ImageFont.load_default()
-    background = Image.new("RGB", (w, h + 16), (250, 250, 250))
-    canvas.draw(ImageDraw.Draw(background))
+    legend = [
+        ("home", TEAM_COLOURS["home"], (0, 0, 0)),
+        ("away", TEAM_COLOURS["away"], (0, 0, 0)),
+        ("chaser", (250, 250, 250), (255, 255, 0)),
+        ("fallen", (120, 120, 120), (0, 0, 0)),
+        ("ball", BALL, (0, 0, 0)),
+        ("line: heading", None, None),
+    ]
+    places, x, row = [], 4, 0
+    for label, fill, _ in legend:  # as many items a row as fit
+        width = 14 * (fill is not None) + int(font.getlength(label)) + 10
+        if x + width > w and x > 4:
+            x, row = 4, row + 1
+        places.append((x, row))
+        x += width
+    background = Image.new("RGB", (w, h + 18 + 14 * (row + 1)), (250, 250, 250))
+    bd = ImageDraw.Draw(background)
+    canvas.draw(bd)
+    for (label, fill, ring), (x, r) in zip(legend, places):
+        y = h + 18 + 14 * r
+        if fill is not None:
+            bd.ellipse([x, y + 1, x + 9, y + 10], fill=fill, outline=ring, width=2)
+            x += 13
+        bd.text((x, y), label, fill=(0, 0, 0), font=font)
     frames = []
     score = [0, 0]
     goals = iter([e for e in events if e["type"] == "goal"])
@@ -82,6 +107,8 @@ def game_gif(
             font=font,
         )
         frames.append(img.convert("P", palette=Image.ADAPTIVE, colors=32))
+        if on_frame is not None:
+            on_frame()
     if not frames:
         raise ValueError("the log has no state events to draw")
     buf = io.BytesIO()
@@ -103,9 +130,10 @@ def heat_map_png(heat: np.ndarray, field: FieldConfig, title: str, scale: float 
 
     canvas = FieldCanvas(field, scale, 0, 24)
     w, h = canvas.size
-    img = Image.new("RGB", (w, h + 24), (250, 250, 250))
+    img = Image.new("RGB", (w, h + 44), (250, 250, 250))
     d = ImageDraw.Draw(img)
     canvas.draw(d)
+    font = ImageFont.load_default()
     if heat.max() > 0:
         nx, ny = heat.shape
         cw, ch = field.length / nx, field.width / ny
@@ -122,10 +150,30 @@ def heat_map_png(heat: np.ndarray, field: FieldConfig, title: str, scale: float 
                 od.rectangle([x0, y0, x1, y1], fill=(255, int(220 * (1 - v)), 0, int(60 + 170 * v)))
         img = Image.alpha_composite(img.convert("RGBA"), overlay).convert("RGB")
         d = ImageDraw.Draw(img)
-    d.text((6, 5), title, fill=(0, 0, 0), font=ImageFont.load_default())
+        _heat_scale(d, font, 10, h + 8, top / heat.sum(), (cw, ch))
+    d.text((6, 5), title, fill=(0, 0, 0), font=font)
     buf = io.BytesIO()
     img.save(buf, format="PNG")
     return buf.getvalue()
+
+
+def _heat_scale(d, font, x0: int, y0: int, top_share: float, cell: tuple[float, float]) -> None:
+    """The heat map's colour scale: the share of the time the ball spent in one cell."""
+    bar = 200
+    for k in range(bar):
+        v = (k + 1) / bar
+        d.line([x0 + k, y0, x0 + k, y0 + 10], fill=(255, int(220 * (1 - v)), 0))
+    for v in (0.25, 0.5, 1.0):
+        x = x0 + v * bar
+        d.line([x, y0 + 10, x, y0 + 14], fill=(0, 0, 0))
+        d.text((x - 14, y0 + 15), f"{v * v * top_share:.2%}", fill=(0, 0, 0), font=font)
+    d.text(
+        (x0 + bar + 30, y0),
+        f"share of the time the ball spent in a {cell[0]:.1f} x {cell[1]:.1f} m cell "
+        "(the top 2% of cells saturate)",
+        fill=(0, 0, 0),
+        font=font,
+    )
 
 
 def camera_frames(
