@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=schema/field.schema.json
 # SPL field, RoboCup 2013 (spl-facts section 4). Metres. Lines measured between line centres.
 # These names (and half_length, half_width, goal_half_width, penalty_cross_x, penalty_area_x,
 # center_circle_radius, ball_radius) may be used in length expressions anywhere in the config.

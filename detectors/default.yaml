@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/detectors.schema.json
 # Gaussian fitness detectors, the 2013 team's tuned values (spl-facts section 5), SI units.
 # fitness = prod_i exp(-0.5 z_i^2), z_i = (x_i - mean_i) / sd_i; one_sided features are not
 # penalised beyond the mean on that side (paper III-A). sd_per_distance: sd = max(sd, k x distance).

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/detectors.schema.json
 # The 2013 team's ball statistics (the same as detectors/default.yaml) for the shared 2009 camera
 # log (../shared/data/nao2009): an 86 mm ball, the Nao V3 camera (fx = fy = 385.54 px at 320x240,
 # about 45 x 35 deg), and colour classes fitted to that log by scripts/calibrate_nao2009.py

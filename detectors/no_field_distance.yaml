@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/detectors.schema.json
 # The shipped detector without its off-field distance feature: a decoy-prone config to compare
 # with (villa simulate formation ... --perception vision --venue hall --detectors default
 # --vs-detectors no_field_distance). Otherwise the same as detectors/default.yaml.

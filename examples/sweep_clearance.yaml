@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/sweep.schema.json
 # A sweep: the shipped config, the same without wireless, and the slow-kick clearance crossed
 # with the chaser's keep_at_ball. Every cell plays the same seeded games against the baseline.
 #   villa sweep examples/sweep_clearance.yaml --out out/sweep.jsonl --picture out/sweep.png

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/tune.schema.json
 # Tuning two numbers by their effect on games: the slow-kick clearance (how near an opponent may
 # be before slow kicks are refused) and the defender's distance behind the ball.
 #   villa tune examples/tune_clearance.yaml --out out/tune --budget 96

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/world.schema.json
 # Behind 0:1 with 20 s left in the second half: the desperation rule switches the kick strategy.
 ball: [-0.5, 0.4]
 robots:

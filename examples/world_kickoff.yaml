@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/world.schema.json
 # Our kickoff in the set state: the kickoff set plays are scored from where everyone stands.
 ball: [0, 0]
 robots:

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/world.schema.json
 # A world snapshot for `villa decide`: five robots, the ball in the opponent half, two opponents.
 # Field frame: +x towards the opponent goal, +y left; metres and radians (units like 30deg work).
 ball: [0.8, -0.6]

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/world.schema.json
 # Open play: the ball on our right wing, too far for a shot; a teammate stands open upfield.
 # The chaser passes (kicks/default.yaml: order [shot, pass, kick]) and the receiver walks to the
 # landing point. `previous` carries the last decision (chaser and role hysteresis, kick commitment).

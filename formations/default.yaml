@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/formations.schema.json
 # The 2013 team's formation (spl-facts section 6), converted to metres and radians.
 description: UT Austin Villa 2013 roles, field areas and desperation rule
 kick_strategy: default

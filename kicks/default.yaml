@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/kicks.schema.json
 # Kick profiles and strategies, the 2013 team's table (spl-facts section 6), in SI units.
 # distance_sd is relative (x (1 +- 0.225) gives the landing-point test's near and far points).
 # heading_sd is not in the reference table; 10 deg is a starting value to tune on the carpet.

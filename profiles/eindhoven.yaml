@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/profile.schema.json
 # An example tournament profile: a shorter carpet and a brighter hall. `villa config use
 # eindhoven` makes it active; `villa config diff base eindhoven` shows what it changes.
 description: Eindhoven 2013, field B - the carpet is slow, the hall is bright

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/scene.schema.json
 # Two equal balls side by side in front of a standing robot (the paper's Fig. 3 baseline),
 # with a robot, a penalty cross in view and orange clutter beyond the border.
 description: Table 1 baseline - two equal balls side by side

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/set_plays.schema.json
 # Kickoff: a long kick 30 deg off the goal direction, deep into the opponent half.
 description: Long kick 30 deg off the goal direction ("bury deep")
 trigger: own_kickoff

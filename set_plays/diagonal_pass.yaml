@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/set_plays.schema.json
 # Kickoff: a diagonal pass with the front walk kick, 45 deg towards a teammate within 0.5 m of the
 # centre line (mirrored to the side the receiver is on); the receiver walks to where it will land.
 description: Diagonal pass to a teammate waiting within 0.5 m of the centre line

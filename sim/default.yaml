@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/sim.schema.json
 # The 2D match simulator's settings. Metres, seconds, radians (units like 250ms and 30deg work).
 # Sources: "assumed" marks a value chosen for the model, not measured; README "The simulator's
 # modelling constants" lists every one and which of them decide the shipped team's results.

@@ -35,7 +35,7 @@ def test_validate_broken_tree_lists_every_problem_and_exits_one(tree):
     f.write_text(f.read_text().replace("hysteresis: -0.15", "hysteresis: 0.15"))
     r = run("--root", str(tree), "validate")
     assert r.exit_code == 1
-    assert "default.yaml:3:16: kick_strategy: unknown kick strategy 'defualt'" in r.stdout
+    assert "default.yaml:4:16: kick_strategy: unknown kick strategy 'defualt'" in r.stdout
 
 
 def test_validate_json_format(tree):
@@ -106,6 +106,8 @@ def test_schema_writes_one_file_per_family(tmp_path):
             "world",
             "scene",
             "sweep",
+            "tune",
+            "profile",
         )
     )
     formations = json.loads((tmp_path / "schema" / "formations.schema.json").read_text())
@@ -173,3 +175,39 @@ def test_counts_read_as_english():
     ]
     r = CliRunner().invoke(cli, ["simulate", "game", "--minutes", "0.05", "--seed", "1"])
     assert r.exit_code == 0 and "(2 x 0.05 min, seed 1)" in r.stdout
+
+
+def test_the_shipped_schemas_are_current_and_every_shipped_yaml_names_its_own():
+    import os
+
+    from engine.config.schema import schema_texts
+
+    texts = schema_texts()
+    shipped = {p.name: p.read_text() for p in (REPO / "schema").glob("*.schema.json")}
+    assert shipped == texts, "schema/ is stale: run `villa schema --out schema/`"
+    settings = json.loads((REPO / ".vscode" / "settings.json").read_text())["yaml.schemas"]
+    assert set(settings) == {f"./schema/{n}" for n in texts}
+    folders = {
+        "detectors": "detectors",
+        "formations": "formations",
+        "set_plays": "set_plays",
+        "kicks": "kicks",
+        "sim": "sim",
+        "venues": "venues",
+        "profiles": "profile",
+        "scenes": "scene",
+        "examples": None,
+    }
+    yamls = sorted(
+        p for p in REPO.rglob("*.yaml") if not {".venv", "out", "tests", "schema"} & set(p.parts)
+    )
+    assert len(yamls) > 20
+    for p in yamls:
+        kind = (
+            p.stem
+            if p.parent in (REPO, REPO / "baselines" / "simple")
+            else folders.get(p.parent.name) or p.stem.split("_")[0]
+        )
+        first = p.read_text().splitlines()[0]
+        want = os.path.relpath(REPO / "schema" / f"{kind}.schema.json", p.parent)
+        assert first == f"# yaml-language-server: $schema={want}", p

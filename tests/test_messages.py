@@ -134,3 +134,32 @@ def test_replay_says_when_max_frames_cut_the_camera_frames(tmp_path):
     assert "wrote 1 camera frame of away:1" in r.output
     assert f"stopped at --max-frames 1 of {looks} looks" in r.output
     assert len(list((tmp_path / "f").iterdir())) == 1
+
+
+def _readme_block_after(marker: str) -> list[str]:
+    text = (REPO / "README.md").read_text()
+    rest = text[text.index(marker) :]
+    start = rest.index("```\n") + 4
+    return rest[start : rest.index("```", start)].strip().splitlines()
+
+
+def test_the_readme_validate_examples_are_what_validate_prints(tree):
+    f, d = tree / "formations" / "default.yaml", tree / "detectors" / "default.yaml"
+    formation, detector = f.read_text(), d.read_text()
+    f.write_text(formation.replace("  hysteresis: 0.15", "  hysteresis: -0.15", 1))
+    assert "  color: orange" in detector
+    d.write_text(detector.replace("  color: orange", "  color: orang", 1))
+    r = run(tree, "validate")
+    shown = [line.replace(f"{tree}/", "") for line in r.output.splitlines() if ".yaml:" in line]
+    assert shown == _readme_block_after("In a copy\nof the shipped tree")
+    f.write_text(formation.replace("kick_strategy: default", "kick_strategy: defualt", 1))
+    d.write_text(detector)
+    r = run(tree, "validate")
+    shown = [line.replace(f"{tree}/", "") for line in r.output.splitlines() if ".yaml:" in line]
+    assert shown == _readme_block_after("With those two fixed")
+
+
+def test_kinematics_tables_show_no_signed_zeros(tmp_path):
+    j = write(tmp_path / "j.json", '{"HeadYaw": 0.0}')
+    r = CliRunner().invoke(cli, ["kinematics", "--joints", str(j)])
+    assert r.exit_code == 0 and "-0.0000" not in r.output and " 0.0000" in r.output

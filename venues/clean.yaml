@@ -1,2 +1,3 @@
+# yaml-language-server: $schema=../schema/venues.schema.json
 # A clean venue: the field, the hall floor and plain walls; nothing orange in sight.
 description: Clean hall - nothing around the field

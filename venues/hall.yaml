@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/venues.schema.json
 # A competition hall: the next field's carpet all around (so a ball there stands on green), a
 # stray orange ball on the next field 2.5 m behind each goal, a child in an orange shirt, maroon flower
 # pots (the paper's examples). Only the distance outside the carpet tells the stray ball apart.

@@ -70,5 +70,8 @@ def kinematics(joints_file: Path, fsr_file: Path | None, fmt: str, frame: str, t
     ]
     for name, e in rows:
         (x, y, z), (r, p, yw) = e["position"], e["rpy"]
+        # + 0.0 turns -0.0 into 0.0 and rounding keeps "-0.0000" for -4e-5 away: no signed zeros
+        x, y, z = (round(v, 5) + 0.0 for v in (x, y, z))
+        r, p, yw = (round(v, 4) + 0.0 for v in (r, p, yw))
         click.echo(f"{name:<16}{x:>10.5f}{y:>10.5f}{z:>10.5f}{r:>10.4f}{p:>10.4f}{yw:>10.4f}")
     click.echo("* VirtualBase is given in the torso frame.")

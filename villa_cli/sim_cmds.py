@@ -358,7 +358,8 @@ def simulate_formation(
         )
         return
     click.echo(
-        f"formation {name} vs {them.team.name} ({them.root}): {plural(games, 'game')}, "
+        f"formation {name} of {config.root} vs {them.team.name} ({them.root}): "
+        f"{plural(games, 'game')}, "
         f"seed {seed}, perception {perception}"
     )
     head = "".join(f"{label[:18]:>20}" for label, _, _ in summaries)

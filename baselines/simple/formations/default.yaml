@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../../schema/formations.schema.json
 description: Baseline - a keeper, a defender and two supporters at fixed offsets, walk kicks only
 kick_strategy: simple
 roles:
