@@ -163,3 +163,19 @@ def test_kinematics_tables_show_no_signed_zeros(tmp_path):
     j = write(tmp_path / "j.json", '{"HeadYaw": 0.0}')
     r = CliRunner().invoke(cli, ["kinematics", "--joints", str(j)])
     assert r.exit_code == 0 and "-0.0000" not in r.output and " 0.0000" in r.output
+
+
+@pytest.mark.parametrize(
+    "words, cword, expected",
+    [
+        ("villa config use e", "3", ["eindhoven"]),
+        ("villa --profile ", "2", ["base", "eindhoven", "no_wireless"]),
+        ("villa simulate formation d", "3", ["default"]),
+        ("villa decide w.yaml --formation ", "4", ["default"]),
+    ],
+)
+def test_shell_completion_offers_profile_and_formation_names(words, cword, expected):
+    env = {"_VILLA_COMPLETE": "bash_complete", "COMP_WORDS": words, "COMP_CWORD": cword}
+    r = CliRunner().invoke(cli, [], env=env, prog_name="villa")
+    offered = [line.split(",", 1)[1] for line in r.output.splitlines() if line.startswith("plain,")]
+    assert offered == expected

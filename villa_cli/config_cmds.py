@@ -8,7 +8,15 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import cli, fail, fail_invalid, load_config, profile_of, root_of
+from villa_cli.main import (
+    cli,
+    complete_profile,
+    fail,
+    fail_invalid,
+    load_config,
+    profile_of,
+    root_of,
+)
 
 
 @cli.command()
@@ -181,6 +189,7 @@ def config_list(ctx: click.Context) -> None:
 @click.option(
     "--profile",
     "profile",
+    shell_complete=complete_profile,
     help="Profile to resolve (default: --profile or the active one; 'base' for none).",
 )
 @click.option(
@@ -227,8 +236,8 @@ def config_show(ctx: click.Context, profile: str | None, key: str | None, fmt: s
 
 
 @config_group.command("diff")
-@click.argument("a")
-@click.argument("b")
+@click.argument("a", shell_complete=complete_profile)
+@click.argument("b", shell_complete=complete_profile)
 @click.pass_context
 def config_diff(ctx: click.Context, a: str, b: str) -> None:
     """What differs between two profiles ('base' is the tree without a profile)."""
@@ -245,7 +254,7 @@ def config_diff(ctx: click.Context, a: str, b: str) -> None:
 
 
 @config_group.command("use")
-@click.argument("profile")
+@click.argument("profile", shell_complete=complete_profile)
 @click.pass_context
 def config_use(ctx: click.Context, profile: str) -> None:
     """Make PROFILE active (validated first; 'base' for none). Running `villa run` loops switch at

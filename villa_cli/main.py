@@ -134,6 +134,33 @@ def choose(name: str, table, kind: str, hint: str) -> str:
     return name
 
 
+def _complete_root(ctx: click.Context) -> Path:
+    from engine.config import default_root
+
+    return root_of(ctx) or default_root()
+
+
+def complete_profile(ctx: click.Context, param, incomplete: str):
+    """Shell completion: the tree's profile names and 'base'."""
+    from engine.config.profiles import BASE, profile_names
+
+    try:
+        names = [BASE, *profile_names(_complete_root(ctx))]
+    except Exception:  # completion must never print a traceback into the shell
+        return []
+    return [n for n in names if n.startswith(incomplete)]
+
+
+def complete_formation(ctx: click.Context, param, incomplete: str):
+    """Shell completion: the tree's formation names (its formations/*.yaml)."""
+    folder = _complete_root(ctx) / "formations"
+    try:
+        names = sorted(p.stem for p in folder.glob("*.yaml"))
+    except OSError:
+        return []
+    return [n for n in names if n.startswith(incomplete)]
+
+
 def load_config(ctx: click.Context):
     """Load the config tree (with its profile) or exit 1 with every problem listed."""
     from engine.config import ConfigInvalid, default_root
@@ -161,6 +188,7 @@ def load_config(ctx: click.Context):
 @click.option(
     "--profile",
     envvar="VILLA_PROFILE",
+    shell_complete=complete_profile,
     help="Profile to merge over the tree (default: the active one; 'base' for none; "
     "env VILLA_PROFILE).",
 )

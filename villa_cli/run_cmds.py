@@ -11,7 +11,7 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import cli, fail, fail_invalid, profile_of, root_of
+from villa_cli.main import cli, complete_formation, fail, fail_invalid, profile_of, root_of
 
 STATE_CHOICES = ["initial", "ready", "set", "playing", "finished"]
 
@@ -48,7 +48,9 @@ STATE_CHOICES = ["initial", "ready", "set", "playing", "finished"]
     type=click.IntRange(0, 255),
     help="Our SPL team number in GameController packets (default: team.yaml's).",
 )
-@click.option("--formation", help="Formation (default: the team's).")
+@click.option(
+    "--formation", shell_complete=complete_formation, help="Formation (default: the team's)."
+)
 @click.option(
     "--rate",
     type=click.FloatRange(min=0.1, max=100),

@@ -8,7 +8,16 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import choose, cli, fail, fail_invalid, load_config, plural, write_out
+from villa_cli.main import (
+    choose,
+    cli,
+    complete_formation,
+    fail,
+    fail_invalid,
+    load_config,
+    plural,
+    write_out,
+)
 from villa_cli.strategy_cmds import check_formation
 
 BASELINE = Path(__file__).resolve().parents[1] / "baselines" / "simple"
@@ -206,7 +215,7 @@ def simulate_game(
 
 
 @simulate.command("formation")
-@click.argument("name")
+@click.argument("name", shell_complete=complete_formation)
 @click.option("--games", type=click.IntRange(1, 10000), default=10, show_default=True)
 @click.option(
     "--vs",

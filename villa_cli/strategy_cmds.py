@@ -8,7 +8,7 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import choose, cli, fail_invalid, load_config
+from villa_cli.main import choose, cli, complete_formation, fail_invalid, load_config
 
 
 def load_world_or_exit(path: Path, config):
@@ -27,7 +27,9 @@ def check_formation(config, name: str | None) -> str:
 
 @cli.command()
 @click.argument("world_file", metavar="WORLD.yaml", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("--formation", help="Formation to use (default: the team's).")
+@click.option(
+    "--formation", shell_complete=complete_formation, help="Formation to use (default: the team's)."
+)
 @click.option(
     "--format", "fmt", type=click.Choice(["table", "json"]), default="table", show_default=True
 )
