@@ -8,6 +8,7 @@ STAMP  := $(VENV)/.installed
 .PHONY: setup run test test-fast lint bench clean
 
 $(STAMP): pyproject.toml
+	@echo "villa: creating $(VENV) and installing villa with its dependencies (first run only, about a minute)"
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[test]'
 	touch $(STAMP)

@@ -8,7 +8,7 @@ import yaml
 from click.testing import CliRunner
 from conftest import write
 
-from engine.config import ConfigInvalid
+from engine.config import ConfigInvalid, bundles, load_tree
 from engine.config import profiles as prof
 from villa_cli.main import cli
 
@@ -92,16 +92,43 @@ def test_concurrent_swaps_leave_one_consistent_active_profile(ptree):
 
 
 def test_bundle_round_trip_and_tamper_check(ptree, tmp_path):
-    text = prof.bundle_text(ptree, "short")
+    text = bundles.bundle_text(ptree, "short")
     b = tmp_path / "robot.yaml"
     b.write_text(text)
-    config = prof.load_bundle(b, tmp_path / "unpacked")
+    config = bundles.load_bundle(b, tmp_path / "unpacked")
     assert config.kick_profiles["long_straight"].distance == 3.0
     doc = yaml.safe_load(text)
     doc["files"]["kicks/default.yaml"]["profiles"]["long_straight"]["distance"] = 9.0
     b.write_text(yaml.safe_dump(doc))
     with pytest.raises(ConfigInvalid, match="content hash does not match"):
-        prof.load_bundle(b, tmp_path / "again")
+        bundles.load_bundle(b, tmp_path / "again")
+
+
+def test_a_bundle_unpacks_into_the_same_config_with_the_teams_comments(ptree, tmp_path):
+    kicks = (ptree / "kicks" / "default.yaml").read_text()
+    comments = [line.strip() for line in kicks.splitlines() if line.strip().startswith("#")]
+    assert len(comments) >= 3
+    b = tmp_path / "robot.yaml"
+    run = lambda *a: CliRunner().invoke(cli, ["--root", str(ptree), *a])  # noqa: E731
+    assert run("config", "bundle", "--out", str(b), "--profile", "short").exit_code == 0
+    r = run("config", "verify", str(b))
+    assert r.exit_code == 0 and "profile short" in r.output and "matches" in r.output
+    into = tmp_path / "tree"
+    r = run("config", "unbundle", str(b), "--into", str(into))
+    assert r.exit_code == 0, r.output
+    unpacked = (into / "kicks" / "default.yaml").read_text()
+    for c in comments:  # every comment of the team's file survives the trip
+        assert c in unpacked
+    # the same config as the profile resolved over the tree, by its hash
+    assert load_tree(into).content_hash() == prof.load(ptree, "short").content_hash()
+    assert "distance: 3.0" in unpacked  # the profile's value, in the team's layout
+    r = run("config", "unbundle", str(b), "--into", str(into))
+    assert r.exit_code == 1 and "is not empty" in r.stderr
+    b.write_text(b.read_text().replace("distance: 3.0", "distance: 3.1", 1))
+    for cmd in (["verify", str(b)], ["unbundle", str(b), "--into", str(tmp_path / "t2")]):
+        r = run("config", *cmd)
+        assert r.exit_code == 1 and "content hash does not match" in r.stderr
+    assert not (tmp_path / "t2").exists()
 
 
 def test_config_cli(ptree, tmp_path):

@@ -14,6 +14,7 @@ from villa_cli.main import (
     fail,
     fail_invalid,
     load_config,
+    plural,
     profile_of,
     root_of,
 )
@@ -292,7 +293,7 @@ def config_rollback(ctx: click.Context) -> None:
 def config_bundle(ctx: click.Context, out: Path, profile: str | None) -> None:
     """Write the resolved config as one YAML file with a content hash, for copying to robots."""
     from engine.config import ConfigInvalid
-    from engine.config.profiles import bundle_text
+    from engine.config.bundles import bundle_text
     from engine.files import write_atomic
 
     name = _profile_arg(profile) if profile is not None else profile_of(ctx)
@@ -302,3 +303,59 @@ def config_bundle(ctx: click.Context, out: Path, profile: str | None) -> None:
         fail_invalid(exc, "found")
     write_atomic(out, text)
     click.echo(f"wrote {out} (profile {name or 'base'})")
+
+
+@config_group.command("verify")
+@click.argument("bundle", type=click.Path(dir_okay=False, path_type=Path))
+def config_verify(bundle: Path) -> None:
+    """Check a bundle: its content hash, and its config as a tree (exit 1 if either fails)."""
+    import tempfile
+
+    from engine.config import ConfigInvalid
+    from engine.config.bundles import load_bundle, read_bundle
+
+    try:
+        doc, _ = read_bundle(bundle)
+        with tempfile.TemporaryDirectory() as work:
+            config = load_bundle(bundle, Path(work))
+            files = len(doc["files"])
+            hash_ = config.content_hash()
+    except ConfigInvalid as exc:
+        fail_invalid(exc, f"in the bundle {bundle}")
+    click.echo(
+        f"bundle {bundle}: profile {doc['profile']}, {files} files, sha256 {doc['sha256'][:16]} "
+        f"matches; the config is valid (config hash {hash_})"
+    )
+
+
+@config_group.command("unbundle")
+@click.argument("bundle", type=click.Path(dir_okay=False, path_type=Path))
+@click.option(
+    "--into",
+    type=click.Path(file_okay=False, path_type=Path),
+    required=True,
+    help="Folder to unpack the tree into (new or empty, or with --force).",
+)
+@click.option("--force", is_flag=True, help="Unpack into a folder that already has files.")
+def config_unbundle(bundle: Path, into: Path, force: bool) -> None:
+    """Unpack a bundle (hash checked) into a config tree, with the team's comments."""
+    import tempfile
+
+    from engine.config import ConfigInvalid
+    from engine.config.bundles import load_bundle, read_bundle
+
+    if into.exists() and any(into.iterdir()) and not force:
+        fail(
+            f"{into} is not empty; give a new folder, or --force to write the bundle's files there"
+        )
+    try:
+        doc, _ = read_bundle(bundle)
+        with tempfile.TemporaryDirectory() as work:  # checked whole before a file is written
+            load_bundle(bundle, Path(work))
+        load_bundle(bundle, into)
+    except ConfigInvalid as exc:
+        fail_invalid(exc, f"in the bundle {bundle}; nothing was written")
+    click.echo(
+        f"unpacked {plural(len(doc['files']), 'file')} of profile {doc['profile']} into {into}; "
+        f"`villa --root {into} validate` checks it"
+    )

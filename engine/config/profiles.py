@@ -26,14 +26,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import yaml
 from pydantic import Field
 
 from ..files import write_atomic
 from .base import ConfigModel
 from .documents import Layer, cached_document, display_path, load_validated
 from .errors import ConfigError, ConfigInvalid, did_you_mean, format_path
-from .tree import FAMILIES, ROOT_FILES, TeamConfig, check_tree_docs, digest, tree_files
+from .tree import FAMILIES, ROOT_FILES, TeamConfig, check_tree_docs, tree_files
 from .yaml_loader import Document, YamlProblem
 
 PROFILES = "profiles"
@@ -413,65 +412,6 @@ def diff(root: Path, a: str | None, b: str | None) -> list[tuple[str, str, Any, 
             if va != vb:
                 out.append((rel, format_path(path), va, vb))
     return out
-
-
-def content_hash(files: dict[str, Any]) -> str:
-    """The bundle's hash: `digest` of its resolved files' data."""
-    return digest(files)
-
-
-def bundle_text(root: Path, profile: str | None) -> str:
-    """The resolved config as one YAML file with a content hash."""
-    files, _ = resolved_files(root, profile)
-    doc = {
-        "villa_bundle": 1,
-        "profile": profile or BASE,
-        "sha256": content_hash(files),
-        "files": files,
-    }
-    return yaml.safe_dump(doc, sort_keys=False, allow_unicode=True)
-
-
-def load_bundle(path: Path, workdir: Path) -> TeamConfig:
-    """A bundle checked against its hash, unpacked into `workdir` and loaded as a tree."""
-    try:
-        doc = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
-        raise ConfigInvalid(
-            [ConfigError(str(path), 0, 0, "", f"not a readable bundle ({exc.__class__.__name__})")]
-        ) from None
-    if (
-        not isinstance(doc, dict)
-        or doc.get("villa_bundle") != 1
-        or not isinstance(doc.get("files"), dict)
-    ):
-        raise ConfigInvalid([ConfigError(str(path), 0, 0, "", "not a villa bundle")])
-    if content_hash(doc["files"]) != doc.get("sha256"):
-        raise ConfigInvalid(
-            [
-                ConfigError(
-                    str(path),
-                    0,
-                    0,
-                    "sha256",
-                    "content hash does not match: the bundle was changed or damaged",
-                )
-            ]
-        )
-    return unpack_files(doc["files"], workdir, str(path))
-
-
-def unpack_files(files: dict[str, Any], workdir: Path, source: str) -> TeamConfig:
-    """Resolved tree files (a bundle's) written into `workdir` and loaded as a tree."""
-    from .tree import load_tree
-
-    for rel, data in files.items():
-        if not _valid_target(rel):
-            raise ConfigInvalid([ConfigError(source, 0, 0, f"files.{rel}", "not a tree file")])
-        target = Path(workdir) / rel
-        target.parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(target, yaml.safe_dump(data, sort_keys=False))
-    return load_tree(workdir)
 
 
 def state_mtime(root: Path) -> float | None:

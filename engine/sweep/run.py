@@ -32,7 +32,7 @@ class Bundle:
 def config_for(bundle: Bundle):
     """The bundle's config, loaded once per worker process and hash."""
     if bundle.hash not in _CONFIGS:
-        from ..config.profiles import unpack_files
+        from ..config.bundles import unpack_files
 
         work = tempfile.mkdtemp(prefix=f"villa-{bundle.hash[:12]}-")
         _CONFIGS[bundle.hash] = unpack_files(bundle.files, Path(work), f"bundle {bundle.hash}")
