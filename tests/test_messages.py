@@ -179,3 +179,33 @@ def test_shell_completion_offers_profile_and_formation_names(words, cword, expec
     r = CliRunner().invoke(cli, [], env=env, prog_name="villa")
     offered = [line.split(",", 1)[1] for line in r.output.splitlines() if line.startswith("plain,")]
     assert offered == expected
+
+
+def test_the_gif_has_a_legend_and_the_heat_map_a_colour_scale():
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    from engine.config import load_tree
+    from engine.pictures.field import FieldCanvas
+    from engine.sim.game import Game
+    from engine.sim.replay import TEAM_COLOURS, game_gif, heat_map_png
+
+    cfg = load_tree(REPO)
+    game = Game(cfg, load_tree(REPO / "baselines" / "simple"), seed=1, minutes=0.05)
+    game.run()
+    for scale in (24, 48):
+        gif = Image.open(io.BytesIO(game_gif(game.events, cfg.field, 2.0, scale)))
+        _, field_h = FieldCanvas(cfg.field, scale, 0, 16).size
+        strip = np.asarray(gif.convert("RGB"))[field_h + 16 :]  # below the field: the legend
+        assert strip.shape[0] >= 14
+        for colour in TEAM_COLOURS.values():
+            assert (np.abs(strip.astype(int) - colour).sum(-1) < 30).any()
+    heat = np.zeros((45, 30))
+    heat[20, 15], heat[5, 5] = 10, 1
+    img = np.asarray(Image.open(io.BytesIO(heat_map_png(heat, cfg.field, "t"))).convert("RGB"))
+    _, field_h = FieldCanvas(cfg.field, 60.0, 0, 24).size
+    bar = img[field_h + 8 : field_h + 18, 10:210]
+    assert bar[:, 0, 0].min() > 240 and abs(int(bar[5, 0, 1]) - 219) < 3  # yellow at the low end
+    assert bar[5, -1, 1] < 5  # red at the top end

@@ -248,23 +248,28 @@ def _csv(selections) -> str:
                 s.object,
                 s.method,
                 *c.bbox,
-                f"{c.fitness:.6f}",
+                _num(c.fitness, 6),
                 int(c.accepted),
                 int(c.selected),
-                "" if c.measured.distance is None else f"{c.measured.distance:.4f}",
+                "" if c.measured.distance is None else _num(c.measured.distance, 4),
             ]
             row += [
                 ""
                 if vals.get(n) is None
                 else (
-                    ";".join(f"{v:.4f}" for v in vals[n])
+                    ";".join(_num(v, 4) for v in vals[n])
                     if isinstance(vals[n], list)
-                    else f"{vals[n]:.6f}"
+                    else _num(vals[n], 6)
                 )
                 for n in names
             ]
             w.writerow(row)
     return buf.getvalue()
+
+
+def _num(v: float, digits: int) -> str:
+    """A number with `digits` decimals and no signed zero ('-0.0000' reads as a sign error)."""
+    return f"{round(float(v), digits) + 0.0:.{digits}f}"
 
 
 def _annotate(folder: Path, outdir: Path, selections, det, wh, label_all: bool) -> None:
