@@ -18,6 +18,7 @@ RETURN_VERSION = 4
 RETURN_FORMAT = "<4sBBBB3ff2f"  # header, version, player, team, fallen, pose, ball age, ball
 STATES = ("initial", "ready", "set", "playing", "finished", "standby")
 V18_PUSHING = 2  # RoboCupGameControlData.h v18: PENALTY_SPL_PLAYER_PUSHING (5 is illegal position)
+SUBSTITUTE = 14  # PENALTY_SUBSTITUTE, v7 and v18: a player number beyond the players on the field
 SET_PLAYS = ("none", "goal_kick", "pushing_free_kick", "corner_kick", "kick_in", "penalty_kick")
 GAME_PHASES = ("normal", "penalty_shootout", "overtime", "timeout")
 V7_SIZE, V18_SIZE = 116, 118
@@ -198,7 +199,8 @@ def build(
     players: int = 5,
 ) -> bytes:
     """A packet for rehearsals (`villa gc send`). teams: (number, score) pairs; penalised:
-    team number -> player numbers (1-based) with a pushing penalty."""
+    team number -> player numbers (1-based) with a pushing penalty; player numbers beyond
+    `players` are substitutes (penalty 14), as a GameController sends them."""
     penalised = penalised or {}
     s = STATES.index(state)
     if version == 7:
@@ -210,11 +212,7 @@ def build(
         for i, (number, score) in enumerate(teams):
             out += struct.pack("<BBBB", number, i, 1, score)
             out += b"".join(
-                struct.pack(
-                    "<HH",
-                    2 if p + 1 in penalised.get(number, ()) else 0,
-                    30 if p + 1 in penalised.get(number, ()) else 0,
-                )
+                struct.pack("<HH", *_penalty(p, players, penalised.get(number, ()), 2))
                 for p in range(V7_PLAYERS)
             )
         return out
@@ -237,15 +235,19 @@ def build(
         for i, (number, score) in enumerate(teams):
             out += struct.pack("<BBBBBBHH", number, i, i + 2, 1, score, 0, 0, 1200)
             out += b"".join(
-                struct.pack(
-                    "<BB",
-                    V18_PUSHING if p + 1 in penalised.get(number, ()) else 0,
-                    30 if p + 1 in penalised.get(number, ()) else 0,
-                )
+                struct.pack("<BB", *_penalty(p, players, penalised.get(number, ()), V18_PUSHING))
                 for p in range(V18_PLAYERS)
             )
         return out
     raise ValueError("version must be 7 or 18")
+
+
+def _penalty(index: int, players: int, pushed, pushing: int) -> tuple[int, int]:
+    """(penalty code, seconds) of player index+1: pushing for 30 s, a substitute beyond the
+    players on the field, else none."""
+    if index + 1 in pushed:
+        return pushing, 30
+    return (SUBSTITUTE, 0) if index >= players else (0, 0)
 
 
 @dataclass

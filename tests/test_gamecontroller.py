@@ -91,6 +91,14 @@ def test_build_matches_the_layouts():
     raw = build(18, "playing", True, 300, None, ((1, 0), (2, 0)), {1: [5]})
     player5 = 18 + 10 + 2 * 4
     assert raw[player5] == 2 and raw[player5 + 1] == 30
+    # players 6..20 of a 5-a-side team are substitutes (penalty 14), as a GameController sends
+    first = [raw[18 + 10 + 2 * p] for p in range(20)]
+    assert first[:4] == [0, 0, 0, 0] and first[5:] == [14] * 15
+    # v7: 11 players of (penalty u16, secs u16) after number, colour, goal colour, score (4 B)
+    # from byte 20 (spl-facts 7)
+    v7 = build(7, "playing", True, 300, None, ((1, 0), (2, 0)), {1: [2]})
+    codes = [struct.unpack_from("<HH", v7, 20 + 4 + 4 * p) for p in range(11)]
+    assert codes[1] == (2, 30) and codes[0] == (0, 0) and codes[5:] == [(14, 0)] * 6
 
 
 @pytest.mark.parametrize(

@@ -137,13 +137,14 @@ def gc() -> None:
 
 
 def describe(state) -> str:
+    from engine.gamecontroller import SUBSTITUTE
+
+    def out(t) -> list[int]:  # penalised players; substitutes are not on the field anyway
+        return [i + 1 for i, p in enumerate(t.penalties) if p[0] not in (0, SUBSTITUTE)]
+
     teams = "  ".join(
         f"team {t.number}: {t.score}"
-        + (
-            f" (penalised {[i + 1 for i, p in enumerate(t.penalties) if p[0]]})"
-            if any(p[0] for p in t.penalties)
-            else ""
-        )
+        + (f" (penalised {out(t)})" if out(t) else "")
         + (f", keeper {t.goalkeeper}" if t.goalkeeper else "")
         + (f", {t.message_budget} messages left" if t.message_budget is not None else "")
         for t in state.teams
