@@ -55,3 +55,15 @@ def _write(path: Path, data: bytes | str) -> None:
         except FileNotFoundError:
             pass
         raise
+
+
+def read_text(path: Path | str, what: str) -> str:
+    """A UTF-8 text file; ValueError naming the file and the first bad byte otherwise (`what`
+    says what the file should hold, e.g. 'a villa game log (JSON lines)')."""
+    data = Path(path).read_bytes()
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(
+            f"{path}: not UTF-8 text (byte {exc.start} is 0x{data[exc.start]:02x}); expected {what}"
+        ) from None

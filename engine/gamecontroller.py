@@ -4,6 +4,7 @@ rejected with PacketError; `Receiver` counts and drops such packets and never ra
 
 from __future__ import annotations
 
+import errno
 import socket
 import struct
 from dataclasses import dataclass, field
@@ -250,6 +251,13 @@ def _penalty(index: int, players: int, pushed, pushing: int) -> tuple[int, int]:
     return (SUBSTITUTE, 0) if index >= players else (0, 0)
 
 
+MAX_DATAGRAM = 65536  # bytes: larger than any UDP payload, so oversized packets show their size
+
+
+class PortInUse(OSError):
+    """Another program listens on the GameController port."""
+
+
 @dataclass
 class Receiver:
     """A non-blocking UDP listener: `poll()` returns the newest valid state received since the
@@ -264,9 +272,19 @@ class Receiver:
     source: str | None = None  # address of the last valid packet's sender
 
     def open(self) -> Receiver:
+        """Bind the port alone (no SO_REUSEADDR): a second listener on it is an error, not a
+        silent share of the packets; raises PortInUse."""
         s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-        s.bind((self.bind, self.port))
+        try:
+            s.bind((self.bind, self.port))
+        except OSError as exc:
+            s.close()
+            if exc.errno == errno.EADDRINUSE:
+                raise PortInUse(
+                    f"UDP port {self.port} is in use by another program (another `villa run` or "
+                    "`villa gc listen`?); stop it first"
+                ) from None
+            raise
         s.setblocking(False)
         self.sock = s
         return self
@@ -292,7 +310,7 @@ class Receiver:
         latest = None
         while self.sock is not None:
             try:
-                data, sender = self.sock.recvfrom(2048)
+                data, sender = self.sock.recvfrom(MAX_DATAGRAM)  # the true size of any datagram
             except (BlockingIOError, InterruptedError):
                 break
             except OSError:

@@ -137,3 +137,114 @@ def _cmdline(pid: str) -> str:
             return fh.read().replace(b"\0", b" ").decode(errors="replace").strip()
     except OSError:
         return ""
+
+
+@pytest.mark.parametrize(
+    "body, problem",
+    [
+        ("robots:\n  - {number: true, pose: [0, 0, 0]}\n", "robots[0].number"),
+        ("game: {score: [-1, 0]}\n", "game.score[0]"),
+        ("announced_set_play: diagonl_pass\n", "did you mean 'diagonal_pass'?"),
+        ("previous: {set_play: nosuch}\n", "previous.set_play: unknown set play 'nosuch'"),
+        ("opponents:\n" + "  - [0, 0]\n" * 21, "at most 20"),
+    ],
+)
+def test_world_files_refuse_what_no_game_can_hold(tmp_path, body, problem):
+    w = tmp_path / "w.yaml"
+    w.write_text(body)
+    r = run("decide", w)
+    assert r.exit_code == 1 and problem in r.stderr and f"{w}:" in r.stderr
+    assert "Traceback" not in r.output
+
+
+def test_non_utf8_logs_and_labels_are_named(tmp_path):
+    log, labels = tmp_path / "g.jsonl", tmp_path / "l.jsonl"
+    log.write_bytes(b'\xff\xfe{"type": "header"}\n')
+    labels.write_bytes(b'{"image": "a.png", "bbox": null}\n\xff\n')
+    r = run("replay", log, "--gif", tmp_path / "x.gif")
+    assert r.exit_code == 1 and f"{log}: not UTF-8 text (byte 0 is 0xff)" in r.stderr
+    frames = tmp_path / "frames"
+    frames.mkdir()
+    r = run("score-detections", frames, "--labels", labels)
+    assert r.exit_code == 1 and f"{labels}: not UTF-8 text (byte 33 is 0xff)" in r.stderr
+
+
+def _png(path, extra: bytes = b"") -> None:
+    import struct
+    import zlib
+
+    import cv2
+    import numpy as np
+
+    png = cv2.imencode(".png", np.full((24, 32, 3), 90, np.uint8))[1].tobytes()
+
+    def chunk(kind, data):
+        return (
+            struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+        )
+
+    path.write_bytes(png[:33] + (chunk(b"sRGB", extra) if extra else b"") + png[33:])
+
+
+def test_sidecar_and_decoder_problems_name_the_file_in_one_line(tmp_path, capfd):
+    frames = tmp_path / "frames"
+    frames.mkdir()
+    _png(frames / "a.png", extra=b"\x05")  # an sRGB chunk libpng warns about
+    _png(frames / "b.png")
+    (frames / "b.json").write_text('{"intrinsics": {"fx": 0, "fy": 300, "cx": 16, "cy": 12}}')
+    _png(frames / "c.png")
+    (frames / "c.json").write_text('{"size": [-160, -120]}')
+    from engine.vision.images import ImageWarning
+    from villa_cli.main import _show_warning
+
+    with pytest.warns(ImageWarning) as caught:
+        r = run("score-detections", frames)
+    err = capfd.readouterr().err + r.stderr
+    said = [str(w.message) for w in caught]
+    assert said == [f"{frames / 'a.png'}: libpng warning: sRGB: invalid"]
+    assert "libpng" not in err  # nothing raw from the C library on the terminal
+    _show_warning(caught[0].message, ImageWarning, "images.py", 1)  # as the CLI prints it
+    assert capfd.readouterr().err == f"villa: warning: {said[0]}\n"
+    assert "b.json: intrinsics.pinhole.fx: Input should be greater than 0" in err
+    assert "c.json: size.0: Input should be greater than 0" in err
+    assert "Traceback" not in err and "FovIntrinsics" not in err
+
+
+def test_fit_detector_names_missing_images_and_boxes_outside(tmp_path):
+    frames = tmp_path / "frames"
+    frames.mkdir()
+    _png(frames / "a.png")
+    labels = tmp_path / "l.jsonl"
+    labels.write_text(
+        '{"image": "a.png", "bbox": [10, 10, 900, 900]}\n'
+        '{"image": "gone.png", "bbox": [1, 1, 5, 5]}\n'
+    )
+    r = run("fit-detector", labels, "--images", frames, "--out", tmp_path / "f.yaml")
+    assert "no image for 1 labelled name(s): gone.png" in r.stderr
+    assert "a.png: labelled box [10, 10, 900, 900] is outside the 32x24 image" in r.stderr
+    assert r.exit_code == 1 and "no labelled detection could be measured" in r.stderr
+
+
+def test_gc_listen_shows_an_oversized_packet_and_refuses_a_shared_port():
+    import socket
+
+    from engine.gamecontroller import PortInUse, Receiver
+
+    rx = Receiver(0, "127.0.0.1").open()
+    port = rx.sock.getsockname()[1]
+    try:
+        with pytest.raises(PortInUse, match=f"UDP port {port} is in use"):
+            Receiver(port, "127.0.0.1").open()
+        s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        s.sendto(b"RGme\x12" + bytes(65502), ("127.0.0.1", port))
+        s.close()
+        import time
+
+        for _ in range(50):
+            rx.poll()
+            if rx.dropped:
+                break
+            time.sleep(0.02)
+        assert rx.drop_reasons == {"a version 18 packet has 118 bytes, got 65507": 1}
+    finally:
+        rx.close()

@@ -122,3 +122,21 @@ def test_villa_run_answers_the_gamecontroller_over_loopback(tmp_path):
         gc.close()
         rx.close()
         returns.close()
+
+
+@pytest.mark.parametrize("profile", ["base", "no_wireless"])
+def test_run_sim_decides_with_and_without_wireless(profile):
+    # without wireless every robot decides alone; the loop sees the lowest-numbered robot's view
+    from click.testing import CliRunner
+
+    from villa_cli.main import cli
+
+    r = CliRunner().invoke(
+        cli, ["--profile", profile, "run", "--sim", "--no-gc", "--ticks", "3", "--rate", "50"]
+    )
+    assert r.exit_code == 0, r.output
+    records = [json.loads(line) for line in r.output.splitlines() if line.startswith("{")]
+    decisions = [x for x in records if x["type"] == "decision"]
+    assert len(decisions) == 3 and all(x["profile"] == profile for x in decisions)
+    robots = decisions[0]["decision"]["robots"]
+    assert len(robots) == (1 if profile == "no_wireless" else 5)

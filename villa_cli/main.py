@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import os
 import sys
+import warnings
 from pathlib import Path
 
 import click
@@ -215,6 +216,14 @@ def read_json_object(path: Path, what: str) -> dict:
 def fail(message: str, code: int = 1) -> None:
     click.echo(f"villa: {message}", err=True)
     sys.exit(code)
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """Warnings as one line each, `villa: warning: ...`, never Python's two-line form."""
+    click.echo(f"villa: warning: {message}", err=True)
+
+
+warnings.showwarning = _show_warning
 
 
 def main() -> None:  # pragma: no cover

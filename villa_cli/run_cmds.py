@@ -102,7 +102,10 @@ def run_cmd(
         try:
             receiver = Receiver(gc_port, gc_bind).open()
         except OSError as exc:
-            fail(f"cannot listen on {gc_bind}:{gc_port} ({exc.strerror}); use --gc-port or --no-gc")
+            fail(
+                f"cannot listen on {gc_bind}:{gc_port}: {exc.strerror or exc}; "
+                "use --gc-port or --no-gc"
+            )
     out = open(out_file, "a", encoding="utf-8") if out_file else sys.stdout
 
     def emit(record: dict) -> None:
@@ -183,7 +186,7 @@ def gc_listen(port: int, bind: str, seconds: float | None, fmt: str) -> None:
     try:
         rx = Receiver(port, bind).open()
     except OSError as exc:
-        fail(f"cannot listen on {bind}:{port} ({exc.strerror})")
+        fail(f"cannot listen on {bind}:{port}: {exc.strerror or exc}; use --port")
     last = None
     end = None if seconds is None else time.monotonic() + seconds
     try:

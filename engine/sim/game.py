@@ -249,6 +249,8 @@ class Game:
                 )
                 d = team.strategy.decide(world, None, seed)
                 r.decision = d.robot(r.number)
+                if team.last_world is None:  # the lowest-numbered robot's own view, for `play`
+                    team.last_world = world
             return
         fresh = {}
         for r in team.robots.values():

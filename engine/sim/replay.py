@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from ..config.field import FieldConfig
+from ..files import read_text
 from ..pictures.field import BALL, FieldCanvas
 
 TEAM_COLOURS = {"home": (40, 90, 230), "away": (220, 40, 40)}
@@ -18,7 +19,8 @@ TEAM_COLOURS = {"home": (40, 90, 230), "away": (220, 40, 40)}
 def read_log(path: Path) -> list[dict]:
     """Events of a JSONL game log; raises ValueError naming the line of a bad one."""
     events = []
-    for i, line in enumerate(Path(path).read_text(encoding="utf-8").splitlines(), start=1):
+    text = read_text(path, "a villa game log (JSON lines)")
+    for i, line in enumerate(text.splitlines(), start=1):
         if not line.strip():
             continue
         try:

@@ -17,4 +17,19 @@ def load_world(path: Path | str, config: TeamConfig | None = None) -> WorldSnaps
     dup = sorted({n for n in numbers if numbers.count(n) > 1})
     if dup:
         raise ConfigInvalid([doc.error(("robots",), f"player number(s) {dup} listed twice")])
+    if config is not None:
+        from ..config.errors import did_you_mean
+
+        known = config.set_plays
+        named = [
+            (("announced_set_play",), world.announced_set_play),
+            (("previous", "set_play"), world.previous.set_play if world.previous else None),
+        ]
+        errors = [
+            doc.error(at, f"unknown set play '{name}'; {did_you_mean(name, known)}")
+            for at, name in named
+            if name is not None and name not in known
+        ]
+        if errors:
+            raise ConfigInvalid(errors)
     return world

@@ -12,7 +12,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Annotated, Literal
 
-from pydantic import ConfigDict, Field, TypeAdapter
+from pydantic import ConfigDict, Field, Strict, TypeAdapter
 
 from ..config.formations import GameState
 from ..config.quantities import Angle, Duration, Length, described
@@ -21,6 +21,7 @@ from ..config.set_plays import Trigger
 Point = tuple[Length, Length]
 Pose = tuple[Length, Length, Angle]
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
+MAX_ROBOTS = 20  # a team's player numbers (GameController v18: 20 players a team)
 
 
 @dataclass(frozen=True, slots=True)
@@ -28,7 +29,7 @@ class RobotState:
     """One of our robots as the team knows it."""
 
     __pydantic_config__ = _STRICT
-    number: Annotated[int, Field(ge=1, le=20, description="Player number")]
+    number: Annotated[int, Strict(), Field(ge=1, le=20, description="Player number")]
     pose: Annotated[Pose, described("Position and heading (x, y, theta), field frame", "m, m, rad")]
     fallen: Annotated[bool, Field(description="The robot is on the ground")] = False
     penalised: Annotated[bool, Field(description="The robot is penalised (off the field)")] = False
@@ -55,7 +56,10 @@ class GameInfo:
     state: Annotated[GameState, Field(description="Game state")] = "playing"
     half: Annotated[Literal[1, 2], Field(description="Half")] = 1
     seconds_remaining: Annotated[Duration, described("Time left in the half", "s", ge=0)] = 600.0
-    score: Annotated[tuple[int, int], Field(description="Goals (own, opponent)")] = (0, 0)
+    score: Annotated[
+        tuple[Annotated[int, Strict(), Field(ge=0)], Annotated[int, Strict(), Field(ge=0)]],
+        Field(description="Goals (own, opponent)"),
+    ] = (0, 0)
     kickoff: Annotated[
         Literal["own", "opponent", "drop_ball"] | None,
         Field(description="Who kicks off (for the ready/set states)"),
@@ -109,12 +113,17 @@ class WorldSnapshot:
     """Everything one team decision is made from."""
 
     __pydantic_config__ = _STRICT
-    robots: Annotated[list[RobotState], Field(description="Own robots")] = field(
-        default_factory=list
-    )
-    opponents: Annotated[list[Point], described("Opponent positions (x, y), field frame", "m")] = (
+    robots: Annotated[list[RobotState], Field(max_length=MAX_ROBOTS, description="Own robots")] = (
         field(default_factory=list)
     )
+    opponents: Annotated[
+        list[Point],
+        described(
+            f"Opponent positions (x, y), field frame; at most {MAX_ROBOTS}",
+            "m",
+            max_length=MAX_ROBOTS,
+        ),
+    ] = field(default_factory=list)
     ball: Annotated[
         Point | None, described("The team's ball estimate; null if nobody knows", "m")
     ] = None

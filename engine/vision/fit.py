@@ -30,7 +30,12 @@ def fit_detector(
     samples: dict[str, list] = {}
     used, errors = 0, []
     previous = last = None
-    for path in sequence_order(image_files(folder)):
+    files = image_files(folder)
+    absent = sorted({n for n, lab in labels.items() if lab.boxes} - {p.name for p in files})
+    if absent:
+        shown = ", ".join(absent[:5]) + (", ..." if len(absent) > 5 else "")
+        errors.append(f"{folder}: no image for {len(absent)} labelled name(s): {shown}; skipped")
+    for path in sequence_order(files):
         label = labels.get(path.name)
         if label is None or not label.boxes:
             previous = last = None
@@ -42,7 +47,13 @@ def fit_detector(
             continue
         m = measure_frame(frame, detector, field_cfg, (obj,))
         found = []
+        h, w = frame.yuv.shape[:2]
         for truth in label.boxes:
+            if truth[2] > w or truth[3] > h:
+                errors.append(
+                    f"{path.name}: labelled box {list(truth)} is outside the {w}x{h} image"
+                )
+                continue
             hits = [c for c in m.candidates.get(obj, []) if box_matches(c.bbox, truth)]
             if hits:
                 found.append(max(hits, key=lambda c, t=truth: iou(c.bbox, t)))

@@ -5,15 +5,29 @@ Processing is in YUV as on the robot: Y, U (Cb), V (Cr), BT.601 full range, uint
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
+import os
 import re
+import sys
+import tempfile
+import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    Tag,
+    ValidationError,
+    model_validator,
+)
 
 from ..kinematics import CameraModel, Intrinsics, nao_camera
 from ..kinematics.camera import NAO_FOV
@@ -24,6 +38,28 @@ RAW_SUFFIXES = (".yuv", ".yuyv")
 
 class FrameError(Exception):
     """An unreadable image or a malformed sidecar; the message names the file."""
+
+
+class ImageWarning(UserWarning):
+    """A readable image its decoder complained about (the message names the file)."""
+
+
+@contextlib.contextmanager
+def c_stderr() -> Iterator[list[str]]:
+    """What C libraries (libpng through OpenCV) write to file descriptor 2 meanwhile, as lines,
+    instead of on the terminal."""
+    said: list[str] = []
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile() as f:
+        os.dup2(f.fileno(), 2)
+        try:
+            yield said
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            f.seek(0)
+            said += [s for s in f.read().decode("utf-8", "replace").splitlines() if s.strip()]
 
 
 class FovIntrinsics(BaseModel):
@@ -41,6 +77,12 @@ class PinholeIntrinsics(BaseModel):
     cy: float = Field(description="Principal point y [pixels]")
 
 
+def _intrinsics_kind(v) -> str:
+    """Which intrinsics a sidecar gives, by its keys (so an error names the right fields)."""
+    keys = v.keys() if isinstance(v, dict) else vars(v).keys()
+    return "pinhole" if {"fx", "fy", "cx", "cy"} & set(keys) else "fov"
+
+
 class Sidecar(BaseModel):
     """`NAME.json` beside an image. Unknown keys are ignored (robot logs carry more)."""
 
@@ -51,13 +93,24 @@ class Sidecar(BaseModel):
     )
     joints: dict[str, float] | None = Field(default=None, description="Joint angles [rad]")
     fsr: dict[str, float] | None = Field(default=None, description="FSR readings [N]")
-    intrinsics: FovIntrinsics | PinholeIntrinsics | None = Field(default=None)
+    intrinsics: (
+        Annotated[
+            Annotated[FovIntrinsics, Tag("fov")] | Annotated[PinholeIntrinsics, Tag("pinhole")],
+            Discriminator(_intrinsics_kind),
+        ]
+        | None
+    ) = Field(
+        default=None,
+        description="Camera intrinsics: {fov_deg: [h, v]} or {fx, fy, cx, cy} [pixels]",
+    )
     robot_pose: tuple[float, float, float] | None = Field(
         default=None, description="Robot pose (x, y, theta) in the field frame [m, rad]"
     )
     frame: int | None = Field(default=None, description="Frame number")
     time: float | None = Field(default=None, description="Time stamp [s]")
-    size: tuple[int, int] | None = Field(default=None, description="Raw image size (W, H) [px]")
+    size: tuple[Annotated[int, Field(gt=0)], Annotated[int, Field(gt=0)]] | None = Field(
+        default=None, description="Raw image size (W, H) [px]"
+    )
 
     @model_validator(mode="after")
     def _pose(self) -> Sidecar:
@@ -207,7 +260,10 @@ def load_pixels(
         raise FrameError(f"{path}: cannot read ({exc.strerror})") from None
     # OpenCV decodes PNG about 1.5x faster than Pillow here (same pixels); greyscale is
     # replicated and alpha dropped, as IMREAD_COLOR does
-    bgr = cv2.imdecode(raw, cv2.IMREAD_COLOR) if raw.size else None
+    with c_stderr() as said:
+        bgr = cv2.imdecode(raw, cv2.IMREAD_COLOR) if raw.size else None
+    if said:  # libpng's own warnings (a bad ancillary chunk), named with the file
+        warnings.warn(f"{path}: {'; '.join(said)}", ImageWarning, stacklevel=2)
     if bgr is None:
         raise FrameError(f"{path}: not a readable image (PNG or JPEG expected)")
     return cv2.cvtColor(bgr, cv2.COLOR_BGR2YCrCb)[..., [0, 2, 1]]

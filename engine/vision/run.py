@@ -12,6 +12,7 @@ from pathlib import Path
 
 from ..config.detectors import DetectorConfig
 from ..config.field import FieldConfig
+from ..files import read_text
 from ..geometry import Box, box_matches
 from ..parallel import ordered_map
 from .detect import (
@@ -245,7 +246,7 @@ def read_labels(path: Path) -> dict[str, Label]:
     """Image name -> Label from JSON lines: {"image": NAME, "bbox": [x0, y0, x1, y1] or null}
     or {"image": NAME, "bboxes": [[...], ...]} (several objects), optional "partial": bool."""
     out = {}
-    text = path.read_bytes().decode("utf-8", errors="strict")
+    text = read_text(path, 'labels, JSON lines of {"image": NAME, "bbox": [x0, y0, x1, y1]}')
     for i, line in enumerate(text.splitlines(), start=1):
         if not line.strip():
             continue
