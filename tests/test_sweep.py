@@ -44,6 +44,7 @@ def sweep_file(tmp_path, tree):
     return write_sweep(tmp_path, SWEEP % (REPO / "baselines" / "simple"))
 
 
+@pytest.mark.slow
 def test_a_sweep_plays_the_same_games_as_simulate_formation(tmp_path, tree, sweep_file):
     records = run_sweep(load_sweep(sweep_file, tree), tmp_path / "s.jsonl", 3, workers=2)
     # the expected games: each cell's tree edited by hand and played by play_batch in-process
@@ -64,6 +65,7 @@ def test_a_sweep_plays_the_same_games_as_simulate_formation(tmp_path, tree, swee
     assert len({r["hash"] for r in records}) == 2
 
 
+@pytest.mark.slow
 def test_an_interrupted_sweep_resumes_with_the_same_summary(tmp_path, tree, sweep_file):
     out = tmp_path / "s.jsonl"
     sw = load_sweep(sweep_file, tree)
@@ -84,6 +86,7 @@ def test_an_interrupted_sweep_resumes_with_the_same_summary(tmp_path, tree, swee
     assert sorted((r["cell"], r["index"]) for r in played) == [("careful", 3), ("shipped", 3)]
 
 
+@pytest.mark.slow
 def test_a_stream_of_another_sweep_is_refused_untouched(tmp_path, tree, sweep_file):
     out = tmp_path / "s.jsonl"
     run_sweep(load_sweep(sweep_file, tree), out, 1, workers=1)
@@ -151,3 +154,13 @@ def test_villa_sweep_prints_the_table_and_draws_the_picture(tmp_path, tree, swee
     }
     assert f"{gd['careful'] - gd['shipped']:+.2f}" in careful
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.slow
+def test_the_summary_is_the_same_for_one_two_and_four_workers(tmp_path, tree, sweep_file):
+    sw = load_sweep(sweep_file, tree)
+    summaries = []
+    for workers in (1, 2, 4):
+        records = run_sweep(sw, tmp_path / f"w{workers}.jsonl", 3, workers=workers)
+        summaries.append(sweep_summary(["shipped", "careful"], "shipped", records))
+    assert summaries[0] == summaries[1] == summaries[2]
