@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import types
 import typing
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -106,55 +106,22 @@ def cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team_path: Path
     """Every declared reference of every loaded file, then the checks no field can declare."""
     from .detectors import FEATURES, DetectorConfig
     from .formations import FormationConfig
-    from .kicks import KicksFile
     from .set_plays import SetPlayConfig
     from .sim import SimConfig
 
-    m, docs = ld.models, ld.docs
-    err = ld.errors.append
-
+    m, docs, err = ld.models, ld.docs, ld.errors.append
     # references into a family are checked only when all its files loaded: otherwise a name
     # defined in a broken file would be reported missing everywhere
     loaded = {fam: all(p in m for p in paths.values()) for fam, paths in files.items()}
 
-    def ref(
-        doc: Document,
-        path: tuple,
-        kind: str,
-        name: str,
-        known: Iterable[str],
-        note: str = "",
-        family: str | None = None,
-    ) -> None:
+    def ref(doc, path, kind, name, known, note="", family=None) -> None:
         if family is not None and not loaded[family]:
             return
         known = list(known)
         if name not in known:
             err(doc.error(path, f"unknown {kind} '{name}'{note}; {did_you_mean(name, known)}"))
 
-    # kicks: one namespace over all files, each name defined once
-    profiles: dict[str, Path] = {}
-    strategies: dict[str, Path] = {}
-    for p in files["kicks"].values():
-        kf = m.get(p)
-        if not isinstance(kf, KicksFile):
-            continue
-        for table, names, key in (
-            (profiles, kf.profiles, "profiles"),
-            (strategies, kf.strategies, "strategies"),
-        ):
-            for n in names:
-                if n in table:
-                    err(
-                        docs[p].error(
-                            (key, n),
-                            f"'{n}' is also defined in "
-                            f"{ld.display(table[n])}; names must be unique",
-                            key=True,
-                        )
-                    )
-                table.setdefault(n, p)
-
+    profiles, strategies = _kick_names(ld, files)
     tables = {
         "kick_profiles": profiles,
         "kick_strategies": strategies,
@@ -170,35 +137,73 @@ def cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team_path: Path
                 ref(docs[p], path, r.kind, name, getattr(model, r.table))
             else:
                 ref(docs[p], path, r.kind, name, tables[r.table], family=TREE_TABLES[r.table])
-
     for p in files["detectors"].values():
-        det = m.get(p)
-        if isinstance(det, DetectorConfig):
+        if isinstance(det := m.get(p), DetectorConfig):
             _check_features(docs[p], det, FEATURES, err, ref)
     for p in files["formations"].values():
-        f = m.get(p)
-        if not isinstance(f, FormationConfig):
-            continue
-        _check_areas(docs[p], f.areas, ("areas",), err)
-        for i, rule in enumerate(f.rules):
-            base = ("rules", i, "then")
-            if rule.then.areas is not None:
-                _check_areas(docs[p], rule.then.areas, base + ("areas",), err)
-            area_names = [a.name for a in (rule.then.areas or f.areas)]
-            for an in rule.then.roles or {}:
-                ref(docs[p], base + ("roles", an), "area", an, area_names)
-        _check_set_play_roles(p, f, files, m, docs, ref, SetPlayConfig)
+        if isinstance(f := m.get(p), FormationConfig):
+            _check_formation(docs[p], f, err, ref)
+            _check_set_play_roles(p, f, files, m, docs, ref, SetPlayConfig)
     for p in files["sim"].values():
-        sc = m.get(p)
-        if isinstance(sc, SimConfig):
-            for side in ("home", "away"):
-                if side not in sc.vision.jerseys or side not in sc.vision.jersey_classes:
-                    err(
-                        docs[p].error(
-                            ("vision",),
-                            f"vision.jerseys and vision.jersey_classes need an entry for '{side}'",
+        if isinstance(sc := m.get(p), SimConfig):
+            _check_jerseys(docs[p], sc, err)
+    _check_is_a_tree(ld, files, team_path)
+
+
+def _kick_names(
+    ld: _Loader, files: dict[str, dict[str, Path]]
+) -> tuple[dict[str, Path], dict[str, Path]]:
+    """Kick profile and strategy names over all kicks files (one namespace, each defined once)."""
+    from .kicks import KicksFile
+
+    profiles: dict[str, Path] = {}
+    strategies: dict[str, Path] = {}
+    for p in files["kicks"].values():
+        kf = ld.models.get(p)
+        if not isinstance(kf, KicksFile):
+            continue
+        for table, names, key in (
+            (profiles, kf.profiles, "profiles"),
+            (strategies, kf.strategies, "strategies"),
+        ):
+            for n in names:
+                if n in table:
+                    ld.errors.append(
+                        ld.docs[p].error(
+                            (key, n),
+                            f"'{n}' is also defined in {ld.display(table[n])}; names must be "
+                            "unique",
+                            key=True,
                         )
                     )
+                table.setdefault(n, p)
+    return profiles, strategies
+
+
+def _check_formation(doc: Document, f, err, ref) -> None:
+    """Areas (and the areas and role lists of rules) name roles and areas that exist."""
+    _check_areas(doc, f.areas, ("areas",), err)
+    for i, rule in enumerate(f.rules):
+        base = ("rules", i, "then")
+        if rule.then.areas is not None:
+            _check_areas(doc, rule.then.areas, base + ("areas",), err)
+        area_names = [a.name for a in (rule.then.areas or f.areas)]
+        for an in rule.then.roles or {}:
+            ref(doc, base + ("roles", an), "area", an, area_names)
+
+
+def _check_jerseys(doc: Document, sc, err) -> None:
+    for side in ("home", "away"):
+        if side not in sc.vision.jerseys or side not in sc.vision.jersey_classes:
+            err(
+                doc.error(
+                    ("vision",),
+                    f"vision.jerseys and vision.jersey_classes need an entry for '{side}'",
+                )
+            )
+
+
+def _check_is_a_tree(ld: _Loader, files: dict[str, dict[str, Path]], team_path: Path) -> None:
     if (
         not team_path.exists()
         and "team.yaml" not in ld.overlay

@@ -276,6 +276,11 @@ def check_tree_docs(
         errors = [e for e in errors if e.file in wanted]
     if ld.errors:
         return None, errors, ld.docs
+    return _assemble(ld, root, team, field_cfg, files), errors, ld.docs
+
+
+def _assemble(ld: _Loader, root: Path, team, field_cfg, files: dict[str, dict[str, Path]]):
+    """The TeamConfig of a tree whose files all loaded, with the file each name came from."""
     m = ld.models
     kicks_profiles, kicks_strategies, sources = {}, {}, {}
     for p in files["kicks"].values():
@@ -289,20 +294,19 @@ def check_tree_docs(
     for fam in ("detectors", "formations", "set_plays", "sim", "venues"):
         for stem, p in files[fam].items():
             sources[f"{fam}/{stem}"] = ld.display(p)
-    config = TeamConfig(
+    return TeamConfig(
         root=root,
         team=team,
-        field=field_cfg,  # type: ignore[arg-type]
+        field=field_cfg,
         detectors={s: m[p] for s, p in files["detectors"].items()},  # type: ignore[misc]
         formations={s: m[p] for s, p in files["formations"].items()},  # type: ignore[misc]
         set_plays={s: m[p] for s, p in files["set_plays"].items()},  # type: ignore[misc]
         kick_profiles=kicks_profiles,
         kick_strategies=kicks_strategies,
         sims={s: m[p] for s, p in files["sim"].items()},  # type: ignore[misc]
-        venues={s: m[p] for s, p in files["venues"].items()},
+        venues={s: m[p] for s, p in files["venues"].items()},  # type: ignore[misc]
         sources=sources,
-    )  # type: ignore[misc]
-    return config, errors, ld.docs
+    )
 
 
 def check_paths(
@@ -315,81 +319,78 @@ def check_paths(
     for raw in paths:
         p = Path(raw)
         if p.is_dir():
-            if any((p / fam).is_dir() for fam in FAMILIES) or any(
-                (p / f"{n}.yaml").exists() for n in ROOT_FILES
-            ):
-                errors += check_tree(p)[1]
-                continue
-            if p.name in FAMILIES:
-                files = [f for f in sorted(p.iterdir()) if f.suffix in YAML_SUFFIXES]
-                if not files:
-                    errors.append(ConfigError(str(p), 0, 0, "", "folder holds no .yaml files"))
-                for f in files:
-                    only, extra = by_root.setdefault(p.parent, ([], {}))
-                    only.append(f)
-                continue
-            errors.append(
-                ConfigError(
-                    str(p),
-                    0,
-                    0,
-                    "",
-                    "folder is neither a config tree nor a "
-                    "family folder (detectors/, formations/, "
-                    "set_plays/, kicks/)",
-                )
-            )
-            continue
-        from .kinds import DOCUMENTS, check_document, document_kind
-
-        fam = family or family_of(p) or document_kind(p)
-        if not p.exists():
-            errors.append(ConfigError(str(p), 0, 0, "", "no such file; check the path"))
-            continue
-        if fam in DOCUMENTS:
-            errors += check_document(p, fam, Path(root) if root is not None else default_root())
-            continue
-        if fam is None and p.parent.name == "profiles":  # a profile: resolved over its tree
-            from .profiles import resolve
-
-            errors += resolve(p.parent.parent, p.stem)[1]
-            continue
-        if fam is None:
-            errors.append(
-                ConfigError(
-                    str(p),
-                    0,
-                    0,
-                    "",
-                    "cannot tell which config family this file "
-                    "is; put it under a family folder "
-                    f"({', '.join(f + '/' for f in FAMILIES)}) "
-                    "or profiles/, or pass --family (one of "
-                    f"{', '.join([*FAMILIES, *ROOT_FILES, *DOCUMENTS])})",
-                )
-            )
-            continue
-        in_tree = (p.parent.name == fam and fam in FAMILIES) or (
-            fam in ROOT_FILES and p.stem == fam
-        )
-        tree = (
-            (p.parent.parent if fam in FAMILIES else p.parent)
-            if in_tree
-            else Path(root)
-            if root is not None
-            else default_root()
-        )
-        only, extra = by_root.setdefault(tree, ([], {}))
-        only.append(p)
-        if not in_tree:
-            if fam in ROOT_FILES:
-                ld = _Loader(tree)
-                ld.load(p, fam, {"names": FieldConfig().names()})
-                errors += ld.errors
-                only.remove(p)
-            else:
-                extra[p] = fam
+            errors += _check_folder(p, by_root)
+        else:
+            errors += _check_file(p, family, root, by_root)
     for tree, (only, extra) in by_root.items():
         if only:
             errors += check_tree(tree, only=only, extra=extra)[1]
     return sorted(set(errors))
+
+
+_Pending = dict[Path, tuple[list[Path], dict[Path, str]]]  # tree -> (files to report, loose files)
+
+
+def _check_folder(p: Path, by_root: _Pending) -> list[ConfigError]:
+    """A whole tree now, or a family folder's files with its tree later."""
+    if any((p / fam).is_dir() for fam in FAMILIES) or any(
+        (p / f"{n}.yaml").exists() for n in ROOT_FILES
+    ):
+        return check_tree(p)[1]
+    if p.name in FAMILIES:
+        files = [f for f in sorted(p.iterdir()) if f.suffix in YAML_SUFFIXES]
+        by_root.setdefault(p.parent, ([], {}))[0].extend(files)
+        return [] if files else [ConfigError(str(p), 0, 0, "", "folder holds no .yaml files")]
+    return [
+        ConfigError(
+            str(p),
+            0,
+            0,
+            "",
+            "folder is neither a config tree nor a family folder (detectors/, formations/, "
+            "set_plays/, kicks/)",
+        )
+    ]
+
+
+def _check_file(
+    p: Path, family: str | None, root: Path | str | None, by_root: _Pending
+) -> list[ConfigError]:
+    """One file: a document kind, a profile, a root file, or a family file with its tree."""
+    from .kinds import DOCUMENTS, check_document, document_kind
+
+    fam = family or family_of(p) or document_kind(p)
+    if not p.exists():
+        return [ConfigError(str(p), 0, 0, "", "no such file; check the path")]
+    if fam in DOCUMENTS:
+        return check_document(p, fam, Path(root) if root is not None else default_root())
+    if fam is None and p.parent.name == "profiles":  # a profile: resolved over its tree
+        from .profiles import resolve
+
+        return resolve(p.parent.parent, p.stem)[1]
+    if fam is None:
+        return [
+            ConfigError(
+                str(p),
+                0,
+                0,
+                "",
+                "cannot tell which config family this file is; put it under a family folder "
+                f"({', '.join(f + '/' for f in FAMILIES)}) or profiles/, or pass --family (one "
+                f"of {', '.join([*FAMILIES, *ROOT_FILES, *DOCUMENTS])})",
+            )
+        ]
+    in_tree = (p.parent.name == fam and fam in FAMILIES) or (fam in ROOT_FILES and p.stem == fam)
+    if in_tree:
+        tree = p.parent.parent if fam in FAMILIES else p.parent
+    else:
+        tree = Path(root) if root is not None else default_root()
+    if not in_tree and fam in ROOT_FILES:  # a loose team.yaml or field.yaml, on its own
+        ld = _Loader(tree)
+        ld.load(p, fam, {"names": FieldConfig().names()})
+        return ld.errors
+    only, extra = by_root.setdefault(tree, ([], {}))
+    only.append(p)
+    if not in_tree:
+        extra[p] = fam
+    return []
