@@ -45,32 +45,8 @@ def game_gif(
     from PIL import Image, ImageDraw, ImageFont
 
     canvas = FieldCanvas(field, scale, 0, 16)
-    w, h = canvas.size
     font = ImageFont.load_default()
-    legend = [
-        ("home", TEAM_COLOURS["home"], (0, 0, 0)),
-        ("away", TEAM_COLOURS["away"], (0, 0, 0)),
-        ("chaser", (250, 250, 250), (255, 255, 0)),
-        ("fallen", (120, 120, 120), (0, 0, 0)),
-        ("ball", BALL, (0, 0, 0)),
-        ("line: heading", None, None),
-    ]
-    places, x, row = [], 4, 0
-    for label, fill, _ in legend:  # as many items a row as fit
-        width = 14 * (fill is not None) + int(font.getlength(label)) + 10
-        if x + width > w and x > 4:
-            x, row = 4, row + 1
-        places.append((x, row))
-        x += width
-    background = Image.new("RGB", (w, h + 18 + 14 * (row + 1)), (250, 250, 250))
-    bd = ImageDraw.Draw(background)
-    canvas.draw(bd)
-    for (label, fill, ring), (x, r) in zip(legend, places):
-        y = h + 18 + 14 * r
-        if fill is not None:
-            bd.ellipse([x, y + 1, x + 9, y + 10], fill=fill, outline=ring, width=2)
-            x += 13
-        bd.text((x, y), label, fill=(0, 0, 0), font=font)
+    background = _gif_background(canvas, font)
     frames = []
     score = [0, 0]
     goals = iter([e for e in events if e["type"] == "goal"])
@@ -84,30 +60,7 @@ def game_gif(
             score = next_goal["score"]
             next_goal = next(goals, None)
         img = background.copy()
-        d = ImageDraw.Draw(img)
-        for team in ("home", "away"):
-            for x, y, th, role, fallen in e[team]:
-                if role == "out":
-                    continue
-                colour = TEAM_COLOURS[team] if not fallen else (120, 120, 120)
-                canvas.dot(
-                    d,
-                    x,
-                    y,
-                    max(3, field.ball_diameter * scale * 2),
-                    colour,
-                    outline=(255, 255, 0) if role == "chaser" else (0, 0, 0),
-                )
-                cx, cy = canvas.px(x, y)
-                d.line([cx, cy, cx + 7 * np.cos(th), cy - 7 * np.sin(th)], fill=(0, 0, 0))
-        canvas.dot(d, e["ball"][0], e["ball"][1], 3, BALL, outline=(0, 0, 0))
-        minute, sec = divmod(int(e["t"]), 60)
-        d.text(
-            (4, 2),
-            f"home {score[0]} : {score[1]} away   {minute:02d}:{sec:02d}",
-            fill=(0, 0, 0),
-            font=font,
-        )
+        _draw_state(ImageDraw.Draw(img), canvas, field, scale, e, score, font)
         frames.append(img.convert("P", palette=Image.ADAPTIVE, colors=32))
         if on_frame is not None:
             on_frame()
@@ -124,6 +77,66 @@ def game_gif(
         optimize=False,
     )
     return buf.getvalue()
+
+
+def _gif_background(canvas: FieldCanvas, font):
+    """The field with the legend below it, as many legend items a row as fit."""
+    from PIL import Image, ImageDraw
+
+    w, h = canvas.size
+    legend = [
+        ("home", TEAM_COLOURS["home"], (0, 0, 0)),
+        ("away", TEAM_COLOURS["away"], (0, 0, 0)),
+        ("chaser", (250, 250, 250), (255, 255, 0)),
+        ("fallen", (120, 120, 120), (0, 0, 0)),
+        ("ball", BALL, (0, 0, 0)),
+        ("line: heading", None, None),
+    ]
+    places, x, row = [], 4, 0
+    for label, fill, _ in legend:
+        width = 14 * (fill is not None) + int(font.getlength(label)) + 10
+        if x + width > w and x > 4:
+            x, row = 4, row + 1
+        places.append((x, row))
+        x += width
+    background = Image.new("RGB", (w, h + 18 + 14 * (row + 1)), (250, 250, 250))
+    bd = ImageDraw.Draw(background)
+    canvas.draw(bd)
+    for (label, fill, ring), (x, r) in zip(legend, places):
+        y = h + 18 + 14 * r
+        if fill is not None:
+            bd.ellipse([x, y + 1, x + 9, y + 10], fill=fill, outline=ring, width=2)
+            x += 13
+        bd.text((x, y), label, fill=(0, 0, 0), font=font)
+    return background
+
+
+def _draw_state(d, canvas: FieldCanvas, field: FieldConfig, scale: float, e: dict, score, font):
+    """One logged state: robots (fallen grey, the chaser ringed, a heading line), the ball, the
+    score and the game clock."""
+    for team in ("home", "away"):
+        for x, y, th, role, fallen in e[team]:
+            if role == "out":
+                continue
+            colour = TEAM_COLOURS[team] if not fallen else (120, 120, 120)
+            canvas.dot(
+                d,
+                x,
+                y,
+                max(3, field.ball_diameter * scale * 2),
+                colour,
+                outline=(255, 255, 0) if role == "chaser" else (0, 0, 0),
+            )
+            cx, cy = canvas.px(x, y)
+            d.line([cx, cy, cx + 7 * np.cos(th), cy - 7 * np.sin(th)], fill=(0, 0, 0))
+    canvas.dot(d, e["ball"][0], e["ball"][1], 3, BALL, outline=(0, 0, 0))
+    minute, sec = divmod(int(e["t"]), 60)
+    d.text(
+        (4, 2),
+        f"home {score[0]} : {score[1]} away   {minute:02d}:{sec:02d}",
+        fill=(0, 0, 0),
+        font=font,
+    )
 
 
 def heat_map_png(heat: np.ndarray, field: FieldConfig, title: str, scale: float = 60.0) -> bytes:

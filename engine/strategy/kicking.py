@@ -226,37 +226,16 @@ def choose_kick(
         "kick": free & (column < _D0),
     }
 
-    def plan(i: int, j: int, fallback: str) -> KickPlan:
-        heading = wrap(float(o.heading[j]))
-        return KickPlan(
-            kick=table.names[i],
-            heading=heading,
-            robot_heading=wrap(heading - float(table.heading[i])),
-            landing=(float(o.nx[i, j]), float(o.ny[i, j])),
-            blocked=fallback == "blocked",
-            goal=bool(o.goal[i, j]),
-            fallback=fallback,  # type: ignore[arg-type]
-            receiver=int(o.receiver[j]) or None,
-        )
-
     best = None
     for kind in st.order:
         mask = kinds[kind]
         if mask.any():
             best = (kind, _pick(mask, o.nx) if kind == "pass" else _first(mask, st.search))
             break
-    if keep is not None and keep.kick in table.names and keep.fallback == "none":
-        i = table.names.index(keep.kick)
-        rows = np.flatnonzero(o.receiver == (keep.receiver or 0))
-        if len(rows):
-            j = int(
-                rows[np.argmin(np.abs(np.angle(np.exp(1j * (o.heading[rows] - keep.heading)))))]
-            )
-            # a kept kick may keep a shot's aim after it stopped scoring
-            kept = {**kinds, "kick": free & (column < _DS)}
-            kind = next((k for k in st.order if kept[k][i, j]), None)
-            if kind is not None and (best is None or _RANK[kind] <= _RANK[best[0]]):
-                return plan(i, j, "none"), [f"kick {keep.kick} kept from the previous decision"]
+    kept = _kept(table, o, kinds, free, keep, best[0] if best is not None else None)
+    if kept is not None and keep is not None:
+        note = f"kick {keep.kick} kept from the previous decision"
+        return _plan(table, o, *kept, "none"), [note]
     upto = best[1][0] if best is not None else len(table.names)
     notes = [
         f"kick {name}: " + _why(o.valid[i, :_D0].tolist(), bool((o.valid[i] & ~o.usable[i]).any()))
@@ -264,22 +243,63 @@ def choose_kick(
         if not kinds["kick"][i].any()
     ]
     if best is not None:
-        return plan(*best[1], "none"), notes
+        return _plan(table, o, *best[1], "none"), notes
     crowded = o.usable[:, :_D0] & o.blocked[:, :_D0]
     if crowded.any():
-        return plan(*_first(crowded, st.search), "blocked"), notes
+        return _plan(table, o, *_first(crowded, st.search), "blocked"), notes
+    return _default_kick(table, field, ball), notes
+
+
+def _plan(table: KickTable, o: _Options, i: int, j: int, fallback: str) -> KickPlan:
+    """Kick i in direction j of the options as a plan."""
+    heading = wrap(float(o.heading[j]))
+    return KickPlan(
+        kick=table.names[i],
+        heading=heading,
+        robot_heading=wrap(heading - float(table.heading[i])),
+        landing=(float(o.nx[i, j]), float(o.ny[i, j])),
+        blocked=fallback == "blocked",
+        goal=bool(o.goal[i, j]),
+        fallback=fallback,  # type: ignore[arg-type]
+        receiver=int(o.receiver[j]) or None,
+    )
+
+
+def _kept(
+    table: KickTable, o: _Options, kinds: dict, free: np.ndarray, keep, best: str | None
+) -> tuple[int, int] | None:
+    """(kick, direction) of the previous decision's kick while it is still usable, unblocked and
+    of a rank (shot, pass, kick) no worse than the best now; a kept kick may keep a shot's aim
+    after it stopped scoring."""
+    if keep is None or keep.kick not in table.names or keep.fallback != "none":
+        return None
+    i = table.names.index(keep.kick)
+    rows = np.flatnonzero(o.receiver == (keep.receiver or 0))
+    if not len(rows):
+        return None
+    j = int(rows[np.argmin(np.abs(np.angle(np.exp(1j * (o.heading[rows] - keep.heading)))))])
+    column = np.arange(free.shape[1])[None, :]
+    kept = {**kinds, "kick": free & (column < _DS)}
+    kind = next((k for k in table.strategy.order if kept[k][i, j]), None)
+    if kind is not None and (best is None or _RANK[kind] <= _RANK[best]):
+        return i, j
+    return None
+
+
+def _default_kick(table: KickTable, field: FieldConfig, ball: tuple[float, float]) -> KickPlan:
+    """The strategy's default kick (a dribble), straight at the goal's centre."""
     d = table.default
     bx, by = ball
     heading = math.atan2(-by, field.length / 2 - bx)
     return KickPlan(
-        kick=st.default_kick,
+        kick=table.strategy.default_kick,
         heading=heading,
         robot_heading=wrap(heading - d.heading),
         landing=(bx + d.distance * math.cos(heading), by + d.distance * math.sin(heading)),
         blocked=False,
         goal=False,
         fallback="default",
-    ), notes
+    )
 
 
 def _first(mask: np.ndarray, search: str) -> tuple[int, int]:
