@@ -263,10 +263,49 @@ def place_robots(
     targets closer than the formation's `min_separation`, in order of importance."""
     hold = world.game.state in ("ready", "set")
     own = world.game.kickoff == "own"
-    ko = f.kickoff
     facing = kick.plan.robot_heading if kick.plan is not None else kick.approach
     if kick.pass_intention is not None:
         moves = {**moves, kick.pass_intention.receiver: kick.pass_intention.target}
+    roles, goals = _goals(f, field, b, ball, chaser, support, moves, facing, hold, own)
+    rank = {name: i for i, name in enumerate(support.priority)}
+    receiver = kick.pass_intention.receiver if kick.pass_intention else None
+    order = sorted(
+        goals,
+        key=lambda n: (
+            n != chaser,
+            n != support.keeper,
+            n != receiver,
+            rank.get(roles[n], len(rank)),
+            n,
+        ),
+    )
+    placed = separate(
+        [goals[n] for n in order],
+        f.min_separation,
+        field,
+        opponent_kickoff=hold and not own,
+        kickoff=f.kickoff if hold else None,
+    )
+    where = dict(zip(order, placed))
+    robots = []
+    for r in world.robots:
+        if r.number not in where:
+            robots.append(RobotDecision(r.number, "unavailable", tuple(r.pose), None))
+            continue
+        tx, ty = where[r.number]
+        if r.number == chaser:
+            robots.append(RobotDecision(r.number, "chaser", (tx, ty, facing), kick.plan))
+        else:
+            face_ball = math.atan2(b[1] - ty, b[0] - tx)
+            robots.append(RobotDecision(r.number, roles[r.number], (tx, ty, face_ball), None))
+    return robots
+
+
+def _goals(f, field, b, ball, chaser, support: Support, moves, facing, hold: bool, own: bool):
+    """Each available robot's role and wanted (x, y) before separation: the chaser at the ball
+    (behind it, or outside the circle, while waiting for a kickoff), the keeper in goal, the
+    others at their role's target or where a set play or pass moves them."""
+    ko = f.kickoff
     roles: dict[int, str] = {}
     goals: dict[int, tuple[float, float]] = {}
     for r in support.available:
@@ -288,41 +327,7 @@ def place_robots(
         if hold and n != chaser:
             tx, ty = kickoff_position(tx, ty, own, field, ko)
         goals[n] = (tx, ty)
-    rank = {name: i for i, name in enumerate(support.priority)}
-    receiver = kick.pass_intention.receiver if kick.pass_intention else None
-    order = sorted(
-        goals,
-        key=lambda n: (
-            n != chaser,
-            n != support.keeper,
-            n != receiver,
-            rank.get(roles[n], len(rank)),
-            n,
-        ),
-    )
-    placed = separate(
-        [goals[n] for n in order],
-        f.min_separation,
-        field,
-        opponent_kickoff=hold and not own,
-        kickoff=ko if hold else None,
-    )
-    where = dict(zip(order, placed))
-    robots = []
-    for r in world.robots:
-        if r.number not in where:
-            robots.append(RobotDecision(r.number, "unavailable", tuple(r.pose), None))
-            continue
-        tx, ty = where[r.number]
-        if r.number == chaser:
-            robots.append(RobotDecision(r.number, "chaser", (tx, ty, facing), kick.plan))
-        else:
-            robots.append(
-                RobotDecision(
-                    r.number, roles[r.number], (tx, ty, math.atan2(b[1] - ty, b[0] - tx)), None
-                )
-            )
-    return robots
+    return roles, goals
 
 
 def _keep_roles(

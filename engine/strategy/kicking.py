@@ -161,21 +161,29 @@ def _options(
         path = path_distance(ball, nx, ny, opponents)  # (K, D, M)
         land = np.hypot(nx[..., None] - opponents[:, 0], ny[..., None] - opponents[:, 1])
         blocked = ((path < st.path_block_width) | (land < st.landing_block_radius)).any(-1)
-        near = np.hypot(opponents[:, 0] - bx, opponents[:, 1] - by)
-        if not st.slow_kicks_always and near.min() < table.clearance.max():
-            # slow kicks: no opponent near the ball, except those in the ignored angle behind
-            # the kicker as it stands now (they cannot walk into the kick in time)
-            kx, ky, kth = kicker
-            to_opp = np.arctan2(opponents[:, 1] - ky, opponents[:, 0] - kx) - kth
-            behind = np.cos(to_opp) < -math.cos(st.ignore_behind / 2)
-            crowd = (near[None, :] < table.clearance[:, None]) & ~behind[None, :]  # (K, M)
-            refused = (table.slow & crowd.any(-1))[:, None]
+        refused = _refused(table, ball, opponents, kicker)
     reaches = np.zeros(valid.shape, bool)
     if aims:
         reaches[:, _DS:] = _reaches(table, ball, aims, nx, ny, opponents)
     return _Options(
         heading, receiver, nx, ny, valid, goal.all(-1), blocked, valid & ~refused, reaches
     )
+
+
+def _refused(
+    table: KickTable, ball: tuple[float, float], opponents: np.ndarray, kicker: tuple
+) -> np.ndarray:
+    """(K, 1): slow kicks refused for an opponent near the ball, except those in the ignored
+    angle behind the kicker as it stands now (they cannot walk into the kick in time)."""
+    st = table.strategy
+    near = np.hypot(opponents[:, 0] - ball[0], opponents[:, 1] - ball[1])
+    if st.slow_kicks_always or near.min() >= table.clearance.max():
+        return np.zeros((len(table.names), 1), bool)
+    kx, ky, kth = kicker
+    to_opp = np.arctan2(opponents[:, 1] - ky, opponents[:, 0] - kx) - kth
+    behind = np.cos(to_opp) < -math.cos(st.ignore_behind / 2)
+    crowd = (near[None, :] < table.clearance[:, None]) & ~behind[None, :]  # (K, M)
+    return (table.slow & crowd.any(-1))[:, None]
 
 
 def _reaches(

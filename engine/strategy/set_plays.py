@@ -75,39 +75,45 @@ def plan_set_play(
             receiver = robot_of_role.get(act.pass_to)
             if receiver is None:
                 return None, f"set play {name}: no {act.pass_to} to receive the pass"
-        if act.target is not None:
-            heading = math.atan2(act.target[1] - ball[1], act.target[0] - ball[0])
-        elif act.heading is not None:
-            heading = act.heading
-            if receiver is not None and (positions[receiver][1] - ball[1]) * heading < 0:
-                heading = -heading  # mirror towards the receiver's side
-        else:
-            rx, ry = positions[receiver]  # type: ignore[index]
-            heading = math.atan2(ry - ball[1], rx - ball[0])
+        heading = _kick_heading(act, ball, positions, receiver)
         kick = act.kick
         d = profiles[kick].distance
         landing = (ball[0] + d * math.cos(heading), ball[1] + d * math.sin(heading))
-        if (
-            world.opponents
-            and path_distance(
-                ball,
-                np.float64(landing[0]),
-                np.float64(landing[1]),
-                np.asarray(world.opponents, float),
-            ).min()
-            < sc.block_radius
-        ):
-            score -= sc.blocked_kick_penalty
-        if receiver is not None and any(
-            math.hypot(o[0] - landing[0], o[1] - landing[1]) < sc.block_radius
-            for o in world.opponents
-        ):
-            score -= sc.blocked_receiver_penalty
+        score -= _blocked_penalty(sc, world.opponents, ball, landing, receiver is not None)
     if kick is None:
         return None, f"set play {name}: the chaser has no kick"
     if repeat:
         score = score * sc.repeat_preference if score > 0 else score / sc.repeat_preference
     return PlannedPlay(name, score, kick, heading, landing, receiver, moves), ""
+
+
+def _kick_heading(act, ball, positions: dict, receiver: int | None) -> float:
+    """The set play kick's direction (rad): at its target, at its heading (mirrored towards the
+    receiver's side), or at the receiver."""
+    if act.target is not None:
+        return math.atan2(act.target[1] - ball[1], act.target[0] - ball[0])
+    if act.heading is not None:
+        if receiver is not None and (positions[receiver][1] - ball[1]) * act.heading < 0:
+            return -act.heading  # mirror towards the receiver's side
+        return act.heading
+    rx, ry = positions[receiver]  # type: ignore[index]
+    return math.atan2(ry - ball[1], rx - ball[0])
+
+
+def _blocked_penalty(sc, opponents, ball, landing, has_receiver: bool) -> float:
+    """The score lost to opponents on the kick's path or at the receiver's landing point."""
+    if not opponents:
+        return 0.0
+    penalty = 0.0
+    opp = np.asarray(opponents, float)
+    path = path_distance(ball, np.float64(landing[0]), np.float64(landing[1]), opp)
+    if path.min() < sc.block_radius:
+        penalty += sc.blocked_kick_penalty
+    if has_receiver and any(
+        math.hypot(o[0] - landing[0], o[1] - landing[1]) < sc.block_radius for o in opponents
+    ):
+        penalty += sc.blocked_receiver_penalty
+    return penalty
 
 
 def choose_set_play(
