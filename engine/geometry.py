@@ -22,6 +22,15 @@ def to_robot_frame(
     return c * dx + s * dy, -s * dx + c * dy
 
 
+def from_robot_frame(
+    pose: tuple[float, float, float], point: tuple[float, float]
+) -> tuple[float, float]:
+    """A point seen from the robot at `pose` (x forward, y left; m) in the frame `pose` is given
+    in; the inverse of `to_robot_frame`."""
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    return pose[0] + c * point[0] - s * point[1], pose[1] + s * point[0] + c * point[1]
+
+
 def path_distance(
     a: tuple[float, float], bx: np.ndarray, by: np.ndarray, p: np.ndarray
 ) -> np.ndarray:

@@ -76,28 +76,28 @@ class Game:
         self.pass_in_flight: tuple[str, int, int, float] | None = None  # team, passer, touches, t
         self.events: list[dict] = []
         self.log_enabled = log
-        self.record(
-            {
-                "type": "header",
-                "version": 1,
-                "seed": seed,
-                "home": {
-                    "root": str(home.root),
-                    "hash": config_hash(home),
-                    "formation": self.teams["home"].strategy.name,
-                },
-                "away": {
-                    "root": str(away.root),
-                    "hash": config_hash(away),
-                    "formation": self.teams["away"].strategy.name,
-                },
-                "half_seconds": self.half_seconds,
-                "players": g.players,
-                "field": [self.field.length, self.field.width],
-                "perception": perception,
-                "venue": getattr(self, "venue_name", None),
-            }
-        )
+        self.record(self._header(home, away, perception))
+
+    def _header(self, home: TeamConfig, away: TeamConfig, perception: str) -> dict:
+        """The log's first line: seed, both trees with their config hashes, the game's size."""
+        return {
+            "type": "header",
+            "version": 1,
+            "seed": self.seed,
+            **{
+                side: {
+                    "root": str(cfg.root),
+                    "hash": config_hash(cfg),
+                    "formation": self.teams[side].strategy.name,
+                }
+                for side, cfg in (("home", home), ("away", away))
+            },
+            "half_seconds": self.half_seconds,
+            "players": self.sim.game.players,
+            "field": [self.field.length, self.field.width],
+            "perception": perception,
+            "venue": getattr(self, "venue_name", None),
+        }
 
     def _vision(
         self,
@@ -234,57 +234,12 @@ class Game:
             )
         game = referee.game_info(self, team, state)
         seed = int(self.rng.integers(2**31))
-        w = self.sim.wireless
         team.last_world = None
-        if messages and not w.enabled:
-            for r in team.robots.values():
-                if r.out_until > self.t:
-                    continue
-                own = perception.robot_state(self, team, r)
-                world = WorldSnapshot(
-                    robots=[own],
-                    opponents=perception.sightings(self, [r]),
-                    ball=own.ball if own.ball_age <= 3.0 else None,
-                    game=game,
-                )
-                d = team.strategy.decide(world, None, seed)
-                r.decision = d.robot(r.number)
-                if team.last_world is None:  # the lowest-numbered robot's own view, for `play`
-                    team.last_world = world
+        if messages and not self.sim.wireless.enabled:
+            self._decide_alone(team, game, seed)
             return
-        fresh = {}
-        for r in team.robots.values():
-            failed = r.out_until > self.t and r.out_kind == "failure"
-            if not failed:
-                fresh[r.number] = perception.robot_state(self, team, r)
-        if messages:
-            # what was sent at the last decision arrives now; some messages are lost
-            kept = (self.rng.random(len(team.outbox)) >= w.drop_rate).tolist()
-            for keep, (n, msg) in zip(kept, team.outbox.items()):
-                if keep:
-                    team.inbox[n] = msg
-                    team.heard_at[n] = self.t
-            team.outbox = fresh
-        else:
-            team.inbox.update(fresh)
-            team.heard_at.update({n: self.t for n in fresh})
-        robots = []
-        for n in sorted(team.inbox):
-            s = team.inbox[n]
-            heard = self.t - team.heard_at.get(n, self.t)
-            penalised = team.robots[n].out_until > self.t and team.robots[n].out_kind == "penalty"
-            robots.append(
-                RobotState(
-                    number=n,
-                    pose=s.pose,
-                    fallen=s.fallen,
-                    penalised=penalised,
-                    ball=s.ball,
-                    ball_age=s.ball_age + heard,
-                    last_heard=heard,
-                    obstacle_age=s.obstacle_age,
-                )
-            )
+        self._exchange(team, messages)
+        robots = self._heard(team)
         seen = perception.sightings(self, live)
         balls = [s for s in robots if s.ball is not None and not s.penalised]
         ball = min(balls, key=lambda s: s.ball_age).ball if balls else None
@@ -305,6 +260,63 @@ class Game:
         decided = {x.number: x for x in d.robots}
         for n, r in team.robots.items():  # a robot the team has not heard from yet waits
             r.decision = decided.get(n)
+
+    def _decide_alone(self, team: Team, game, seed: int) -> None:
+        """No wireless: every robot on the field decides on what it alone sees."""
+        for r in team.robots.values():
+            if r.out_until > self.t:
+                continue
+            own = perception.robot_state(self, team, r)
+            world = WorldSnapshot(
+                robots=[own],
+                opponents=perception.sightings(self, [r]),
+                ball=own.ball if own.ball_age <= 3.0 else None,
+                game=game,
+            )
+            d = team.strategy.decide(world, None, seed)
+            r.decision = d.robot(r.number)
+            if team.last_world is None:  # the lowest-numbered robot's own view, for `play`
+                team.last_world = world
+
+    def _exchange(self, team: Team, messages: bool) -> None:
+        """What was sent at the last decision arrives now, less the lost messages; each robot
+        not out with a hardware failure sends its state for the next decision."""
+        fresh = {}
+        for r in team.robots.values():
+            failed = r.out_until > self.t and r.out_kind == "failure"
+            if not failed:
+                fresh[r.number] = perception.robot_state(self, team, r)
+        if messages:
+            kept = (self.rng.random(len(team.outbox)) >= self.sim.wireless.drop_rate).tolist()
+            for keep, (n, msg) in zip(kept, team.outbox.items()):
+                if keep:
+                    team.inbox[n] = msg
+                    team.heard_at[n] = self.t
+            team.outbox = fresh
+        else:
+            team.inbox.update(fresh)
+            team.heard_at.update({n: self.t for n in fresh})
+
+    def _heard(self, team: Team) -> list[RobotState]:
+        """The team's robots as their last messages tell, aged by the time since."""
+        robots = []
+        for n in sorted(team.inbox):
+            s = team.inbox[n]
+            heard = self.t - team.heard_at.get(n, self.t)
+            penalised = team.robots[n].out_until > self.t and team.robots[n].out_kind == "penalty"
+            robots.append(
+                RobotState(
+                    number=n,
+                    pose=s.pose,
+                    fallen=s.fallen,
+                    penalised=penalised,
+                    ball=s.ball,
+                    ball_age=s.ball_age + heard,
+                    last_heard=heard,
+                    obstacle_age=s.obstacle_age,
+                )
+            )
+        return robots
 
     def _refill(self, team: Team, d: Decision) -> None:
         """Time from a robot leaving until the area's most important role is filled again."""

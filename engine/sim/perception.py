@@ -58,6 +58,14 @@ def look(
                 est[i, 2] if sg > 0 else est[i, 2] + math.pi,
             )
         return
+    _see(game, robots, poses, ball, me, side, est)
+
+
+def _see(game: Game, robots: list[Robot], poses: dict, ball, me, side, est) -> None:
+    """The abstract model's sightings: the ball and robots within range and field of view,
+    with noise and misses, and sonar obstacles, recorded in each robot's team frame."""
+    p, rng, t = game.sim.perception, game.rng, game.t
+    n = len(robots)
     half_fov = p.field_of_view / 2
     dx, dy = ball[0] - me[:, 0], ball[1] - me[:, 1]
     d = np.hypot(dx, dy)

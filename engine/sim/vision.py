@@ -18,7 +18,7 @@ from ..config.detectors import DetectorConfig
 from ..config.field import FieldConfig
 from ..config.scene import SceneCamera, SceneConfig, VenueFile
 from ..config.sim import VisionSettings
-from ..geometry import MATCH_DISTANCE, box_matches
+from ..geometry import MATCH_DISTANCE, box_matches, from_robot_frame
 from ..kinematics import nao_camera
 from ..scene.render import Renderer, Shape, field_pose, robot_shapes, visible_box
 from ..vision.detect import measure_frame, select
@@ -99,6 +99,24 @@ class VisionPerception:
             self.cameras[key] = cam
         return cam
 
+    def _shapes(self, key, ball: tuple[float, float], robots: dict) -> list[Shape]:
+        """What the camera of robot `key` can see: the venue, the ball, every other robot."""
+        shapes: list[Shape] = list(self.static_shapes)
+        shapes.append(
+            Shape(
+                BALL_ID,
+                "sphere",
+                np.array([ball[0], ball[1], self.radius]),
+                (255, 110, 0),
+                radius=self.radius,
+                material="ball",
+            )
+        )
+        for i, (other, (x, y, th)) in enumerate(sorted(robots.items())):
+            if other != key:
+                shapes += robot_shapes(ROBOT_ID0 + i, x, y, th, self.settings.jerseys[other[0]])
+        return shapes
+
     def look(
         self,
         team: str,
@@ -119,21 +137,7 @@ class VisionPerception:
         name = s.camera if s.camera != "alternate" else ("top", "bottom")[self.count % 2]
         cam = self._camera(name, yaw, s.head_pitch)
         true_pose = field_pose(*pose) @ cam.pose @ self.renderer.jitter(rng)
-        shapes: list[Shape] = list(self.static_shapes)
-        shapes.append(
-            Shape(
-                BALL_ID,
-                "sphere",
-                np.array([ball[0], ball[1], self.radius]),
-                (255, 110, 0),
-                radius=self.radius,
-                material="ball",
-            )
-        )
-        for i, (other, (x, y, th)) in enumerate(sorted(robots.items())):
-            if other != key:
-                shapes += robot_shapes(ROBOT_ID0 + i, x, y, th, s.jerseys[other[0]])
-        rgb, ids, _ = self.renderer.draw(true_pose, shapes, rng)
+        rgb, ids, _ = self.renderer.draw(true_pose, self._shapes(key, ball, robots), rng)
         det = self.detectors[team]
         frame = Frame(
             f"{team}{key[1]}@{t:.2f}", rgb_to_yuv(rgb), self.k, cam, "sim", robot_pose=pose, time=t
@@ -145,11 +149,9 @@ class VisionPerception:
         mask = ids == BALL_ID
         in_view = int(mask.sum()) >= 4
         truth = visible_box(mask) if in_view else None
-        c, sn = math.cos(pose[2]), math.sin(pose[2])
         world_ball = None
         if best is not None and best.measured.position is not None:
-            px, py = best.measured.position
-            world_ball = (pose[0] + c * px - sn * py, pose[1] + sn * px + c * py)
+            world_ball = from_robot_frame(pose, best.measured.position)
         correct = best is not None and (
             (truth is not None and box_matches(best.bbox, truth))
             or (
@@ -161,10 +163,11 @@ class VisionPerception:
         if det.robot is not None:
             rc = m.candidates.get("robot", [])
             select(rc, det.robot, "gaussian")
-            for r in rc:
-                if r.accepted and r.measured.position is not None:
-                    px, py = r.measured.position
-                    opponents.append((pose[0] + c * px - sn * py, pose[1] + sn * px + c * py))
+            opponents = [
+                from_robot_frame(pose, r.measured.position)
+                for r in rc
+                if r.accepted and r.measured.position is not None
+            ]
         st = self.stats[team]
         st.looks += 1
         st.in_view += in_view
