@@ -118,6 +118,16 @@ def calibrate_for_renders(
     return detector.model_copy(update={"colors": colors})
 
 
+def _with_velocity(detector: DetectorConfig, use: bool) -> DetectorConfig:
+    """The detector with its ball velocity feature on only where the experiment tests it."""
+    od = detector.ball
+    features = [
+        f.model_copy(update={"enabled": f.enabled and (f.name != "velocity" or use)})
+        for f in od.features
+    ]
+    return detector.model_copy(update={"ball": od.model_copy(update={"features": features})})
+
+
 def run_experiment(
     experiment: str,
     detector: DetectorConfig,
@@ -127,19 +137,12 @@ def run_experiment(
     size: tuple[int, int] | None = None,
     on_frame=None,
 ) -> Row:
+    """One experiment of Table 1: each frame's fitness of the left and right ball and how often
+    the Gaussian and the sequential method selected the left one."""
     scene = scene_for(experiment)
     use_velocity = experiment == "velocity"
-    od = detector.ball.model_copy(
-        update={
-            "features": [
-                f.model_copy(
-                    update={"enabled": f.enabled and (f.name != "velocity" or use_velocity)}
-                )
-                for f in detector.ball.features
-            ]
-        }
-    )
-    det = detector.model_copy(update={"ball": od})
+    det = _with_velocity(detector, use_velocity)
+    od = det.ball
     renderer = Renderer(scene, field, size)
     k: Intrinsics = renderer.k
     rng = np.random.default_rng(seed)

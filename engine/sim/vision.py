@@ -146,19 +146,10 @@ class VisionPerception:
         m = measure_frame(frame, det, self.field, objects)
         cands = m.candidates.get("ball", [])
         best = select(cands, det.ball, "gaussian", previous, dt)
-        mask = ids == BALL_ID
-        in_view = int(mask.sum()) >= 4
-        truth = visible_box(mask) if in_view else None
         world_ball = None
         if best is not None and best.measured.position is not None:
             world_ball = from_robot_frame(pose, best.measured.position)
-        correct = best is not None and (
-            (truth is not None and box_matches(best.bbox, truth))
-            or (
-                world_ball is not None
-                and math.hypot(world_ball[0] - ball[0], world_ball[1] - ball[1]) < MATCH_DISTANCE
-            )
-        )
+        in_view, correct = _judged(ids == BALL_ID, best, world_ball, ball)
         opponents = []
         if det.robot is not None:
             rc = m.candidates.get("robot", [])
@@ -184,3 +175,18 @@ class VisionPerception:
             (round(yaw, 3), s.head_pitch),
             best.measured.position if best is not None else None,
         )
+
+
+def _judged(mask: np.ndarray, best, world_ball, ball: tuple[float, float]) -> tuple[bool, bool]:
+    """Whether the ball was in the image (4 or more of its pixels) and the selection is right:
+    its box matches the ball's visible box, or its field position is within MATCH_DISTANCE."""
+    in_view = int(mask.sum()) >= 4
+    truth = visible_box(mask) if in_view else None
+    correct = best is not None and (
+        (truth is not None and box_matches(best.bbox, truth))
+        or (
+            world_ball is not None
+            and math.hypot(world_ball[0] - ball[0], world_ball[1] - ball[1]) < MATCH_DISTANCE
+        )
+    )
+    return in_view, bool(correct)

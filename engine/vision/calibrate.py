@@ -131,18 +131,7 @@ def fit_colors(
             fits.append(ClassFit(name, n_obj, len(px), "too few pixels", None, None))
             continue
         w, own = np.concatenate(weights[name]), np.concatenate(owners[name])
-        parts = [_weighted_gaussian(px, w)]
-        cover = _coverage(px, own, parts, max_mahalanobis)
-        if max_components > 1:
-            two = _two_gaussians(px, w)
-            if len(two) == 2:
-                cover2 = _coverage(px, own, two, max_mahalanobis)
-                # two where one does not fit: it covers clearly less, or it covers as much only
-                # by being far wider than two (a bimodal class: lit and shaded)
-                if cover2[0] > cover[0] + 0.05 or (
-                    cover2[0] >= cover[0] - 0.02 and _volume(two) < 0.5 * _volume(parts)
-                ):
-                    parts, cover = two, cover2
+        parts, cover = _class_model(px, w, own, max_mahalanobis, max_components)
         models[name] = parts
         colors[name] = _entry(parts, max_mahalanobis)
         fits.append(
@@ -162,6 +151,23 @@ def fit_colors(
                 opx = np.concatenate(samples[other])
                 f.takes[other] = float(_inside(opx, models[f.name], max_mahalanobis).mean())
     return colors, fits
+
+
+def _class_model(px, w, own, max_mahalanobis: float, max_components: int):
+    """One Gaussian, or two where one does not fit: one covers clearly less, or as much only
+    by being far wider than two (a bimodal class: lit and shaded). Returns the parts and their
+    coverage of the class's objects."""
+    parts = [_weighted_gaussian(px, w)]
+    cover = _coverage(px, own, parts, max_mahalanobis)
+    if max_components > 1:
+        two = _two_gaussians(px, w)
+        if len(two) == 2:
+            cover2 = _coverage(px, own, two, max_mahalanobis)
+            if cover2[0] > cover[0] + 0.05 or (
+                cover2[0] >= cover[0] - 0.02 and _volume(two) < 0.5 * _volume(parts)
+            ):
+                return two, cover2
+    return parts, cover
 
 
 def _volume(parts: list) -> float:

@@ -155,13 +155,19 @@ def ball_features(
         "circle_deviation": dev,
         "velocity": None,
     }
+    return _ball_geometry(v, scene, (cx, cy, r), radius, partial)
+
+
+def _ball_geometry(v: dict, scene: Scene, circle, radius: float, partial: bool) -> Measured:
+    """World height, distance discrepancy and field distance of the ball circle (cx, cy, r, px)
+    added to `v`, with the ball's distance and position from the camera (m)."""
+    cx, cy, r = circle
     f = (scene.intrinsics.fx + scene.intrinsics.fy) / 2
     d_width = radius / math.sin(math.atan(r / f))  # camera to ball centre, from size
     cam = scene.camera
-    distance, position = d_width, None
     if cam is None:
         v.update(world_height=None, distance_discrepancy=None, field_distance=None)
-        return Measured(v, None if partial else distance, position, partial=partial)
+        return Measured(v, None if partial else d_width, None, partial=partial)
     ray = cam.pixel_to_ray(np.array([cx, cy]))
     by_width = cam.position + ray * d_width
     hit = cam.ground_point(np.array([cx, cy]), height=radius)
@@ -178,10 +184,9 @@ def ball_features(
         v["field_distance"] = None
         return Measured(v, None, None, partial=True)
     position = (float(ground[0]), float(ground[1]))
-    distance = math.hypot(*position)
     on_field = scene.to_field(np.array(position))
     v["field_distance"] = outside_carpet(on_field, scene.field) if on_field else None
-    return Measured(v, distance, position, on_field, partial)
+    return Measured(v, math.hypot(*position), position, on_field, partial)
 
 
 def _mask_fraction(

@@ -24,9 +24,9 @@ def fit_detector(
     max_pixels: int = MAX_PIXELS,
 ) -> tuple[dict, int, list[str]]:
     """The object's detector section with means and sds fitted to the labelled detections, the
-    number of detections used, and errors for unreadable images. The velocity sample is the
-    movement since the previous labelled frame's detection."""
-    od = getattr(detector, obj)
+    number of detections used, and errors for unreadable images, labelled names without an
+    image and boxes outside theirs. The velocity sample is the movement since the previous
+    labelled frame's detection."""
     samples: dict[str, list] = {}
     used, errors = 0, []
     previous = last = None
@@ -46,17 +46,7 @@ def fit_detector(
             errors.append(str(exc))
             continue
         m = measure_frame(frame, detector, field_cfg, (obj,))
-        found = []
-        h, w = frame.yuv.shape[:2]
-        for truth in label.boxes:
-            if truth[2] > w or truth[3] > h:
-                errors.append(
-                    f"{path.name}: labelled box {list(truth)} is outside the {w}x{h} image"
-                )
-                continue
-            hits = [c for c in m.candidates.get(obj, []) if box_matches(c.bbox, truth)]
-            if hits:
-                found.append(max(hits, key=lambda c, t=truth: iou(c.bbox, t)))
+        found = _labelled_candidates(m, obj, label, frame.yuv.shape[:2], path.name, errors)
         if not found:
             previous = last = None
             continue
@@ -65,19 +55,33 @@ def fit_detector(
             values = dict(best.measured.values)
             pos = best.measured.position
             # velocity only from a single object followed from the previous labelled frame
-            if (
-                "velocity" in values
-                and pos is not None
-                and previous is not None
-                and dt
-                and len(found) == 1
-            ):
-                values["velocity"] = math.hypot(pos[0] - previous[0], pos[1] - previous[1]) / dt
+            if "velocity" in values and pos is not None and previous is not None and dt:
+                if len(found) == 1:
+                    values["velocity"] = math.hypot(pos[0] - previous[0], pos[1] - previous[1]) / dt
             for name, v in values.items():
                 samples.setdefault(name, []).append(v)
             used += 1
         previous = found[0].measured.position if len(found) == 1 else None
         last = m
+    return _fitted_section(getattr(detector, obj), samples), used, errors
+
+
+def _labelled_candidates(m, obj: str, label: Label, hw, name: str, errors: list[str]) -> list:
+    """For each labelled box inside the image, the candidate that matches it best (if any)."""
+    h, w = hw
+    found = []
+    for truth in label.boxes:
+        if truth[2] > w or truth[3] > h:
+            errors.append(f"{name}: labelled box {list(truth)} is outside the {w}x{h} image")
+            continue
+        hits = [c for c in m.candidates.get(obj, []) if box_matches(c.bbox, truth)]
+        if hits:
+            found.append(max(hits, key=lambda c, t=truth: iou(c.bbox, t)))
+    return found
+
+
+def _fitted_section(od, samples: dict[str, list]) -> dict:
+    """The detector section with the fitted features and each feature's sample count."""
     features = fit_features(samples, od.features)
     for f in features:
         f.pop("samples", None)
@@ -88,4 +92,4 @@ def fit_detector(
     }
     for f in section["features"]:
         f["samples"] = counts.get(f["name"], 0)
-    return section, used, errors
+    return section
