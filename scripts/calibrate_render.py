@@ -30,7 +30,8 @@ from engine.config.scene import (
     SoccerBallObject,
     Variation,
 )
-from engine.scene.render import MATERIALS, Renderer  # noqa: E402
+from engine.scene.render import Renderer  # noqa: E402
+from engine.scene.shapes import MATERIALS  # noqa: E402
 
 CLASSES = ["orange", "green", "white", "blue", "red"]
 

@@ -9,6 +9,7 @@ from click.testing import CliRunner
 from conftest import write
 
 from engine.config import ConfigInvalid, bundles, load_tree
+from engine.config import explain as explained
 from engine.config import profiles as prof
 from villa_cli.main import cli
 
@@ -52,10 +53,10 @@ def test_unknown_and_circular_profiles(ptree):
 
 
 def test_explain_and_diff(ptree):
-    [f] = prof.explain(ptree, "shorter", "kicks/default.yaml:profiles.long_straight.distance")
+    [f] = explained.explain(ptree, "shorter", "kicks/default.yaml:profiles.long_straight.distance")
     assert f["value"] == 2.8 and f["set_by"].endswith("profiles/shorter.yaml")
     assert f["line"] == 5 and f["overrides"]["value"] == 3.95
-    rows = prof.diff(ptree, None, "short")
+    rows = explained.diff(ptree, None, "short")
     assert ("kicks/default.yaml", "profiles.long_straight.distance", 3.95, 3.0) in rows
     assert ("formations/default.yaml", "roles.forward.offset", [3.0, 0.7], [2.0, 0.5]) in rows
     assert len(rows) == 2

@@ -208,7 +208,8 @@ def config_show(ctx: click.Context, profile: str | None, key: str | None, fmt: s
     import yaml
 
     from engine.config import ConfigInvalid
-    from engine.config.profiles import explain, key_hint, resolved_files
+    from engine.config.explain import explain, key_hint
+    from engine.config.profiles import resolved_files
 
     root = _root(ctx)
     name = _profile_arg(profile) if profile is not None else profile_of(ctx)
@@ -243,7 +244,7 @@ def config_show(ctx: click.Context, profile: str | None, key: str | None, fmt: s
 def config_diff(ctx: click.Context, a: str, b: str) -> None:
     """What differs between two profiles ('base' is the tree without a profile)."""
     from engine.config import ConfigInvalid
-    from engine.config.profiles import diff
+    from engine.config.explain import diff
 
     try:
         rows = diff(_root(ctx), _profile_arg(a), _profile_arg(b))

@@ -273,8 +273,8 @@ def _num(v: float, digits: int) -> str:
 
 
 def _annotate(folder: Path, outdir: Path, selections, det, wh, label_all: bool) -> None:
+    from engine.vision.annotate import annotate
     from engine.vision.images import load_frame
-    from engine.vision.run import annotate
 
     by_image: dict[tuple[str, str], list] = {}
     for s in selections:

@@ -5,11 +5,13 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
+
 from ..config.documents import load_validated
 from ..config.field import FieldConfig
 from ..config.scene import SceneConfig
 from ..files import write_atomic
-from .render import label_line, render_sequence, sidecar
+from .render import Frame, Renderer
 
 
 def load_scene(path: Path | str, field: FieldConfig) -> SceneConfig:
@@ -46,3 +48,46 @@ def write_sequence(
     labels = out / "labels.jsonl"
     write_atomic(labels, "\n".join(lines) + "\n")
     return labels
+
+
+def render_sequence(
+    scene: SceneConfig,
+    field: FieldConfig,
+    frames: int,
+    seed: int = 0,
+    size: tuple[int, int] | None = None,
+):
+    """(index, time, Frame) for each frame, reproducibly from the seed."""
+    r = Renderer(scene, field, size)
+    rng = np.random.default_rng(seed)
+    for i in range(frames):
+        t = i / scene.camera.fps
+        yield i, t, r.render(rng, t)
+
+
+def sidecar(scene: SceneConfig, frame: Frame, index: int, t: float) -> str:
+    """What the robot would log with the image: the nominal camera pose (its kinematics), the
+    intrinsics, its field pose, frame number and time."""
+    k = frame.camera.intrinsics
+    return json.dumps(
+        {
+            "camera": scene.camera.camera,
+            "frame": index,
+            "time": round(t, 6),
+            "camera_pose": frame.camera.pose.round(9).tolist(),
+            "intrinsics": {"fx": k.fx, "fy": k.fy, "cx": k.cx, "cy": k.cy},
+            "robot_pose": list(scene.camera.robot_pose),
+        },
+        indent=1,
+    )
+
+
+def label_line(name: str, frame: Frame) -> dict:
+    """The ground truth: `bbox` of the labelled ball (for score-detections and fit-detector)
+    and every object's visible bbox and world position."""
+    target = next((o for o in frame.objects if o.get("label")), None)
+    return {
+        "image": name,
+        "bbox": target["bbox"] if target else None,
+        "objects": [{k: v for k, v in o.items() if k != "label"} for o in frame.objects],
+    }

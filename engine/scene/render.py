@@ -9,7 +9,6 @@ An id buffer records which object each pixel shows: labels get exact visible box
 from __future__ import annotations
 
 import functools
-import json
 import math
 from dataclasses import dataclass
 
@@ -18,59 +17,21 @@ import numpy as np
 from ..config.field import FieldConfig
 from ..config.scene import BallObject, BoxObject, RobotObject, SceneConfig, SoccerBallObject
 from ..kinematics import CameraModel, Intrinsics, nao_camera
+from .shapes import (
+    MATERIALS,
+    PATCH_CENTRES,
+    Shape,
+    field_pose,
+    goal_shapes,
+    robot_shapes,
+    rotation,
+    visible_box,
+    yaw_matrix,
+)
 
 TEXTURE_SCALE = 100.0  # texture pixels per metre (1 cm)
 LIGHT = np.array([0.3, 0.2, 1.0]) / math.sqrt(0.3**2 + 0.2**2 + 1.0)
 CEILING = (70, 70, 75)
-# soccer-ball patch centres: the 12 vertices of an icosahedron
-_PHI = (1 + 5**0.5) / 2
-_ICO = np.array(
-    [
-        (0, 1, _PHI),
-        (0, -1, _PHI),
-        (0, 1, -_PHI),
-        (0, -1, -_PHI),
-        (1, _PHI, 0),
-        (-1, _PHI, 0),
-        (1, -_PHI, 0),
-        (-1, -_PHI, 0),
-        (_PHI, 0, 1),
-        (-_PHI, 0, 1),
-        (_PHI, 0, -1),
-        (-_PHI, 0, -1),
-    ],
-    float,
-)
-_ICO /= np.linalg.norm(_ICO, axis=1, keepdims=True)
-
-
-@dataclass
-class Shape:
-    """A primitive: a sphere (centre, radius) or a yawed box (centre, half sizes, yaw)."""
-
-    obj: int  # index of the scene object (-2: the venue)
-    kind: str  # 'sphere' or 'box'
-    centre: np.ndarray
-    colour: tuple
-    radius: float = 0.0
-    half: np.ndarray | None = None
-    yaw: float = 0.0
-    patches: tuple | None = None
-    material: str = "clutter"
-
-
-MATERIALS = {
-    "none": 0,
-    "carpet": 1,
-    "line": 2,
-    "floor": 3,
-    "wall": 4,
-    "ball": 5,
-    "jersey": 6,
-    "robot": 7,
-    "clutter": 8,
-    "goal": 9,
-}
 
 
 @dataclass
@@ -102,98 +63,6 @@ _EMPTY = np.zeros(0, np.int64)
 _EDGES = np.array(
     [(i, j) for i in range(8) for j in range(i + 1, 8) if bin(i ^ j).count("1") == 1]
 )  # the 12 edges of a box
-
-
-def _yaw_matrix(yaw: float) -> np.ndarray:
-    """Columns: the box's axes in the field frame (for the point-in-box test)."""
-    c, s = math.cos(yaw), math.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def robot_shapes(obj: int, x: float, y: float, heading: float, jersey: tuple) -> list[Shape]:
-    """A Nao as boxes: white legs, head and shoulders, a 160 mm jersey band at chest height."""
-    out = []
-    for dz, size, colour, mat in (
-        (0.15, (0.10, 0.16, 0.30), (235, 235, 235), "robot"),  # legs
-        (0.38, (0.16, 0.16, 0.16), jersey, "jersey"),  # jersey band
-        (0.52, (0.12, 0.12, 0.12), (235, 235, 235), "robot"),  # head
-        (0.36, (0.08, 0.30, 0.10), (225, 225, 225), "robot"),
-    ):  # shoulders
-        out.append(
-            Shape(
-                obj,
-                "box",
-                np.array([x, y, dz]),
-                colour,
-                half=np.array(size) / 2,
-                yaw=heading,
-                material=mat,
-            )
-        )
-    return out
-
-
-def goal_shapes(field: FieldConfig, colour: tuple) -> list[Shape]:
-    f, out = field, []
-    for sx in (-1, 1):  # posts and crossbar (the venue)
-        for sy in (-1, 1):
-            out.append(
-                Shape(
-                    -2,
-                    "box",
-                    np.array([sx * f.length / 2, sy * f.goal_width / 2, f.goal_height / 2]),
-                    colour,
-                    half=np.array([f.goal_post_diameter / 2] * 2 + [f.goal_height / 2]),
-                    material="goal",
-                )
-            )
-        out.append(
-            Shape(
-                -2,
-                "box",
-                np.array([sx * f.length / 2, 0.0, f.goal_height]),
-                colour,
-                half=np.array(
-                    [f.goal_post_diameter / 2, f.goal_width / 2, f.goal_post_diameter / 2]
-                ),
-                material="goal",
-            )
-        )
-    return out
-
-
-def visible_box(mask: np.ndarray) -> tuple[int, int, int, int] | None:
-    """Pixel box (x0, y0, x1, y1; x1 and y1 exclusive) of a mask's pixels, or None."""
-    rows, cols = np.flatnonzero(mask.any(1)), np.flatnonzero(mask.any(0))
-    if rows.size == 0:
-        return None
-    return int(cols[0]), int(rows[0]), int(cols[-1]) + 1, int(rows[-1]) + 1
-
-
-def _rot(roll: float, pitch: float, yaw: float) -> np.ndarray:
-    cr, sr, cp, sp, cy, sy = (
-        math.cos(roll),
-        math.sin(roll),
-        math.cos(pitch),
-        math.sin(pitch),
-        math.cos(yaw),
-        math.sin(yaw),
-    )
-    return np.array(
-        [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
-        ]
-    )
-
-
-def field_pose(x: float, y: float, th: float) -> np.ndarray:
-    """The 4x4 pose of a robot standing at (x, y) with heading th on the field (m, rad)."""
-    m = np.eye(4)
-    m[:3, :3] = _rot(0, 0, th)
-    m[0, 3], m[1, 3] = x, y
-    return m
 
 
 class Renderer:
@@ -303,7 +172,7 @@ class Renderer:
         """A small random camera pose error (the scene's variation)."""
         var = self.scene.variation
         m = np.eye(4)
-        m[:3, :3] = _rot(*rng.normal(0.0, var.angle_jitter, 3))
+        m[:3, :3] = rotation(*rng.normal(0.0, var.angle_jitter, 3))
         m[:3, 3] = rng.normal(0.0, var.position_jitter, 3)
         return m
 
@@ -416,7 +285,7 @@ class Renderer:
         the camera frame) clipped at the near plane, so a shape beside the camera costs only
         what it covers; None (all pixels) when the camera is inside it."""
         half = np.full(3, s.radius) if s.kind == "sphere" else s.half
-        axes = np.eye(3) if s.kind == "sphere" else _yaw_matrix(s.yaw)
+        axes = np.eye(3) if s.kind == "sphere" else yaw_matrix(s.yaw)
         if np.all(np.abs((pose[:3, 3] - s.centre) @ axes) <= half):
             return None
         front = rel[:, 0] > _NEAR
@@ -486,53 +355,10 @@ class Renderer:
         base[:] = s.colour
         mat = np.full(len(where), MATERIALS[s.material], np.uint8)
         if s.patches is not None:
-            patch = (nrm @ _ICO.T).max(1) > math.cos(0.33)
+            patch = (nrm @ PATCH_CENTRES.T).max(1) > math.cos(0.33)
             base[patch] = s.patches
             mat[patch] = MATERIALS["none"]
         depth[where] = t
         ids[where] = s.obj
         material[where] = mat
         return where, base * shade[:, None].astype(np.float32)
-
-
-def render_sequence(
-    scene: SceneConfig,
-    field: FieldConfig,
-    frames: int,
-    seed: int = 0,
-    size: tuple[int, int] | None = None,
-):
-    """(index, time, Frame) for each frame, reproducibly from the seed."""
-    r = Renderer(scene, field, size)
-    rng = np.random.default_rng(seed)
-    for i in range(frames):
-        t = i / scene.camera.fps
-        yield i, t, r.render(rng, t)
-
-
-def sidecar(scene: SceneConfig, frame: Frame, index: int, t: float) -> str:
-    """What the robot would log with the image: the nominal camera pose (its kinematics), the
-    intrinsics, its field pose, frame number and time."""
-    k = frame.camera.intrinsics
-    return json.dumps(
-        {
-            "camera": scene.camera.camera,
-            "frame": index,
-            "time": round(t, 6),
-            "camera_pose": frame.camera.pose.round(9).tolist(),
-            "intrinsics": {"fx": k.fx, "fy": k.fy, "cx": k.cx, "cy": k.cy},
-            "robot_pose": list(scene.camera.robot_pose),
-        },
-        indent=1,
-    )
-
-
-def label_line(name: str, frame: Frame) -> dict:
-    """The ground truth: `bbox` of the labelled ball (for score-detections and fit-detector)
-    and every object's visible bbox and world position."""
-    target = next((o for o in frame.objects if o.get("label")), None)
-    return {
-        "image": name,
-        "bbox": target["bbox"] if target else None,
-        "objects": [{k: v for k, v in o.items() if k != "label"} for o in frame.objects],
-    }

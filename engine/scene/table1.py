@@ -98,7 +98,7 @@ def calibrate_for_renders(
 
     from ..config.detectors import ColorClass
     from ..vision.calibrate import fit_colors
-    from .render import MATERIALS
+    from .shapes import MATERIALS
 
     renderer = Renderer(scene_for("baseline"), field)
     rng = np.random.default_rng([seed, 999])

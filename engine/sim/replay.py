@@ -199,7 +199,7 @@ def camera_frames(
     from PIL import Image, ImageDraw, ImageFont
 
     from ..config.scene import VenueFile
-    from ..scene.render import Shape, field_pose, robot_shapes
+    from ..scene.shapes import Shape, field_pose, robot_shapes
     from .vision import BALL_ID, ROBOT_ID0, VisionPerception
 
     header = events[0]

@@ -20,7 +20,8 @@ from ..config.scene import SceneCamera, SceneConfig, VenueFile
 from ..config.sim import VisionSettings
 from ..geometry import MATCH_DISTANCE, box_matches, from_robot_frame
 from ..kinematics import nao_camera
-from ..scene.render import Renderer, Shape, field_pose, robot_shapes, visible_box
+from ..scene.render import Renderer
+from ..scene.shapes import Shape, field_pose, robot_shapes, visible_box
 from ..vision.detect import measure_frame, select
 from ..vision.images import Frame, rgb_to_yuv
 
