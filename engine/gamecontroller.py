@@ -206,7 +206,7 @@ def build(
     s = STATES.index(state)
     if version == 7:
         colours = {n: i for i, (n, _) in enumerate(teams)}
-        kick = colours.get(kicking_team, 2)
+        kick = colours.get(kicking_team, 2) if kicking_team is not None else 2
         out = HEADER + struct.pack(
             "<IBBBBBBHI", 7, players, s, int(first_half), kick, 0, 0, 0, secs
         )

@@ -9,6 +9,7 @@ import dataclasses
 import time
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any, cast
 
 from .config import ConfigInvalid, TeamConfig
 from .config import profiles as prof
@@ -16,7 +17,7 @@ from .config.tree import config_hash
 from .gamecontroller import GameState, Receiver, ReturnSender
 from .strategy import GameInfo, Strategy, WorldSnapshot
 from .strategy.io import load_world
-from .strategy.world import DECISION_ADAPTER
+from .strategy.world import DECISION_ADAPTER, Decision
 
 
 class FileWorld:
@@ -93,12 +94,12 @@ def apply_gc(world: WorldSnapshot, gc: GameState, team_number: int) -> WorldSnap
         )
     state = gc.state if gc.state != "standby" else "initial"
     game = GameInfo(
-        state=state,
-        half=gc.half,
+        state=cast(Any, state),  # the GameController's names are GameInfo's own
+        half=cast(Any, gc.half),
         seconds_remaining=max(0, gc.secs_remaining),
         score=(us.score if us else 0, them.score if them else 0),
-        kickoff=kickoff,
-        set_play=gc_set_play(world, gc, team_number),
+        kickoff=cast(Any, kickoff),
+        set_play=cast(Any, gc_set_play(world, gc, team_number)),
     )
     robots = [
         dataclasses.replace(r, penalised=bool(us and us.penalised(r.number))) for r in world.robots
@@ -124,7 +125,7 @@ class RunLoop:
         self.team_number = team_number if team_number is not None else self.config.team.number
         self.hash = config_hash(self.config)
         self.state_stamp = prof.state_mtime(self.root)
-        self.previous = None
+        self.previous: Decision | None = None
         self.tick_count = 0
         self.gc: GameState | None = None
         self.events: list[dict] = []

@@ -8,6 +8,7 @@ import os
 import sys
 import warnings
 from pathlib import Path
+from typing import NoReturn
 
 import click
 
@@ -117,7 +118,7 @@ def write_out(path: Path, data: bytes | str) -> None:
     click.echo(f"wrote {path}")
 
 
-def fail_invalid(exc, what: str) -> None:
+def fail_invalid(exc, what: str) -> NoReturn:
     """Every problem of a ConfigInvalid on its own line, then one summary line; exit 1."""
     for e in exc.errors:
         click.echo(str(e), err=True)
@@ -213,7 +214,7 @@ def read_json_object(path: Path, what: str) -> dict:
     return data
 
 
-def fail(message: str, code: int = 1) -> None:
+def fail(message: str, code: int = 1) -> NoReturn:
     click.echo(f"villa: {message}", err=True)
     sys.exit(code)
 

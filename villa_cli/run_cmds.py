@@ -94,7 +94,7 @@ def run_cmd(
     if use_sim:
         from villa_cli.sim_cmds import load_other
 
-        source = SimWorld(loop.config, load_other(None))
+        source: SimWorld | FileWorld = SimWorld(loop.config, load_other(None))
     else:
         source = FileWorld(world_file, loop.config)
     receiver = None

@@ -86,6 +86,7 @@ def table1(ctx, frames: int, seed: int, out: Path, detector: str | None, size: s
         for i, e in enumerate(EXPERIMENTS):
             rows.append(run_experiment(e, det, config.field, frames, seed + i, wh, bar.update))
     write_atomic(out / "table1.csv", csv_text(rows))
+    assert det.ball is not None  # Table 1 is about the ball: its detector was checked above
     write_atomic(out / "table1.png", plot_png(rows, det.ball.threshold))
     click.echo(f"Table 1 ({frames} frames per experiment, detector {name}, seed {seed})")
     click.echo(

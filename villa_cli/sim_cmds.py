@@ -472,6 +472,7 @@ def replay(
                 raise click.BadParameter("use TEAM:N, e.g. home:3", param_hint="--camera")
             from engine.files import write_atomic
 
+            assert out_dir is not None  # checked with the options above
             looks = sum(
                 1
                 for e in events

@@ -32,7 +32,7 @@ def content_hash(files: dict[str, Any]) -> str:
     return digest(files)
 
 
-def _round_trip():
+def _round_trip() -> Any:
     from ruamel.yaml import YAML
 
     y = YAML()  # round trip: comments, key order and quoting survive

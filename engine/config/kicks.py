@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Literal, cast
 
 from pydantic import Field
 
@@ -119,7 +119,7 @@ class KickStrategy(ConfigModel):
         "An opponent within this distance of the kick's path blocks it", "m", default=0.3, ge=0
     )
     order: list[Literal["shot", "pass", "kick"]] = Field(
-        default_factory=lambda: ["kick"],
+        default_factory=lambda: cast(list[Literal["shot", "pass", "kick"]], ["kick"]),
         min_length=1,
         description="What is taken first among unblocked options: 'shot' a kick whose four "
         "landing points all score, 'pass' a pass to an open teammate ahead (the one "

@@ -123,7 +123,7 @@ def _data_path(data: Any, loc: tuple, model: Any = None) -> tuple:
     return tuple(path)
 
 
-def _message(err: dict, model: type[BaseModel], loc: tuple, data_loc: tuple) -> tuple[str, bool]:
+def _message(err: Any, model: type[BaseModel], loc: tuple, data_loc: tuple) -> tuple[str, bool]:
     kind = err["type"]
     msg = err["msg"]
     if kind in ("extra_forbidden", "unexpected_keyword_argument"):

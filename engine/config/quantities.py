@@ -12,7 +12,7 @@ import ast
 import math
 import operator
 import re
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Annotated, Any
 
 from pydantic import BeforeValidator, Field, ValidationInfo
@@ -26,15 +26,15 @@ UNITS: dict[str, dict[str, float]] = {
 SI_UNIT = {"length": "m", "angle": "rad", "duration": "s", "number": ""}
 
 _NUMBER = r"(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
-_BINOPS = {
+_BINOPS: dict[type, Callable[[float, float], float]] = {
     ast.Add: operator.add,
     ast.Sub: operator.sub,
     ast.Mult: operator.mul,
     ast.Div: operator.truediv,
     ast.Pow: operator.pow,
 }
-_UNARY = {ast.UAdd: operator.pos, ast.USub: operator.neg}
-_FUNCS = {"min": min, "max": max, "abs": abs}
+_UNARY: dict[type, Callable[[float], float]] = {ast.UAdd: operator.pos, ast.USub: operator.neg}
+_FUNCS: dict[str, Callable[..., float]] = {"min": min, "max": max, "abs": abs}
 _MAX_LEN = 200
 
 
@@ -66,7 +66,9 @@ def evaluate(text: str, kind: str = "number", names: Mapping[str, float] | None 
     def ev(node: ast.AST) -> float:
         if isinstance(node, ast.Expression):
             return ev(node.body)
-        if isinstance(node, ast.Constant) and type(node.value) in (int, float):
+        if isinstance(node, ast.Constant) and isinstance(node.value, int | float):
+            if isinstance(node.value, bool):
+                raise ExpressionError(_hint(text, kind))
             return float(node.value)
         if isinstance(node, ast.Name):
             if node.id not in names:
@@ -109,7 +111,7 @@ def _hint(text: str, kind: str) -> str:
     )
 
 
-def _validator(kind: str):
+def _validator(kind: str) -> BeforeValidator:
     def validate(value: Any, info: ValidationInfo) -> Any:
         if isinstance(value, bool):
             raise ValueError(f"expected a {kind}, got {str(value).lower()}")

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import types
 import typing
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -102,6 +102,10 @@ def _walk(tp: Any, ref: Ref | None, value: Any, path: tuple) -> Iterator[tuple[t
             yield from _walk(item, None, v, path + (i,))
 
 
+_Err = Callable[[ConfigError], None]
+_Ref = Callable[..., None]
+
+
 def cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team_path: Path) -> None:
     """Every declared reference of every loaded file, then the checks no field can declare."""
     from .detectors import FEATURES, DetectorConfig
@@ -114,7 +118,15 @@ def cross_checks(ld: _Loader, files: dict[str, dict[str, Path]], team_path: Path
     # defined in a broken file would be reported missing everywhere
     loaded = {fam: all(p in m for p in paths.values()) for fam, paths in files.items()}
 
-    def ref(doc, path, kind, name, known, note="", family=None) -> None:
+    def ref(
+        doc: Document,
+        path: tuple,
+        kind: str,
+        name: str,
+        known: Any,
+        note: str = "",
+        family: str | None = None,
+    ) -> None:
         if family is not None and not loaded[family]:
             return
         known = list(known)
@@ -180,7 +192,7 @@ def _kick_names(
     return profiles, strategies
 
 
-def _check_formation(doc: Document, f, err, ref) -> None:
+def _check_formation(doc: Document, f: Any, err: _Err, ref: _Ref) -> None:
     """Areas (and the areas and role lists of rules) name roles and areas that exist."""
     _check_areas(doc, f.areas, ("areas",), err)
     for i, rule in enumerate(f.rules):
@@ -192,7 +204,7 @@ def _check_formation(doc: Document, f, err, ref) -> None:
             ref(doc, base + ("roles", an), "area", an, area_names)
 
 
-def _check_jerseys(doc: Document, sc, err) -> None:
+def _check_jerseys(doc: Document, sc: Any, err: _Err) -> None:
     for side in ("home", "away"):
         if side not in sc.vision.jerseys or side not in sc.vision.jersey_classes:
             err(
@@ -221,7 +233,7 @@ def _check_is_a_tree(ld: _Loader, files: dict[str, dict[str, Path]], team_path: 
         )
 
 
-def _check_features(doc: Document, det, features: dict, err, ref) -> None:
+def _check_features(doc: Document, det: Any, features: dict, err: _Err, ref: _Ref) -> None:
     """Feature names by object type, each listed once."""
     for obj in features:
         od = getattr(det, obj)
@@ -241,7 +253,9 @@ def _check_features(doc: Document, det, features: dict, err, ref) -> None:
             seen.add(feat.name)
 
 
-def _check_set_play_roles(p: Path, f, files, m, docs, ref, set_play_cls) -> None:
+def _check_set_play_roles(
+    p: Path, f: Any, files: Any, m: Any, docs: Any, ref: _Ref, set_play_cls: Any
+) -> None:
     """The roles a set play names exist in each formation that uses it."""
     for sp in f.set_plays:
         sp_path = files["set_plays"].get(sp)
@@ -263,7 +277,7 @@ def _check_set_play_roles(p: Path, f, files, m, docs, ref, set_play_cls) -> None
                 )
 
 
-def _check_areas(doc: Document, areas: list, base: tuple, err) -> None:
+def _check_areas(doc: Document, areas: list, base: tuple, err: _Err) -> None:
     """Area names unique, roles listed once per area, the last area matching any ball."""
     names: set[str] = set()
     for i, area in enumerate(areas):

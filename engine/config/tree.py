@@ -12,9 +12,9 @@ import hashlib
 import json
 import os
 from collections.abc import Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any, cast
 
 from pydantic import Field
 
@@ -75,9 +75,9 @@ class TeamConfig:
     set_plays: dict[str, SetPlayConfig]
     kick_profiles: dict[str, KickProfile]
     kick_strategies: dict[str, KickStrategy]
-    sims: dict[str, SimConfig] = field(default_factory=dict)
-    venues: dict[str, VenueFile] = field(default_factory=dict)
-    sources: dict[str, str] = field(default_factory=dict)
+    sims: dict[str, SimConfig] = dataclasses.field(default_factory=dict)
+    venues: dict[str, VenueFile] = dataclasses.field(default_factory=dict)
+    sources: dict[str, str] = dataclasses.field(default_factory=dict)
 
     def content_hash(self) -> str:
         """A hash of everything the tree configures (hex, 16 characters): two trees that differ
@@ -109,7 +109,7 @@ class TeamConfig:
         return self.sims[self.team.sim] if self.team.sim else SimConfig()
 
 
-def digest(data) -> str:
+def digest(data: Any) -> str:
     """The one content hash of villa: sha256 of the data as canonical JSON (sorted keys)."""
     return hashlib.sha256(
         json.dumps(data, sort_keys=True, separators=(",", ":")).encode()
@@ -192,7 +192,7 @@ class _Loader:
         self.errors += doc.problems + errors
         if model is not None and not doc.problems:
             self.models[path] = model
-        return model
+        return model  # type: ignore[no-any-return]
 
 
 def load_tree(root: Path | str | None = None) -> TeamConfig:
@@ -246,7 +246,7 @@ def check_tree_docs(
         if field_path.exists() or "field.yaml" in ld.overlay
         else FieldConfig()
     )
-    names = (field_cfg or FieldConfig()).names()
+    names = cast(FieldConfig, field_cfg or FieldConfig()).names()
     context = {"names": names}
     team_path = root / "team.yaml"
     team = (
@@ -279,7 +279,9 @@ def check_tree_docs(
     return _assemble(ld, root, team, field_cfg, files), errors, ld.docs
 
 
-def _assemble(ld: _Loader, root: Path, team, field_cfg, files: dict[str, dict[str, Path]]):
+def _assemble(
+    ld: _Loader, root: Path, team: Any, field_cfg: Any, files: dict[str, dict[str, Path]]
+) -> TeamConfig:
     """The TeamConfig of a tree whose files all loaded, with the file each name came from."""
     m = ld.models
     kicks_profiles, kicks_strategies, sources = {}, {}, {}

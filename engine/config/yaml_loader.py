@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import stat
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -172,7 +173,7 @@ class _Builder:
         return result
 
 
-def _read_plain_file(path: Path, problem) -> bytes:
+def _read_plain_file(path: Path, problem: Callable[[str], YamlProblem]) -> bytes:
     """The bytes of a regular file of at most MAX_FILE_BYTES; a FIFO, a device (a link to
     /dev/zero) or an oversized file is refused before it is read."""
     st = path.stat()

@@ -88,7 +88,8 @@ class CameraModel:
     def pixel_to_ray(self, uv: np.ndarray) -> np.ndarray:
         """(..., 2) pixels -> (..., 3) unit ray directions in the robot frame."""
         d = self.pixel_to_camera_ray(uv) @ self.rotation.T
-        return d / np.linalg.norm(d, axis=-1, keepdims=True)
+        out: np.ndarray = d / np.linalg.norm(d, axis=-1, keepdims=True)
+        return out
 
     def ground_point(self, uv: np.ndarray, height: float = 0.0) -> np.ndarray:
         """Where the ray through each pixel meets the plane z = height (m), robot frame.
@@ -98,7 +99,8 @@ class CameraModel:
         with np.errstate(divide="ignore", invalid="ignore"):
             t = (height - o[2]) / d[..., 2]
         t = np.where(t > 0, t, np.nan)
-        return o + d * t[..., None]
+        out: np.ndarray = o + d * t[..., None]
+        return out
 
     def project(self, points: np.ndarray) -> np.ndarray:
         """(..., 3) robot-frame points -> (..., 2) pixels; NaN behind the camera."""
@@ -110,7 +112,8 @@ class CameraModel:
 
     def depth(self, points: np.ndarray) -> np.ndarray:
         """Distance (m) of robot-frame points along the optical axis."""
-        return (np.asarray(points, dtype=float) - self.position) @ self.rotation[:, 0]
+        out: np.ndarray = (np.asarray(points, dtype=float) - self.position) @ self.rotation[:, 0]
+        return out
 
     # -- horizon, bearings, sizes --------------------------------------------------------------
 
@@ -151,7 +154,8 @@ class CameraModel:
         half-angle it subtends: fx * tan(asin(radius / distance))."""
         dist = np.linalg.norm(np.asarray(center, dtype=float) - self.position, axis=-1)
         with np.errstate(invalid="ignore"):
-            return self.intrinsics.fx * radius / np.sqrt(dist**2 - radius**2)
+            out: np.ndarray = self.intrinsics.fx * radius / np.sqrt(dist**2 - radius**2)
+            return out
 
 
 def nao_camera(

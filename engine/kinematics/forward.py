@@ -120,7 +120,7 @@ def _virtual_base(frames: dict[str, tf.Tf], left: Any, batch: bool) -> tf.Tf:
         atan2, cos, sin = np.arctan2, np.cos, np.sin
     else:
         foot = lsole if left else rsole
-        atan2, cos, sin = math.atan2, math.cos, math.sin
+        atan2, cos, sin = math.atan2, math.cos, math.sin  # type: ignore[assignment]
     torso_in_foot = tf.inverse(foot)
     base_in_foot = tf.planar(
         torso_in_foot[9], torso_in_foot[10], tf.yaw_of(torso_in_foot, atan2), cos, sin

@@ -72,7 +72,8 @@ def planar(x: Any, y: Any, yaw: Any, cos: Any = math.cos, sin: Any = math.sin) -
 
 def to_matrix(t: Tf, out: np.ndarray | None = None) -> np.ndarray:
     """4x4 array (or (N, 4, 4) for a batch), written into `out` when given."""
-    dtype = np.result_type(*[c for c in t if isinstance(c, np.ndarray)] or [np.float64])
+    arrays: list = [c for c in t if isinstance(c, np.ndarray)]
+    dtype = np.result_type(*(arrays or [np.float64]))
     comps = np.broadcast_arrays(*[np.asarray(c, dtype=dtype) for c in t])
     shape = comps[0].shape
     m = np.empty(shape + (4, 4), dtype=dtype) if out is None else out

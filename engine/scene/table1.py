@@ -121,6 +121,7 @@ def calibrate_for_renders(
 def _with_velocity(detector: DetectorConfig, use: bool) -> DetectorConfig:
     """The detector with its ball velocity feature on only where the experiment tests it."""
     od = detector.ball
+    assert od is not None  # Table 1 needs a ball detector (the command checks it)
     features = [
         f.model_copy(update={"enabled": f.enabled and (f.name != "velocity" or use)})
         for f in od.features
@@ -143,6 +144,7 @@ def run_experiment(
     use_velocity = experiment == "velocity"
     det = _with_velocity(detector, use_velocity)
     od = det.ball
+    assert od is not None
     renderer = Renderer(scene, field, size)
     k: Intrinsics = renderer.k
     rng = np.random.default_rng(seed)

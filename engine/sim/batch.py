@@ -4,8 +4,9 @@ games spread over processes without changing results, means with 95% confidence 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -28,7 +29,7 @@ def share_interval(mean: float, ci: float) -> tuple[float, float]:
     return max(0.0, mean - ci), min(1.0, mean + ci)
 
 
-def mean_ci(values: list[float]) -> tuple[float, float]:
+def mean_ci(values: Sequence[float]) -> tuple[float, float]:
     """Mean and half-width of its 95% confidence interval (Student's t); 0 for one value."""
     a = np.asarray(values, dtype=float)
     if len(a) == 0:
@@ -208,7 +209,7 @@ VISION_METRICS = (
 
 def summarize(records: list[GameRecord]) -> dict:
     """Means with 95% confidence intervals, and win/draw/loss counts."""
-    out = {
+    out: dict[str, Any] = {
         "games": len(records),
         "wins": sum(r.outcome == "win" for r in records),
         "draws": sum(r.outcome == "draw" for r in records),

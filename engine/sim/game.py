@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable, Iterator
+from typing import Any
 
 import numpy as np
 
@@ -66,7 +67,8 @@ class Game:
         self.physics = Physics(self.field, self.sim, g.players)
         self.profiles = {"home": home.sim.robot, "away": away.sim.robot}
         self.t = 0.0  # game time, s
-        self._poses_t, self._poses_cache = -1.0, {}
+        self._poses_t = -1.0
+        self._poses_cache: dict[tuple[str, int], tuple[float, float, float]] = {}
         if perception not in ("abstract", "vision"):
             raise ValueError("perception must be 'abstract' or 'vision'")
         self.vision = None
@@ -74,6 +76,7 @@ class Game:
             self.vision = self._vision(home, away, match, venue, detectors or {})
         self.half = 1
         self.pass_in_flight: tuple[str, int, int, float] | None = None  # team, passer, touches, t
+        self.kickoff_at = 0.0  # game time of the last kickoff, s
         self.events: list[dict] = []
         self.log_enabled = log
         self.record(self._header(home, away, perception))
@@ -323,8 +326,8 @@ class Game:
         if not team.waiting_refill:
             return
         area = next((a for a in team.formation.areas if a.name == d.area), None)
-        wanted = (
-            (team.formation.kickoff_roles or [None])[0]
+        wanted: str | None = (
+            (team.formation.kickoff_roles or [None])[0]  # type: ignore[list-item]
             if d.area == "kickoff"
             else (area.roles[0] if area else None)
         )
@@ -346,7 +349,7 @@ class Game:
     def result(self) -> dict:
         minutes = 2 * self.half_seconds / 60.0
         total_poss = sum(t.stats.possession_time for t in self.teams.values()) or 1.0
-        out = {"seed": self.seed, "minutes": minutes}
+        out: dict[str, Any] = {"seed": self.seed, "minutes": minutes}
 
         def rate(count: int) -> float | None:  # None: too short a game for a rate to mean much
             return count / minutes if minutes >= RATE_MIN_MINUTES else None

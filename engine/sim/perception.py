@@ -121,6 +121,7 @@ def vision_looks(game: Game, tick: int, every: int) -> None:
             prev, dt = None, None
             if r.last_selection is not None and r.last_look is not None:
                 prev, dt = to_robot_frame(pose, r.last_selection), game.t - r.last_look
+            assert game.vision is not None  # vision looks only in a vision game
             look = game.vision.look(name, key, pose, game.t, ball, field_robots, game.rng, prev, dt)
             r.last_look = game.t
             r.last_selection = look.ball

@@ -46,6 +46,7 @@ class Physics:
         self.touching: dict[tuple, int] = {}  # robot pairs in contact
         self.last_touch: tuple[str, int] | None = None
         self.touches = 0
+        self.touches_at_kickoff = 0  # touches when the last kickoff was taken
         owner = {id(b): k for k, b in self.robots.items()}
 
         def pair(arb):

@@ -5,7 +5,7 @@ Parameters: `sim.game`, `sim.referee` and the field."""
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, cast
 
 from ..strategy import GameInfo
 from .teams import Team
@@ -112,12 +112,12 @@ def game_info(game: Game, team: Team, state: str) -> GameInfo:
     ):
         set_play = team.set_play = None
     return GameInfo(
-        state=state,
-        half=game.half,
+        state=cast(Any, state),  # the simulator's states and names are GameInfo's own
+        half=cast(Any, game.half),
         seconds_remaining=remaining,
         score=(team.stats.goals, other.stats.goals),
-        kickoff=team.kickoff if state != "playing" else None,
-        set_play=set_play,
+        kickoff=cast(Any, team.kickoff if state != "playing" else None),
+        set_play=cast(Any, set_play),
     )
 
 

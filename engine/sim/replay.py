@@ -61,7 +61,7 @@ def game_gif(
             next_goal = next(goals, None)
         img = background.copy()
         _draw_state(ImageDraw.Draw(img), canvas, field, scale, e, score, font)
-        frames.append(img.convert("P", palette=Image.ADAPTIVE, colors=32))
+        frames.append(img.convert("P", palette=Image.Palette.ADAPTIVE, colors=32))
         if on_frame is not None:
             on_frame()
     if not frames:

@@ -146,6 +146,7 @@ class VisionPerception:
         objects = ("ball", "robot") if det.robot is not None else ("ball",)
         m = measure_frame(frame, det, self.field, objects)
         cands = m.candidates.get("ball", [])
+        assert det.ball is not None  # every team's detector has a ball section (checked)
         best = select(cands, det.ball, "gaussian", previous, dt)
         world_ball = None
         if best is not None and best.measured.position is not None:

@@ -41,6 +41,7 @@ def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) ->
     """Walk towards the decision's target; the chaser lines up behind the ball and kicks."""
     x, y, th = pose
     d = r.decision
+    assert d is not None  # `control` walks only robots with a decision
     tx, ty = team.to_world(d.target[0], d.target[1])
     tth = team.heading_to_world(d.target[2])
     reach = prof.radius + game.field.ball_diameter / 2 + prof.ball_margin
@@ -122,24 +123,28 @@ def steer_around(
 
 
 def start_kick(game: Game, team: Team, r: Robot, d: RobotDecision) -> None:
-    prof = team.config.kick_profiles[d.kick.kick]
+    kp = d.kick
+    assert kp is not None  # `walk` starts a kick only for a decision with one
+    prof = team.config.kick_profiles[kp.kick]
     r.kick = {
-        "name": d.kick.kick,
+        "name": kp.kick,
         "contact": game.t + prof.time,
         "slow": prof.slow,
-        "goal": d.kick.goal,
-        "pass": d.kick.receiver is not None,
+        "goal": kp.goal,
+        "pass": kp.receiver is not None,
     }
 
 
 def continue_kick(game: Game, team: Team, r: Robot, key, pose, ball) -> None:
     x, y, th = pose
-    if r.kick["slow"]:
+    kick = r.kick
+    assert kick is not None  # `control` continues only a kick in progress
+    if kick["slow"]:
         game.physics.drive(key, 0.0, 0.0, th)
         r.velocity = (0.0, 0.0)
-    if game.t < r.kick["contact"]:
+    if game.t < kick["contact"]:
         return
-    kick, r.kick = r.kick, None
+    r.kick = None
     prof = team.config.kick_profiles[kick["name"]]
     rp = game.profiles[team.name]
     bx, by = ball

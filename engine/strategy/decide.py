@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..config import TeamConfig
+from ..config.field import FieldConfig
 from ..config.formations import FormationConfig
 from ..geometry import wrap
 from .bids import elect_chaser
@@ -138,7 +139,7 @@ def plan_support(
     ball: tuple[float, float],
     chaser: int | None,
     prev: PreviousDecision | None,
-    field,
+    field: FieldConfig,
 ) -> Support:
     """The keeper, the area's roles cut to the supporters there are, and who takes which."""
     live = available(world, f)
@@ -249,7 +250,7 @@ def plan_set_play(
 
 def place_robots(
     f: FormationConfig,
-    field,
+    field: FieldConfig,
     world: WorldSnapshot,
     b: tuple[float, float],
     ball: tuple[float, float] | None,
@@ -290,18 +291,29 @@ def place_robots(
     robots = []
     for r in world.robots:
         if r.number not in where:
-            robots.append(RobotDecision(r.number, "unavailable", tuple(r.pose), None))
+            robots.append(RobotDecision(r.number, "unavailable", r.pose, None))
             continue
         tx, ty = where[r.number]
         if r.number == chaser:
-            robots.append(RobotDecision(r.number, "chaser", (tx, ty, facing), kick.plan))
+            robots.append(RobotDecision(r.number, "chaser", (tx, ty, facing or 0.0), kick.plan))
         else:
             face_ball = math.atan2(b[1] - ty, b[0] - tx)
             robots.append(RobotDecision(r.number, roles[r.number], (tx, ty, face_ball), None))
     return robots
 
 
-def _goals(f, field, b, ball, chaser, support: Support, moves, facing, hold: bool, own: bool):
+def _goals(
+    f: FormationConfig,
+    field: FieldConfig,
+    b: tuple[float, float],
+    ball: tuple[float, float] | None,
+    chaser: int | None,
+    support: Support,
+    moves: dict[int, tuple[float, float]],
+    facing: float | None,
+    hold: bool,
+    own: bool,
+) -> tuple[dict[int, str], dict[int, tuple[float, float]]]:
     """Each available robot's role and wanted (x, y) before separation: the chaser at the ball
     (behind it, or outside the circle, while waiting for a kickoff), the keeper in goal, the
     others at their role's target or where a set play or pass moves them."""

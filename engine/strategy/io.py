@@ -12,6 +12,7 @@ from .world import WorldSnapshot
 def load_world(path: Path | str, config: TeamConfig | None = None) -> WorldSnapshot:
     """A WorldSnapshot from a YAML file; raises ConfigInvalid with every problem."""
     names = config.field.names() if config is not None else {}
+    world: WorldSnapshot
     world, doc = load_validated(path, WorldSnapshot, {"names": names})
     numbers = [r.number for r in world.robots]
     dup = sorted({n for n in numbers if numbers.count(n) > 1})

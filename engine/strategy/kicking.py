@@ -183,7 +183,8 @@ def _refused(
     to_opp = np.arctan2(opponents[:, 1] - ky, opponents[:, 0] - kx) - kth
     behind = np.cos(to_opp) < -math.cos(st.ignore_behind / 2)
     crowd = (near[None, :] < table.clearance[:, None]) & ~behind[None, :]  # (K, M)
-    return (table.slow & crowd.any(-1))[:, None]
+    refused: np.ndarray = (table.slow & crowd.any(-1))[:, None]
+    return refused
 
 
 def _reaches(
@@ -204,7 +205,8 @@ def _reaches(
     if len(opponents):
         opp = np.hypot(lx[..., None] - opponents[:, 0], ly[..., None] - opponents[:, 1]).min(-1)
         reach &= opp - np.hypot(lx - ax, ly - ay) >= p.open_margin
-    return reach & table.passes[:, None]
+    out: np.ndarray = reach & table.passes[:, None]
+    return out
 
 
 def choose_kick(
@@ -274,7 +276,12 @@ def _plan(table: KickTable, o: _Options, i: int, j: int, fallback: str) -> KickP
 
 
 def _kept(
-    table: KickTable, o: _Options, kinds: dict, free: np.ndarray, keep, best: str | None
+    table: KickTable,
+    o: _Options,
+    kinds: dict,
+    free: np.ndarray,
+    keep: KickPlan | None,
+    best: str | None,
 ) -> tuple[int, int] | None:
     """(kick, direction) of the previous decision's kick while it is still usable, unblocked and
     of a rank (shot, pass, kick) no worse than the best now; a kept kick may keep a shot's aim

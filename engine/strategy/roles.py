@@ -5,7 +5,9 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 from ..config.field import FieldConfig
 from ..config.formations import Area, FormationConfig, Keeper, Role, RuleCondition
@@ -24,7 +26,7 @@ class Plan:
 
 def rule_holds(when: RuleCondition, game: GameInfo) -> bool:
     diff = game.score[0] - game.score[1]
-    checks = (
+    checks: tuple[tuple[Any, Callable[[Any], bool]], ...] = (
         (when.score_diff_max, lambda v: diff <= v),
         (when.score_diff_min, lambda v: diff >= v),
         (when.seconds_remaining_max, lambda v: game.seconds_remaining <= v),

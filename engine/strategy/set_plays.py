@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 import random
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -77,36 +78,47 @@ def plan_set_play(
                 return None, f"set play {name}: no {act.pass_to} to receive the pass"
         heading = _kick_heading(act, ball, positions, receiver)
         kick = act.kick
+        if kick is None:  # pragma: no cover - the set play model requires a kick here
+            return None, f"set play {name}: the chaser has no kick"
         d = profiles[kick].distance
         landing = (ball[0] + d * math.cos(heading), ball[1] + d * math.sin(heading))
         score -= _blocked_penalty(sc, world.opponents, ball, landing, receiver is not None)
-    if kick is None:
+    if kick is None or heading is None or landing is None:
         return None, f"set play {name}: the chaser has no kick"
     if repeat:
         score = score * sc.repeat_preference if score > 0 else score / sc.repeat_preference
     return PlannedPlay(name, score, kick, heading, landing, receiver, moves), ""
 
 
-def _kick_heading(act, ball, positions: dict, receiver: int | None) -> float:
+def _kick_heading(
+    act: Any, ball: tuple[float, float], positions: dict, receiver: int | None
+) -> float:
     """The set play kick's direction (rad): at its target, at its heading (mirrored towards the
     receiver's side), or at the receiver."""
     if act.target is not None:
         return math.atan2(act.target[1] - ball[1], act.target[0] - ball[0])
     if act.heading is not None:
-        if receiver is not None and (positions[receiver][1] - ball[1]) * act.heading < 0:
-            return -act.heading  # mirror towards the receiver's side
-        return act.heading
-    rx, ry = positions[receiver]  # type: ignore[index]
+        h = float(act.heading)
+        if receiver is not None and (positions[receiver][1] - ball[1]) * h < 0:
+            return -h  # mirror towards the receiver's side
+        return h
+    rx, ry = positions[receiver]
     return math.atan2(ry - ball[1], rx - ball[0])
 
 
-def _blocked_penalty(sc, opponents, ball, landing, has_receiver: bool) -> float:
+def _blocked_penalty(
+    sc: Any,
+    opponents: list,
+    ball: tuple[float, float],
+    landing: tuple[float, float],
+    has_receiver: bool,
+) -> float:
     """The score lost to opponents on the kick's path or at the receiver's landing point."""
     if not opponents:
         return 0.0
     penalty = 0.0
     opp = np.asarray(opponents, float)
-    path = path_distance(ball, np.float64(landing[0]), np.float64(landing[1]), opp)
+    path = path_distance(ball, np.array(landing[0]), np.array(landing[1]), opp)
     if path.min() < sc.block_radius:
         penalty += sc.blocked_kick_penalty
     if has_receiver and any(

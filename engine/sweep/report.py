@@ -31,7 +31,7 @@ def sweep_summary(cells: list[str], reference: str, records: list[dict]) -> list
     rows = []
     for c in cells:
         games = [by_cell[c][i] for i in sorted(by_cell[c])]
-        gd = mean_ci([goal_difference(r) for r in games])
+        gd = mean_ci([float(goal_difference(r)) for r in games])
         paired = None
         if c != reference:
             common = sorted(set(by_cell[c]) & set(ref))

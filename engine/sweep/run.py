@@ -167,14 +167,15 @@ class Stream:
     def __init__(self, path: Path, identity: dict):
         self.path, self.identity = path, identity
         self.records, self._valid = read_stream(path, identity)
-        self._f = None
+        self._f: Any = None
 
     def append(self, rec: dict) -> None:
         if self._f is None:
             self._f = _open_stream(self.path, self.identity, self._valid)
-        self._f.write(json.dumps(rec) + "\n")
-        self._f.flush()
-        os.fsync(self._f.fileno())
+        f = self._f
+        f.write(json.dumps(rec) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
         self.records.append(rec)
 
     def close(self) -> None:
@@ -243,7 +244,9 @@ def run_sweep(
 
     stream = Stream(out, sweep.identity())
     have = {(r["cell"], r["index"]) for r in stream.records}
-    todo = [(c, i, {}) for c in sweep.cells for i in range(games) if (c.name, i) not in have]
+    todo: list[tuple[Cell, int, dict]] = [
+        (c, i, {}) for c in sweep.cells for i in range(games) if (c.name, i) not in have
+    ]
     s = sweep.spec
     shared = Games(sweep.opponent, s.seed, s.minutes, s.formation, s.opponent.formation)
     try:

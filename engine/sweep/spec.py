@@ -116,7 +116,9 @@ class Sweep:
 
 def _expand(spec: SweepFile) -> list[tuple[str, list[tuple[tuple, Variant]]]]:
     """(cell name, [(path in the file, variant)]) for listed then crossed cells."""
-    out = [(v.name, [(("cells", i), v)]) for i, v in enumerate(spec.cells)]
+    out: list[tuple[str, list[tuple[tuple, Variant]]]] = [
+        (v.name, [(("cells", i), v)]) for i, v in enumerate(spec.cells)
+    ]
     factors = list(spec.cross.items())
     if factors:
         for combo in itertools.product(*(list(enumerate(levels)) for _, levels in factors)):

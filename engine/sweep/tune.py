@@ -39,6 +39,7 @@ from .run import Games, Stream, StreamMismatch, dask_client, play_on
 from .spec import Cell, Opponent, Variant, resolve_cell
 
 SCORES = ("goal difference", "win rate", "points")  # besides the batch summary's metrics
+NO_HEAT = np.zeros((0, 0))  # a game record read back from a stream has no heat map
 
 
 class Parameter(ConfigModel):
@@ -114,7 +115,7 @@ def score(metric: str, rec: dict) -> float | None:
     from ..sim.batch import GameRecord
 
     get = dict(METRICS)[metric]
-    v = get(GameRecord(rec["index"], rec["seed"], rec["us_home"], rec["us"], rec["them"], None))
+    v = get(GameRecord(rec["index"], rec["seed"], rec["us_home"], rec["us"], rec["them"], NO_HEAT))
     return None if v is None else float(v)
 
 

@@ -10,6 +10,7 @@ import functools
 import json
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -78,7 +79,7 @@ def compile_colors(colors: dict[str, GaussianColor | MixtureColor | BoxColor]) -
 
 @functools.lru_cache(maxsize=64)
 def _compile(key: str) -> ColorTable:
-    kinds = {"gaussian": GaussianColor, "mixture": MixtureColor, "box": BoxColor}
+    kinds: dict[str, Any] = {"gaussian": GaussianColor, "mixture": MixtureColor, "box": BoxColor}
     models = {n: kinds[c["model"]].model_validate(c) for n, c in json.loads(key)}
     pts = _centres()
     best = np.full(len(pts), np.inf)

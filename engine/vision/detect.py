@@ -170,6 +170,8 @@ def velocity(
     motion then does not count)."""
     if previous is None or dt is None or not gate.min_dt <= dt <= gate.max_dt or dt <= 0:
         return None, 0.0
+    a: tuple[float, float] | None
+    b: tuple[float, float] | None
     if isinstance(previous, tuple):
         a, b = m.position, previous
     else:

@@ -224,7 +224,7 @@ def robot_features(blob: Blob, scene: Scene, color: str, chest_height: float) ->
     d_w, d_h = f.fx * JERSEY_SIZE / w, f.fy * JERSEY_SIZE / h
     cam = scene.camera
     cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
-    feet_v = y1 + 4 * h  # without a pose: about where the feet of an upright robot appear
+    feet_v: float = y1 + 4 * h  # without a pose: about where the feet of an upright robot appear
     distance, position = d_w, None
     if cam is None:
         v.update(
@@ -266,6 +266,7 @@ def _feet_discrepancy(
     rows = np.flatnonzero(np.isin(col, white).any(axis=1))
     if rows.size == 0:
         return None
+    assert scene.camera is not None  # called only with a camera model
     foot = scene.camera.ground_point(np.array([(x0 + x1) / 2, y1 + rows[-1] + 1.0]))
     if not np.isfinite(foot[0]):
         return None

@@ -76,8 +76,13 @@ def _labelled_candidates(m, obj: str, label: Label, hw, name: str, errors: list[
             continue
         hits = [c for c in m.candidates.get(obj, []) if box_matches(c.bbox, truth)]
         if hits:
-            found.append(max(hits, key=lambda c, t=truth: iou(c.bbox, t)))
+            found.append(_best_match(hits, truth))
     return found
+
+
+def _best_match(hits: list, truth: tuple) -> object:
+    """The candidate of `hits` overlapping the labelled box most."""
+    return max(hits, key=lambda c: iou(c.bbox, truth))
 
 
 def _fitted_section(od, samples: dict[str, list]) -> dict:

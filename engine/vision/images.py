@@ -286,7 +286,8 @@ def camera_for(
             else Intrinsics(i.fx, i.fy, i.cx, i.cy, w, h)
         )
     if k is None:
-        k = Intrinsics.from_fov(*(default.fov or NAO_FOV), w, h)
+        hfov, vfov = default.fov or NAO_FOV
+        k = Intrinsics.from_fov(hfov, vfov, w, h)
     if pose == "none":
         return k, None, "none"
     if pose == "sidecar" and sidecar is not None and sidecar.camera_pose is not None:
@@ -302,10 +303,10 @@ def camera_for(
     if pose == "sidecar" and not default.known:
         return k, None, "none"
     c, s = math.cos(default.pitch), math.sin(default.pitch)
-    pose = np.eye(4)
-    pose[:3, :3] = [[c, 0, s], [0, 1, 0], [-s, 0, c]]
-    pose[2, 3] = default.height
-    return k, CameraModel(k, pose), "default"
+    standing = np.eye(4)
+    standing[:3, :3] = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+    standing[2, 3] = default.height
+    return k, CameraModel(k, standing), "default"
 
 
 def load_frame(

@@ -372,7 +372,7 @@ def explain_misses(
             continue
         best = max(hits, key=lambda c: c.fitness)
         scored = [f for f in best.scores if f.factor is not None]
-        worst = min(scored, key=lambda f: f.factor, default=None)
+        worst = min(scored, key=lambda f: f.factor or 0.0, default=None)
         out.append(
             Miss(
                 s.image,
