@@ -88,3 +88,25 @@ def ptree(tree):
         """,
     )
     return tree
+
+
+@pytest.fixture(scope="session")
+def shipped():
+    """The shipped config tree, loaded once for the whole session (read-only)."""
+    from engine.config import load_tree
+
+    return load_tree(REPO)
+
+
+@pytest.fixture(scope="session")
+def baseline():
+    """The shipped baseline opponent, `baselines/simple`, loaded once (read-only)."""
+    from engine.config import load_tree
+
+    return load_tree(REPO / "baselines" / "simple")
+
+
+@pytest.fixture(scope="session")
+def det(shipped):
+    """The shipped default detector."""
+    return shipped.detectors["default"]

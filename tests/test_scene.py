@@ -8,7 +8,6 @@ import pytest
 from click.testing import CliRunner
 from conftest import REPO
 
-from engine.config import load_tree
 from engine.config.scene import BallObject, BoxObject, SceneCamera, SceneConfig, Variation
 from engine.scene.render import Renderer
 from engine.scene.table1 import EXPERIMENTS, calibrate_for_renders, csv_text, run_experiment
@@ -16,7 +15,6 @@ from engine.vision.detect import measure_frame, select
 from engine.vision.images import Frame, rgb_to_yuv
 from villa_cli.main import cli
 
-CONFIG = load_tree(REPO)
 QUIET = Variation(gain_sd=0.0, noise_sd=0.0, position_jitter=0.0, angle_jitter=0.0)
 
 
@@ -28,10 +26,10 @@ def scene(objects, robot=(0.0, 0.0, 0.0), pitch=0.35, variation=QUIET, size=(640
     )
 
 
-def test_a_rendered_ball_lands_on_the_projected_pixel_with_the_projected_radius():
+def test_a_rendered_ball_lands_on_the_projected_pixel_with_the_projected_radius(shipped):
     robot = (0.5, -0.3, 0.4)
     ball = (1.9, 0.35)
-    r = Renderer(scene([BallObject(name="b", position=ball)], robot=robot), CONFIG.field)
+    r = Renderer(scene([BallObject(name="b", position=ball)], robot=robot), shipped.field)
     f = r.render(np.random.default_rng(0))
     mask = f.ids == 0
     vs, us = np.nonzero(mask)
@@ -58,28 +56,28 @@ def test_a_rendered_ball_lands_on_the_projected_pixel_with_the_projected_radius(
     ]
 
 
-def test_same_seed_same_images():
+def test_same_seed_same_images(shipped):
     sc = scene([BallObject(position=(1.5, 0.0), velocity=(0.3, 0.0))], variation=Variation())
     a = [
         f.rgb
         for f in (
-            Renderer(sc, CONFIG.field, (160, 120)).render(np.random.default_rng(5), t)
+            Renderer(sc, shipped.field, (160, 120)).render(np.random.default_rng(5), t)
             for t in (0.0, 0.1)
         )
     ]
     b = [
         f.rgb
         for f in (
-            Renderer(sc, CONFIG.field, (160, 120)).render(np.random.default_rng(5), t)
+            Renderer(sc, shipped.field, (160, 120)).render(np.random.default_rng(5), t)
             for t in (0.0, 0.1)
         )
     ]
-    c = Renderer(sc, CONFIG.field, (160, 120)).render(np.random.default_rng(6)).rgb
+    c = Renderer(sc, shipped.field, (160, 120)).render(np.random.default_rng(6)).rgb
     assert all(np.array_equal(x, y) for x, y in zip(a, b))
     assert not np.array_equal(a[0], c)
 
 
-def test_pipeline_finds_the_ball_and_rejects_off_field_orange_clutter():
+def test_pipeline_finds_the_ball_and_rejects_off_field_orange_clutter(shipped):
     robot = (3.0, 1.0, 0.0)
     sc = scene(
         [
@@ -92,13 +90,13 @@ def test_pipeline_finds_the_ball_and_rejects_off_field_orange_clutter():
         pitch=0.25,
         variation=Variation(),
     )
-    r = Renderer(sc, CONFIG.field)
+    r = Renderer(sc, shipped.field)
     f = r.render(np.random.default_rng(1))
     boxes = {o["name"]: o["bbox"] for o in f.objects}
     assert boxes["shirt"] is not None  # the clutter is in view
     vf = Frame("x", rgb_to_yuv(f.rgb), r.k, f.camera, "sidecar", robot_pose=robot)
-    det = CONFIG.detector
-    cands = measure_frame(vf, det, CONFIG.field, ("ball",)).candidates["ball"]
+    det = shipped.detector
+    cands = measure_frame(vf, det, shipped.field, ("ball",)).candidates["ball"]
     best = select(cands, det.ball, "gaussian")
     bx = boxes["ball"]
     assert best is not None and abs(best.bbox[0] - bx[0]) <= 2 and abs(best.bbox[1] - bx[1]) <= 2
@@ -116,9 +114,9 @@ def test_pipeline_finds_the_ball_and_rejects_off_field_orange_clutter():
 
 
 @pytest.mark.slow
-def test_table1_shows_what_the_paper_shows():
-    det = calibrate_for_renders(CONFIG.detector, CONFIG.field, 0)
-    rows = {e: run_experiment(e, det, CONFIG.field, 40, i) for i, e in enumerate(EXPERIMENTS)}
+def test_table1_shows_what_the_paper_shows(shipped):
+    det = calibrate_for_renders(shipped.detector, shipped.field, 0)
+    rows = {e: run_experiment(e, det, shipped.field, 40, i) for i, e in enumerate(EXPERIMENTS)}
     assert abs(rows["baseline"].p_g - 0.5) < 0.35  # close to even
     for e in ("velocity", "height", "size"):
         assert rows[e].p_g > 0.99 and rows[e].left_selected > 0.95

@@ -6,9 +6,7 @@ import math
 
 import pytest
 from click.testing import CliRunner
-from conftest import REPO
 
-from engine.config import load_tree
 from engine.config.tree import config_hash
 from engine.sim import perception, referee
 from engine.sim.batch import mean_ci, play_batch, summarize
@@ -16,35 +14,32 @@ from engine.sim.game import Game
 from engine.sim.physics import Physics
 from villa_cli.main import cli
 
-HOME = load_tree(REPO)
-BASELINE = load_tree(REPO / "baselines" / "simple")
+
+def short_game(shipped, baseline, seed=0, minutes=0.25, home=None, away=None, **kw):
+    return Game(home or shipped, away or baseline, seed=seed, minutes=minutes, **kw)
 
 
-def short_game(seed=0, minutes=0.25, home=HOME, away=BASELINE, **kw):
-    return Game(home, away, seed=seed, minutes=minutes, **kw)
-
-
-def test_same_seed_same_log_other_seed_other_log():
+def test_same_seed_same_log_other_seed_other_log(baseline, shipped):
     texts = []
     for s in (3, 3, 4):
-        g = short_game(seed=s)
+        g = short_game(shipped, baseline, seed=s)
         g.run()
         texts.append(hashlib.sha256(g.log_text().encode()).hexdigest())
     assert texts[0] == texts[1] != texts[2]
 
 
-def test_log_header_records_config_hashes_and_seed():
-    g = short_game(seed=5)
+def test_log_header_records_config_hashes_and_seed(baseline, shipped):
+    g = short_game(shipped, baseline, seed=5)
     g.run()
     head = json.loads(g.log_text().splitlines()[0])
     assert head["type"] == "header" and head["seed"] == 5
-    assert head["home"]["hash"] == config_hash(HOME) != head["away"]["hash"]
+    assert head["home"]["hash"] == config_hash(shipped) != head["away"]["hash"]
 
 
-def test_a_free_ball_rolls_the_kick_distance():
-    sim = HOME.sim
+def test_a_free_ball_rolls_the_kick_distance(shipped):
+    sim = shipped.sim
     for distance in (1.5, 3.95, 8.0):
-        ph = Physics(HOME.field, sim, 1)
+        ph = Physics(shipped.field, sim, 1)
         ph.place_ball(-4.4, 0.0) if distance > 5 else ph.place_ball(-2.0, 0.0)
         x0 = ph.ball_xy()[0]
         control = 1.0 / sim.game.control_rate
@@ -57,9 +52,9 @@ def test_a_free_ball_rolls_the_kick_distance():
         assert ph.ball_xy()[0] - x0 == pytest.approx(distance, rel=0.01)
 
 
-def test_ball_bounces_off_a_goal_post():
-    ph = Physics(HOME.field, HOME.sim, 1)
-    post_y = HOME.field.goal_width / 2
+def test_ball_bounces_off_a_goal_post(shipped):
+    ph = Physics(shipped.field, shipped.sim, 1)
+    post_y = shipped.field.goal_width / 2
     ph.place_ball(4.0, post_y)
     ph.ball.velocity = (2.0, 0.0)
     for _ in range(100):
@@ -67,8 +62,8 @@ def test_ball_bounces_off_a_goal_post():
     assert ph.ball.velocity.x < 0  # came back off the post at (4.5, 0.8)
 
 
-def test_goal_between_the_posts_and_out_of_bounds_rules():
-    g = short_game()
+def test_goal_between_the_posts_and_out_of_bounds_rules(baseline, shipped):
+    g = short_game(shipped, baseline)
     g.teams["home"].side, g.teams["away"].side = 1.0, -1.0
     g.physics.touches_at_kickoff = 0
     g.kickoff_at = 0.0
@@ -85,8 +80,8 @@ def test_goal_between_the_posts_and_out_of_bounds_rules():
     assert g.physics.ball_xy() == pytest.approx((0.0, 3.0 - 0.3))  # 1 m back, 0.3 m inside
 
 
-def test_game_state_feeds_score_and_time_to_the_strategy():
-    g = short_game()
+def test_game_state_feeds_score_and_time_to_the_strategy(baseline, shipped):
+    g = short_game(shipped, baseline)
     g.half, g.t = 2, 2 * g.half_seconds - 20.0
     g.teams["away"].stats.goals = 1
     info = referee.game_info(g, g.teams["home"], "playing")
@@ -94,8 +89,8 @@ def test_game_state_feeds_score_and_time_to_the_strategy():
     assert info.half == 2
 
 
-def test_perception_sees_only_in_range_and_view():
-    g = short_game()
+def test_perception_sees_only_in_range_and_view(baseline, shipped):
+    g = short_game(shipped, baseline)
     team = g.teams["home"]
     team.side = 1.0
     robots = [team.robots[1], team.robots[2]]
@@ -110,32 +105,32 @@ def test_perception_sees_only_in_range_and_view():
     assert robots[1].ball_estimate is None
 
 
-def test_without_wireless_every_robot_decides_alone():
-    sim = HOME.sim.model_copy(
-        update={"wireless": HOME.sim.wireless.model_copy(update={"enabled": False})}
+def test_without_wireless_every_robot_decides_alone(baseline, shipped):
+    sim = shipped.sim.model_copy(
+        update={"wireless": shipped.sim.wireless.model_copy(update={"enabled": False})}
     )
-    home = type(HOME)(**{**HOME.__dict__, "sims": {"default": sim}})
-    g = short_game(home=home, away=home, minutes=0.5, seed=1)
+    home = type(shipped)(**{**shipped.__dict__, "sims": {"default": sim}})
+    g = short_game(shipped, baseline, home=home, away=home, minutes=0.5, seed=1)
     g.run()
     states = [e for e in g.events if e["type"] == "state"]
     most = max(sum(1 for row in e["home"] if row[3] == "chaser") for e in states)
     assert most >= 2  # several robots chase at once
-    g = short_game(minutes=0.5, seed=1)
+    g = short_game(shipped, baseline, minutes=0.5, seed=1)
     g.run()
     states = [e for e in g.events if e["type"] == "state"]
     assert max(sum(1 for row in e["home"] if row[3] == "chaser") for e in states) == 1
 
 
-def test_penalties_take_robots_out_and_bring_them_back():
-    sim = HOME.sim.model_copy(
+def test_penalties_take_robots_out_and_bring_them_back(baseline, shipped):
+    sim = shipped.sim.model_copy(
         update={
-            "faults": HOME.sim.faults.model_copy(
+            "faults": shipped.sim.faults.model_copy(
                 update={"penalty_rate": 30.0, "penalty_time": 5.0, "failure_rate": 0.0}
             )
         }
     )
-    home = type(HOME)(**{**HOME.__dict__, "sims": {"default": sim}})
-    g = short_game(home=home, minutes=0.5, seed=2)
+    home = type(shipped)(**{**shipped.__dict__, "sims": {"default": sim}})
+    g = short_game(shipped, baseline, home=home, minutes=0.5, seed=2)
     result = g.run()
     kinds = [e["type"] for e in g.events]
     assert kinds.count("penalty") >= 3 and "returns" in kinds
@@ -146,9 +141,9 @@ def test_penalties_take_robots_out_and_bring_them_back():
     assert max(outs) >= 1  # team size changed during the game
 
 
-def test_batch_results_do_not_depend_on_jobs_and_sides_alternate():
-    a = play_batch(HOME, BASELINE, 4, seed=9, jobs=1, minutes=0.2)
-    b = play_batch(HOME, BASELINE, 4, seed=9, jobs=2, minutes=0.2)
+def test_batch_results_do_not_depend_on_jobs_and_sides_alternate(baseline, shipped):
+    a = play_batch(shipped, baseline, 4, seed=9, jobs=1, minutes=0.2)
+    b = play_batch(shipped, baseline, 4, seed=9, jobs=2, minutes=0.2)
     assert [(r.seed, r.us, r.them) for r in a] == [(r.seed, r.us, r.them) for r in b]
     assert [r.us_home for r in a] == [True, False, True, False]
     s = summarize(a)

@@ -5,27 +5,22 @@ import json
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from conftest import REPO
 
-from engine.config import load_tree
 from engine.sim.game import Game
 from engine.sim.vision import VisionPerception
 from villa_cli.main import cli
 
-HOME = load_tree(REPO)
-BASELINE = load_tree(REPO / "baselines" / "simple")
 
-
-def perception(venue: str, detector: str = "default") -> VisionPerception:
-    det = HOME.detectors[detector]
+def perception(shipped, venue: str, detector: str = "default") -> VisionPerception:
+    det = shipped.detectors[detector]
     return VisionPerception(
-        HOME.field, HOME.sim.vision, HOME.venues[venue], {"home": det, "away": det}
+        shipped.field, shipped.sim.vision, shipped.venues[venue], {"home": det, "away": det}
     )
 
 
 @pytest.mark.slow
-def test_clean_venue_vision_finds_the_ball_when_it_is_in_view():
-    g = Game(HOME, BASELINE, seed=4, minutes=0.12, perception="vision", venue="clean")
+def test_clean_venue_vision_finds_the_ball_when_it_is_in_view(baseline, shipped):
+    g = Game(shipped, baseline, seed=4, minutes=0.12, perception="vision", venue="clean")
     r = g.run()
     for side in ("home", "away"):
         v = r[side]["vision"]
@@ -58,24 +53,24 @@ def look_at_the_next_field(vp: VisionPerception):
     return best
 
 
-def test_a_decoy_off_the_field_fools_a_detector_without_the_field_distance_only():
-    shipped = look_at_the_next_field(perception("hall"))
-    prone = look_at_the_next_field(perception("hall", "no_field_distance"))
+def test_a_decoy_off_the_field_fools_a_detector_without_the_field_distance_only(shipped):
+    default = look_at_the_next_field(perception(shipped, "hall"))
+    prone = look_at_the_next_field(perception(shipped, "hall", "no_field_distance"))
     assert prone is not None and prone.false and prone.ball is not None
     assert prone.ball[0] > 5.2  # it took the ball beyond the carpet
-    assert shipped is not None and shipped.ball is None and not shipped.false
+    assert default is not None and default.ball is None and not default.false
 
 
 @pytest.mark.slow
-def test_vision_game_logs_looks_and_replays_the_camera(tmp_path):
+def test_vision_game_logs_looks_and_replays_the_camera(baseline, shipped, tmp_path):
     g = Game(
-        HOME,
-        BASELINE,
+        shipped,
+        baseline,
         seed=1,
         minutes=0.05,
         perception="vision",
         venue="hall",
-        detectors={"away": HOME.detectors["no_field_distance"]},
+        detectors={"away": shipped.detectors["no_field_distance"]},
     )
     g.run()
     log = tmp_path / "v.jsonl"
@@ -95,9 +90,9 @@ def test_vision_game_logs_looks_and_replays_the_camera(tmp_path):
 
 
 @pytest.mark.slow
-def test_vision_determinism():
-    a = Game(HOME, BASELINE, seed=3, minutes=0.03, perception="vision")
-    b = Game(HOME, BASELINE, seed=3, minutes=0.03, perception="vision")
+def test_vision_determinism(baseline, shipped):
+    a = Game(shipped, baseline, seed=3, minutes=0.03, perception="vision")
+    b = Game(shipped, baseline, seed=3, minutes=0.03, perception="vision")
     a.run(), b.run()
     assert a.log_text() == b.log_text()
 

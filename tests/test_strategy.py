@@ -11,13 +11,11 @@ from conftest import REPO
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from engine.config import load_tree
 from engine.strategy import GameInfo, RobotState, Strategy, WorldSnapshot, decide
 from engine.strategy.kicking import KickTable, choose_kick
 from engine.strategy.roles import assign
 from villa_cli.main import cli
 
-CONFIG = load_tree(REPO)
 # spl-facts section 6, field areas by ball x, roles in order of importance
 AREAS_2013 = [
     (2.25, ["defender", "supporter", "cautious_defender"]),
@@ -50,52 +48,52 @@ def team(n, ball, spread=True):
 
 @pytest.mark.parametrize("ball_x", [3.0, 1.0, -0.5, -2.0, -3.5])
 @pytest.mark.parametrize("players", [1, 2, 3, 4, 5])
-def test_most_important_roles_are_filled_for_every_team_size(players, ball_x):
+def test_most_important_roles_are_filled_for_every_team_size(shipped, players, ball_x):
     ball = (ball_x, 0.4)
-    d = decide(CONFIG, world(team(players, ball), ball))
+    d = decide(shipped, world(team(players, ball), ball))
     roles = [r.role for r in d.robots]
     assert len(roles) == players and roles.count("chaser") == (1 if d.chaser else 0)
     support = [r for r in roles if r not in ("chaser", "keeper")]
     # the area's roles in order of importance; a fourth field player (when the keeper chases)
     # takes one of the formation's other roles
     listed = expected_roles(ball_x)
-    spare = [r for r in CONFIG.formation.roles if r not in listed]
+    spare = [r for r in shipped.formation.roles if r not in listed]
     assert sorted(support) == sorted((listed + spare)[: len(support)])
     if players >= 2:
         assert d.chaser is not None
         assert "keeper" in roles or d.chaser == 1
 
 
-def test_removed_robot_critical_role_refilled_next_decision():
+def test_removed_robot_critical_role_refilled_next_decision(shipped):
     ball = (1.0, 0.4)
     robots = team(5, ball)
-    d1 = decide(CONFIG, world(robots, ball))
+    d1 = decide(shipped, world(robots, ball))
     defender = next(r.number for r in d1.robots if r.role == "defender")
     robots = [dataclasses.replace(r, penalised=True) if r.number == defender else r for r in robots]
-    d2 = decide(CONFIG, world(robots, ball), d1)
+    d2 = decide(shipped, world(robots, ball), d1)
     roles = {r.number: r.role for r in d2.robots}
     assert roles[defender] == "unavailable"
     assert "defender" in roles.values()  # the most important role stays
     assert "cautious_defender" not in roles.values()  # the least important one goes
 
 
-def test_far_chaser_approaches_facing_the_goal_and_plans_the_kick_near():
+def test_far_chaser_approaches_facing_the_goal_and_plans_the_kick_near(shipped):
     ball = (1.0, 1.0)
-    far = decide(CONFIG, world([robot(2, -1.0, 1.0, ball=ball)], ball)).robot(2)
+    far = decide(shipped, world([robot(2, -1.0, 1.0, ball=ball)], ball)).robot(2)
     assert far.role == "chaser" and far.kick is None
     assert far.target[2] == pytest.approx(math.atan2(-1.0, 4.5 - 1.0))  # facing the goal
-    near = decide(CONFIG, world([robot(2, 0.6, 1.0, ball=ball)], ball)).robot(2)
+    near = decide(shipped, world([robot(2, 0.6, 1.0, ball=ball)], ball)).robot(2)
     assert near.kick is not None  # within 0.6 m
 
 
-def test_best_bid_chases_and_bids_follow_the_2013_formula():
+def test_best_bid_chases_and_bids_follow_the_2013_formula(shipped):
     ball = (0.0, 0.0)
     robots = [
         robot(2, -1.0, 0.0, 0.0, ball),  # 1 m, facing the ball
         robot(3, 0.0, -0.9, 0.0, ball),  # 0.9 m, ball 90 deg to the left
         robot(4, 0.7, 0.0, math.pi, ball),
     ]  # 0.7 m but downfield of the ball
-    d = decide(CONFIG, world(robots, ball))
+    d = decide(shipped, world(robots, ball))
     w = 3e-3 * 180 / math.pi  # 3 mm per degree
     assert d.bids[2] == pytest.approx(1.0)
     assert d.bids[3] == pytest.approx(0.9 + w * math.radians(90 - 30))  # 1.08: nearer, slower
@@ -103,7 +101,7 @@ def test_best_bid_chases_and_bids_follow_the_2013_formula():
     assert d.chaser == 2
 
 
-def test_robots_that_may_not_chase_bid_6000mm():
+def test_robots_that_may_not_chase_bid_6000mm(shipped):
     ball = (0.0, 0.0)
     robots = [
         robot(2, -0.5, 0, ball=ball, fallen=True),
@@ -111,16 +109,16 @@ def test_robots_that_may_not_chase_bid_6000mm():
         robot(4, -0.7, 0, ball=ball, last_heard=6.0),
         robot(5, -2.0, 0, ball=ball),
     ]
-    d = decide(CONFIG, world(robots, ball))
+    d = decide(shipped, world(robots, ball))
     assert [d.bids[n] for n in (2, 3, 4)] == [6.0, 6.0, 6.0]
     assert d.chaser == 5
     assert d.role_of(4) == "unavailable"
 
 
-def test_obstacle_and_keeper_multiplier():
+def test_obstacle_and_keeper_multiplier(shipped):
     ball = (-3.0, 0.0)
     d = decide(
-        CONFIG,
+        shipped,
         world(
             [robot(1, -4.0, 0, ball=ball), robot(2, -2.0, 0, math.pi, ball=ball, obstacle_age=0.1)],
             ball,
@@ -130,93 +128,95 @@ def test_obstacle_and_keeper_multiplier():
     assert d.bids[2] == pytest.approx(1.0 + 0.8 + 0.5)  # downfield clamp 0.8, obstacle 0.5
 
 
-def test_hysteresis_keeps_the_chaser_unless_beaten_by_the_margin():
+def test_hysteresis_keeps_the_chaser_unless_beaten_by_the_margin(shipped):
     ball = (0.0, 0.0)
     a = [robot(2, -1.0, 0, ball=ball), robot(3, -1.1, 0.05, ball=ball)]
-    d1 = decide(CONFIG, world(a, ball))
+    d1 = decide(shipped, world(a, ball))
     assert d1.chaser == 2
     b = [robot(2, -1.0, 0, ball=ball), robot(3, -0.9, 0, ball=ball)]  # 3 better by 0.1 < 0.15
-    assert decide(CONFIG, world(b, ball), d1).chaser == 2
+    assert decide(shipped, world(b, ball), d1).chaser == 2
     c = [robot(2, -1.0, 0, ball=ball), robot(3, -0.8, 0, ball=ball)]  # better by 0.2
-    assert decide(CONFIG, world(c, ball), d1).chaser == 3
+    assert decide(shipped, world(c, ball), d1).chaser == 3
 
 
-def test_a_chaser_at_the_ball_keeps_the_job_through_an_obstacle_penalty():
+def test_a_chaser_at_the_ball_keeps_the_job_through_an_obstacle_penalty(shipped):
     # the duel at the ball: an opponent on the sonar costs the chaser obstacle_penalty (0.5 m),
     # which would hand the ball to a teammate 0.3 m further away (the published rule does)
-    keep = CONFIG.formation.chaser.keep_at_ball
+    keep = shipped.formation.chaser.keep_at_ball
     assert keep >= 0.3
     ball = (0.0, 0.0)
     first = [robot(2, -0.2, 0, ball=ball), robot(3, -0.9, 0, ball=ball)]
-    d1 = decide(CONFIG, world(first, ball))
+    d1 = decide(shipped, world(first, ball))
     assert d1.chaser == 2
     duel = [robot(2, -0.25, 0, ball=ball, obstacle_age=0.1), robot(3, -0.5, 0, ball=ball)]
-    kept = decide(CONFIG, world(duel, ball), d1)
+    kept = decide(shipped, world(duel, ball), d1)
     assert kept.chaser == 2 and any("keep_at_ball" in n for n in kept.notes)
-    published = CONFIG.formation.model_copy(
-        update={"chaser": CONFIG.formation.chaser.model_copy(update={"keep_at_ball": 0.0})}
+    published = shipped.formation.model_copy(
+        update={"chaser": shipped.formation.chaser.model_copy(update={"keep_at_ball": 0.0})}
     )
-    cfg = dataclasses.replace(CONFIG, formations={"default": published})
+    cfg = dataclasses.replace(shipped, formations={"default": published})
     assert decide(cfg, world(duel, ball), d1).chaser == 3
     # a fallen chaser, or one that has left the ball, gives the job up as before
     fallen = [robot(2, -0.25, 0, ball=ball, fallen=True), robot(3, -0.5, 0, ball=ball)]
-    assert decide(CONFIG, world(fallen, ball), d1).chaser == 3
+    assert decide(shipped, world(fallen, ball), d1).chaser == 3
     away = [robot(2, -(keep + 0.3), 0, ball=ball, obstacle_age=0.1), robot(3, -0.5, 0, ball=ball)]
-    assert decide(CONFIG, world(away, ball), d1).chaser == 3
+    assert decide(shipped, world(away, ball), d1).chaser == 3
 
 
-def test_desperation_rule_switches_the_kick_strategy():
+def test_desperation_rule_switches_the_kick_strategy(shipped):
     ball = (-0.5, 0.4)
     robots = team(3, ball)[:2] + [robot(3, -0.8, 0.4, ball=ball)]  # 3 at the ball: chooses a kick
-    behind = decide(CONFIG, world(robots, ball, half=2, seconds_remaining=20, score=(0, 1)))
+    behind = decide(shipped, world(robots, ball, half=2, seconds_remaining=20, score=(0, 1)))
     assert behind.rules == ["desperation"] and behind.kick_strategy == "desperation"
     chaser = behind.robot(behind.chaser)
     assert chaser.number == 3 and chaser.kick.kick == "super"
-    level = decide(CONFIG, world(robots, ball, half=2, seconds_remaining=20, score=(1, 1)))
-    early = decide(CONFIG, world(robots, ball, half=2, seconds_remaining=40, score=(0, 1)))
+    level = decide(shipped, world(robots, ball, half=2, seconds_remaining=20, score=(1, 1)))
+    early = decide(shipped, world(robots, ball, half=2, seconds_remaining=40, score=(0, 1)))
     assert level.rules == [] == early.rules and level.kick_strategy == "default"
 
 
-def kick_for(ball, opponents, strategy="default", kicker=None):
-    table = KickTable.build(CONFIG.kick_strategies[strategy], CONFIG.kick_profiles)
+def kick_for(shipped, ball, opponents, strategy="default", kicker=None):
+    table = KickTable.build(shipped.kick_strategies[strategy], shipped.kick_profiles)
     kicker = kicker or (ball[0] - 0.15, ball[1], 0.0)  # behind the ball, facing the goal
-    return choose_kick(table, CONFIG.field, ball, np.array(opponents, float).reshape(-1, 2), kicker)
+    return choose_kick(
+        table, shipped.field, ball, np.array(opponents, float).reshape(-1, 2), kicker
+    )
 
 
-def test_slow_kick_refused_with_an_opponent_in_front_allowed_behind():
+def test_slow_kick_refused_with_an_opponent_in_front_allowed_behind(shipped):
     ball = (1.0, 0.0)
-    clear, _ = kick_for(ball, [])
+    clear, _ = kick_for(shipped, ball, [])
     # medium_straight (2.4 m x 1.225 + 1.0 = 3.94 < 4.5) is the first kick that stays in
     # the field or scores from here; super and long overshoot or miss the posts
-    assert clear.kick == "medium_straight" and CONFIG.kick_profiles[clear.kick].slow
+    assert clear.kick == "medium_straight" and shipped.kick_profiles[clear.kick].slow
     # the kicker stands 0.15 m behind the ball facing the goal
-    front, notes = kick_for(ball, [(1.2, 0.0)])  # 0.2 m in front of the ball
-    assert not CONFIG.kick_profiles[front.kick].slow
+    front, notes = kick_for(shipped, ball, [(1.2, 0.0)])  # 0.2 m in front of the ball
+    assert not shipped.kick_profiles[front.kick].slow
     assert any("medium_straight: slow kick refused" in n for n in notes)
-    behind, _ = kick_for(ball, [(0.8, 0.02)])  # 0.2 m from the ball, behind
+    behind, _ = kick_for(shipped, ball, [(0.8, 0.02)])  # 0.2 m from the ball, behind
     assert behind.kick == "medium_straight" and behind.heading == pytest.approx(0.0)
-    beside, _ = kick_for(ball, [(0.9, 0.2)])  # 0.22 m away, beside the robot
-    assert not CONFIG.kick_profiles[beside.kick].slow
+    beside, _ = kick_for(shipped, ball, [(0.9, 0.2)])  # 0.22 m away, beside the robot
+    assert not shipped.kick_profiles[beside.kick].slow
 
 
-def test_goal_counts_only_between_the_posts():
-    plan, _ = kick_for((2.5, 0.0), [])
+def test_goal_counts_only_between_the_posts(shipped):
+    plan, _ = kick_for(shipped, (2.5, 0.0), [])
     assert plan.goal and plan.kick == "super"  # straight at the goal
     # from the corner the posts are too narrow a target for the heading spread
-    plan, _ = kick_for((4.0, 2.2), [])
+    plan, _ = kick_for(shipped, (4.0, 2.2), [])
     assert not plan.goal
 
 
-def test_blocked_kicks_fall_back_to_a_valid_blocked_one_then_the_default():
+def test_blocked_kicks_fall_back_to_a_valid_blocked_one_then_the_default(shipped):
     ring = [(1.0 + 0.3 * math.cos(a), 0.3 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 12)]
-    plan, notes = kick_for((1.0, 0.0), ring)
+    plan, notes = kick_for(shipped, (1.0, 0.0), ring)
     assert plan.fallback in ("blocked", "default")
     assert plan.fallback == "blocked" and plan.blocked
 
 
-def test_goal_shadow_puts_the_defender_on_the_ball_goal_line():
+def test_goal_shadow_puts_the_defender_on_the_ball_goal_line(shipped):
     ball = (-2.0, 1.2)
-    d = decide(CONFIG, world(team(5, ball), ball))
+    d = decide(shipped, world(team(5, ball), ball))
     cd = next(r for r in d.robots if r.role == "cautious_defender")
     gx = -4.5
     # collinear with the ball and the own goal centre (-4.5, 0)
@@ -224,7 +224,7 @@ def test_goal_shadow_puts_the_defender_on_the_ball_goal_line():
     assert cross == pytest.approx(0.0, abs=1e-9)
 
 
-def test_kickoff_set_play_pass_and_receiver_target():
+def test_kickoff_set_play_pass_and_receiver_target(shipped):
     ball = (0.0, 0.0)
     robots = [
         robot(1, -4.2, 0, ball=ball),
@@ -232,7 +232,7 @@ def test_kickoff_set_play_pass_and_receiver_target():
         robot(3, -0.3, -1.2, ball=ball),
         robot(4, -2.0, 1.0, ball=ball),
     ]
-    d = decide(CONFIG, world(robots, ball, state="set", kickoff="own"))
+    d = decide(shipped, world(robots, ball, state="set", kickoff="own"))
     assert d.area == "kickoff" and d.set_play == "diagonal_pass"
     p = d.pass_intention
     receiver_role = d.role_of(p.receiver)
@@ -243,19 +243,19 @@ def test_kickoff_set_play_pass_and_receiver_target():
     assert all(r.target[0] <= 0 for r in d.robots)
 
 
-def test_set_play_precondition_blocks_the_pass():
+def test_set_play_precondition_blocks_the_pass(shipped):
     ball = (0.0, 0.0)
     robots = [
         robot(1, -4.2, 0, ball=ball),
         robot(2, -0.3, 0.0, ball=ball),
         robot(3, -2.0, -1.2, ball=ball),
     ]  # nobody near the centre line
-    d = decide(CONFIG, world(robots, ball, state="set", kickoff="own"))
+    d = decide(shipped, world(robots, ball, state="set", kickoff="own"))
     assert d.set_play == "bury_deep"
     assert any("precondition" in n for n in d.notes)
 
 
-def test_teammates_follow_the_announced_set_play_and_last_choice_is_preferred():
+def test_teammates_follow_the_announced_set_play_and_last_choice_is_preferred(shipped):
     ball = (0.0, 0.0)
     robots = [
         robot(1, -4.2, 0, ball=ball),
@@ -263,16 +263,16 @@ def test_teammates_follow_the_announced_set_play_and_last_choice_is_preferred():
         robot(3, -0.3, 1.2, ball=ball),
     ]
     w = world(robots, ball, state="set", kickoff="own")
-    assert decide(CONFIG, w).set_play == "diagonal_pass"
-    followed = decide(CONFIG, dataclasses.replace(w, announced_set_play="bury_deep"))
+    assert decide(shipped, w).set_play == "diagonal_pass"
+    followed = decide(shipped, dataclasses.replace(w, announced_set_play="bury_deep"))
     assert followed.set_play == "bury_deep"
-    base = decide(CONFIG, w, seed=3)
-    again = decide(CONFIG, w, previous=base, seed=3)
+    base = decide(shipped, w, seed=3)
+    again = decide(shipped, w, previous=base, seed=3)
     s0, s1 = base.set_play_scores["diagonal_pass"], again.set_play_scores["diagonal_pass"]
     assert s1 == pytest.approx(s0 * 1.1)
 
 
-def test_decisions_are_deterministic_for_a_seed():
+def test_decisions_are_deterministic_for_a_seed(shipped):
     ball = (0.0, 0.0)
     w = world(
         [robot(2, -0.3, 0, ball=ball), robot(3, -0.3, 1.2, ball=ball)],
@@ -280,8 +280,8 @@ def test_decisions_are_deterministic_for_a_seed():
         state="set",
         kickoff="own",
     )
-    assert decide(CONFIG, w, seed=7) == decide(CONFIG, w, seed=7)
-    assert decide(CONFIG, w, seed=7).set_play_scores != decide(CONFIG, w, seed=8).set_play_scores
+    assert decide(shipped, w, seed=7) == decide(shipped, w, seed=7)
+    assert decide(shipped, w, seed=7).set_play_scores != decide(shipped, w, seed=8).set_play_scores
 
 
 def test_min_max_walk_assignment():
@@ -321,18 +321,18 @@ def test_assignment_is_one_to_one(player_xy, target_xy, method):
     st.tuples(st.floats(-4, 4), st.floats(-2.5, 2.5)),
     st.randoms(use_true_random=False),
 )
-def test_pose_noise_below_the_hysteresis_never_flips_the_chaser(poses, ball, rnd):
+def test_pose_noise_below_the_hysteresis_never_flips_the_chaser(shipped, poses, ball, rnd):
     # bids change by at most ~2.4 x the position change (distance, bearing, downfield terms), so
     # noise of hysteresis / 6 per robot moves any two bids apart by less than the margin
-    step = CONFIG.formation.chaser.hysteresis / 6
+    step = shipped.formation.chaser.hysteresis / 6
     robots = [robot(i + 2, x, y, th, ball=ball) for i, (x, y, th) in enumerate(poses)]
     robots = [r for r in robots if math.hypot(r.pose[0] - ball[0], r.pose[1] - ball[1]) > 0.5]
     if not robots:
         return
-    d0 = decide(CONFIG, world(robots, ball))
+    d0 = decide(shipped, world(robots, ball))
     # bids within reach of the no-bid cap may legitimately drop out; the property is about
     # robots that keep bidding
-    assume(d0.chaser is not None and d0.bids[d0.chaser] < CONFIG.formation.chaser.no_bid - 0.5)
+    assume(d0.chaser is not None and d0.bids[d0.chaser] < shipped.formation.chaser.no_bid - 0.5)
     noisy = []
     for r in robots:
         a = rnd.uniform(0, 2 * math.pi)
@@ -341,10 +341,10 @@ def test_pose_noise_below_the_hysteresis_never_flips_the_chaser(poses, ball, rnd
                 r, pose=(r.pose[0] + step * math.cos(a), r.pose[1] + step * math.sin(a), r.pose[2])
             )
         )
-    assert decide(CONFIG, world(noisy, ball), d0).chaser == d0.chaser
+    assert decide(shipped, world(noisy, ball), d0).chaser == d0.chaser
 
 
-def test_role_hysteresis_keeps_roles_through_small_changes():
+def test_role_hysteresis_keeps_roles_through_small_changes(shipped):
     ball = (0.0, 0.0)
     robots = [
         robot(2, -1.0, 0.0, ball=ball),
@@ -353,7 +353,8 @@ def test_role_hysteresis_keeps_roles_through_small_changes():
         robot(5, 1.0, 0.5, ball=ball),
     ]
     plain_cfg = dataclasses.replace(
-        CONFIG, formations={"default": CONFIG.formation.model_copy(update={"role_hysteresis": 0.0})}
+        shipped,
+        formations={"default": shipped.formation.model_copy(update={"role_hysteresis": 0.0})},
     )
     d0 = decide(plain_cfg, world(robots, ball))
     # robots 3 and 4 trade places along x by a few centimetres: sorted by x, their roles swap,
@@ -362,7 +363,8 @@ def test_role_hysteresis_keeps_roles_through_small_changes():
     plain = decide(plain_cfg, world(moved, ball), d0)
     assert plain.role_of(3) == d0.role_of(4) and plain.role_of(4) == d0.role_of(3)
     sticky_cfg = dataclasses.replace(
-        CONFIG, formations={"default": CONFIG.formation.model_copy(update={"role_hysteresis": 0.5})}
+        shipped,
+        formations={"default": shipped.formation.model_copy(update={"role_hysteresis": 0.5})},
     )
     sticky = decide(sticky_cfg, world(moved, ball), d0)
     assert sticky.role_of(3) == d0.role_of(3) and sticky.role_of(4) == d0.role_of(4)
@@ -372,9 +374,9 @@ def test_role_hysteresis_keeps_roles_through_small_changes():
     assert d.role_of(4) == "cautious_defender" and d.role_of(3) == "defender"
 
 
-def test_strategy_rejects_unknown_formation():
+def test_strategy_rejects_unknown_formation(shipped):
     with pytest.raises(KeyError, match="known: default"):
-        Strategy(CONFIG, "nope")
+        Strategy(shipped, "nope")
 
 
 # -- CLI -----------------------------------------------------------------------------------
@@ -401,7 +403,7 @@ def test_villa_decide_bad_world_file(tmp_path):
     assert "did you mean 'fallen'" in r.stderr
 
 
-def test_static_formation_picture(tmp_path):
+def test_static_formation_picture(shipped, tmp_path):
     out = tmp_path / "f.png"
     r = CliRunner().invoke(cli, ["simulate", "formation", "default", "--static", "--out", str(out)])
     assert r.exit_code == 0, r.output
@@ -412,7 +414,7 @@ def test_static_formation_picture(tmp_path):
     # six ball positions, our kickoff and the desperation rule: eight rows of field panels
     from engine.pictures.field import BALL, FieldCanvas
 
-    ph = FieldCanvas(CONFIG.field, 22.0).size[1]
+    ph = FieldCanvas(shipped.field, 22.0).size[1]
     assert img.height == 46 + 8 * (ph + 16 + 6)
     # the ball is drawn on top of the chaser's ring in every panel: its colour is in the image
     colours = {c for _, c in img.convert("RGB").getcolors(1 << 20)}

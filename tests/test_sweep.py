@@ -139,6 +139,7 @@ def test_bad_sweep_files_get_file_and_line(tmp_path, tree, body, where, message)
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow
 def test_villa_sweep_prints_the_table_and_draws_the_picture(tmp_path, tree, sweep_file):
     out, png = tmp_path / "s.jsonl", tmp_path / "s.png"
     args = ["--root", str(tree), "sweep", str(sweep_file), "--out", str(out), "--games", "2"]

@@ -92,6 +92,7 @@ def test_a_resumed_tune_replays_the_same_generations(tmp_path, tree):
     assert len(more.generations) == 4 and {p[0] for p in played} == {3}
 
 
+@pytest.mark.slow
 def test_tune_plays_real_games_and_writes_a_profile_config_use_accepts(tmp_path, tree):
     out = tmp_path / "out"
     r = CliRunner().invoke(

@@ -5,10 +5,8 @@ import math
 
 import numpy as np
 import pytest
-from conftest import REPO
 from PIL import Image, ImageDraw
 
-from engine.config import load_tree
 from engine.config.detectors import Feature
 from engine.kinematics import CameraModel, Intrinsics
 from engine.vision.blobs import find_blobs
@@ -26,8 +24,6 @@ from engine.vision.images import (
     sequence_order,
 )
 
-CONFIG = load_tree(REPO)
-DET = CONFIG.detectors["default"]
 # the shipped colour classes are fitted to villa's rendered hall: draw in its palette (the ball and
 # carpet colours of engine.config.scene, a jersey on a vertical face shaded to 70%)
 ORANGE, GREEN, WHITE = (255, 110, 0), (40, 140, 40), (250, 250, 250)
@@ -76,19 +72,19 @@ def frame_of(rgb, cam, name="x.png", **kw):
 # -- colours and blobs ----------------------------------------------------------------------
 
 
-def test_colour_table_classifies_pure_colours():
-    table = compile_colors(DET.colors)
+def test_colour_table_classifies_pure_colours(det):
+    table = compile_colors(det.colors)
     yuv = rgb_to_yuv(np.array([[ORANGE, GREEN, WHITE, (128, 0, 200)]], np.uint8))
     ids = table.classify(yuv)[0]
     assert [table.names[i - 1] if i else None for i in ids] == ["orange", "green", "white", None]
-    assert compile_colors(DET.colors) is table  # compiled once, cached
+    assert compile_colors(det.colors) is table  # compiled once, cached
 
 
-def test_blobs_boxes_and_circle_fit():
+def test_blobs_boxes_and_circle_fit(det):
     img = Image.new("RGB", (200, 120), GREEN)
     ImageDraw.Draw(img).ellipse([40, 30, 80, 70], fill=ORANGE)  # 41 px circle at (60, 50)
     ImageDraw.Draw(img).rectangle([150, 10, 159, 14], fill=ORANGE)
-    table = compile_colors(DET.colors)
+    table = compile_colors(det.colors)
     blobs = find_blobs(table.classify(rgb_to_yuv(np.asarray(img))), table.id("orange"))
     assert [b.bbox for b in blobs] == [(40, 30, 81, 71), (150, 10, 160, 15)]
     cx, cy, r, dev = fit_circle(blobs[0].edge_points((200, 120)))
@@ -99,10 +95,10 @@ def test_blobs_boxes_and_circle_fit():
 # -- features on a ball drawn where the camera model says it is -----------------------------
 
 
-def test_ball_features_of_a_true_ball():
+def test_ball_features_of_a_true_ball(det, shipped):
     cam = camera()
     rgb, [(u, v, rp)] = scene_image([((1.2, 0.1, R), R)], cam=cam)
-    m = measure_frame(frame_of(rgb, cam), DET, CONFIG.field, ("ball",))
+    m = measure_frame(frame_of(rgb, cam), det, shipped.field, ("ball",))
     [c] = m.candidates["ball"]
     vals = c.measured.values
     assert vals["orange_fraction"] == pytest.approx(1.0, abs=0.02)
@@ -114,24 +110,24 @@ def test_ball_features_of_a_true_ball():
     assert vals["field_distance"] is None and vals["velocity"] is None  # no field pose, no past
 
 
-def test_a_raised_ball_has_height_and_discrepancy():
+def test_a_raised_ball_has_height_and_discrepancy(det, shipped):
     cam = camera()
     rgb, _ = scene_image([((1.2, 0.0, R + 0.15), R)], cam=cam)  # 15 cm in the air
-    [c] = measure_frame(frame_of(rgb, cam), DET, CONFIG.field, ("ball",)).candidates["ball"]
+    [c] = measure_frame(frame_of(rgb, cam), det, shipped.field, ("ball",)).candidates["ball"]
     assert c.measured.values["world_height"] == pytest.approx(0.15, abs=0.03)
     assert c.measured.values["distance_discrepancy"] > 0.05
 
 
-def test_field_distance_with_a_field_pose():
+def test_field_distance_with_a_field_pose(det, shipped):
     cam = camera()
     rgb, _ = scene_image([((1.5, 0.0, R), R)], cam=cam)
     f = frame_of(rgb, cam, robot_pose=(5.0, 0.0, 0.0))  # looking off the field
-    [c] = measure_frame(f, DET, CONFIG.field, ("ball",)).candidates["ball"]
+    [c] = measure_frame(f, det, shipped.field, ("ball",)).candidates["ball"]
     # the ball is at field x = 6.5; the carpet ends at 4.5 + 0.7 = 5.2
     assert c.measured.values["field_distance"] == pytest.approx(6.5 - 5.2, abs=0.05)
 
 
-def test_robot_features_on_a_drawn_robot():
+def test_robot_features_on_a_drawn_robot(det, shipped):
     cam = camera(pitch=math.radians(5))
     img = Image.new("RGB", (640, 480), GREEN)
     d = ImageDraw.Draw(img)
@@ -148,7 +144,7 @@ def test_robot_features_on_a_drawn_robot():
         (a, _), (b, _) = px(0.2, y0), px(0.2, y1)
         d.rectangle([a, bottom, b, feet], fill=WHITE)
     d.rectangle([l0, top, r0, bottom], fill=JERSEY)
-    [c] = measure_frame(frame_of(np.asarray(img), cam), DET, CONFIG.field, ("robot",)).candidates[
+    [c] = measure_frame(frame_of(np.asarray(img), cam), det, shipped.field, ("robot",)).candidates[
         "robot"
     ]
     v = c.measured.values
@@ -157,10 +153,10 @@ def test_robot_features_on_a_drawn_robot():
     assert v["kinematic_over_height_distance"] == pytest.approx(1.0, abs=0.1)
     assert v["chest_height"] == pytest.approx(0.38, abs=0.03)
     assert v["jersey_fraction"] > 0.95
-    assert select([c], DET.robot, "gaussian") is c and c.fitness > DET.robot.threshold
+    assert select([c], det.robot, "gaussian") is c and c.fitness > det.robot.threshold
 
 
-def test_penalty_cross_features():
+def test_penalty_cross_features(det, shipped):
     cam = camera(pitch=math.radians(30))
     img = Image.new("RGB", (640, 480), GREEN)
     d = ImageDraw.Draw(img)
@@ -173,8 +169,8 @@ def test_penalty_cross_features():
     d.line([pts[2], pts[3]], fill=WHITE, width=4)
     [c] = measure_frame(
         frame_of(np.asarray(img), cam, robot_pose=(1.5, 0.0, 0.0)),
-        DET,
-        CONFIG.field,
+        det,
+        shipped.field,
         ("penalty_cross",),
     ).candidates["penalty_cross"]
     v = c.measured.values
@@ -221,32 +217,32 @@ def test_sequential_cutoffs():
     assert ok and not bad and name == "a"
 
 
-def test_selection_prefers_the_ball_on_the_ground_and_the_threshold_holds():
+def test_selection_prefers_the_ball_on_the_ground_and_the_threshold_holds(det, shipped):
     cam = camera()
     rgb, _ = scene_image([((1.2, 0.25, R), R), ((1.2, -0.25, R + 0.2), R)], cam=cam)
-    cands = measure_frame(frame_of(rgb, cam), DET, CONFIG.field, ("ball",)).candidates["ball"]
-    best = select(cands, DET.ball, "gaussian")
+    cands = measure_frame(frame_of(rgb, cam), det, shipped.field, ("ball",)).candidates["ball"]
+    best = select(cands, det.ball, "gaussian")
     assert best.measured.position[1] > 0  # the one on the ground
-    assert sum(c.selected for c in cands) == 1 and best.fitness > DET.ball.threshold
+    assert sum(c.selected for c in cands) == 1 and best.fitness > det.ball.threshold
 
 
-def test_velocity_keeps_the_detector_on_one_of_two_equal_balls():
+def test_velocity_keeps_the_detector_on_one_of_two_equal_balls(det, shipped):
     cam = camera()
     rgb, _ = scene_image([((1.2, 0.3, R), R), ((1.2, -0.3, R), R)], cam=cam)
-    cands = measure_frame(frame_of(rgb, cam), DET, CONFIG.field, ("ball",)).candidates["ball"]
+    cands = measure_frame(frame_of(rgb, cam), det, shipped.field, ("ball",)).candidates["ball"]
     for previous in ((1.2, 0.3), (1.2, -0.3)):
-        best = select(cands, DET.ball, "gaussian", previous, dt=1 / 30)
+        best = select(cands, det.ball, "gaussian", previous, dt=1 / 30)
         assert best.measured.position == pytest.approx(previous, abs=0.03)
         other = next(c for c in cands if c is not best)
         assert other.fitness < 0.5 * best.fitness
 
 
-def test_no_pose_leaves_kinematic_features_out():
+def test_no_pose_leaves_kinematic_features_out(det, shipped):
     cam = camera()
     rgb, _ = scene_image([((1.2, 0.0, R), R)], cam=cam)
     f = Frame("x.png", rgb_to_yuv(rgb), K, None, "none")
-    [c] = measure_frame(f, DET, CONFIG.field, ("ball",)).candidates["ball"]
-    select([c], DET.ball, "gaussian")
+    [c] = measure_frame(f, det, shipped.field, ("ball",)).candidates["ball"]
+    select([c], det.ball, "gaussian")
     missing = {s.name for s in c.scores if s.factor is None}
     assert missing == {"world_height", "distance_discrepancy", "field_distance", "velocity"}
     assert c.fitness > 0.9
@@ -255,7 +251,7 @@ def test_no_pose_leaves_kinematic_features_out():
 # -- images, sidecars, sequences -------------------------------------------------------------
 
 
-def test_yuyv_round_trip_and_errors(tmp_path):
+def test_yuyv_round_trip_and_errors(det, tmp_path):
     rng = np.random.default_rng(0)
     yuv = rng.integers(0, 256, (4, 6, 3), dtype=np.uint8)
     yuv[:, 1::2, 1:] = yuv[:, 0::2, 1:]  # chroma shared by pairs
@@ -263,26 +259,26 @@ def test_yuyv_round_trip_and_errors(tmp_path):
     p = tmp_path / "f.yuyv"
     p.write_bytes(encode_yuyv(yuv))
     with pytest.raises(FrameError, match="needs its size"):
-        load_frame(p, DET.camera)
-    assert load_frame(p, DET.camera, (6, 4)).yuv.shape == (4, 6, 3)
+        load_frame(p, det.camera)
+    assert load_frame(p, det.camera, (6, 4)).yuv.shape == (4, 6, 3)
     with pytest.raises(FrameError, match="expected 64 bytes for 8x4 YUYV, got 48"):
-        load_frame(p, DET.camera, (8, 4))
+        load_frame(p, det.camera, (8, 4))
 
 
-def test_png_modes_and_bad_files(tmp_path):
+def test_png_modes_and_bad_files(det, tmp_path):
     for mode in ("RGB", "RGBA", "L"):
         Image.new(mode, (8, 6)).save(tmp_path / f"{mode}.png")
-        assert load_frame(tmp_path / f"{mode}.png", DET.camera).yuv.shape == (6, 8, 3)
+        assert load_frame(tmp_path / f"{mode}.png", det.camera).yuv.shape == (6, 8, 3)
     (tmp_path / "bad.png").write_bytes(b"not an image")
     with pytest.raises(FrameError, match="bad.png: not a readable image"):
-        load_frame(tmp_path / "bad.png", DET.camera)
+        load_frame(tmp_path / "bad.png", det.camera)
     Image.new("RGB", (8, 6)).save(tmp_path / "side.png")
     (tmp_path / "side.json").write_text('{"camera_pose": [[1, 0], [0, 1]]}')
     with pytest.raises(FrameError, match="side.json.*4x4"):
-        load_frame(tmp_path / "side.png", DET.camera)
+        load_frame(tmp_path / "side.png", det.camera)
     (tmp_path / "side.json").write_text('{"camera": "top",')
     with pytest.raises(FrameError, match=r"side.json:1:\d+: sidecar is not valid JSON"):
-        load_frame(tmp_path / "side.png", DET.camera)
+        load_frame(tmp_path / "side.png", det.camera)
 
 
 def test_sequence_order_by_frame_then_time_then_natural_name(tmp_path):
@@ -301,7 +297,7 @@ def test_sequence_order_by_frame_then_time_then_natural_name(tmp_path):
     assert order == ["b.png", "a.png", "d.png", "c.png", "img9.png", "img10.png"]
 
 
-def test_sidecar_pose_from_joints(tmp_path):
+def test_sidecar_pose_from_joints(det, tmp_path):
     Image.new("RGB", (320, 240), GREEN).save(tmp_path / "j.png")
     (tmp_path / "j.json").write_text(
         json.dumps(
@@ -312,7 +308,7 @@ def test_sidecar_pose_from_joints(tmp_path):
             }
         )
     )
-    f = load_frame(tmp_path / "j.png", DET.camera)
+    f = load_frame(tmp_path / "j.png", det.camera)
     assert f.pose_source == "joints"
     # bottom camera: 39.7 deg + head pitch down; z about 0.477 m above the ground
     assert f.camera.position[2] == pytest.approx(0.47, abs=0.02)
@@ -322,12 +318,12 @@ def test_sidecar_pose_from_joints(tmp_path):
 # -- the real 2009 frames --------------------------------------------------------------------
 
 
-def test_real_frames_ball_found_and_robot_parts_rejected(shared_data):
+def test_real_frames_ball_found_and_robot_parts_rejected(shipped, shared_data):
     from engine.vision.run import evaluate, read_labels, score_directory
 
     folder = shared_data / "nao2009"
-    det = CONFIG.detectors["nao2009"]
-    result = score_directory(folder, det, CONFIG.field, ("ball",), ("gaussian", "sequential"))
+    det = shipped.detectors["nao2009"]
+    result = score_directory(folder, det, shipped.field, ("ball",), ("gaussian", "sequential"))
     labels = read_labels(folder / "labels.jsonl")
     assert result.errors == [] and result.images == 80
     g = evaluate(result.selections, labels, "ball", "gaussian")
@@ -343,11 +339,11 @@ def test_real_frames_ball_found_and_robot_parts_rejected(shared_data):
     assert decoys and all(sel.selected is None for sel in result.selections if sel.image in decoys)
 
 
-def test_raw_hall_frame_has_no_ball(shared_data):
+def test_raw_hall_frame_has_no_ball(det, shipped, shared_data):
     from engine.vision.images import decode_yuyv
 
     raw = (shared_data / "raw" / "hall_640x480.yuyv").read_bytes()
     yuv = decode_yuyv(raw, 640, 480)
     f = Frame("hall", yuv, K, camera(height=0.52, pitch=math.radians(1.2)), "default")
-    cands = measure_frame(f, DET, CONFIG.field, ("ball",)).candidates["ball"]
-    assert select(cands, DET.ball, "gaussian") is None
+    cands = measure_frame(f, det, shipped.field, ("ball",)).candidates["ball"]
+    assert select(cands, det.ball, "gaussian") is None

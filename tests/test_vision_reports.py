@@ -12,10 +12,9 @@ import pytest
 from click.testing import CliRunner
 from conftest import REPO
 from PIL import Image, ImageDraw
-from test_vision import DET, GREEN, ORANGE, R, camera, draw_ball, frame_of
+from test_vision import GREEN, ORANGE, R, camera, draw_ball, frame_of
 from test_vision_cli import write_scene
 
-from engine.config import load_tree
 from engine.config.detectors import VelocityGate
 from engine.vision.colors import compile_colors
 from engine.vision.detect import (
@@ -123,16 +122,16 @@ def test_naive_method_and_explained_misses(frames, tmp_path):
     assert "f1.png [0,0,8,8]: no candidate overlapped it" in r.stdout
 
 
-def test_naive_selects_the_largest_blob():
+def test_naive_selects_the_largest_blob(shipped, det):
     cam = camera()
     img = Image.new("RGB", (640, 480), GREEN)
     d = ImageDraw.Draw(img)
     d.rectangle([10, 10, 60, 30], fill=ORANGE)  # a big orange thing off the ground
     u, v, rp = draw_ball(d, cam, (1.0, 0.0, R))
-    m = measure_frame(frame_of(np.asarray(img), cam), DET, load_tree(REPO).field, ("ball",))
+    m = measure_frame(frame_of(np.asarray(img), cam), det, shipped.field, ("ball",))
     cands = m.candidates["ball"]
-    naive = select(cands, DET.ball, "naive")
-    gauss = select([Candidate(c.bbox, c.pixels, c.measured) for c in cands], DET.ball, "gaussian")
+    naive = select(cands, det.ball, "naive")
+    gauss = select([Candidate(c.bbox, c.pixels, c.measured) for c in cands], det.ball, "gaussian")
     assert naive.bbox[:2] == (10, 10) and naive.pixels == max(c.pixels for c in cands)
     assert abs((gauss.bbox[0] + gauss.bbox[2]) / 2 - u) < 2
 
@@ -214,14 +213,14 @@ def test_history_gives_the_latest_selection_at_least_min_dt_old():
     assert h.reference(10.0, gate) == (None, None)
 
 
-def shaded_ball():
+def shaded_ball(det):
     """A ball whose lower half is darker: the orange class's mean chroma at a brightness that
     leaves the class."""
     cam = camera()
     img = Image.new("RGB", (640, 480), GREEN)
     d = ImageDraw.Draw(img)
     u, v, rp = draw_ball(d, cam, (1.0, 0.0, R))
-    c, table = DET.colors["orange"], compile_colors(DET.colors)
+    c, table = det.colors["orange"], compile_colors(det.colors)
     k = table.id("orange")
     for y in range(int(c.mean[0]), 0, -2):  # the brightest such shade that leaves the class
         dark = yuv_to_rgb(np.array([[[y, c.mean[1], c.mean[2]]]], np.uint8))
@@ -233,29 +232,29 @@ def shaded_ball():
     return np.asarray(img), cam, (u, v, rp)
 
 
-def test_a_blob_grows_over_the_balls_dark_side():
-    rgb, cam, (u, v, rp) = shaded_ball()
-    field = load_tree(REPO).field
-    strict = DET.model_copy(update={"ball": DET.ball.model_copy(update={"chroma_tolerance": 0.0})})
+def test_a_blob_grows_over_the_balls_dark_side(shipped, det):
+    rgb, cam, (u, v, rp) = shaded_ball(det)
+    field = shipped.field
+    strict = det.model_copy(update={"ball": det.ball.model_copy(update={"chroma_tolerance": 0.0})})
     core = measure_frame(frame_of(rgb, cam), strict, field, ("ball",)).candidates["ball"][0]
-    grown = measure_frame(frame_of(rgb, cam), DET, field, ("ball",)).candidates["ball"][0]
-    assert DET.ball.chroma_tolerance > 0
-    table = compile_colors(DET.colors)
+    grown = measure_frame(frame_of(rgb, cam), det, field, ("ball",)).candidates["ball"][0]
+    assert det.ball.chroma_tolerance > 0
+    table = compile_colors(det.colors)
     dark = rgb_to_yuv(rgb[int(v + rp / 2) : int(v + rp / 2) + 1, int(u) : int(u) + 1])
     assert table.classify(dark)[0, 0] != table.id("orange")  # outside the class ...
-    assert table.chroma_near(dark, table.id("orange"), DET.ball.chroma_tolerance)[0, 0]  # ... near
+    assert table.chroma_near(dark, table.id("orange"), det.ball.chroma_tolerance)[0, 0]  # ... near
     # the lit half alone ends at the ball's equator; grown, the blob reaches its bottom
     assert core.bbox[3] <= v + 2 and abs(grown.bbox[3] - (v + rp)) <= 2
     assert grown.measured.values["orange_fraction"] > 0.9
 
 
-def test_a_ball_cut_by_the_border_is_partial_and_ranged_by_the_ground_ray():
+def test_a_ball_cut_by_the_border_is_partial_and_ranged_by_the_ground_ray(shipped, det):
     cam = camera()
     img = Image.new("RGB", (640, 480), GREEN)
     d = ImageDraw.Draw(img)
     u, v, rp = draw_ball(d, cam, (1.0, 0.64, R))  # cut by the left border
     assert u - rp < 0 < u + rp
-    m = measure_frame(frame_of(np.asarray(img), cam), DET, load_tree(REPO).field, ("ball",))
+    m = measure_frame(frame_of(np.asarray(img), cam), det, shipped.field, ("ball",))
     c = m.candidates["ball"][0].measured
     assert c.partial
     assert c.values["world_height"] is None and c.values["distance_discrepancy"] is None
@@ -352,11 +351,11 @@ def test_detector_new_writes_a_valid_detector(tree, tmp_path):
     assert r.exit_code == 1 and "no colors: section" in r.output
 
 
-def test_auto_gain_follows_a_dimmer_or_brighter_hall():
+def test_auto_gain_follows_a_dimmer_or_brighter_hall(det):
     from engine.config.detectors import AutoGain
     from engine.vision.colors import estimate_gain, scaled_colors
 
-    green = DET.colors["green"]
+    green = det.colors["green"]
     scaled = scaled_colors({"green": green}, 0.6)["green"]
     y, u, v = green.mean
     # by hand: Y and the chroma offsets scale by the gain, covariances by its square
@@ -381,10 +380,10 @@ def test_auto_gain_reference_must_be_a_colour_class(tree):
     assert r.exit_code == 1 and "unknown colour class 'gren'" in r.output and "green" in r.output
 
 
-def test_the_2012_sequential_checks_each_fail_on_their_own():
+def test_the_2012_sequential_checks_each_fail_on_their_own(det):
     from engine.vision.fitness import passes_checks
 
-    checks = DET.ball.checks
+    checks = det.ball.checks
     assert [c.feature for c in checks] == [
         "orange_fraction",
         "below_green_white_fraction",
