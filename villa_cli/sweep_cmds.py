@@ -11,6 +11,22 @@ import click
 from villa_cli.main import cli, fail, fail_invalid, plural, root_of, write_out
 
 
+def cluster_options(f):
+    """--cluster ADDR and --workers W, the same for every command that plays on Dask."""
+    f = click.option(
+        "--workers",
+        type=click.IntRange(1, 256),
+        default=2,
+        show_default=True,
+        help="Worker processes of the local cluster.",
+    )(f)
+    return click.option(
+        "--cluster",
+        metavar="ADDR",
+        help="A running Dask scheduler, e.g. tcp://HOST:8786 (default: a local cluster).",
+    )(f)
+
+
 @cli.command()
 @click.argument("sweep_file", type=click.Path(dir_okay=False, path_type=Path))
 @click.option(
@@ -23,18 +39,7 @@ from villa_cli.main import cli, fail, fail_invalid, plural, root_of, write_out
     "--games", type=click.IntRange(1, 100000), help="Games per cell (default: the file's)."
 )
 @click.option("--seed", type=int, help="Seed of every cell's games (default: the file's).")
-@click.option(
-    "--cluster",
-    metavar="ADDR",
-    help="A running Dask scheduler, e.g. tcp://HOST:8786 (default: a local cluster).",
-)
-@click.option(
-    "--workers",
-    type=click.IntRange(1, 256),
-    default=2,
-    show_default=True,
-    help="Worker processes of the local cluster.",
-)
+@cluster_options
 @click.option(
     "--picture",
     type=click.Path(dir_okay=False, path_type=Path),
@@ -118,8 +123,7 @@ def sweep(ctx, sweep_file, out, games, seed, cluster, workers, picture, fmt) -> 
     show_default=True,
     help="Games in all; whole generations are played.",
 )
-@click.option("--cluster", metavar="ADDR", help="A running Dask scheduler (default: local).")
-@click.option("--workers", type=click.IntRange(1, 256), default=2, show_default=True)
+@cluster_options
 @click.pass_context
 def tune(ctx, tune_file, out, budget, cluster, workers) -> None:
     """Tune numbers of the config tree (YAML paths with ranges in TUNE_FILE) by CMA-ES on the

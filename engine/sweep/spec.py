@@ -32,6 +32,7 @@ from ..config.documents import load_validated
 from ..config.errors import ConfigError, ConfigInvalid
 from ..config.profiles import BASE, files_of, layers_for, override_errors
 from ..config.tree import TeamConfig, check_tree_docs, digest
+from ..config.yaml_loader import Document
 
 
 class Variant(ConfigModel):
@@ -165,20 +166,25 @@ def load_sweep(path: Path, root: Path) -> Sweep:
             [doc.error(("reference",), f"no cell '{reference}'; cells: {', '.join(names)}")]
         )
     cells = [resolve_cell(root, doc, n, parts) for n, parts in expanded]
-    them_root = (Path(root) / spec.opponent.root).resolve()
+    them = resolve_opponent(root, doc, spec.opponent)
+    for c in cells:
+        check_formation(doc, ("formation",), c, spec.formation)
+    check_formation(doc, ("opponent", "formation"), them, spec.opponent.formation)
+    return Sweep(spec, Path(path), cells, them, reference)
+
+
+def resolve_opponent(root: Path, doc: Document, opponent: Opponent) -> Cell:
+    """The opponent's tree (relative to the config root) with its profile, resolved."""
+    them_root = (Path(root) / opponent.root).resolve()
     if not them_root.is_dir():
         raise ConfigInvalid(
             [doc.error(("opponent", "root"), f"no config tree at {them_root}; give a folder")]
         )
-    opp = Variant(name="opponent", profile=spec.opponent.profile)
-    them = resolve_cell(them_root, doc, "opponent", [(("opponent",), opp)])
-    for c in cells:
-        _check_formation(doc, ("formation",), c, spec.formation)
-    _check_formation(doc, ("opponent", "formation"), them, spec.opponent.formation)
-    return Sweep(spec, Path(path), cells, them, reference)
+    opp = Variant(name="opponent", profile=opponent.profile)
+    return resolve_cell(them_root, doc, "opponent", [(("opponent",), opp)])
 
 
-def _check_formation(doc, at: tuple, cell: Cell, name: str | None) -> None:
+def check_formation(doc, at: tuple, cell: Cell, name: str | None) -> None:
     if name is not None and name not in cell.config.formations:
         known = ", ".join(sorted(cell.config.formations))
         raise ConfigInvalid(

@@ -36,7 +36,7 @@ from ..config.profiles import resolved_files
 from ..config.yaml_loader import Document
 from ..sim.batch import METRICS
 from .run import Games, Stream, StreamMismatch, dask_client, play_on
-from .spec import Cell, Opponent, Variant, resolve_cell
+from .spec import Cell, Opponent, Variant, check_formation, resolve_cell, resolve_opponent
 
 SCORES = ("goal difference", "win rate", "points")  # besides the batch summary's metrics
 NO_HEAT = np.zeros((0, 0))  # a game record read back from a stream has no heat map
@@ -180,7 +180,6 @@ class Tune:
 
 def load_tune(path: Path, root: Path) -> Tune:
     """Read and check a tune file against the tree at `root` (file:line problems)."""
-    from .spec import _check_formation
 
     spec, doc = load_validated(path, TuneFile)
     base, _ = resolved_files(root, None)
@@ -205,17 +204,11 @@ def load_tune(path: Path, root: Path) -> Tune:
         start.append(float(p.start if p.start is not None else min(max(value, p.min), p.max)))
     if errors:
         raise ConfigInvalid(errors)
-    them_root = (Path(root) / spec.opponent.root).resolve()
-    if not them_root.is_dir():
-        raise ConfigInvalid(
-            [doc.error(("opponent", "root"), f"no config tree at {them_root}; give a folder")]
-        )
-    opp = Variant(name="opponent", profile=spec.opponent.profile)
-    them = resolve_cell(them_root, doc, "opponent", [(("opponent",), opp)])
+    them = resolve_opponent(root, doc, spec.opponent)
     tune = Tune(spec, Path(path), Path(root), doc, base, start, them)
     first = tune.candidate("start", start)
-    _check_formation(doc, ("formation",), first, spec.formation)
-    _check_formation(doc, ("opponent", "formation"), them, spec.opponent.formation)
+    check_formation(doc, ("formation",), first, spec.formation)
+    check_formation(doc, ("opponent", "formation"), them, spec.opponent.formation)
     return tune
 
 
