@@ -248,3 +248,25 @@ def test_gc_listen_shows_an_oversized_packet_and_refuses_a_shared_port():
         assert rx.drop_reasons == {"a version 18 packet has 118 bytes, got 65507": 1}
     finally:
         rx.close()
+
+
+def test_an_interruption_while_a_result_is_handled_ends_the_workers_at_once(shipped, baseline):
+    # a Ctrl-C can land in the loop that takes the results (a progress bar's update), outside the
+    # pool's own frame; the workers must end then, not when the interpreter exits (they ignore
+    # SIGTERM, so exiting would wait for their games to finish)
+    import multiprocessing as mp
+    import time
+
+    from engine.sim.batch import play_batch
+
+    def stop(record):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt) as caught:
+        play_batch(shipped, baseline, 6, seed=1, jobs=2, minutes=0.5, on_game=stop)
+    assert caught.value is not None  # the traceback (and its frames) is still alive here
+    for _ in range(100):
+        if not mp.active_children():
+            break
+        time.sleep(0.01)
+    assert not mp.active_children()

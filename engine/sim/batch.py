@@ -3,6 +3,7 @@ games spread over processes without changing results, means with 95% confidence 
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -180,10 +181,13 @@ def play_batch(
         them_detector,
     )
     records: list[GameRecord] = []
-    for rec in ordered_map(_play, work, jobs, _init, args):
-        records.append(rec)
-        if on_game:
-            on_game(rec)
+    # closed here, not when the traceback of an interruption is freed: closing the generator ends
+    # its workers at once, while the interpreter's exit would wait for their games to finish
+    with contextlib.closing(ordered_map(_play, work, jobs, _init, args)) as played:
+        for rec in played:
+            records.append(rec)
+            if on_game:
+                on_game(rec)
     return records
 
 

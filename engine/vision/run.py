@@ -3,10 +3,11 @@ feature compares with the previous frame's selection), compare with labels, anno
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import re
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Generator
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -123,7 +124,7 @@ def measure_all(
     jobs: int,
     pose: str = "sidecar",
     max_pixels: int = MAX_PIXELS,
-) -> Iterator[FrameMeasurement | str]:
+) -> Generator[FrameMeasurement | str, None, None]:
     """Measurements (or one-line error strings) in the order of `paths`."""
     args = (detector, field_cfg, objects, size, pose, max_pixels)
     yield from ordered_map(_measure, paths, jobs, _init, args, chunksize=8)
@@ -166,31 +167,35 @@ def score_directory(
     result = DirectoryResult(images=len(paths))
     history: dict[tuple[str, str], SelectionHistory] = {}
     last: FrameMeasurement | None = None
-    for m in measure_all(paths, detector, field_cfg, objects, size, jobs, pose, max_pixels):
-        if on_progress:
-            on_progress(1)
-        if isinstance(m, str):
-            result.errors.append(m)
-            last = None
-            if strict:
-                break
-            continue
-        t = frame_time(m, detector.camera.fps)
-        if t is None or last is None or not same_sequence(last, m, detector.camera.fps):
-            history.clear()
-        for obj in objects:
-            od = getattr(detector, obj)
-            for method in methods:
-                cands = m.candidates.get(obj, [])
-                if method != methods[0]:  # each method gets its own copy of the scores
-                    cands = unscored(cands)
-                h = history.setdefault((obj, method), SelectionHistory())
-                ref, dt = h.reference(t, od.velocity) if t is not None else (None, None)
-                best = select(cands, od, method, ref, dt)
-                if best is not None and best.measured.position is not None and t is not None:
-                    h.push(t, best.measured)
-                result.selections.append(Selection(m.name, obj, method, m.pose_source, best, cands))
-        last = m
+    frames = measure_all(paths, detector, field_cfg, objects, size, jobs, pose, max_pixels)
+    with contextlib.closing(frames):  # an interruption ends the workers now, not at exit
+        for m in frames:
+            if on_progress:
+                on_progress(1)
+            if isinstance(m, str):
+                result.errors.append(m)
+                last = None
+                if strict:
+                    break
+                continue
+            t = frame_time(m, detector.camera.fps)
+            if t is None or last is None or not same_sequence(last, m, detector.camera.fps):
+                history.clear()
+            for obj in objects:
+                od = getattr(detector, obj)
+                for method in methods:
+                    cands = m.candidates.get(obj, [])
+                    if method != methods[0]:  # each method gets its own copy of the scores
+                        cands = unscored(cands)
+                    h = history.setdefault((obj, method), SelectionHistory())
+                    ref, dt = h.reference(t, od.velocity) if t is not None else (None, None)
+                    best = select(cands, od, method, ref, dt)
+                    if best is not None and best.measured.position is not None and t is not None:
+                        h.push(t, best.measured)
+                    result.selections.append(
+                        Selection(m.name, obj, method, m.pose_source, best, cands)
+                    )
+            last = m
     return result
 
 
