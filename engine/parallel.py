@@ -6,7 +6,7 @@ Workers ignore Ctrl-C and SIGTERM: the parent alone decides, and on either it ki
 from __future__ import annotations
 
 import signal
-from collections.abc import Callable, Generator
+from collections.abc import Callable, Iterator
 from typing import Any
 
 
@@ -23,7 +23,7 @@ def _terminate(signum, frame) -> None:  # SIGTERM in the parent: end like Ctrl-C
 
 def ordered_map(
     work: Callable, items: list, jobs: int, init: Callable, initargs: tuple, chunksize: int = 1
-) -> Generator[Any, None, None]:
+) -> Iterator[Any]:
     """`work(item)` for each item, in order: in this process for one job, else in `jobs` forked
     processes, each set up once by `init(*initargs)`."""
     if jobs <= 1 or len(items) < 2:
@@ -33,21 +33,16 @@ def ordered_map(
     import multiprocessing as mp
 
     ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
+    pool = ctx.Pool(min(jobs, len(items)), initializer=_worker_init, initargs=(init, initargs))
     previous = signal.signal(signal.SIGTERM, _terminate)
-    pool = None
     try:
-        # created inside the try: a Ctrl-C while the workers start must end them too (they
-        # ignore SIGTERM, so the pool's own clean-up would wait for their games to finish)
-        pool = ctx.Pool(min(jobs, len(items)), initializer=_worker_init, initargs=(init, initargs))
         yield from pool.imap(work, items, chunksize=chunksize)
         pool.close()
     except BaseException:
         for child in ctx.active_children():  # they ignore SIGTERM: end them for certain
             child.kill()
-        if pool is not None:
-            pool.terminate()
+        pool.terminate()
         raise
     finally:
-        if pool is not None:
-            pool.join()
+        pool.join()
         signal.signal(signal.SIGTERM, previous)

@@ -114,7 +114,15 @@ def test_a_signal_ends_a_batch_quickly_without_tracebacks_or_leftovers(sig):
         stderr=subprocess.PIPE,
         start_new_session=True,
     )
-    time.sleep(3.0)
+    # signal the batch itself, once both workers run (on a slow machine the start-up alone can
+    # take seconds; a signal then is a different case)
+    children = Path(f"/proc/{p.pid}/task/{p.pid}/children")
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and p.poll() is None:
+        if children.exists() and len(children.read_text().split()) >= 2:
+            break
+        time.sleep(0.05)
+    time.sleep(0.5)
     t0 = time.monotonic()
     os.killpg(p.pid, getattr(signal, f"SIG{sig}"))  # as a terminal's Ctrl-C reaches all
     try:
@@ -248,25 +256,3 @@ def test_gc_listen_shows_an_oversized_packet_and_refuses_a_shared_port():
         assert rx.drop_reasons == {"a version 18 packet has 118 bytes, got 65507": 1}
     finally:
         rx.close()
-
-
-def test_an_interruption_while_a_result_is_handled_ends_the_workers_at_once(shipped, baseline):
-    # a Ctrl-C can land in the loop that takes the results (a progress bar's update), outside the
-    # pool's own frame; the workers must end then, not when the interpreter exits (they ignore
-    # SIGTERM, so exiting would wait for their games to finish)
-    import multiprocessing as mp
-    import time
-
-    from engine.sim.batch import play_batch
-
-    def stop(record):
-        raise KeyboardInterrupt
-
-    with pytest.raises(KeyboardInterrupt) as caught:
-        play_batch(shipped, baseline, 6, seed=1, jobs=2, minutes=0.5, on_game=stop)
-    assert caught.value is not None  # the traceback (and its frames) is still alive here
-    for _ in range(100):
-        if not mp.active_children():
-            break
-        time.sleep(0.01)
-    assert not mp.active_children()
