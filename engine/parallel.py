@@ -6,7 +6,7 @@ Workers ignore Ctrl-C and SIGTERM: the parent alone decides, and on either it ki
 from __future__ import annotations
 
 import signal
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Generator
 from typing import Any
 
 
@@ -23,7 +23,7 @@ def _terminate(signum, frame) -> None:  # SIGTERM in the parent: end like Ctrl-C
 
 def ordered_map(
     work: Callable, items: list, jobs: int, init: Callable, initargs: tuple, chunksize: int = 1
-) -> Iterator[Any]:
+) -> Generator[Any, None, None]:
     """`work(item)` for each item, in order: in this process for one job, else in `jobs` forked
     processes, each set up once by `init(*initargs)`."""
     if jobs <= 1 or len(items) < 2:
