@@ -1,7 +1,8 @@
 """Work spread over processes with results in input order, so `--jobs` never changes results.
 
-Workers ignore Ctrl-C and SIGTERM: the parent alone decides, and on either it kills the workers
-(no worker tracebacks, no process left behind) and re-raises as KeyboardInterrupt."""
+Workers ignore Ctrl-C (a terminal sends it to the whole group): the parent alone decides, and on
+Ctrl-C or SIGTERM it terminates the workers (SIGTERM kills a worker silently: no tracebacks, no
+process left behind) and re-raises as KeyboardInterrupt."""
 
 from __future__ import annotations
 
@@ -11,9 +12,9 @@ from typing import Any
 
 
 def _worker_init(init: Callable, initargs: tuple) -> None:
-    # a terminal's Ctrl-C or a group's SIGTERM reaches the workers too: only the parent acts
+    # a terminal's Ctrl-C reaches the workers too: only the parent acts on it
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # `terminate` ends a worker at once, silently
     init(*initargs)
 
 
@@ -39,8 +40,8 @@ def ordered_map(
         yield from pool.imap(work, items, chunksize=chunksize)
         pool.close()
     except BaseException:
-        for child in ctx.active_children():  # they ignore SIGTERM: end them for certain
-            child.kill()
+        # not SIGKILL first: a worker killed while it holds the pool's queue lock would make
+        # `terminate` wait for ever; `terminate` lets idle workers drop the lock, then ends all
         pool.terminate()
         raise
     finally:
