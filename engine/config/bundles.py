@@ -16,6 +16,7 @@ bundle unpacks into files that read like the ones the team wrote. The hash cover
 from __future__ import annotations
 
 import io
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -23,7 +24,7 @@ import yaml
 
 from ..files import write_atomic
 from .errors import ConfigError, ConfigInvalid
-from .profiles import BASE, _valid_target, resolved_files
+from .profiles import BASE, resolved_files, valid_target
 from .tree import TeamConfig, digest
 
 
@@ -108,35 +109,39 @@ def read_bundle(path: Path) -> tuple[dict, str]:
             ]
         )
     for rel in doc["files"]:
-        if not _valid_target(rel):
+        if not valid_target(rel):
             raise ConfigInvalid([ConfigError(str(path), 0, 0, f"files.{rel}", "not a tree file")])
     return doc, text
 
 
 def load_bundle(path: Path, workdir: Path) -> TeamConfig:
     """A bundle checked against its hash, unpacked into `workdir` (comments kept) and loaded."""
-    from .tree import load_tree
-
     _, text = read_bundle(path)
-    files = _round_trip().load(text)["files"]
     y = _round_trip()
-    for rel, data in files.items():
+
+    def dump(data: Any) -> str:
         buf = io.StringIO()
         y.dump(data, buf)
-        target = Path(workdir) / rel
-        target.parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(target, buf.getvalue())
-    return load_tree(workdir)
+        return buf.getvalue()
+
+    return _write_tree(y.load(text)["files"], workdir, dump, str(path))
 
 
 def unpack_files(files: dict[str, Any], workdir: Path, source: str) -> TeamConfig:
     """Resolved tree files (plain data, no comments) written into `workdir`, loaded as a tree."""
+    return _write_tree(files, workdir, lambda d: yaml.safe_dump(d, sort_keys=False), source)
+
+
+def _write_tree(
+    files: dict[str, Any], workdir: Path, dump: Callable[[Any], str], source: str
+) -> TeamConfig:
+    """Each tree file dumped into `workdir` (atomically), then the tree loaded and checked."""
     from .tree import load_tree
 
     for rel, data in files.items():
-        if not _valid_target(rel):
+        if not valid_target(rel):
             raise ConfigInvalid([ConfigError(source, 0, 0, f"files.{rel}", "not a tree file")])
         target = Path(workdir) / rel
         target.parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(target, yaml.safe_dump(data, sort_keys=False))
+        write_atomic(target, dump(data))
     return load_tree(workdir)

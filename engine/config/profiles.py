@@ -80,7 +80,7 @@ def check_profile_name(root: Path, name: str) -> None:
         )
 
 
-def _valid_target(rel: str) -> bool:
+def valid_target(rel: str) -> bool:
     if rel in (f"{n}.yaml" for n in ROOT_FILES):
         return True
     parts = rel.split("/")
@@ -102,7 +102,7 @@ def override_errors(root: Path, doc: Document, at: tuple, overrides: dict) -> li
                     key=True,
                 )
             )
-        elif not _valid_target(rel):
+        elif not valid_target(rel):
             errors.append(
                 doc.error(
                     at + (rel,),
