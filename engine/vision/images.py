@@ -44,22 +44,29 @@ class ImageWarning(UserWarning):
     """A readable image its decoder complained about (the message names the file)."""
 
 
+_CAPTURE: list = []  # one scratch file per process for `c_stderr` (not one per decoded image)
+
+
 @contextlib.contextmanager
 def c_stderr() -> Iterator[list[str]]:
     """What C libraries (libpng through OpenCV) write to file descriptor 2 meanwhile, as lines,
     instead of on the terminal."""
     said: list[str] = []
+    if not _CAPTURE or _CAPTURE[0][0] != os.getpid():  # a forked worker gets its own file
+        _CAPTURE[:] = [(os.getpid(), tempfile.TemporaryFile())]
+    f = _CAPTURE[0][1]
+    f.seek(0)
+    f.truncate()
     sys.stderr.flush()
     saved = os.dup(2)
-    with tempfile.TemporaryFile() as f:
-        os.dup2(f.fileno(), 2)
-        try:
-            yield said
-        finally:
-            os.dup2(saved, 2)
-            os.close(saved)
-            f.seek(0)
-            said += [s for s in f.read().decode("utf-8", "replace").splitlines() if s.strip()]
+    os.dup2(f.fileno(), 2)
+    try:
+        yield said
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        f.seek(0)
+        said += [s for s in f.read().decode("utf-8", "replace").splitlines() if s.strip()]
 
 
 class FovIntrinsics(BaseModel):
