@@ -85,21 +85,7 @@ def test_a_state_folder_that_is_a_file(tree):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    "sig",
-    [
-        "TERM",
-        pytest.param(
-            "INT",
-            marks=pytest.mark.xfail(
-                reason="open (reliability issue): in full fresh-clone CI runs a group SIGINT "
-                "has left this batch running for 8 s or more; it passes alone and in every "
-                "manual timing; not understood yet",
-                strict=False,
-            ),
-        ),
-    ],
-)
+@pytest.mark.parametrize("sig", ["TERM", "INT"])
 def test_a_signal_ends_a_batch_quickly_without_tracebacks_or_leftovers(sig):
     import signal
     import subprocess
@@ -127,6 +113,7 @@ def test_a_signal_ends_a_batch_quickly_without_tracebacks_or_leftovers(sig):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         start_new_session=True,
+        preexec_fn=_as_from_a_terminal,
     )
     # signal the batch itself, once both workers run (on a slow machine the start-up alone can
     # take seconds; a signal then is a different case)
@@ -151,6 +138,15 @@ def test_a_signal_ends_a_batch_quickly_without_tracebacks_or_leftovers(sig):
     time.sleep(0.3)
     left = [d for d in os.listdir("/proc") if d.isdigit() and _cmdline(d).endswith(seed)]
     assert left == []
+
+
+def _as_from_a_terminal() -> None:
+    # a shell without job control (CI runners, `cmd &` in a script) starts programs with Ctrl-C
+    # ignored, and Python keeps it ignored, as every Unix program does: a terminal's foreground
+    # command gets the default
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def _cmdline(pid: str) -> str:
