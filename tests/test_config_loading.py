@@ -484,6 +484,8 @@ def load_fails(root: Path) -> bool:
         (b"a: &x [*x]\n", "", 0),
         (b"a: !!python/object:os.system x\n", "", 0),
         (b"a: !!binary aGVsbG8=\n", "unsupported YAML value", 1),
+        (b"a:\n\tb: 1\n", "(a tab: YAML indents with spaces)", 2),
+        (b"a: 1\nb: [2, *speed]\n", "(*speed: no anchor &speed comes before it)", 2),
     ],
 )
 def test_unreadable_files_get_one_clear_error(tree, raw, words, line):
@@ -679,6 +681,14 @@ def test_small_hostile_files_are_refused_quickly(tmp_path, monkeypatch):
     errs = [str(e) for e in check_paths([bomb], family="kicks")]
     assert time.process_time() - t0 < 2.0
     assert len(errs) == 1 and "expands to more than" in errs[0] and "bomb.yaml:" in errs[0]
+    # a bundle is hashed after loading: the expansion must stop before the hash
+    bundle = tmp_path / "bundle.yaml"
+    laughs = "".join("  " + line + "\n" for line in billion_laughs().splitlines())
+    bundle.write_text(f"villa_bundle: 1\nbomb:\n{laughs}files: {{kicks/x.yaml: *i}}\n")
+    t0 = time.process_time()
+    r = CliRunner().invoke(cli, ["config", "verify", str(bundle)])
+    assert time.process_time() - t0 < 2.0
+    assert r.exit_code == 1 and "expands to more than" in r.output and f"{bundle}:" in r.output
     fifo = tmp_path / "pipe.yaml"
     os.mkfifo(fifo)
     zero = tmp_path / "zero.yaml"

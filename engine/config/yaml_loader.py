@@ -1,6 +1,7 @@
 """Safe YAML loading that remembers where every key and value came from.
 
-PyYAML's SafeLoader is used to compose the node graph and to construct scalars; the mappings and
+PyYAML's safe loader (libyaml's C parser where PyYAML has it: about 10x faster at composing)
+is used to compose the node graph and to construct scalars; the mappings and
 sequences are built here so that each node's position is recorded and duplicate keys are caught
 (PyYAML itself keeps the last of two equal keys silently).
 """
@@ -8,6 +9,7 @@ sequences are built here so that each node's position is recorded and duplicate 
 from __future__ import annotations
 
 import os
+import re
 import stat
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -19,6 +21,9 @@ import yaml
 from .errors import ConfigError, format_path
 
 Mark = tuple[int, int]  # (line, column), 1-based
+
+# the same safe constructor and resolver either way; only the parser differs
+SafeLoader: type[yaml.SafeLoader] = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 def _limit(name: str, default: int) -> int:
@@ -173,6 +178,19 @@ class _Builder:
         return result
 
 
+def _hint(text: str, mark: yaml.Mark | None) -> str:
+    """What the parser's message leaves out at `mark`: a tab, or the name of an undefined alias."""
+    if mark is None or not 0 <= mark.index < len(text):
+        return ""
+    rest = text[mark.index :]
+    if rest[0] == "\t":
+        return " (a tab: YAML indents with spaces)"
+    alias = re.match(r"\*([^\s,\[\]{}]+)", rest)
+    if alias:
+        return f" (*{alias[1]}: no anchor &{alias[1]} comes before it)"
+    return ""
+
+
 def _read_plain_file(path: Path, problem: Callable[[str], YamlProblem]) -> bytes:
     """The bytes of a regular file of at most MAX_FILE_BYTES; a FIFO, a device (a link to
     /dev/zero) or an oversized file is refused before it is read."""
@@ -224,7 +242,7 @@ def load_document(
                 f"is not UTF-8 text (bad byte at offset {exc.start}); save it as UTF-8", line, 1
             ) from None
     try:
-        loader = yaml.SafeLoader(text)
+        loader = SafeLoader(text)
     except yaml.YAMLError as exc:  # the reader rejects control characters up front
         raise problem(f"not valid YAML: {str(exc).splitlines()[0]}") from None
     try:
@@ -234,7 +252,7 @@ def load_document(
             mark = exc.problem_mark or exc.context_mark
             what = exc.problem or exc.context or "invalid YAML"
             line, col = (mark.line + 1, mark.column + 1) if mark else (0, 0)
-            raise problem(f"not valid YAML: {what}", line, col) from None
+            raise problem(f"not valid YAML: {what}{_hint(text, mark)}", line, col) from None
         except yaml.YAMLError as exc:
             raise problem(f"not valid YAML: {exc}".splitlines()[0]) from None
         except RecursionError:
