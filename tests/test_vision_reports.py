@@ -349,6 +349,16 @@ def test_detector_new_writes_a_valid_detector(tree, tmp_path):
     colours.write_text("nothing: here\n")
     r = run("--root", tree, "detector", "new", "x", "--colors", colours)
     assert r.exit_code == 1 and "no colors: section" in r.output
+    # the colours file goes through the loader's limits like every config file
+    colours.write_text("colors:\n  orange: [1, 2\n")
+    r = run("--root", tree, "detector", "new", "x", "--colors", colours)
+    assert r.exit_code == 1 and f"{colours}:3:1: not valid YAML" in r.output
+    laughs = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
+        f"{c}: &{c} [{', '.join(['*' + p] * 9)}]\n" for p, c in zip("abcdefg", "bcdefgh")
+    )
+    colours.write_text(laughs)
+    r = run("--root", tree, "detector", "new", "x", "--colors", colours)
+    assert r.exit_code == 1 and "VILLA_MAX_YAML_VALUES" in r.output
 
 
 def test_auto_gain_follows_a_dimmer_or_brighter_hall(det):

@@ -89,17 +89,18 @@ def new(
     from engine.config import ConfigInvalid, default_root
     from engine.config.detectors import DetectorConfig
     from engine.config.documents import load_validated
+    from engine.config.yaml_loader import YamlProblem, load_document
     from engine.vision.builder import describe_camera, new_detector
 
     if not re.fullmatch(r"[A-Za-z0-9_][A-Za-z0-9_.-]*", name):
         raise click.BadParameter("use letters, digits, '_', '-' and '.'", param_hint="NAME")
     config = load_config(ctx)
     _, tmpl = pick_detector(config, template)
-    try:
-        text = colors_file.read_text(encoding="utf-8")
-        colors = (yaml.safe_load(text) or {}).get("colors")
-    except (OSError, UnicodeDecodeError, yaml.YAMLError, AttributeError) as exc:
-        fail(f"{colors_file}: not a YAML file with a colors: section ({exc.__class__.__name__})")
+    try:  # the loader every config file goes through: size, alias and file-kind limits
+        data = load_document(colors_file).data
+    except YamlProblem as exc:
+        fail(str(exc.error))
+    colors = data.get("colors") if isinstance(data, dict) else None
     if not isinstance(colors, dict) or not colors:
         fail(f"{colors_file}: no colors: section; write one with `villa calibrate-colors`")
     cam = None

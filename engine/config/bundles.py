@@ -26,6 +26,7 @@ from ..files import write_atomic
 from .errors import ConfigError, ConfigInvalid
 from .profiles import BASE, resolved_files, valid_target
 from .tree import TeamConfig, digest
+from .yaml_loader import YamlProblem, load_document
 
 
 def content_hash(files: dict[str, Any]) -> str:
@@ -76,13 +77,12 @@ def bundle_text(root: Path, profile: str | None) -> str:
 
 def read_bundle(path: Path) -> tuple[dict, str]:
     """The bundle's header and its text, after checking its form and its hash."""
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-        doc = yaml.safe_load(text)
-    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
-        raise ConfigInvalid(
-            [ConfigError(str(path), 0, 0, "", f"not a readable bundle ({exc.__class__.__name__})")]
-        ) from None
+    try:  # the loader of every config file: its size, alias and file-kind limits
+        bundle = load_document(path)
+    except YamlProblem as exc:
+        raise ConfigInvalid([exc.error]) from None
+    doc = bundle.data
+    text = Path(path).read_text(encoding="utf-8-sig")
     if (
         not isinstance(doc, dict)
         or doc.get("villa_bundle") != 1
