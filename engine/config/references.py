@@ -13,6 +13,7 @@ by hand below.
 
 from __future__ import annotations
 
+import functools
 import types
 import typing
 from collections.abc import Callable, Iterator
@@ -52,9 +53,38 @@ class Ref:
 
 def refs_in(model: BaseModel, path: tuple = ()) -> Iterator[tuple[tuple, Ref, str]]:
     """Every (key path, Ref, name) declared in a validated model, nested models included."""
-    for name, f in type(model).model_fields.items():
+    for name, annotation, ref in _ref_fields(type(model)):
+        yield from _walk(annotation, ref, getattr(model, name), path + (name,))
+
+
+@functools.cache
+def _ref_fields(model: type[BaseModel]) -> tuple[tuple[str, Any, Ref | None], ...]:
+    """The fields of `model` that hold a reference somewhere inside (the rest are not walked)."""
+    fields = []
+    for name, f in model.model_fields.items():
         ref = next((m for m in f.metadata if isinstance(m, Ref)), None)
-        yield from _walk(f.annotation, ref, getattr(model, name), path + (name,))
+        if ref is not None or _reaches_ref(f.annotation):
+            fields.append((name, f.annotation, ref))
+    return tuple(fields)
+
+
+_REACHES: dict[int, tuple[Any, bool]] = {}  # id(type) -> (the type, kept alive; the answer)
+
+
+def _reaches_ref(tp: Any) -> bool:
+    """Whether a value of type `tp` can hold a Ref'd name (Any: it might)."""
+    hit = _REACHES.get(id(tp))
+    if hit is not None and hit[0] is tp:
+        return hit[1]
+    base, ref = _ref_of(tp)
+    if ref is not None or base is Any:
+        answer = True
+    elif isinstance(base, type) and issubclass(base, BaseModel):
+        answer = bool(_ref_fields(base))
+    else:
+        answer = any(_reaches_ref(a) for a in typing.get_args(base) if a is not Ellipsis)
+    _REACHES[id(tp)] = (tp, answer)
+    return answer
 
 
 def _ref_of(tp: Any) -> tuple[Any, Ref | None]:
@@ -80,6 +110,8 @@ def _walk(tp: Any, ref: Ref | None, value: Any, path: tuple) -> Iterator[tuple[t
         return
     if isinstance(value, BaseModel):
         yield from refs_in(value, path)
+        return
+    if not _reaches_ref(tp):
         return
     args = typing.get_args(tp)
     if isinstance(value, dict):
