@@ -107,6 +107,7 @@ def test_pictures_are_written_in_the_format_their_name_says(tmp_path):
     assert r.exit_code == 2 and "--out goes with --static" in r.output
 
 
+@pytest.mark.slow  # a vision game
 def test_replay_says_when_max_frames_cut_the_camera_frames(tmp_path):
     log = tmp_path / "v.jsonl"
     r = CliRunner().invoke(

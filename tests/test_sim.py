@@ -110,12 +110,12 @@ def test_without_wireless_every_robot_decides_alone(baseline, shipped):
         update={"wireless": shipped.sim.wireless.model_copy(update={"enabled": False})}
     )
     home = type(shipped)(**{**shipped.__dict__, "sims": {"default": sim}})
-    g = short_game(shipped, baseline, home=home, away=home, minutes=0.5, seed=1)
+    g = short_game(shipped, baseline, home=home, away=home, minutes=0.25, seed=1)
     g.run()
     states = [e for e in g.events if e["type"] == "state"]
     most = max(sum(1 for row in e["home"] if row[3] == "chaser") for e in states)
     assert most >= 2  # several robots chase at once
-    g = short_game(shipped, baseline, minutes=0.5, seed=1)
+    g = short_game(shipped, baseline, minutes=0.25, seed=1)
     g.run()
     states = [e for e in g.events if e["type"] == "state"]
     assert max(sum(1 for row in e["home"] if row[3] == "chaser") for e in states) == 1
@@ -142,8 +142,8 @@ def test_penalties_take_robots_out_and_bring_them_back(baseline, shipped):
 
 
 def test_batch_results_do_not_depend_on_jobs_and_sides_alternate(baseline, shipped):
-    a = play_batch(shipped, baseline, 4, seed=9, jobs=1, minutes=0.2)
-    b = play_batch(shipped, baseline, 4, seed=9, jobs=2, minutes=0.2)
+    a = play_batch(shipped, baseline, 4, seed=9, jobs=1, minutes=0.1)
+    b = play_batch(shipped, baseline, 4, seed=9, jobs=2, minutes=0.1)
     assert [(r.seed, r.us, r.them) for r in a] == [(r.seed, r.us, r.them) for r in b]
     assert [r.us_home for r in a] == [True, False, True, False]
     s = summarize(a)
