@@ -1,9 +1,9 @@
 import os
 import shutil
-import textwrap
 from pathlib import Path
 
 import pytest
+from helpers import REPO, SHARED, write
 from hypothesis import settings
 
 # CI runs the property tests on the same examples every time (derandomized); local runs explore
@@ -11,8 +11,6 @@ settings.register_profile("ci", derandomize=True, print_blob=True)
 if os.environ.get("CI"):
     settings.load_profile("ci")
 
-REPO = Path(__file__).resolve().parents[1]
-SHARED = REPO.parent / "shared"
 CONFIG_ITEMS = (
     "team.yaml",
     "field.yaml",
@@ -45,12 +43,6 @@ def shared_data() -> Path:
     if not data.is_dir():
         pytest.skip(f"shared data folder {data} is absent")
     return data
-
-
-def write(path, text):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(textwrap.dedent(text).lstrip("\n"))
-    return path
 
 
 @pytest.fixture

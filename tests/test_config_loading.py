@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
-from conftest import REPO
+from helpers import REPO
 
 from engine.config import check_paths, check_tree, load_tree
 from engine.config.quantities import ExpressionError, evaluate

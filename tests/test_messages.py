@@ -6,7 +6,7 @@ import json
 
 import pytest
 from click.testing import CliRunner
-from conftest import REPO, write
+from helpers import REPO, write
 
 from villa_cli.main import cli
 

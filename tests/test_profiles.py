@@ -6,7 +6,7 @@ import multiprocessing as mp
 import pytest
 import yaml
 from click.testing import CliRunner
-from conftest import write
+from helpers import write
 
 from engine.config import ConfigInvalid, bundles, load_tree
 from engine.config import explain as explained

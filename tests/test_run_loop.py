@@ -4,7 +4,7 @@ import json
 import socket
 
 import pytest
-from conftest import REPO
+from helpers import REPO
 
 from engine.config import profiles as prof
 from engine.gamecontroller import Receiver, build, parse

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from conftest import REPO
+from helpers import REPO
 
 from engine.config.scene import BallObject, BoxObject, SceneCamera, SceneConfig, Variation
 from engine.scene.render import Renderer

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from conftest import REPO
+from helpers import REPO
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 

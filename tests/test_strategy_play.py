@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from conftest import REPO
+from helpers import REPO
 
 from engine.config import load_tree
 from engine.geometry import path_distance

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
-from conftest import REPO
+from helpers import REPO
 
 from engine.config import ConfigInvalid, load_tree
 from engine.sim.batch import play_batch

@@ -10,7 +10,7 @@ import zlib
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from conftest import REPO
+from helpers import REPO
 from PIL import Image, ImageDraw
 from test_vision import GREEN, ORANGE, R, camera, draw_ball, frame_of
 from test_vision_cli import write_scene
