@@ -7,6 +7,21 @@ from dataclasses import dataclass
 
 import numpy as np
 
+_ONE_THREAD: list[bool] = []
+
+
+def components(mask: np.ndarray) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
+    """8-connected components of a uint8 mask: count (with the background), labels, stats,
+    centroids, as cv2.connectedComponentsWithStats. By Grana's block-based algorithm on one
+    thread: the same labels as OpenCV's default, in a third of its CPU time on one thread, and
+    OpenCV's worker threads only spin on images this small (villa parallelises by processes)."""
+    import cv2
+
+    if not _ONE_THREAD:
+        cv2.setNumThreads(1)
+        _ONE_THREAD.append(True)
+    return cv2.connectedComponentsWithStatsWithAlgorithm(mask, 8, cv2.CV_32S, cv2.CCL_GRANA)
+
 
 @dataclass(frozen=True)
 class Blob:
@@ -35,37 +50,39 @@ class Blob:
         )
         if not contours:
             return np.zeros((0, 2))
-        pts = np.concatenate([c.reshape(-1, 2) for c in contours]).astype(float)
-        u, v = pts[:, 0] + self.bbox[0], pts[:, 1] + self.bbox[1]
+        pts = np.concatenate(contours).reshape(-1, 2) + np.array(self.bbox[:2])
         w, h = image_size
+        u, v = pts[:, 0], pts[:, 1]
         keep = (u > 0) & (v > 0) & (u < w - 1) & (v < h - 1)
-        return np.stack([u[keep] + 0.5, v[keep] + 0.5], -1)
+        return pts[keep] + 0.5
 
 
 def grow_blob(blob: Blob, near, size: tuple[int, int], margin: int) -> Blob:
     """The blob with the pixels that `near(x0, y0, x1, y1)` (a bool window) marks and that are
     connected to it within `margin` pixels of its box added: the same object's darker or blurred
     pixels. `size` is the image's (W, H)."""
-    import cv2
-
     w, h = size
     x0, y0, x1, y1 = blob.bbox
     a, b, c, d = max(0, x0 - margin), max(0, y0 - margin), min(w, x1 + margin), min(h, y1 + margin)
     win = near(a, b, c, d).copy()
     win[y0 - b : y1 - b, x0 - a : x1 - a] |= blob.mask
-    n, labels = cv2.connectedComponents(win.astype(np.uint8), connectivity=8)
+    n, labels, stats, cents = components(win.view(np.uint8))
     seed = labels[y0 - b : y1 - b, x0 - a : x1 - a][blob.mask]
-    keep = np.isin(labels, np.unique(seed[seed > 0]))
-    ys, xs = np.nonzero(keep)
-    if len(xs) == 0:
+    member = np.zeros(n, bool)
+    member[seed] = True
+    member[0] = False
+    ids = np.flatnonzero(member)
+    if len(ids) == 0:
         return blob
-    bx0, by0, bx1, by1 = xs.min(), ys.min(), xs.max() + 1, ys.max() + 1
-    mask = keep[by0:by1, bx0:bx1]
+    # the union of the seed's components, from their stats (no pass over the window)
+    s = stats[ids]
+    bx0, by0 = int(s[:, 0].min()), int(s[:, 1].min())
+    bx1, by1 = int((s[:, 0] + s[:, 2]).max()), int((s[:, 1] + s[:, 3]).max())
+    area = s[:, 4].astype(float)
+    cx, cy = (cents[ids] * area[:, None]).sum(0) / area.sum()
+    mask = member.take(labels[by0:by1, bx0:bx1])
     return Blob(
-        (int(bx0 + a), int(by0 + b), int(bx1 + a), int(by1 + b)),
-        int(mask.sum()),
-        (float(xs.mean() + a), float(ys.mean() + b)),
-        mask,
+        (bx0 + a, by0 + b, bx1 + a, by1 + b), int(area.sum()), (float(cx + a), float(cy + b)), mask
     )
 
 
@@ -81,7 +98,7 @@ def find_blobs(
     import cv2
 
     mask = np.equal(class_map, class_id).view(np.uint8)
-    n, labels, stats, cents = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    n, labels, stats, cents = components(mask)
     blobs = []
     order = np.argsort(-stats[1:, cv2.CC_STAT_AREA]) + 1
     for i in order[:max_blobs]:

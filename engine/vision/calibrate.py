@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..config.detectors import Feature
+from .blobs import components
 
 MIN_PIXELS = 20
 TRIM_D2 = 11.34  # chi-square, 3 degrees of freedom, 99%: pixels beyond are seams and highlights
@@ -40,9 +41,7 @@ def _objects(mask: np.ndarray, k: int) -> list[np.ndarray]:
     MIN_OBJECT pixels are pooled into one."""
     import cv2
 
-    n, labels, stats, _ = cv2.connectedComponentsWithStats(
-        (mask == k).astype(np.uint8), connectivity=8
-    )
+    n, labels, stats, _ = components((mask == k).astype(np.uint8))
     big = [i for i in range(1, n) if stats[i, cv2.CC_STAT_AREA] >= MIN_OBJECT]
     out = [labels == i for i in big]
     specks = (labels > 0) & ~np.isin(labels, big)
