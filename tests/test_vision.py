@@ -110,6 +110,35 @@ def test_ball_features_of_a_true_ball(det, shipped):
     assert vals["field_distance"] is None and vals["velocity"] is None  # no field pose, no past
 
 
+def test_specks_far_smaller_than_a_ball_there_are_not_measured(det, shipped):
+    cam = camera()
+    # a 1 cm speck 1 m ahead (a ball there spans about 30 px), a third-size ball beside it, and
+    # a 4 cm blob 4 m ahead, where a ball spans only about 9 px
+    objects = [((1.0, 0.2, 0.005), 0.005), ((1.0, -0.2, R / 3), R / 3), ((4.0, 0.0, 0.02), 0.02)]
+    rgb, drawn = scene_image(objects, cam=cam)
+    ratios = []
+    for (_, _, rp), ((x, y, _), _) in zip(drawn, objects):
+        ball = np.linalg.norm(np.array([x, y, R]) - cam.position)  # the ball there, by hand
+        ratios.append(rp / (K.fx * math.tan(math.asin(R / ball))))
+    assert ratios[0] < 0.2 < ratios[1] and ratios[2] > 0.2
+    found = measure_frame(frame_of(rgb, cam), det, shipped.field, ("ball",)).candidates["ball"]
+    near = [round(project(cam, p)[0]) for p, _ in objects]
+    assert sorted(min(near, key=lambda n: abs(n - (c.bbox[0] + c.bbox[2]) / 2)) for c in found) == (
+        sorted(near[1:])
+    )
+    off = det.model_copy(
+        update={
+            "ball": det.ball.model_copy(
+                update={"prefilter": det.ball.prefilter.model_copy(update={"min_size_ratio": 0})}
+            )
+        }
+    )
+    assert (
+        len(measure_frame(frame_of(rgb, cam), off, shipped.field, ("ball",)).candidates["ball"])
+        == 3
+    )
+
+
 def test_a_raised_ball_has_height_and_discrepancy(det, shipped):
     cam = camera()
     rgb, _ = scene_image([((1.2, 0.0, R + 0.15), R)], cam=cam)  # 15 cm in the air

@@ -72,6 +72,17 @@ class PreFilter(ConfigModel):
         ge=0,
         le=1,
     )
+    min_size_ratio: Number = described(
+        "Ball only: a blob whose larger side is under this share of the ball's diameter as the "
+        "camera would see it there (the ray through the blob's centre down to the ball's centre "
+        "height) is a speck, dropped before it is measured. Not applied without a camera pose, "
+        "above the horizon or at the image border; 0 turns it off. Assumed: 0.2, five times "
+        "smaller than a ball, far outside any pose error the distance features tolerate",
+        "fraction",
+        default=0.2,
+        ge=0,
+        le=1,
+    )
 
 
 class VelocityGate(ConfigModel):

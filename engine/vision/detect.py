@@ -17,7 +17,14 @@ from ..config.detectors import DetectorConfig, ObjectDetector, VelocityGate
 from ..config.field import FieldConfig
 from .blobs import find_blobs, grow_blob
 from .colors import compile_colors, estimate_gain, scaled_colors
-from .features import Measured, Scene, ball_features, cross_features, robot_features
+from .features import (
+    Measured,
+    Scene,
+    ball_features,
+    cross_features,
+    is_speck,
+    robot_features,
+)
 from .fitness import FeatureScore, passes_checks, passes_sequential, score_features
 from .images import Frame
 
@@ -71,6 +78,7 @@ def measure_frame(
         frame.robot_pose,
         frame.yuv,
         detector.ball.chroma_tolerance if detector.ball is not None else 0.0,
+        detector.own_feet,
     )
     radius = (detector.ball_diameter or field_cfg.ball_diameter) / 2
     out: dict[str, list[Candidate]] = {}
@@ -84,6 +92,8 @@ def measure_frame(
         for blob in find_blobs(scene.class_map, cid, pre.min_width, pre.min_height):
             if blob.count / (blob.width * blob.height) < pre.min_color_fraction:
                 continue
+            if obj == "ball" and is_speck(blob, scene, radius, pre.min_size_ratio):
+                continue
             if obj == "ball" and od.chroma_tolerance > 0:
                 blob = grow_blob(
                     blob,
@@ -94,9 +104,7 @@ def measure_frame(
                     max(2, max(blob.width, blob.height) // 2),
                 )
             if obj == "ball":
-                m = ball_features(
-                    blob, scene, od.color, radius, detector.own_feet, od.chroma_tolerance > 0
-                )
+                m = ball_features(blob, scene, od.color, radius, od.chroma_tolerance > 0)
             elif obj == "robot":
                 chest = next((f.mean for f in od.features if f.name == "chest_height"), 0.38)
                 m = robot_features(blob, scene, od.color, chest)

@@ -7,6 +7,7 @@ product, never set to its mean. Values are fractions, ratios or metres as the fe
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -32,6 +33,7 @@ class Scene:
     robot_pose: tuple[float, float, float] | None
     yuv: np.ndarray | None = None  # the image, for chroma tests
     chroma_tolerance: float = 0.0  # > 0: a pixel of a class's chroma counts for it (any brightness)
+    own_feet: float = 0.0  # m ahead of the robot's origin where its own toes end
 
     @property
     def size(self) -> tuple[int, int]:
@@ -58,11 +60,20 @@ class Scene:
         if (c - a) * (d - b) < min_visible * max(x1 - x0, 1) * max(y1 - y0, 1):
             return None
         win = self.class_map[b:d, a:c]
-        hit = np.isin(win, ids) if len(ids) > 1 else win == ids[0]
+        hit = _members(ids).take(win) if len(ids) > 1 else win == ids[0]
         if shade and self.yuv is not None and self.chroma_tolerance > 0:
             for k in ids:  # shaded pixels of the classes' chroma count too
                 hit |= self.colors.chroma_near(self.yuv[b:d, a:c], k, self.chroma_tolerance)
         return float(hit.mean())
+
+    @functools.cached_property
+    def own_feet_v(self) -> float:
+        """Image row (px) of the robot's own toes (`own_feet` m ahead of the robot's origin);
+        inf without a camera pose or when they are out of view."""
+        if self.camera is None:
+            return math.inf
+        toe = self.camera.project(np.array([self.own_feet, 0.0, 0.0]))
+        return float(toe[1]) if np.isfinite(toe[1]) else math.inf
 
     def ids(self, *names: str) -> tuple[int, ...]:
         return tuple(self.colors.id(n) for n in names if n in self.colors.names)
@@ -87,21 +98,52 @@ class Measured:
     partial: bool = False  # cut by the image border
 
 
+@functools.cache
+def _members(ids: tuple[int, ...]) -> np.ndarray:
+    """(256,) bool: which class ids are in `ids` (a lookup is faster than np.isin)."""
+    out = np.zeros(256, bool)
+    out[list(ids)] = True
+    return out
+
+
 def fit_circle(points: np.ndarray) -> tuple[float, float, float, float] | None:
     """Least-squares circle (Kasa) through (N, 2) points: centre, radius and the sd of the point
     distances over the radius. None for fewer than 5 points or a degenerate fit."""
     if len(points) < 5:
         return None
-    x, y = points[:, 0], points[:, 1]
-    a = np.stack([x, y, np.ones_like(x)], -1)
-    sol, *_ = np.linalg.lstsq(a, x * x + y * y, rcond=None)
-    cx, cy = sol[0] / 2, sol[1] / 2
-    r2 = sol[2] + cx * cx + cy * cy
+    # centred on the points' mean the normal equations of the Kasa fit decouple: the centre
+    # from a 2 x 2 system, the constant from the mean of x^2 + y^2
+    m = points.mean(0)
+    x, y = (points - m).T
+    z = x * x + y * y
+    sxx, syy, sxy = float(x @ x), float(y @ y), float(x @ y)
+    sxz, syz = float(x @ z), float(y @ z)
+    det = sxx * syy - sxy * sxy
+    if not det > 1e-9 * max(sxx * syy, 1e-300):  # collinear points: no circle
+        return None
+    cx, cy = (sxz * syy - syz * sxy) / det / 2, (syz * sxx - sxz * sxy) / det / 2
+    r2 = float(z.mean()) + cx * cx + cy * cy
     if not r2 > 0:
         return None
     r = math.sqrt(r2)
     dev = float(np.std(np.hypot(x - cx, y - cy)) / r)
-    return float(cx), float(cy), r, dev
+    return float(cx + m[0]), float(cy + m[1]), r, dev
+
+
+def is_speck(blob: Blob, scene: Scene, radius: float, min_ratio: float) -> bool:
+    """Whether the blob is far smaller than a ball of `radius` (m) would look where it lies: its
+    larger side under `min_ratio` of the ball's projected diameter (px). False where that cannot
+    be said: no camera pose, at the image border, at or above the horizon."""
+    cam, (w, h) = scene.camera, scene.size
+    x0, y0, x1, y1 = blob.bbox
+    if min_ratio <= 0 or cam is None or x0 <= 0 or y0 <= 0 or x1 >= w or y1 >= h:
+        return False
+    hit = cam.ground_point(np.array([(x0 + x1) / 2, (y0 + y1) / 2]), height=radius)
+    if not np.isfinite(hit[0]):
+        return False
+    f = (scene.intrinsics.fx + scene.intrinsics.fy) / 2
+    diameter = 2 * f * radius / float(np.linalg.norm(hit - cam.position))
+    return max(blob.width, blob.height) < min_ratio * diameter
 
 
 def outside_carpet(p: tuple[float, float], field: FieldConfig) -> float:
@@ -112,7 +154,7 @@ def outside_carpet(p: tuple[float, float], field: FieldConfig) -> float:
 
 
 def ball_features(
-    blob: Blob, scene: Scene, color: str, radius: float, own_feet: float, grown: bool = False
+    blob: Blob, scene: Scene, color: str, radius: float, grown: bool = False
 ) -> Measured:
     """Orange fraction, green/white below (the band 2 radii tall under the ball, stopping at the
     robot's own feet; unavailable when under a quarter of it is on the field), circle deviation,
@@ -132,10 +174,6 @@ def ball_features(
         cx, cy, r, dev = fit
         r += 0.5  # contour pixel centres lie half a pixel inside the blob's edge
     side = r * math.sqrt(2.0)
-    feet_v = math.inf
-    if scene.camera is not None:
-        toe = scene.camera.project(np.array([own_feet, 0.0, 0.0]))
-        feet_v = float(toe[1]) if np.isfinite(toe[1]) else math.inf
     square = (cx - side / 2, cy - side / 2, cx + side / 2, cy + side / 2)
     v: dict[str, float | list[float] | None] = {
         "orange_fraction": _mask_fraction(blob, size, *square)
@@ -149,7 +187,7 @@ def ball_features(
             max(cy + r, by1) + 2 * r,
             scene.ids("green", "white"),
             0.25,
-            feet_v,
+            scene.own_feet_v,
             shade=True,
         ),
         "circle_deviation": dev,
