@@ -56,6 +56,29 @@ class Variation(ConfigModel):
     angle_jitter: Angle = described(
         "Sd of the camera roll/pitch/yaw jitter", "rad", default=0.004, ge=0
     )
+    contact_shadow: Number = described(
+        "Share of the light a ball on the ground takes from the carpet right under it (a soft "
+        "shadow about a ball's radius wide, darkest at the contact point); 0: none. Assumed: "
+        "0.3-0.5 in halls lit from above",
+        "fraction 0..1",
+        default=0.0,
+        ge=0,
+        le=1,
+    )
+
+
+class Shadow(ConfigModel):
+    """A region of the field in shadow (a robot's or a person's, a dark corner of the hall):
+    everything seen above this disc of the floor gets less light."""
+
+    position: tuple[Length, Length] = described("Centre on the floor (x, y)", "m")
+    radius: Length = described("Radius of the full shadow", "m", gt=0)
+    strength: Number = described(
+        "Share of the light blocked inside (0.5: half as bright)", "fraction 0..1", gt=0, le=1
+    )
+    softness: Length = described(
+        "Width of the penumbra, where the shadow fades to nothing", "m", default=0.1, ge=0
+    )
 
 
 class Venue(ConfigModel):
@@ -126,6 +149,7 @@ class SceneConfig(ConfigModel):
     variation: Variation = Field(default_factory=Variation, description="Per-frame variation")
     venue: Venue = Field(default_factory=Venue, description="Colours and walls")
     objects: list[SceneObject] = Field(default_factory=list, description="What is in view")
+    shadows: list[Shadow] = Field(default_factory=list, description="Shadowed regions of the floor")
 
 
 class VenueFile(ConfigModel):

@@ -17,6 +17,7 @@ import numpy as np
 from ..config.field import FieldConfig
 from ..config.scene import BallObject, BoxObject, RobotObject, SceneConfig, SoccerBallObject
 from ..kinematics import CameraModel, Intrinsics, nao_camera
+from .shadows import light_factor
 from .shapes import (
     MATERIALS,
     PATCH_CENTRES,
@@ -203,6 +204,10 @@ class Renderer:
         colour = self.palette.take(material, axis=0)  # take: ~6x faster than fancy indexing
         for where, cols in painted:
             colour[where] = cols
+        balls = [s for s in shapes if s.material == "ball"]
+        light = light_factor(o, d, depth, material, self.scene.shadows, balls, var.contact_shadow)
+        if light is not None:
+            colour *= light[:, None]
         gain = np.float32(var.gain * (1.0 + rng.normal(0.0, var.gain_sd)))
         off = int(rng.integers(0, len(self.noise_bank) - 3 * n))
         noise = self.noise_bank[off : off + 3 * n].reshape(n, 3)
