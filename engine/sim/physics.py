@@ -22,8 +22,7 @@ class Physics:
         self.pymunk = pymunk
         self.field, self.sim = field, sim
         space = pymunk.Space()
-        space.gravity = (0.0, 0.0)
-        space.damping = 1.0
+        space.damping = 1.0  # no drag from the space (pymunk's default gravity is none)
         self.space = space
         self._statics(field, sim)
         r = field.ball_diameter / 2
