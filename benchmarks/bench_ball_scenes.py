@@ -1,7 +1,8 @@
 """Issue 12 target on rendered frames: balls from 0.3 m to 6 m, in the middle of the image and cut
-by its border, under lighting gains 0.6-1.4, with orange and maroon clutter off the field: recall
->= 0.95 wherever the ball spans >= 6 px, precision >= 0.99, for the shipped detector. The renderer
-shades the ball (lit top, dark side); it casts no shadows.
+by its border, and in the shadow of something beside the field (half the light), under lighting
+gains 0.6-1.4, every ball with its contact shadow on the carpet, with orange and maroon clutter off
+the field: recall >= 0.95 wherever the ball spans >= 6 px, precision >= 0.99, for the shipped
+detector.
 
     .venv/bin/python benchmarks/bench_ball_scenes.py [--frames 3] [--size 320x240]
 """
@@ -21,7 +22,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from _util import machine
 
 from engine.config import load_tree
-from engine.config.scene import BallObject, BoxObject, SceneCamera, SceneConfig, Variation
+from engine.config.scene import (
+    BallObject,
+    BoxObject,
+    SceneCamera,
+    SceneConfig,
+    Shadow,
+    Variation,
+)
 from engine.geometry import box_matches
 from engine.scene.render import Renderer
 from engine.vision.detect import measure_frame, select
@@ -29,6 +37,8 @@ from engine.vision.images import Frame, rgb_to_yuv
 
 DISTANCES = (0.3, 0.5, 0.8, 1.2, 2.0, 3.0, 4.0, 5.0, 6.0)
 GAINS = (0.6, 0.8, 1.0, 1.2, 1.4)
+PLACES = ("middle", "border", "shadow")
+CONTACT_SHADOW = 0.4  # assumed: a hall lit from above (see Variation.contact_shadow)
 CLUTTER = [
     BoxObject(
         name="orange shirt", position=(6.2, 1.4), size=(0.3, 0.4, 0.6), colour=(255, 110, 20)
@@ -48,11 +58,15 @@ def scene(distance: float, place: str, gain: float) -> SceneConfig:
     )
     # at the border: the ball's centre on the image's left edge (half the horizontal fov)
     y = distance * math.tan(cam.fov[0] / 2) if place == "border" else 0.1
+    x = -4.0 + distance
+    # in shadow: a disc of half the light around the ball, wider than the image shows of it
+    shade = [Shadow(position=(x, y), radius=0.3 + 0.15 * distance, strength=0.5)]
     return SceneConfig(
         description=f"ball at {distance} m, {place}, gain {gain}",
         camera=cam,
-        objects=[BallObject(name="ball", position=(-4.0 + distance, y), label=True), *CLUTTER],
-        variation=Variation(gain=gain),
+        objects=[BallObject(name="ball", position=(x, y), label=True), *CLUTTER],
+        variation=Variation(gain=gain, contact_shadow=CONTACT_SHADOW),
+        shadows=shade if place == "shadow" else [],
     )
 
 
@@ -69,7 +83,7 @@ def main() -> None:
     t0 = time.process_time()
     rows = {}
     for gain in GAINS:
-        for place in ("middle", "border"):
+        for place in PLACES:
             for d in DISTANCES:
                 renderer = Renderer(scene(d, place, gain), config.field)
                 rng = np.random.default_rng([int(d * 100), int(gain * 10), place == "border"])

@@ -29,6 +29,9 @@ ball:
   threshold: 0.3
   velocity: {min_dt: 0.1, max_dt: 0.5}  # a real log: irregular steps, so >= 0.1 s
   chroma_tolerance: 3.0   # sd, the colour classes' own cut-off, on chroma alone
+  # the 2009 camera darkens towards its corners (as for auto_gain, left off): dim carpet there
+  # is no shadow; with the search on, 100 regions of 200 upscaled frames passed as "in shadow"
+  shadow_search: false
   prefilter: {min_width: 2, min_height: 2, min_color_fraction: 0.25}
   # the 2012 sequential detector (paper ref. [2]): binary checks in order, no velocity; the
   # cut-offs are assumed (plausible hand-set values of that time), each says why

@@ -142,11 +142,20 @@ class ObjectDetector(ConfigModel):
     features: list[Feature] = Field(min_length=1, description="Measurements in order")
     chroma_tolerance: Number = described(
         "Ball: pixels whose chroma (U, V) lies within this Mahalanobis distance of a colour "
-        "class count for it whatever their brightness: each blob grows over the ball's dark "
-        "side and blurred rim, and shaded carpet below the ball counts as green (0: off)",
+        "class count for it whatever their brightness, and so do pixels of the class under "
+        "less light (Y and the chroma offsets from 128 scaled down alike, to a quarter): each "
+        "blob grows over the ball's dark side and blurred rim, and shaded carpet below the ball "
+        "counts as green (0: off)",
         "sd",
         default=0.0,
         ge=0,
+    )
+    shadow_search: bool = Field(
+        default=True,
+        description="Ball, with chroma_tolerance: also look for balls seen only in their "
+        "colour's shade, where the carpet around them is in shadow (under 80% of the carpet "
+        "class's brightness). Off for a camera whose image darkens towards its corners "
+        "(vignetting), where dim carpet does not mean a shadow",
     )
     velocity: VelocityGate = Field(
         default_factory=VelocityGate,

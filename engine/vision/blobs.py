@@ -114,3 +114,50 @@ def find_blobs(
             )
         )
     return blobs
+
+
+def merge_blobs(a: Blob, b: Blob) -> Blob:
+    """One blob of both blobs' pixels."""
+    x0, y0 = min(a.bbox[0], b.bbox[0]), min(a.bbox[1], b.bbox[1])
+    x1, y1 = max(a.bbox[2], b.bbox[2]), max(a.bbox[3], b.bbox[3])
+    mask = np.zeros((y1 - y0, x1 - x0), bool)
+    for blob in (a, b):
+        bx0, by0, bx1, by1 = blob.bbox
+        mask[by0 - y0 : by1 - y0, bx0 - x0 : bx1 - x0] |= blob.mask
+    ys, xs = np.nonzero(mask)
+    return Blob(
+        (x0, y0, x1, y1), len(xs), (float(xs.mean() + x0 + 0.5), float(ys.mean() + y0 + 0.5)), mask
+    )
+
+
+def coarse_blobs(mask: np.ndarray, min_size: int, max_blobs: int = 16) -> list[Blob]:
+    """Regions of a bool mask found at half resolution (a quarter of the components' cost),
+    pixels up to 4 apart joined (a dim object's noisy pixels are scattered), largest first, at
+    least `min_size` pixels wide or tall at full resolution: each a Blob of the mask's pixels
+    within its box (a sparse search, for rare classes)."""
+    import cv2
+
+    small = cv2.dilate(np.ascontiguousarray(mask[::2, ::2]).view(np.uint8), np.ones((3, 3)))
+    n, _, stats, _ = components(small)
+    h, w = mask.shape
+    out = []
+    for i in np.argsort(-stats[1:, 4])[:max_blobs] + 1:
+        x, y, bw, bh = (int(v) for v in stats[i, :4])
+        if max(bw, bh) * 2 < min_size:
+            continue
+        x0, y0 = max(0, 2 * x - 1), max(0, 2 * y - 1)
+        x1, y1 = min(w, 2 * (x + bw) + 1), min(h, 2 * (y + bh) + 1)
+        pix = mask[y0:y1, x0:x1]
+        ys, xs = np.nonzero(pix)
+        if len(xs) == 0:
+            continue
+        a, b, c, d = xs.min(), ys.min(), xs.max() + 1, ys.max() + 1
+        out.append(
+            Blob(
+                (int(x0 + a), int(y0 + b), int(x0 + c), int(y0 + d)),
+                len(xs),
+                (float(xs.mean() + x0 + 0.5), float(ys.mean() + y0 + 0.5)),
+                pix[b:d, a:c],
+            )
+        )
+    return out

@@ -17,6 +17,7 @@ import numpy as np
 from ..config.detectors import BoxColor, GaussianColor, MixtureColor
 
 BITS = 6  # bits per channel in the table
+MIN_SHADE = 0.25  # assumed: a shadow down to a quarter of the light; darker, chroma is noise
 SHIFT = 8 - BITS
 
 
@@ -29,24 +30,52 @@ class ColorTable:
     def id(self, name: str) -> int:
         return self.names.index(name) + 1
 
-    def chroma_near(self, yuv: np.ndarray, class_id: int, limit: float) -> np.ndarray:
-        """(H, W) bool: pixels whose chroma (U, V) lies within `limit` Mahalanobis units of the
-        class (within the box's U and V ranges widened by limit/3 of their half-width), whatever
-        their brightness; by a 256 x 256 lookup table of (U, V) (chroma classes are narrow: no
-        coarser cells)."""
-        table = _chroma_table(self.chroma[class_id - 1], float(limit))
+    def brightness(self, class_id: int) -> float:
+        """The class's mean brightness Y (mixture: its brightest part)."""
+        return _brightness(self.chroma[class_id - 1])
+
+    def shade_id(self, name: str) -> int | None:
+        """The id of the class's shade, if the table has one (see `compile_colors`)."""
+        return self.id(name + SHADE) if name + SHADE in self.names else None
+
+    def chroma_near(
+        self, yuv: np.ndarray, class_id: int, limit: float, cells: np.ndarray | None = None
+    ) -> np.ndarray:
+        """(H, W) bool: pixels of the class's chroma within `limit` Mahalanobis units (within the
+        box's U and V ranges widened by limit/3 of their half-width) - either their own chroma,
+        whatever their brightness (a camera's shading), or the class under less light: a
+        shadow scales Y and the chroma offsets (U - 128, V - 128) alike, so a pixel down to
+        MIN_SHADE of the class's brightness is tested with its offsets scaled back up. By lookup
+        tables: 256 x 256 over (U, V) for the first test (chroma classes are narrow: no coarser
+        cells), the colour table's 64^3 cells for the second (`cells`: the window's cell
+        indices, `cells(yuv)`, when the caller has them)."""
+        entry = self.chroma[class_id - 1]
+        table = _chroma_table(entry, float(limit))
         idx = np.left_shift(yuv[..., 1], 8, dtype=np.uint16)
         idx |= yuv[..., 2]
-        return table.take(idx)
+        hit = table.take(idx)
+        hit |= _shade_table(entry, float(limit)).take(_cells(yuv) if cells is None else cells)
+        return hit
 
-    def classify(self, yuv: np.ndarray) -> np.ndarray:
-        """(H, W, 3) uint8 YUV -> (H, W) uint8 class ids."""
-        q = np.right_shift(yuv, SHIFT)
-        idx = np.empty(q.shape[:2], np.uint32)  # built in place: 4x fewer temporaries
-        np.left_shift(q[..., 0], 2 * BITS, out=idx, dtype=np.uint32)
-        idx |= np.left_shift(q[..., 1], BITS, dtype=np.uint32)
-        idx |= q[..., 2]
-        return self.lut.take(idx)
+    def classify(self, yuv: np.ndarray, cells: np.ndarray | None = None) -> np.ndarray:
+        """(H, W, 3) uint8 YUV -> (H, W) uint8 class ids (from `cells(yuv)` if given)."""
+        return self.lut.take(_cells(yuv) if cells is None else cells)
+
+    @staticmethod
+    def cells(yuv: np.ndarray) -> np.ndarray:
+        """(H, W) uint32 indices of the table's cells: what `classify` and `chroma_near` look
+        up, computed once per frame."""
+        return _cells(yuv)
+
+
+def _cells(yuv: np.ndarray) -> np.ndarray:
+    """(H, W, 3) uint8 YUV -> (H, W) indices of the colour table's cells."""
+    q = np.right_shift(yuv, SHIFT)
+    idx = np.empty(q.shape[:2], np.uint32)  # built in place: 4x fewer temporaries
+    np.left_shift(q[..., 0], 2 * BITS, out=idx, dtype=np.uint32)
+    idx |= np.left_shift(q[..., 1], BITS, dtype=np.uint32)
+    idx |= q[..., 2]
+    return idx
 
 
 def _centres() -> np.ndarray:
@@ -71,14 +100,21 @@ def _scores(model, pts: np.ndarray) -> np.ndarray:
     return out.max(-1)
 
 
-def compile_colors(colors: dict[str, GaussianColor | MixtureColor | BoxColor]) -> ColorTable:
-    """The lookup table for a detector config's colour classes (cached by content)."""
+SHADE = " (shaded)"  # suffix of a class's shade (`compile_colors`)
+
+
+def compile_colors(
+    colors: dict[str, GaussianColor | MixtureColor | BoxColor], shade: str | None = None
+) -> ColorTable:
+    """The lookup table for a detector config's colour classes (cached by content). With
+    `shade`, that class's colour under less light (down to MIN_SHADE of its brightness, chroma
+    offsets scaled alike) becomes one more class, `shade + SHADE`, in cells no class claims."""
     key = json.dumps([[n, c.model_dump()] for n, c in colors.items()])
-    return _compile(key)
+    return _compile(key, shade)
 
 
 @functools.lru_cache(maxsize=64)
-def _compile(key: str) -> ColorTable:
+def _compile(key: str, shade: str | None) -> ColorTable:
     kinds: dict[str, Any] = {"gaussian": GaussianColor, "mixture": MixtureColor, "box": BoxColor}
     models = {n: kinds[c["model"]].model_validate(c) for n, c in json.loads(key)}
     pts = _centres()
@@ -89,7 +125,14 @@ def _compile(key: str) -> ColorTable:
         take = (s <= 1.0) & (s < best)
         lut[take] = i
         best[take] = s[take]
-    return ColorTable(tuple(models), lut, tuple(_chroma(m) for m in models.values()))
+    names, chroma = tuple(models), tuple(_chroma(m) for m in models.values())
+    if shade is not None and shade in models:
+        shaded, lit = _relit(pts, _brightness(_chroma(models[shade])))
+        free = lut[shaded] == 0
+        shaded, lit = shaded[free], lit[free]
+        lut[shaded[_scores(models[shade], lit) <= 1.0]] = len(names) + 1
+        names, chroma = names + (shade + SHADE,), chroma + (_chroma(models[shade]),)
+    return ColorTable(names, lut, chroma)
 
 
 _CHROMA_TABLES: dict = {}
@@ -110,27 +153,64 @@ def _chroma_table(chroma: tuple, limit: float) -> np.ndarray:
     return inside
 
 
-def _chroma_inside(chroma: tuple, uv: np.ndarray, limit: float) -> np.ndarray:
-    kind, a, b = chroma
+def _relit(pts: np.ndarray, y_ref: float) -> tuple[np.ndarray, np.ndarray]:
+    """The indices of the (N, 3) YUV points that could be a colour of brightness `y_ref` under
+    less light (down to MIN_SHADE of it), and their colours at `y_ref`: Y and the chroma
+    offsets from 128 scale alike."""
+    y = pts[:, 0]
+    shaded = np.flatnonzero((y < y_ref) & (y >= MIN_SHADE * y_ref))
+    lit = np.empty((len(shaded), 3))
+    lit[:, 0] = y_ref
+    lit[:, 1:] = 128 + (pts[shaded, 1:] - 128) * (y_ref / y[shaded])[:, None]
+    return shaded, lit
+
+
+def _shade_table(chroma: tuple, limit: float) -> np.ndarray:
+    """(64^3,) bool over the colour table's cells: the class under less light (`chroma_near`)."""
+    key = ("shade", id(chroma), limit)
+    hit = _CHROMA_TABLES.get(key)
+    if hit is not None and hit[0] is chroma:
+        return hit[1]
+    pts = _centres()
+    shaded, lit = _relit(pts, _brightness(chroma))
+    # scaling a dim pixel back up scales its sensor noise too: assumed, half of a class's
+    # chroma spread at full light is noise, so the limit widens to sqrt((1 + s^2) / 2)
+    s = _brightness(chroma) / pts[shaded, 0]
+    inside = np.zeros(len(pts), bool)
+    inside[shaded] = _chroma_inside(chroma, lit[:, 1:], limit * np.sqrt((1 + s * s) / 2))
+    _CHROMA_TABLES[key] = (chroma, inside)
+    return inside
+
+
+def _chroma_inside(chroma: tuple, uv: np.ndarray, limit: float | np.ndarray) -> np.ndarray:
+    kind, a, b, _ = chroma
     if kind == "mixture":
         return np.any([_chroma_inside(part, uv, limit) for part in a], axis=0)
     if kind == "gaussian":
         d = uv - a
         return np.einsum("ni,ij,nj->n", d, b, d) <= limit * limit
-    half = (b - a) / 2 * (1 + limit / 3)
+    half = (b - a) / 2 * (1 + np.asarray(limit, float)[..., None] / 3)
     return (np.abs(uv - (a + b) / 2) <= half).all(-1)
+
+
+def _brightness(chroma: tuple) -> float:
+    """The class's brightness Y (mixture: its brightest part), which shadows scale down."""
+    kind, a, b, y = chroma
+    return max(_brightness(part) for part in a) if kind == "mixture" else y
 
 
 def _chroma(model) -> tuple:
     if isinstance(model, MixtureColor):
-        return "mixture", [_chroma(c) for c in model.components], None
+        return "mixture", [_chroma(c) for c in model.components], None, 0.0
     if isinstance(model, GaussianColor):
         cov = np.asarray(model.covariance, dtype=float)[1:, 1:]
-        return "gaussian", np.asarray(model.mean[1:], np.float32), np.linalg.inv(cov)
+        mean = np.asarray(model.mean[1:], np.float32)
+        return "gaussian", mean, np.linalg.inv(cov), float(model.mean[0])
     return (
         "box",
         np.array([model.u[0], model.v[0]], float),
         np.array([model.u[1], model.v[1]], float),
+        (model.y[0] + model.y[1]) / 2,
     )
 
 

@@ -13,9 +13,11 @@ import math
 from collections import deque
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from ..config.detectors import DetectorConfig, ObjectDetector, VelocityGate
 from ..config.field import FieldConfig
-from .blobs import find_blobs, grow_blob
+from .blobs import Blob, coarse_blobs, find_blobs, grow_blob, merge_blobs
 from .colors import compile_colors, estimate_gain, scaled_colors
 from .features import (
     Measured,
@@ -23,6 +25,7 @@ from .features import (
     ball_features,
     cross_features,
     is_speck,
+    lies_in_shadow,
     robot_features,
 )
 from .fitness import FeatureScore, passes_checks, passes_sequential, score_features
@@ -68,9 +71,17 @@ def measure_frame(
     if detector.auto_gain is not None and detector.auto_gain.reference in detector.colors:
         ref = detector.colors[detector.auto_gain.reference]
         gain = estimate_gain(frame.yuv, ref, detector.auto_gain)
-    colors = compile_colors(scaled_colors(detector.colors, gain))
+    ball = detector.ball
+    # a ball that grows over its dark side is also looked for in shadow (its colour's shade)
+    shade = (
+        ball.color
+        if ball is not None and ball.chroma_tolerance > 0 and ball.shadow_search
+        else None
+    )
+    colors = compile_colors(scaled_colors(detector.colors, gain), shade)
+    cells = colors.cells(frame.yuv)
     scene = Scene(
-        colors.classify(frame.yuv),
+        colors.classify(frame.yuv, cells),
         colors,
         frame.intrinsics,
         frame.camera,
@@ -79,6 +90,7 @@ def measure_frame(
         frame.yuv,
         detector.ball.chroma_tolerance if detector.ball is not None else 0.0,
         detector.own_feet,
+        cells,
     )
     radius = (detector.ball_diameter or field_cfg.ball_diameter) / 2
     out: dict[str, list[Candidate]] = {}
@@ -89,20 +101,15 @@ def measure_frame(
         pre = od.prefilter
         cands = []
         cid = colors.id(od.color)
-        for blob in find_blobs(scene.class_map, cid, pre.min_width, pre.min_height):
-            if blob.count / (blob.width * blob.height) < pre.min_color_fraction:
-                continue
-            if obj == "ball" and is_speck(blob, scene, radius, pre.min_size_ratio):
-                continue
-            if obj == "ball" and od.chroma_tolerance > 0:
-                blob = grow_blob(
-                    blob,
-                    lambda a, b, c, d, k=cid, g=od.chroma_tolerance: colors.chroma_near(
-                        frame.yuv[b:d, a:c], k, g
-                    ),
-                    scene.size,
-                    max(2, max(blob.width, blob.height) // 2),
-                )
+        if obj == "ball":
+            blobs = ball_blobs(scene, od, radius)
+        else:
+            blobs = [
+                b
+                for b in find_blobs(scene.class_map, cid, pre.min_width, pre.min_height)
+                if b.count / (b.width * b.height) >= pre.min_color_fraction
+            ]
+        for blob in blobs:
             if obj == "ball":
                 m = ball_features(blob, scene, od.color, radius, od.chroma_tolerance > 0)
             elif obj == "robot":
@@ -113,6 +120,52 @@ def measure_frame(
             cands.append(Candidate(blob.bbox, blob.count, m))
         out[obj] = cands
     return FrameMeasurement(frame.name, frame.frame, frame.time, frame.pose_source, frame.size, out)
+
+
+def ball_blobs(scene: Scene, od: ObjectDetector, radius: float) -> list[Blob]:
+    """The ball's blobs to measure: those of its colour past the prefilter, grown over the
+    ball's darker pixels; where the table has the colour's shade, each joined by the shaded
+    pixels it touches (a ball half in shadow), and blobs seen only in the shade that are no
+    specks and lie in a shadow (a ball in shadow)."""
+    pre, colors = od.prefilter, scene.colors
+    cid = colors.id(od.color)
+
+    def grown(blob: Blob) -> Blob:
+        if od.chroma_tolerance <= 0 or scene.yuv is None:
+            return blob
+        g = od.chroma_tolerance
+        return grow_blob(
+            blob,
+            lambda a, b, c, d: scene.near(a, b, c, d, cid, g),
+            scene.size,
+            max(2, max(blob.width, blob.height) // 2),
+        )
+
+    def kept(blob: Blob) -> bool:
+        return blob.count / (blob.width * blob.height) >= pre.min_color_fraction and not is_speck(
+            blob, scene, radius, pre.min_size_ratio
+        )
+
+    lit = [b for b in find_blobs(scene.class_map, cid, pre.min_width, pre.min_height) if kept(b)]
+    shade = colors.shade_id(od.color)
+    if shade is None or np.count_nonzero(scene.class_map == shade) < 4 * pre.min_width:
+        return [grown(b) for b in lit]
+    in_shadow = []
+    for blob in coarse_blobs(scene.class_map == shade, 2 * pre.min_width, max_blobs=16):
+        near = next((i for i, b in enumerate(lit) if _touch(blob.bbox, b.bbox)), None)
+        if near is not None:  # a lit ball's shaded part: one blob with it
+            lit[near] = merge_blobs(lit[near], blob)
+        elif not is_speck(blob, scene, radius, pre.min_size_ratio) and lies_in_shadow(blob, scene):
+            # a dim ball's pixels are noisy: its colour fraction counts once it has grown
+            blob = grown(blob)
+            if blob.count / (blob.width * blob.height) >= pre.min_color_fraction:
+                in_shadow.append(blob)
+    return [grown(b) for b in lit] + in_shadow
+
+
+def _touch(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> bool:
+    """Whether two pixel boxes overlap or touch."""
+    return a[0] <= b[2] and b[0] <= a[2] and a[1] <= b[3] and b[1] <= a[3]
 
 
 def unscored(cands: list[Candidate]) -> list[Candidate]:

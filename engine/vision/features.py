@@ -34,6 +34,13 @@ class Scene:
     yuv: np.ndarray | None = None  # the image, for chroma tests
     chroma_tolerance: float = 0.0  # > 0: a pixel of a class's chroma counts for it (any brightness)
     own_feet: float = 0.0  # m ahead of the robot's origin where its own toes end
+    cells: np.ndarray | None = None  # the colour table's cell of each pixel (`ColorTable.cells`)
+
+    def near(self, x0: int, y0: int, x1: int, y1: int, class_id: int, limit: float) -> np.ndarray:
+        """`ColorTable.chroma_near` over a window of the image (pixels x0..x1, y0..y1)."""
+        assert self.yuv is not None
+        cells = None if self.cells is None else self.cells[y0:y1, x0:x1]
+        return self.colors.chroma_near(self.yuv[y0:y1, x0:x1], class_id, limit, cells)
 
     @property
     def size(self) -> tuple[int, int]:
@@ -63,7 +70,7 @@ class Scene:
         hit = _members(ids).take(win) if len(ids) > 1 else win == ids[0]
         if shade and self.yuv is not None and self.chroma_tolerance > 0:
             for k in ids:  # shaded pixels of the classes' chroma count too
-                hit |= self.colors.chroma_near(self.yuv[b:d, a:c], k, self.chroma_tolerance)
+                hit |= self.near(a, b, c, d, k, self.chroma_tolerance)
         return float(hit.mean())
 
     @functools.cached_property
@@ -131,19 +138,49 @@ def fit_circle(points: np.ndarray) -> tuple[float, float, float, float] | None:
 
 
 def is_speck(blob: Blob, scene: Scene, radius: float, min_ratio: float) -> bool:
-    """Whether the blob is far smaller than a ball of `radius` (m) would look where it lies: its
-    larger side under `min_ratio` of the ball's projected diameter (px). False where that cannot
-    be said: no camera pose, at the image border, at or above the horizon."""
+    """Whether the blob is far smaller than a ball of `radius` (m) would look where it lies:
+    under `min_ratio` of the ball's projected diameter (px) in its larger side, or, cut by one
+    border, in its extent along that border (a cut ball shows at least the chord its visible
+    height implies). False where that cannot be said: no camera pose, cut by two borders, at
+    or above the horizon."""
     cam, (w, h) = scene.camera, scene.size
     x0, y0, x1, y1 = blob.bbox
-    if min_ratio <= 0 or cam is None or x0 <= 0 or y0 <= 0 or x1 >= w or y1 >= h:
+    cut_x, cut_y = x0 <= 0 or x1 >= w, y0 <= 0 or y1 >= h
+    if min_ratio <= 0 or cam is None or (cut_x and cut_y):
         return False
     hit = cam.ground_point(np.array([(x0 + x1) / 2, (y0 + y1) / 2]), height=radius)
     if not np.isfinite(hit[0]):
         return False
     f = (scene.intrinsics.fx + scene.intrinsics.fy) / 2
     diameter = 2 * f * radius / float(np.linalg.norm(hit - cam.position))
-    return max(blob.width, blob.height) < min_ratio * diameter
+    if not (cut_x or cut_y):
+        return max(blob.width, blob.height) < min_ratio * diameter
+    along, across = (blob.height, blob.width) if cut_x else (blob.width, blob.height)
+    seen = min(float(across), diameter / 2)  # the visible height of the cut ball
+    chord = 2 * math.sqrt(seen * (diameter - seen))
+    return along < min_ratio * chord
+
+
+SHADOW_CARPET = 0.8  # assumed: carpet under 80% of its class's brightness is in shadow
+
+
+def lies_in_shadow(blob: Blob, scene: Scene, carpet: str = "green") -> bool:
+    """Whether the carpet around the blob (a ring one blob size wide) is in shadow: its median
+    brightness under SHADOW_CARPET of the carpet class's. A ball seen only in its shaded colour
+    must lie in a shadow; a dark orange-ish thing on lit carpet is something else. False when
+    too little carpet is in view to say."""
+    if carpet not in scene.colors.names or scene.yuv is None:
+        return False
+    k = scene.colors.id(carpet)
+    (w, h), (x0, y0, x1, y1) = scene.size, blob.bbox
+    m = max(blob.width, blob.height)
+    a, b, c, d = max(0, x0 - m), max(0, y0 - m), min(w, x1 + m), min(h, y1 + m)
+    win = scene.yuv[b:d, a:c]
+    ring = scene.near(a, b, c, d, k, max(scene.chroma_tolerance, 3.0))
+    ring[y0 - b : y1 - b, x0 - a : x1 - a] = False
+    if ring.sum() < 2 * m:
+        return False
+    return float(np.median(win[..., 0][ring])) < SHADOW_CARPET * scene.colors.brightness(k)
 
 
 def outside_carpet(p: tuple[float, float], field: FieldConfig) -> float:
