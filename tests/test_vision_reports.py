@@ -83,6 +83,35 @@ def test_labels_with_several_boxes_and_partial_balls(tmp_path):
     assert none.precision is None and none.recall is None and none.unlabelled == 3
 
 
+def test_labels_are_of_one_object_the_ball_by_default(tmp_path):
+    f = tmp_path / "l.jsonl"
+    f.write_text(
+        '{"image": "a.png", "bbox": [0, 0, 10, 10]}\n'
+        '{"image": "a.png", "object": "robot", "bbox": [40, 10, 60, 50]}\n'
+        '{"image": "b.png", "object": "penalty_cross", "bbox": null}\n'
+    )
+    assert set(read_labels(f)) == {"a.png"} and read_labels(f)["a.png"].boxes == ((0, 0, 10, 10),)
+    assert read_labels(f, "robot")["a.png"].boxes == ((40, 10, 60, 50),)
+    assert read_labels(f, "penalty_cross")["b.png"] == Label(())
+    f.write_text('{"image": "a.png", "object": "goal", "bbox": null}\n')
+    with pytest.raises(ValueError, match=r"l.jsonl:1: \"object\": 'goal' is none of ball, robot"):
+        read_labels(f)
+
+
+def test_objects_without_labels_are_reported_na(frames, tmp_path):
+    folder, boxes = frames
+    labels = tmp_path / "l.jsonl"
+    labels.write_text(
+        "".join(f'{{"image": "f{i}.png", "bbox": {list(b)}}}\n' for i, b in enumerate(boxes))
+    )
+    r = run("score-detections", folder, "--labels", labels, "--object", "all")
+    assert r.exit_code == 0, r.output
+    assert "labels: no robot labels: its precision and recall are n/a" in r.output
+    robot = [line for line in r.output.splitlines() if line.startswith("robot ")]
+    assert robot and all(line.split()[-3:] == ["n/a", "n/a", "n/a"] for line in robot)
+    assert all(line.split()[5:9] == ["0", "0", "0", "0"] for line in robot)
+
+
 def read_labels_text(tmp_path):
     f = tmp_path / "m.jsonl"
     f.write_text(
@@ -98,9 +127,9 @@ def test_labels_that_match_no_image_report_na_and_warn(frames, tmp_path):
     lab = tmp_path / "other.jsonl"
     lab.write_text('{"image": "nosuch.png", "bbox": [0, 0, 5, 5]}\n')
     r = run("score-detections", folder, "--labels", lab)
-    assert "labels: 0 of 4 images have a label" in r.stdout
+    assert "labels: 0 of 4 images have a ball label" in r.stdout
     assert "n/a" in r.stdout and "1.000" not in r.stdout
-    assert "no label matches an image name" in r.stderr
+    assert "no ball label matches an image name" in r.stderr
 
 
 def test_naive_method_and_explained_misses(frames, tmp_path):

@@ -158,10 +158,11 @@ def score_detections(
     wh = parse_size(size)
     if out is not None and out.suffix.lower() not in (".jsonl", ".csv"):
         raise click.BadParameter("use a .jsonl or .csv file", param_hint="--out")
+    objects = OBJECT_CHOICES[obj]
     truth = None
-    if labels is not None:
+    if labels is not None:  # per object: a labels line is of one object (the ball by default)
         try:
-            truth = read_labels(labels)
+            truth = {o: read_labels(labels, o) for o in objects}
         except (ValueError, OSError, UnicodeDecodeError) as exc:
             fail(str(exc))
     methods = {"both": ("gaussian", "sequential"), "all": ("gaussian", "sequential", "naive")}.get(
@@ -169,7 +170,6 @@ def score_detections(
     )
     if (full_only or explain_misses) and truth is None:
         raise click.UsageError("--full-only and --explain-misses need --labels")
-    objects = OBJECT_CHOICES[obj]
     missing = [o for o in objects if getattr(det, o) is None]
     if missing and len(missing) == len(objects):
         fail(f"detector '{det_name}' has no {', '.join(missing)} section")
@@ -306,13 +306,18 @@ def _summary(result, objects, methods, truth, det_name, full_only) -> None:
         )
     if truth is not None:
         names = {s.image for s in result.selections}
-        matched = sum(1 for n in names if n in truth)
-        click.echo(f"labels: {matched} of {plural(len(names), 'image')} have a label")
-        if matched == 0:
-            click.echo(
-                "villa: warning: no label matches an image name: precision and recall are n/a",
-                err=True,
-            )
+        for obj in objects:
+            matched = sum(1 for n in names if n in truth[obj])
+            if matched == 0 and obj != objects[0]:
+                click.echo(f"labels: no {obj} labels: its precision and recall are n/a")
+                continue
+            click.echo(f"labels: {matched} of {plural(len(names), 'image')} have a {obj} label")
+            if matched == 0:
+                click.echo(
+                    f"villa: warning: no {obj} label matches an image name: precision and "
+                    "recall are n/a",
+                    err=True,
+                )
     head = f"{'object':<14}{'method':<12}{'images':>7}{'selected':>9}{'cands/img':>10}"
     if truth is not None:
         head += f"{'TP':>5}{'FP':>5}{'FN':>5}{'TN':>5}{'precision':>10}{'recall':>8}{'F1':>7}"
@@ -327,14 +332,14 @@ def _summary(result, objects, methods, truth, det_name, full_only) -> None:
                 f"{sum(len(s.candidates) for s in sel) / len(sel):>10.1f}"
             )
             if truth is not None:
-                ev = evaluate(result.selections, truth, obj, method, full_only)
+                ev = evaluate(result.selections, truth[obj], obj, method, full_only)
                 line += (
                     f"{ev.tp:>5}{ev.fp:>5}{ev.fn:>5}{ev.tn:>5}{_rate(ev.precision):>10}"
                     f"{_rate(ev.recall):>8}{_rate(ev.f1):>7}"
                 )
             click.echo(line)
     if truth is not None and full_only:
-        ev = evaluate(result.selections, truth, objects[0], methods[0], True)
+        ev = evaluate(result.selections, truth[objects[0]], objects[0], methods[0], True)
         click.echo(f"left out: {plural(ev.partial, 'image')} whose object is cut by the border")
 
 
@@ -347,7 +352,7 @@ def _explain(result, objects, methods, truth, full_only) -> None:
 
     for obj in objects:
         for method in methods:
-            misses = explain_misses(result.selections, truth, obj, method, full_only)
+            misses = explain_misses(result.selections, truth[obj], obj, method, full_only)
             click.echo(f"{obj} {method}: {plural(len(misses), 'miss')}")
             for m in misses:
                 box = ",".join(map(str, m.truth))
@@ -540,7 +545,7 @@ def fit_detector(
     if getattr(det, target) is None:
         fail(f"detector '{det_name}' has no {target} section to use as a template")
     try:
-        truth = read_labels(labels)
+        truth = read_labels(labels, target)
     except (ValueError, OSError, UnicodeDecodeError) as exc:
         fail(str(exc))
     fitted, used, errors = fit(

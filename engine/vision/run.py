@@ -247,9 +247,14 @@ class Label:
         return box is not None and any(box_matches(box, b) for b in self.boxes)
 
 
-def read_labels(path: Path) -> dict[str, Label]:
-    """Image name -> Label from JSON lines: {"image": NAME, "bbox": [x0, y0, x1, y1] or null}
-    or {"image": NAME, "bboxes": [[...], ...]} (several objects), optional "partial": bool."""
+LABEL_OBJECTS = ("ball", "robot", "penalty_cross")
+
+
+def read_labels(path: Path, obj: str = "ball") -> dict[str, Label]:
+    """Image name -> Label of one object kind from JSON lines: {"image": NAME, "bbox": [x0, y0,
+    x1, y1] or null} or {"image": NAME, "bboxes": [[...], ...]} (several objects), optional
+    "partial": bool and "object": "ball" (the default), "robot" or "penalty_cross"; lines of
+    other objects are left out."""
     out = {}
     text = read_text(path, 'labels, JSON lines of {"image": NAME, "bbox": [x0, y0, x1, y1]}')
     for i, line in enumerate(text.splitlines(), start=1):
@@ -257,13 +262,25 @@ def read_labels(path: Path) -> dict[str, Label]:
             continue
         try:
             d = json.loads(line)
+            kind = d.get("object", "ball")
+        except (json.JSONDecodeError, AttributeError):
+            d, kind = None, "ball"
+        if kind not in LABEL_OBJECTS:
+            raise ValueError(
+                f'{path}:{i}: "object": {kind!r} is none of {", ".join(LABEL_OBJECTS)}'
+            )
+        if kind != obj:
+            continue
+        try:
+            if d is None:
+                raise ValueError("not JSON")
             if "bboxes" in d:
                 raw = d["bboxes"] or []
             else:
                 raw = [] if d["bbox"] is None else [d["bbox"]]
             boxes = tuple(_box(b) for b in raw)
             out[str(d["image"])] = Label(boxes, bool(d.get("partial", False)))
-        except (json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
+        except (KeyError, TypeError, ValueError, AttributeError) as exc:
             raise ValueError(
                 f'{path}:{i}: expected {{"image": NAME, "bbox": [x0, y0, x1, y1] or null}} or '
                 f'{{"image": NAME, "bboxes": [[x0, y0, x1, y1], ...]}} ({exc.__class__.__name__})'
