@@ -39,7 +39,11 @@ class ColorTable:
         return self.id(name + SHADE) if name + SHADE in self.names else None
 
     def chroma_near(
-        self, yuv: np.ndarray, class_id: int, limit: float, cells: np.ndarray | None = None
+        self,
+        yuv: np.ndarray,
+        class_id: int | tuple[int, ...],
+        limit: float,
+        cells: np.ndarray | None = None,
     ) -> np.ndarray:
         """(H, W) bool: pixels of the class's chroma within `limit` Mahalanobis units (within the
         box's U and V ranges widened by limit/3 of their half-width) - either their own chroma,
@@ -48,13 +52,13 @@ class ColorTable:
         MIN_SHADE of the class's brightness is tested with its offsets scaled back up. By lookup
         tables: 256 x 256 over (U, V) for the first test (chroma classes are narrow: no coarser
         cells), the colour table's 64^3 cells for the second (`cells`: the window's cell
-        indices, `cells(yuv)`, when the caller has them)."""
-        entry = self.chroma[class_id - 1]
-        table = _chroma_table(entry, float(limit))
+        indices, `cells(yuv)`, when the caller has them). Several ids: near any of them."""
+        ids = (class_id,) if isinstance(class_id, int) else class_id
+        raw, shade = _near_tables(tuple(self.chroma[k - 1] for k in ids), float(limit))
         idx = np.left_shift(yuv[..., 1], 8, dtype=np.uint16)
         idx |= yuv[..., 2]
-        hit = table.take(idx)
-        hit |= _shade_table(entry, float(limit)).take(_cells(yuv) if cells is None else cells)
+        hit = raw.take(idx)
+        hit |= shade.take(_cells(yuv) if cells is None else cells)
         return hit
 
     def classify(self, yuv: np.ndarray, cells: np.ndarray | None = None) -> np.ndarray:
@@ -151,6 +155,18 @@ def _chroma_table(chroma: tuple, limit: float) -> np.ndarray:
         _CHROMA_TABLES.clear()
     _CHROMA_TABLES[key] = (chroma, inside)
     return inside
+
+
+def _near_tables(entries: tuple, limit: float) -> tuple[np.ndarray, np.ndarray]:
+    """The (U, V) and shade tables of `chroma_near` for any of several classes (OR'd, cached)."""
+    key = ("near", tuple(id(e) for e in entries), limit)
+    hit = _CHROMA_TABLES.get(key)
+    if hit is not None and all(a is b for a, b in zip(hit[0], entries)):
+        return hit[1]
+    raw = np.logical_or.reduce([_chroma_table(e, limit) for e in entries])
+    shade = np.logical_or.reduce([_shade_table(e, limit) for e in entries])
+    _CHROMA_TABLES[key] = (entries, (raw, shade))
+    return raw, shade
 
 
 def _relit(pts: np.ndarray, y_ref: float) -> tuple[np.ndarray, np.ndarray]:

@@ -36,7 +36,9 @@ class Scene:
     own_feet: float = 0.0  # m ahead of the robot's origin where its own toes end
     cells: np.ndarray | None = None  # the colour table's cell of each pixel (`ColorTable.cells`)
 
-    def near(self, x0: int, y0: int, x1: int, y1: int, class_id: int, limit: float) -> np.ndarray:
+    def near(
+        self, x0: int, y0: int, x1: int, y1: int, class_id: int | tuple[int, ...], limit: float
+    ) -> np.ndarray:
         """`ColorTable.chroma_near` over a window of the image (pixels x0..x1, y0..y1)."""
         assert self.yuv is not None
         cells = None if self.cells is None else self.cells[y0:y1, x0:x1]
@@ -69,8 +71,7 @@ class Scene:
         win = self.class_map[b:d, a:c]
         hit = _members(ids).take(win) if len(ids) > 1 else win == ids[0]
         if shade and self.yuv is not None and self.chroma_tolerance > 0:
-            for k in ids:  # shaded pixels of the classes' chroma count too
-                hit |= self.near(a, b, c, d, k, self.chroma_tolerance)
+            hit |= self.near(a, b, c, d, ids, self.chroma_tolerance)  # their shaded pixels too
         return float(hit.mean())
 
     @functools.cached_property
