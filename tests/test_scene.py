@@ -185,6 +185,7 @@ def test_bad_scene_file_is_reported_with_its_line(tmp_path):
     assert r.exit_code == 1 and "s.yaml:3:" in r.stderr and "objects[1]" in r.stderr
 
 
+@pytest.mark.slow  # renders and scores the four experiments
 def test_experiment_table1_cli(tmp_path):
     r = CliRunner().invoke(
         cli, ["experiment", "table1", "--frames", "10", "--out", str(tmp_path), "--size", "160x120"]

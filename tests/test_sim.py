@@ -141,6 +141,7 @@ def test_penalties_take_robots_out_and_bring_them_back(baseline, shipped):
     assert max(outs) >= 1  # team size changed during the game
 
 
+@pytest.mark.slow  # starts a process pool
 def test_batch_results_do_not_depend_on_jobs_and_sides_alternate(baseline, shipped):
     a = play_batch(shipped, baseline, 4, seed=9, jobs=1, minutes=0.1)
     b = play_batch(shipped, baseline, 4, seed=9, jobs=2, minutes=0.1)
