@@ -25,6 +25,9 @@ chaser:
   # a chaser in a duel at the ball keeps it: the obstacle penalty would hand the ball to a
   # teammate who walks into the same duel (assumed; off in the published rule)
   keep_at_ball: 0.5
+  # a new chaser keeps the job a second: a quarter of the changes went back within 1 s, each
+  # switching two roles twice (assumed; off in the published rule)
+  min_tenure: 1s
 
 keeper:
   number: 1

@@ -133,10 +133,31 @@ def test_hysteresis_keeps_the_chaser_unless_beaten_by_the_margin(shipped):
     a = [robot(2, -1.0, 0, ball=ball), robot(3, -1.1, 0.05, ball=ball)]
     d1 = decide(shipped, world(a, ball))
     assert d1.chaser == 2
+    later = {"seconds_remaining": 590.0}  # past the chaser's min_tenure
     b = [robot(2, -1.0, 0, ball=ball), robot(3, -0.9, 0, ball=ball)]  # 3 better by 0.1 < 0.15
-    assert decide(shipped, world(b, ball), d1).chaser == 2
+    assert decide(shipped, world(b, ball, **later), d1).chaser == 2
     c = [robot(2, -1.0, 0, ball=ball), robot(3, -0.8, 0, ball=ball)]  # better by 0.2
-    assert decide(shipped, world(c, ball), d1).chaser == 3
+    assert decide(shipped, world(c, ball, **later), d1).chaser == 3
+
+
+def test_a_new_chaser_keeps_the_job_for_its_min_tenure(shipped):
+    tenure = shipped.formation.chaser.min_tenure
+    assert tenure > 0
+    ball = (0.0, 0.0)
+    d1 = decide(shipped, world([robot(2, -1.0, 0, ball=ball), robot(3, -1.5, 0, ball=ball)], ball))
+    assert d1.chaser == 2 and d1.chaser_since == 600.0
+    better = [robot(2, -1.0, 0, ball=ball), robot(3, -0.4, 0, ball=ball)]  # 3 better by 0.6 m
+    soon = decide(shipped, world(better, ball, seconds_remaining=600.0 - tenure / 2), d1)
+    assert soon.chaser == 2 and any("min_tenure" in n for n in soon.notes)
+    assert soon.chaser_since == 600.0  # the same chaser: its time runs on
+    late = decide(shipped, world(better, ball, seconds_remaining=600.0 - tenure - 0.1), soon)
+    assert late.chaser == 3 and late.chaser_since == pytest.approx(600.0 - tenure - 0.1)
+    # a chaser that may not chase gives the job up at once; a new half restarts the count
+    fallen = [robot(2, -1.0, 0, ball=ball, fallen=True), robot(3, -0.4, 0, ball=ball)]
+    assert decide(shipped, world(fallen, ball, seconds_remaining=599.9), d1).chaser == 3
+    second_half = world(better, ball, half=2, seconds_remaining=600.0)
+    early = dataclasses.replace(d1, chaser_since=100.0)  # the clock went up: a new half
+    assert decide(shipped, second_half, early).chaser == 3
 
 
 def test_a_chaser_at_the_ball_keeps_the_job_through_an_obstacle_penalty(shipped):
@@ -148,19 +169,20 @@ def test_a_chaser_at_the_ball_keeps_the_job_through_an_obstacle_penalty(shipped)
     first = [robot(2, -0.2, 0, ball=ball), robot(3, -0.9, 0, ball=ball)]
     d1 = decide(shipped, world(first, ball))
     assert d1.chaser == 2
+    later = {"seconds_remaining": 590.0}  # past the chaser's min_tenure
     duel = [robot(2, -0.25, 0, ball=ball, obstacle_age=0.1), robot(3, -0.5, 0, ball=ball)]
-    kept = decide(shipped, world(duel, ball), d1)
+    kept = decide(shipped, world(duel, ball, **later), d1)
     assert kept.chaser == 2 and any("keep_at_ball" in n for n in kept.notes)
     published = shipped.formation.model_copy(
         update={"chaser": shipped.formation.chaser.model_copy(update={"keep_at_ball": 0.0})}
     )
     cfg = dataclasses.replace(shipped, formations={"default": published})
-    assert decide(cfg, world(duel, ball), d1).chaser == 3
+    assert decide(cfg, world(duel, ball, **later), d1).chaser == 3
     # a fallen chaser, or one that has left the ball, gives the job up as before
     fallen = [robot(2, -0.25, 0, ball=ball, fallen=True), robot(3, -0.5, 0, ball=ball)]
-    assert decide(shipped, world(fallen, ball), d1).chaser == 3
+    assert decide(shipped, world(fallen, ball, **later), d1).chaser == 3
     away = [robot(2, -(keep + 0.3), 0, ball=ball, obstacle_age=0.1), robot(3, -0.5, 0, ball=ball)]
-    assert decide(shipped, world(away, ball), d1).chaser == 3
+    assert decide(shipped, world(away, ball, **later), d1).chaser == 3
 
 
 def test_desperation_rule_switches_the_kick_strategy(shipped):

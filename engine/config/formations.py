@@ -150,6 +150,13 @@ class ChaserBid(ConfigModel):
         default=0.0,
         ge=0,
     )
+    min_tenure: Duration = described(
+        "A new chaser keeps the job this long (game clock) while it may chase, whatever the "
+        "bids (0: off, the published rule)",
+        "s",
+        default=0.0,
+        ge=0,
+    )
 
 
 class Keeper(ConfigModel):

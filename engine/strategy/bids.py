@@ -41,14 +41,27 @@ def chaser_bid(robot: RobotState, bid: ChaserBid, keeper: Keeper) -> float:
 
 
 def elect_chaser(
-    world: WorldSnapshot, bid: ChaserBid, keeper: Keeper, previous_chaser: int | None
+    world: WorldSnapshot,
+    bid: ChaserBid,
+    keeper: Keeper,
+    previous_chaser: int | None,
+    held: float | None = None,
 ) -> tuple[int | None, dict[int, float], str | None]:
-    """The chaser (or None), every bid, and a note when hysteresis kept the previous chaser."""
+    """The chaser (or None), every bid, and a note when hysteresis kept the previous chaser,
+    which has held the job for `held` seconds (None: unknown)."""
     live = {r.number: chaser_bid(r, bid, keeper) for r in world.robots if may_chase(r, bid, keeper)}
     bids = {r.number: live.get(r.number, bid.no_bid) for r in world.robots}
     if not live:
         return None, bids, None
     best = min(live, key=lambda n: (live[n], n))
+    if previous_chaser in live and previous_chaser != best and held is not None:
+        if held < bid.min_tenure:
+            return (
+                previous_chaser,
+                bids,
+                f"chaser {previous_chaser} kept: chasing for {held:.2f} s, under "
+                f"min_tenure {bid.min_tenure:.2f} s",
+            )
     if previous_chaser in live and previous_chaser != best and bid.keep_at_ball > 0:
         r = next(r for r in world.robots if r.number == previous_chaser)
         near = math.hypot(r.ball[0] - r.pose[0], r.ball[1] - r.pose[1])  # type: ignore[index]

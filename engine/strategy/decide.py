@@ -103,7 +103,12 @@ class Strategy:
         if ball is None:
             notes.append("ball unknown: roles placed for a ball at the centre")
         b = ball or (0.0, 0.0)
-        chaser, bids, note = elect_chaser(world, f.chaser, f.keeper, prev.chaser if prev else None)
+        now = world.game.seconds_remaining
+        since = prev.chaser_since if prev is not None else None
+        held = None if since is None or since < now else since - now  # a new half: unknown
+        chaser, bids, note = elect_chaser(
+            world, f.chaser, f.keeper, prev.chaser if prev else None, held
+        )
         notes += [note] if note else []
         support = plan_support(f, plan, world, b, chaser, prev, self.field)
         kick = plan_kick(self, plan, world, b, chaser, support, prev)
@@ -124,6 +129,14 @@ class Strategy:
             set_play_scores=play.scores,
             pass_intention=kick.pass_intention,
             notes=notes,
+            chaser_since=(
+                since
+                if chaser is not None
+                and prev is not None
+                and chaser == prev.chaser
+                and held is not None
+                else (now if chaser is not None else None)
+            ),
         )
 
 

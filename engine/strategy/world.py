@@ -106,6 +106,10 @@ class PreviousDecision:
     set_play: Annotated[str | None, Field(description="Set play being run")] = None
     area: Annotated[str | None, Field(description="Field area of the decision")] = None
     kick: Annotated[KickPlan | None, Field(description="The chaser's kick")] = None
+    chaser_since: Annotated[
+        Duration | None,
+        described("Time left in the half when the chaser took the job", "s", ge=0),
+    ] = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -177,6 +181,7 @@ class Decision:
     set_play_scores: dict[str, float]
     pass_intention: PassIntention | None
     notes: list[str]
+    chaser_since: float | None = None  # s left in the half when the chaser took the job
 
     def robot(self, number: int) -> RobotDecision:
         for r in self.robots:
@@ -199,6 +204,7 @@ class Decision:
             set_play=self.set_play,
             area=self.area,
             kick=kick,
+            chaser_since=self.chaser_since,
         )
 
 
