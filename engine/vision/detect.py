@@ -27,6 +27,7 @@ from .features import (
     is_speck,
     lies_in_shadow,
     robot_features,
+    specks,
 )
 from .fitness import FeatureScore, passes_checks, passes_sequential, score_features
 from .images import Frame
@@ -141,12 +142,14 @@ def ball_blobs(scene: Scene, od: ObjectDetector, radius: float) -> list[Blob]:
             max(2, max(blob.width, blob.height) // 2),
         )
 
-    def kept(blob: Blob) -> bool:
-        return blob.count / (blob.width * blob.height) >= pre.min_color_fraction and not is_speck(
-            blob, scene, radius, pre.min_size_ratio
-        )
+    def colored(blob: Blob) -> bool:
+        return blob.count / (blob.width * blob.height) >= pre.min_color_fraction
 
-    lit = [b for b in find_blobs(scene.class_map, cid, pre.min_width, pre.min_height) if kept(b)]
+    blobs = [
+        b for b in find_blobs(scene.class_map, cid, pre.min_width, pre.min_height) if colored(b)
+    ]
+    flags = specks(blobs, scene, radius, pre.min_size_ratio)
+    lit = [b for b, speck in zip(blobs, flags) if not speck]
     shade = colors.shade_id(od.color)
     if shade is None or np.count_nonzero(scene.class_map == shade) < 4 * pre.min_width:
         return [grown(b) for b in lit]
@@ -158,7 +161,7 @@ def ball_blobs(scene: Scene, od: ObjectDetector, radius: float) -> list[Blob]:
         elif not is_speck(blob, scene, radius, pre.min_size_ratio) and lies_in_shadow(blob, scene):
             # a dim ball's pixels are noisy: its colour fraction counts once it has grown
             blob = grown(blob)
-            if blob.count / (blob.width * blob.height) >= pre.min_color_fraction:
+            if colored(blob):
                 in_shadow.append(blob)
     return [grown(b) for b in lit] + in_shadow
 

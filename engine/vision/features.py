@@ -138,28 +138,38 @@ def fit_circle(points: np.ndarray) -> tuple[float, float, float, float] | None:
     return float(cx + m[0]), float(cy + m[1]), r, dev
 
 
-def is_speck(blob: Blob, scene: Scene, radius: float, min_ratio: float) -> bool:
-    """Whether the blob is far smaller than a ball of `radius` (m) would look where it lies:
-    under `min_ratio` of the ball's projected diameter (px) in its larger side, or, cut by one
-    border, in its extent along that border (a cut ball shows at least the chord its visible
-    height implies). False where that cannot be said: no camera pose, cut by two borders, at
-    or above the horizon."""
+def specks(blobs: list[Blob], scene: Scene, radius: float, min_ratio: float) -> list[bool]:
+    """For each blob, whether it is far smaller than a ball of `radius` (m) would look where it
+    lies: under `min_ratio` of the ball's projected diameter (px) in its larger side, or, cut by
+    one border, in its extent along that border (a cut ball shows at least the chord its visible
+    height implies). False where that cannot be said: no camera pose, cut by two borders, at or
+    above the horizon. The ground points of all blobs in one vectorised call."""
     cam, (w, h) = scene.camera, scene.size
-    x0, y0, x1, y1 = blob.bbox
-    cut_x, cut_y = x0 <= 0 or x1 >= w, y0 <= 0 or y1 >= h
-    if min_ratio <= 0 or cam is None or (cut_x and cut_y):
-        return False
-    hit = cam.ground_point(np.array([(x0 + x1) / 2, (y0 + y1) / 2]), height=radius)
-    if not np.isfinite(hit[0]):
-        return False
+    if min_ratio <= 0 or cam is None or not blobs:
+        return [False] * len(blobs)
+    centres = np.array([((b.bbox[0] + b.bbox[2]) / 2, (b.bbox[1] + b.bbox[3]) / 2) for b in blobs])
+    hits = cam.ground_point(centres, height=radius)
     f = (scene.intrinsics.fx + scene.intrinsics.fy) / 2
-    diameter = 2 * f * radius / float(np.linalg.norm(hit - cam.position))
-    if not (cut_x or cut_y):
-        return max(blob.width, blob.height) < min_ratio * diameter
-    along, across = (blob.height, blob.width) if cut_x else (blob.width, blob.height)
-    seen = min(float(across), diameter / 2)  # the visible height of the cut ball
-    chord = 2 * math.sqrt(seen * (diameter - seen))
-    return along < min_ratio * chord
+    with np.errstate(invalid="ignore"):
+        diameters = (2 * f * radius / np.linalg.norm(hits - cam.position, axis=1)).tolist()
+    out = []
+    for blob, diameter in zip(blobs, diameters):
+        x0, y0, x1, y1 = blob.bbox
+        cut_x, cut_y = x0 <= 0 or x1 >= w, y0 <= 0 or y1 >= h
+        if (cut_x and cut_y) or not math.isfinite(diameter):
+            out.append(False)
+        elif not (cut_x or cut_y):
+            out.append(max(blob.width, blob.height) < min_ratio * diameter)
+        else:
+            along, across = (blob.height, blob.width) if cut_x else (blob.width, blob.height)
+            seen = min(float(across), diameter / 2)  # the visible height of the cut ball
+            out.append(along < min_ratio * 2 * math.sqrt(seen * (diameter - seen)))
+    return out
+
+
+def is_speck(blob: Blob, scene: Scene, radius: float, min_ratio: float) -> bool:
+    """`specks` for one blob."""
+    return specks([blob], scene, radius, min_ratio)[0]
 
 
 SHADOW_CARPET = 0.8  # assumed: carpet under 80% of its class's brightness is in shadow
