@@ -2,6 +2,9 @@
 
 Class ids are 1..n in the config's order; 0 is unclassified. Where classes overlap, a cell goes to
 the class it is most central in (Mahalanobis distance over the cut-off, or the box half-widths).
+A table compiled with a `shade` has one more class, n + 1: that class under less light, in the
+cells no class claims. Chroma tests (`chroma_near`) accept a class's chroma at any brightness
+and its colour under less light.
 """
 
 from __future__ import annotations
@@ -25,7 +28,8 @@ SHIFT = 8 - BITS
 class ColorTable:
     names: tuple[str, ...]
     lut: np.ndarray  # (2**(3*BITS),) uint8 class ids
-    chroma: tuple = ()  # per class: (U, V) mean and inverse covariance, or (lo, hi) box bounds
+    # per class: (kind, (U, V) mean and inverse covariance or (lo, hi) box bounds, brightness Y)
+    chroma: tuple = ()
 
     def id(self, name: str) -> int:
         return self.names.index(name) + 1
