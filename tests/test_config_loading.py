@@ -244,6 +244,17 @@ BROKEN = [
         "detectors/d.yaml",
         """
         colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
+        ball: {color: orange, features: [{name: orange_fraction, mean: 1, sd: 1}]}
+        """,
+        1,
+        None,
+        "",
+        "no colour class 'green' or 'white': the ball features measure the carpet as 'green'",
+    ),
+    (
+        "detectors/d.yaml",
+        """
+        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, green: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, white: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
         ball: {color: orange, features: [{name: orange_fraction, mean: 1, sd: 0}]}
         """,
         2,
@@ -254,7 +265,7 @@ BROKEN = [
     (
         "detectors/d.yaml",
         """
-        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
+        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, green: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, white: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
         ball: {color: orange, threshold: 1.5, features: [{name: orange_fraction, mean: 1, sd: 1}]}
         """,
         2,
@@ -265,7 +276,7 @@ BROKEN = [
     (
         "detectors/d.yaml",
         """
-        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
+        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, green: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, white: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
         ball: {color: orang, features: [{name: orange_fraction, mean: 1, sd: 1}]}
         """,
         2,
@@ -276,7 +287,7 @@ BROKEN = [
     (
         "detectors/d.yaml",
         """
-        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
+        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, green: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, white: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
         ball: {color: orange, features: [{name: orange_fracton, mean: 1, sd: 1}]}
         """,
         2,
@@ -287,7 +298,7 @@ BROKEN = [
     (
         "detectors/d.yaml",
         """
-        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
+        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, green: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, white: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
         ball:
           color: orange
           features:
@@ -333,7 +344,7 @@ BROKEN = [
     (
         "detectors/d.yaml",
         """
-        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
+        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, green: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, white: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
         ball: {color: orange, features: [{name: velocity, mean: 0, sd: 1, one_sided: up}]}
         """,
         2,

@@ -263,6 +263,9 @@ class CameraDefaults(ConfigModel):
     )
 
 
+FIELD_CLASSES = ("green", "white")  # the carpet and line classes every object's features read
+
+
 class DetectorConfig(ConfigModel):
     """One file under `detectors/`: colour classes and the per-object fitness features."""
 
@@ -290,3 +293,17 @@ class DetectorConfig(ConfigModel):
     ball: ObjectDetector | None = Field(default=None, description="Ball detector")
     robot: ObjectDetector | None = Field(default=None, description="Robot (jersey) detector")
     penalty_cross: ObjectDetector | None = Field(default=None, description="Penalty cross detector")
+
+    @model_validator(mode="after")
+    def _field_classes(self) -> DetectorConfig:
+        # the features measure the carpet and its lines by these names (below the ball, around a
+        # cross, along a robot): without them every ball would fail silently
+        objects = [o for o in ("ball", "robot", "penalty_cross") if getattr(self, o) is not None]
+        missing = [repr(n) for n in FIELD_CLASSES if n not in self.colors]
+        if objects and missing:
+            raise ValueError(
+                f"no colour class {' or '.join(missing)}: the {', '.join(objects)} features "
+                f"measure the carpet as 'green' and its lines as 'white'; name your classes so "
+                "(villa calibrate-colors --classes orange,green,white)"
+            )
+        return self
