@@ -13,6 +13,9 @@ from engine.config.quantities import ExpressionError, evaluate
 from engine.config.yaml_loader import YamlProblem, load_document
 from villa_cli.main import cli
 
+BOX = "{model: box, y: [0, 255], u: [0, 255], v: [0, 255]}"
+FIELD_COLORS = f"{{orange: {BOX}, green: {BOX}, white: {BOX}}}"  # a detector needs all three
+
 
 def write(root: Path, rel: str, text: str) -> Path:
     p = root / rel
@@ -254,7 +257,7 @@ BROKEN = [
     (
         "detectors/d.yaml",
         """
-        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, green: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, white: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
+        colors: FIELD_COLORS
         ball: {color: orange, features: [{name: orange_fraction, mean: 1, sd: 0}]}
         """,
         2,
@@ -265,7 +268,7 @@ BROKEN = [
     (
         "detectors/d.yaml",
         """
-        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, green: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, white: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
+        colors: FIELD_COLORS
         ball: {color: orange, threshold: 1.5, features: [{name: orange_fraction, mean: 1, sd: 1}]}
         """,
         2,
@@ -276,7 +279,7 @@ BROKEN = [
     (
         "detectors/d.yaml",
         """
-        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, green: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, white: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
+        colors: FIELD_COLORS
         ball: {color: orang, features: [{name: orange_fraction, mean: 1, sd: 1}]}
         """,
         2,
@@ -287,7 +290,7 @@ BROKEN = [
     (
         "detectors/d.yaml",
         """
-        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, green: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, white: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
+        colors: FIELD_COLORS
         ball: {color: orange, features: [{name: orange_fracton, mean: 1, sd: 1}]}
         """,
         2,
@@ -298,7 +301,7 @@ BROKEN = [
     (
         "detectors/d.yaml",
         """
-        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, green: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, white: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
+        colors: FIELD_COLORS
         ball:
           color: orange
           features:
@@ -344,7 +347,7 @@ BROKEN = [
     (
         "detectors/d.yaml",
         """
-        colors: {orange: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, green: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}, white: {model: box, y: [0, 255], u: [0, 255], v: [0, 255]}}
+        colors: FIELD_COLORS
         ball: {color: orange, features: [{name: velocity, mean: 0, sd: 1, one_sided: up}]}
         """,
         2,
@@ -468,7 +471,7 @@ BROKEN = [
     "rel,text,line,col,path,words", BROKEN, ids=[f"{b[0]}:{b[-1][:30]}" for b in BROKEN]
 )
 def test_broken_file_is_reported_with_line_and_message(tree, rel, text, line, col, path, words):
-    write(tree, rel, text)
+    write(tree, rel, text.replace("FIELD_COLORS", FIELD_COLORS))
     err = only_error(tree, rel)
     assert err.file.endswith(rel)
     assert err.line == line
