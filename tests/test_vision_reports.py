@@ -122,6 +122,26 @@ def read_labels_text(tmp_path):
     return read_labels(f)
 
 
+def test_a_folder_of_log_folders_names_them(frames, tmp_path):
+    import shutil
+
+    folder, _ = frames
+    tree = tmp_path / "logs"
+    for log in ("game1", "game2"):
+        shutil.copytree(folder, tree / log)
+    for cmd in (
+        ["score-detections", tree],
+        ["calibrate-colors", tree, tmp_path, "--out", tmp_path / "c.yaml"],
+    ):
+        r = run(*cmd)
+        assert r.exit_code == 1 and "Traceback" not in r.output
+        assert f"{tree}: no images here, but 2 subfolder(s) hold some (game1, game2)" in r.output
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    r = run("score-detections", empty)
+    assert r.exit_code == 1 and f"{empty}: no .png, .jpg, .yuv or .yuyv images" in r.output
+
+
 def test_labels_that_match_no_image_report_na_and_warn(frames, tmp_path):
     folder, _ = frames
     lab = tmp_path / "other.jsonl"

@@ -173,11 +173,11 @@ def score_detections(
     missing = [o for o in objects if getattr(det, o) is None]
     if missing and len(missing) == len(objects):
         fail(f"detector '{det_name}' has no {', '.join(missing)} section")
-    from engine.vision.images import image_files
+    from engine.vision.images import image_files, no_images_hint
 
     total = len(image_files(folder))
     if total == 0:
-        fail(f"{folder}: no .png, .jpg, .yuv or .yuyv images")
+        fail(no_images_hint(folder))
     show = sys.stderr.isatty()
     with click.progressbar(length=total, label="scoring", file=sys.stderr, hidden=not show) as bar:
         result = score_directory(
@@ -419,10 +419,12 @@ def calibrate_colors(
     import yaml
 
     from engine.vision.calibrate import fit_colors
-    from engine.vision.images import FrameError, image_files, load_pixels
+    from engine.vision.images import FrameError, image_files, load_pixels, no_images_hint
 
     names = [c.strip() for c in classes.split(",") if c.strip()]
     pairs = []
+    if not image_files(images):
+        fail(no_images_hint(images))
     for img in sorted(image_files(images)):
         try:
             yuv = load_pixels(img, None, None, max_pixels)

@@ -356,6 +356,19 @@ def image_files(folder: Path) -> list[Path]:
     ]
 
 
+def no_images_hint(folder: Path) -> str:
+    """Why a folder has no images to score, naming subfolders that hold some (villa reads one
+    folder, not a tree of them)."""
+    subs = sorted(p.name for p in folder.iterdir() if p.is_dir() and image_files(p))
+    if not subs:
+        return f"{folder}: no .png, .jpg, .yuv or .yuyv images"
+    shown = ", ".join(subs[:3]) + (f" and {len(subs) - 3} more" if len(subs) > 3 else "")
+    return (
+        f"{folder}: no images here, but {len(subs)} subfolder(s) hold some ({shown}); villa "
+        "reads one folder, one sequence: pass each subfolder"
+    )
+
+
 def sequence_order(paths: list[Path]) -> list[Path]:
     """Order a folder's images by frame number, then time, then natural file name."""
 
