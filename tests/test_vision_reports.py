@@ -83,6 +83,18 @@ def test_labels_with_several_boxes_and_partial_balls(tmp_path):
     assert none.precision is None and none.recall is None and none.unlabelled == 3
 
 
+def test_labels_with_folders_and_one_line_per_ball(tmp_path):
+    f = tmp_path / "l.jsonl"
+    f.write_text(
+        '{"image": "game1/a.png", "bbox": [0, 0, 10, 10]}\n'
+        '{"image": "game1\\\\a.png", "bbox": [20, 20, 30, 30], "partial": true}\n'
+        '{"image": "b.png", "bbox": null}\n'
+    )
+    labels = read_labels(f)
+    assert labels["a.png"] == Label(((0, 0, 10, 10), (20, 20, 30, 30)), True)
+    assert labels["b.png"] == Label(())
+
+
 def test_labels_are_of_one_object_the_ball_by_default(tmp_path):
     f = tmp_path / "l.jsonl"
     f.write_text(

@@ -9,7 +9,7 @@ import math
 import re
 from collections.abc import Callable, Generator
 from dataclasses import dataclass, field
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 
 from ..config.detectors import DetectorConfig
 from ..config.field import FieldConfig
@@ -254,7 +254,8 @@ def read_labels(path: Path, obj: str = "ball") -> dict[str, Label]:
     """Image name -> Label of one object kind from JSON lines: {"image": NAME, "bbox": [x0, y0,
     x1, y1] or null} or {"image": NAME, "bboxes": [[...], ...]} (several objects), optional
     "partial": bool and "object": "ball" (the default), "robot" or "penalty_cross"; lines of
-    other objects are left out."""
+    other objects are left out. NAME may carry a folder (only the file name counts: villa reads
+    one folder); several lines of one image and object add up (one line per ball)."""
     out = {}
     text = read_text(path, 'labels, JSON lines of {"image": NAME, "bbox": [x0, y0, x1, y1]}')
     for i, line in enumerate(text.splitlines(), start=1):
@@ -279,7 +280,11 @@ def read_labels(path: Path, obj: str = "ball") -> dict[str, Label]:
             else:
                 raw = [] if d["bbox"] is None else [d["bbox"]]
             boxes = tuple(_box(b) for b in raw)
-            out[str(d["image"])] = Label(boxes, bool(d.get("partial", False)))
+            name = PurePosixPath(str(d["image"]).replace("\\", "/")).name
+            partial = bool(d.get("partial", False))
+            if name in out:
+                boxes, partial = out[name].boxes + boxes, out[name].partial or partial
+            out[name] = Label(boxes, partial)
         except (KeyError, TypeError, ValueError, AttributeError) as exc:
             raise ValueError(
                 f'{path}:{i}: expected {{"image": NAME, "bbox": [x0, y0, x1, y1] or null}} or '
