@@ -256,7 +256,7 @@ def read_labels(path: Path, obj: str = "ball") -> dict[str, Label]:
     "partial": bool and "object": "ball" (the default), "robot" or "penalty_cross"; lines of
     other objects are left out. NAME may carry a folder (only the file name counts: villa reads
     one folder); several lines of one image and object add up (one line per ball)."""
-    out = {}
+    out: dict[str, Label] = {}
     text = read_text(path, 'labels, JSON lines of {"image": NAME, "bbox": [x0, y0, x1, y1]}')
     for i, line in enumerate(text.splitlines(), start=1):
         if not line.strip():
