@@ -254,10 +254,12 @@ def _ball_geometry(v: dict, scene: Scene, circle, radius: float, partial: bool) 
     if cam is None:
         v.update(world_height=None, distance_discrepancy=None, field_distance=None)
         return Measured(v, None if partial else d_width, None, partial=partial)
-    ray = cam.pixel_to_ray(np.array([cx, cy]))
-    by_width = cam.position + ray * d_width
-    hit = cam.ground_point(np.array([cx, cy]), height=radius)
-    d_kin = float(np.linalg.norm(hit - cam.position)) if np.isfinite(hit[0]) else math.inf
+    # one ray for both distances (what pixel_to_ray and ground_point each compute)
+    o, d = cam.position, cam.pixel_to_camera_ray(np.array([cx, cy])) @ cam.rotation.T
+    by_width = o + d / np.linalg.norm(d) * d_width
+    t = (radius - o[2]) / d[2] if d[2] != 0 else math.nan
+    hit = o + d * t if t > 0 else np.full(3, math.nan)
+    d_kin = float(np.linalg.norm(hit - o)) if np.isfinite(hit[0]) else math.inf
     if partial:
         v["world_height"] = v["distance_discrepancy"] = None
     else:
