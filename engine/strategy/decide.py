@@ -103,9 +103,7 @@ class Strategy:
         if ball is None:
             notes.append("ball unknown: roles placed for a ball at the centre")
         b = ball or (0.0, 0.0)
-        now = world.game.seconds_remaining
-        since = prev.chaser_since if prev is not None else None
-        held = None if since is None or since < now else since - now  # a new half: unknown
+        held = _held(prev, world.game.seconds_remaining)
         chaser, bids, note = elect_chaser(
             world, f.chaser, f.keeper, prev.chaser if prev else None, held
         )
@@ -129,15 +127,26 @@ class Strategy:
             set_play_scores=play.scores,
             pass_intention=kick.pass_intention,
             notes=notes,
-            chaser_since=(
-                since
-                if chaser is not None
-                and prev is not None
-                and chaser == prev.chaser
-                and held is not None
-                else (now if chaser is not None else None)
-            ),
+            chaser_since=_chaser_since(chaser, prev, held, world.game.seconds_remaining),
         )
+
+
+def _held(prev: PreviousDecision | None, now: float) -> float | None:
+    """Seconds the previous chaser has held the job, by the half's clock (`now` s left); None
+    when unknown (no record, or the clock went up: a new half)."""
+    since = prev.chaser_since if prev is not None else None
+    return None if since is None or since < now else since - now
+
+
+def _chaser_since(
+    chaser: int | None, prev: PreviousDecision | None, held: float | None, now: float
+) -> float | None:
+    """When (s left in the half) this decision's chaser took the job."""
+    if chaser is None:
+        return None
+    if prev is not None and chaser == prev.chaser and held is not None:
+        return prev.chaser_since
+    return now
 
 
 def available(world: WorldSnapshot, f: FormationConfig) -> list[RobotState]:
