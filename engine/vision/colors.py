@@ -12,6 +12,7 @@ from __future__ import annotations
 import functools
 import json
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -143,34 +144,45 @@ def _compile(key: str, shade: str | None) -> ColorTable:
     return ColorTable(names, lut, chroma)
 
 
-_CHROMA_TABLES: dict = {}
+_CHROMA_TABLES: dict = {}  # (kind, ids of the chroma entries, limit) -> (entries, tables)
+
+
+def _cached(kind: str, entries: tuple, limit: float, build: Callable[[], Any]) -> Any:
+    """`build()` once per kind, chroma entries (by identity: a compiled table's own) and limit;
+    the cache is emptied when it grows past a few tables per kind."""
+    key = (kind, tuple(id(e) for e in entries), limit)
+    hit = _CHROMA_TABLES.get(key)
+    if hit is not None and all(a is b for a, b in zip(hit[0], entries)):
+        return hit[1]
+    if len(_CHROMA_TABLES) > 192:
+        _CHROMA_TABLES.clear()
+    value = build()
+    _CHROMA_TABLES[key] = (entries, value)
+    return value
 
 
 def _chroma_table(chroma: tuple, limit: float) -> np.ndarray:
     """(256 * 256,) bool over (U, V): inside the class's chroma within `limit`."""
-    key = (id(chroma), limit)
-    hit = _CHROMA_TABLES.get(key)
-    if hit is not None and hit[0] is chroma:
-        return hit[1]
-    c = np.arange(256, dtype=float)
-    uv = np.stack(np.meshgrid(c, c, indexing="ij"), -1).reshape(-1, 2)
-    inside = _chroma_inside(chroma, uv, limit)
-    if len(_CHROMA_TABLES) > 64:
-        _CHROMA_TABLES.clear()
-    _CHROMA_TABLES[key] = (chroma, inside)
-    return inside
+
+    def build() -> np.ndarray:
+        c = np.arange(256, dtype=float)
+        uv = np.stack(np.meshgrid(c, c, indexing="ij"), -1).reshape(-1, 2)
+        return _chroma_inside(chroma, uv, limit)
+
+    return _cached("uv", (chroma,), limit, build)
 
 
 def _near_tables(entries: tuple, limit: float) -> tuple[np.ndarray, np.ndarray]:
     """The (U, V) and shade tables of `chroma_near` for any of several classes (OR'd, cached)."""
-    key = ("near", tuple(id(e) for e in entries), limit)
-    hit = _CHROMA_TABLES.get(key)
-    if hit is not None and all(a is b for a, b in zip(hit[0], entries)):
-        return hit[1]
-    raw = np.logical_or.reduce([_chroma_table(e, limit) for e in entries])
-    shade = np.logical_or.reduce([_shade_table(e, limit) for e in entries])
-    _CHROMA_TABLES[key] = (entries, (raw, shade))
-    return raw, shade
+    return _cached(
+        "near",
+        entries,
+        limit,
+        lambda: (
+            np.logical_or.reduce([_chroma_table(e, limit) for e in entries]),
+            np.logical_or.reduce([_shade_table(e, limit) for e in entries]),
+        ),
+    )
 
 
 def _relit(pts: np.ndarray, y_ref: float) -> tuple[np.ndarray, np.ndarray]:
@@ -187,19 +199,18 @@ def _relit(pts: np.ndarray, y_ref: float) -> tuple[np.ndarray, np.ndarray]:
 
 def _shade_table(chroma: tuple, limit: float) -> np.ndarray:
     """(64^3,) bool over the colour table's cells: the class under less light (`chroma_near`)."""
-    key = ("shade", id(chroma), limit)
-    hit = _CHROMA_TABLES.get(key)
-    if hit is not None and hit[0] is chroma:
-        return hit[1]
-    pts = _centres()
-    shaded, lit = _relit(pts, _brightness(chroma))
-    # scaling a dim pixel back up scales its sensor noise too: assumed, half of a class's
-    # chroma spread at full light is noise, so the limit widens to sqrt((1 + s^2) / 2)
-    s = _brightness(chroma) / pts[shaded, 0]
-    inside = np.zeros(len(pts), bool)
-    inside[shaded] = _chroma_inside(chroma, lit[:, 1:], limit * np.sqrt((1 + s * s) / 2))
-    _CHROMA_TABLES[key] = (chroma, inside)
-    return inside
+
+    def build() -> np.ndarray:
+        pts, y_ref = _centres(), _brightness(chroma)
+        shaded, lit = _relit(pts, y_ref)
+        # scaling a dim pixel back up scales its sensor noise too: assumed, half of a class's
+        # chroma spread at full light is noise, so the limit widens to sqrt((1 + s^2) / 2)
+        s = y_ref / pts[shaded, 0]
+        inside = np.zeros(len(pts), bool)
+        inside[shaded] = _chroma_inside(chroma, lit[:, 1:], limit * np.sqrt((1 + s * s) / 2))
+        return inside
+
+    return _cached("shade", (chroma,), limit, build)
 
 
 def _chroma_inside(chroma: tuple, uv: np.ndarray, limit: float | np.ndarray) -> np.ndarray:

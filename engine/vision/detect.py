@@ -89,7 +89,7 @@ def measure_frame(
         field_cfg,
         frame.robot_pose,
         frame.yuv,
-        detector.ball.chroma_tolerance if detector.ball is not None else 0.0,
+        ball.chroma_tolerance if ball is not None else 0.0,
         detector.own_feet,
         cells,
     )
@@ -151,10 +151,11 @@ def ball_blobs(scene: Scene, od: ObjectDetector, radius: float) -> list[Blob]:
     flags = specks(blobs, scene, radius, pre.min_size_ratio)
     lit = [b for b, speck in zip(blobs, flags) if not speck]
     shade = colors.shade_id(od.color)
-    if shade is None or np.count_nonzero(scene.class_map == shade) < 4 * pre.min_width:
+    shaded = None if shade is None else scene.class_map == shade
+    if shaded is None or np.count_nonzero(shaded) < 4 * pre.min_width:
         return [grown(b) for b in lit]
     in_shadow = []
-    for blob in coarse_blobs(scene.class_map == shade, 2 * pre.min_width, max_blobs=16):
+    for blob in coarse_blobs(shaded, 2 * pre.min_width, max_blobs=16):
         near = next((i for i, b in enumerate(lit) if _touch(blob.bbox, b.bbox)), None)
         if near is not None:  # a lit ball's shaded part: one blob with it
             lit[near] = merge_blobs(lit[near], blob)
