@@ -88,6 +88,15 @@ def test_no_traceback_for_any_file(tmp_path, content):
     assert str(f) in proc.stdout or "x.yaml" in proc.stdout
 
 
+def test_validate_offers_every_family_and_document_kind():
+    # the CLI lists them by hand (importing the models would slow every start): keep it complete
+    from engine.config.kinds import DOCUMENTS
+    from engine.config.tree import FAMILIES, ROOT_FILES
+
+    option = next(p for p in cli.commands["validate"].params if p.name == "family")
+    assert sorted(option.type.choices) == sorted([*FAMILIES, *ROOT_FILES, *DOCUMENTS])
+
+
 def test_schema_writes_one_file_per_family(tmp_path):
     r = run("schema", "--out", str(tmp_path / "schema"))
     assert r.exit_code == 0, r.output
