@@ -109,20 +109,28 @@ def pinocchio_rate(q: np.ndarray) -> float | None:
 def main() -> None:
     print(f"machine: {machine()}")
     q, fsr = poses(N)
+    rates = {}
     for dtype in (np.float64, np.float32):
-        med, best = best_rate(lambda dtype=dtype: base_poses(q, fsr, dtype=dtype), N)
-        print(
-            f"batch {np.dtype(dtype).name}: {med:,.0f} poses/s median, {best:,.0f} best "
-            f"(target >= 1,000,000)"
-        )
+        for full in (True, False):
+            med, best = best_rate(
+                lambda dtype=dtype, full=full: base_poses(q, fsr, dtype=dtype, full_body=full), N
+            )
+            rates[dtype, full] = med
+            print(
+                f"batch {np.dtype(dtype).name}, {'every frame' if full else 'cameras and soles'}:"
+                f" {med:,.0f} poses/s median, {best:,.0f} best (target >= 1,000,000)"
+            )
+    cams = ("CameraTop", "CameraBottom")
+    for parts in (None, cams):
 
-    def one() -> None:
-        for i in range(2000):
-            body = solve(q[i], fsr[i])
-            body.base_frame("CameraTop"), body.base_frame("CameraBottom")
+        def one(parts=parts) -> None:
+            for i in range(2000):
+                body = solve(q[i], fsr[i], parts=parts)
+                body.base_frame("CameraTop"), body.base_frame("CameraBottom")
 
-    rate = best_rate(one, 2000)[0]
-    print(f"one pose: {1e6 / rate:.1f} us (target < 30 us)")
+        rate = best_rate(one, 2000)[0]
+        what = "every frame" if parts is None else "cameras and soles"
+        print(f"one pose, {what}: {1e6 / rate:.1f} us (target < 30 us)")
     rate = best_rate(lambda: [solve(q[i], fsr[i]).in_base("CameraTop") for i in range(2000)], 2000)[
         0
     ]
@@ -140,6 +148,10 @@ def main() -> None:
         print("pinocchio: not installed (pip install pin) - skipped")
     else:
         print(f"pinocchio (pin) Python API, one call per pose: {pin_rate:,.0f} poses/s")
+        print(
+            f"villa batch float64 every frame / pinocchio, same run: "
+            f"{rates[np.float64, True] / pin_rate:.1f}x (target >= 2.5x)"
+        )
 
 
 if __name__ == "__main__":

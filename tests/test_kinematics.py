@@ -176,6 +176,30 @@ def test_batch_equals_single_pose():
         np.testing.assert_allclose(single.in_base("LHand"), cams["LHand"][i], atol=1e-12)
 
 
+def test_parts_computes_only_what_a_camera_pose_needs():
+    """`parts` (cameras for a camera pose) gives exactly the full solve's frames and virtual base,
+    for one pose and a batch; a frame left out says how to get it."""
+    q = random_poses(30, seed=11)
+    fsr = np.random.default_rng(12).uniform(0, 25, (30, 8))
+    for joints, f in ((q, fsr), (q[3], fsr[3])):
+        full, cams = solve(joints, f), solve(joints, f, parts=("CameraTop",))
+        assert set(cams.frames) == {"Torso", "HeadYaw", "HeadPitch", "CameraTop"} | {
+            f"{s}{j}"
+            for s in "LR"
+            for j in ("HipYawPitch", "HipRoll", "HipPitch", "KneePitch", "AnklePitch")
+            + ("AnkleRoll", "Sole")
+        }
+        np.testing.assert_array_equal(full.in_base("CameraTop"), cams.in_base("CameraTop"))
+        np.testing.assert_array_equal(full.stance_left, cams.stance_left)
+        with pytest.raises(KeyError, match="LHand.*not computed.*parts="):
+            cams.in_base("LHand")
+    with pytest.raises(KeyError, match="unknown body part 'Nose'"):
+        solve(q[0], parts=("Nose",))
+    every, _ = base_poses(q, fsr, full_body=True)
+    only, _ = base_poses(q, fsr)
+    np.testing.assert_array_equal(every["CameraBottom"], only["CameraBottom"])
+
+
 def test_float32_batch_is_close():
     q = random_poses(100, seed=8)
     a, _ = base_poses(q)

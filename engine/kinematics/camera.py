@@ -170,6 +170,6 @@ def nao_camera(
     zero pose, V4/V5 field of view at `width` x `height`."""
     if name not in CAMERAS:
         raise ValueError(f"unknown camera '{name}'; known: {', '.join(CAMERAS)}")
-    body = solve(dict(joints or {}), fsr)
+    body = solve(dict(joints or {}), fsr, parts=(PART_OF_CAMERA[name],))
     k = intrinsics or Intrinsics.from_fov(*NAO_FOV, width, height)
     return CameraModel(k, body.in_base(PART_OF_CAMERA[name]))

@@ -3,7 +3,8 @@
 `solve(joints, fsr)` takes one pose (a dict of joint angles or a (24,) array, radians) or a batch
 ((N, 24) array, columns in `JOINTS` order) and returns a `BodyPose`: every frame in the torso frame,
 the stance foot, and the virtual base. Body parts are re-expressed in the virtual base frame on
-request (`in_base`), so the hot path pays only for the parts it uses.
+request (`in_base`), so the hot path pays only for the parts it uses; `parts=` limits the chain
+to those parts and the soles (the virtual base needs them), e.g. the cameras for a camera pose.
 """
 
 from __future__ import annotations
@@ -22,9 +23,9 @@ from .nao import FSR_NAMES, JOINT_INDEX, JOINTS, LIMITS, LINKS, PARTS
 _KIND = {None: 0, "x": 1, "y": 2, "z": 3}
 
 
-def _compile() -> list[tuple]:
+def _compile(links: tuple = LINKS) -> list[tuple]:
     ops = []
-    for link in LINKS:
+    for link in links:
         if isinstance(link.axis, tuple):
             kind = 4
         elif link.axis is None and link.fixed_pitch:
@@ -48,6 +49,28 @@ def _compile() -> list[tuple]:
 
 
 _OPS = _compile()
+_SOLES = ("LSole", "RSole")
+_PARENT = {link.name: link.parent for link in LINKS}
+_PART_OPS: dict[frozenset, list[tuple]] = {}
+
+
+def _ops_for(parts: tuple[str, ...] | None) -> list[tuple]:
+    """The chain's operations for these parts, their ancestors and the soles (all: None)."""
+    if parts is None:
+        return _OPS
+    key = frozenset(parts)
+    ops = _PART_OPS.get(key)
+    if ops is None:
+        unknown = [p for p in parts if p not in PARTS]
+        if unknown:
+            raise KeyError(f"unknown body part '{unknown[0]}'; known: {', '.join(PARTS)}")
+        need: set[str] = set()
+        for part in (*parts, *_SOLES):
+            while part in _PARENT and part not in need:
+                need.add(part)
+                part = _PARENT[part]
+        ops = _PART_OPS[key] = _compile(tuple(link for link in LINKS if link.name in need))
+    return ops
 
 
 def _rotation(kind: int, c: Any, s: Any, axis: Any) -> tuple:
@@ -73,11 +96,11 @@ def _rotation(kind: int, c: Any, s: Any, axis: Any) -> tuple:
     )
 
 
-def _chain(sq: Any, cq: Any) -> dict[str, tf.Tf]:
-    """Every link frame in the torso frame. sq[j], cq[j]: sine and cosine of joint j (floats for
-    one pose, (N,) arrays for a batch)."""
+def _chain(sq: Any, cq: Any, ops: list[tuple] = _OPS) -> dict[str, tf.Tf]:
+    """The link frames of `ops` (every link: `_OPS`) in the torso frame. sq[j], cq[j]: sine and
+    cosine of joint j (floats for one pose, (N,) arrays for a batch)."""
     frames: dict[str, tf.Tf] = {"Torso": tf.identity()}
-    for parent, name, ox, oy, oz, kind, j, axis, fc, fs in _OPS:
+    for parent, name, ox, oy, oz, kind, j, axis, fc, fs in ops:
         if parent == "Torso":  # identity parent: the frame is the joint rotation at the offset
             frames[name] = _rotation(kind, cq[j], sq[j], axis) + (ox, oy, oz)
             continue
@@ -142,6 +165,10 @@ class BodyPose:
         try:
             return self.frames[part]
         except KeyError:
+            if part in PARTS:
+                raise KeyError(
+                    f"body part '{part}' was not computed: pass it in solve(parts=...)"
+                ) from None
             raise KeyError(f"unknown body part '{part}'; known: {', '.join(PARTS)}") from None
 
     def base_frame(self, part: str) -> tf.Tf:
@@ -208,9 +235,12 @@ def solve(
     fsr: Mapping[str, float] | np.ndarray | None = None,
     tie: str = "right",
     dtype: Any = np.float64,
+    parts: tuple[str, ...] | None = None,
 ) -> BodyPose:
     """Forward kinematics, stance foot and virtual base for one pose or a batch of poses.
-    A batch is computed in `dtype`; float32 is about 1.5x faster with errors below 1e-6 m."""
+    A batch is computed in `dtype`; float32 is about 1.5x faster with errors below 1e-6 m.
+    `parts`: compute only these frames (and the soles); default every frame."""
+    ops = _ops_for(parts)
     if isinstance(joints, Mapping):
         q, _ = joint_vector(joints)
     else:
@@ -223,14 +253,20 @@ def solve(
         values = q.tolist()
         sq = [math.sin(v) for v in values]
         cq = [math.cos(v) for v in values]
-        frames = _chain(sq, cq)
+        frames = _chain(sq, cq, ops)
         left = stance_is_left(fsr, tie)
         base = _virtual_base(frames, left, batch=False)
         return BodyPose(frames, base, tf.inverse(base), left, False)
     if q.ndim != 2 or q.shape[1] != len(JOINTS):
         raise ValueError(f"expected joint angles of shape (N, {len(JOINTS)}), got {q.shape}")
     qt = np.ascontiguousarray(q.T)
-    frames = _chain(np.sin(qt), np.cos(qt))
+    if ops is _OPS:
+        sines, cosines = np.sin(qt), np.cos(qt)
+    else:  # the trigonometry of the chain's joints only (a third of a batch's time)
+        used = sorted({op[6] for op in ops if op[6] >= 0})
+        sines, cosines = np.zeros_like(qt), np.ones_like(qt)
+        sines[used], cosines[used] = np.sin(qt[used]), np.cos(qt[used])
+    frames = _chain(sines, cosines, ops)
     left = stance_is_left(fsr, tie)
     left = np.broadcast_to(np.asarray(left), (q.shape[0],))
     base = _virtual_base(frames, left, batch=True)
@@ -244,16 +280,24 @@ def base_poses(
     tie: str = "right",
     chunk: int = 4096,
     dtype: Any = np.float64,
+    full_body: bool = False,
 ) -> tuple[dict[str, np.ndarray], np.ndarray]:
-    """Full-body kinematics and the virtual base for a large batch, in cache-sized chunks.
-    Returns the (N, 4, 4) base-frame poses of `parts` and the (N,) stance-is-left flags."""
+    """Kinematics and the virtual base for a large batch, in cache-sized chunks: the chain of
+    `parts` and the soles only (`full_body`: every frame, as a full solve). Returns the
+    (N, 4, 4) base-frame poses of `parts` and the (N,) stance-is-left flags."""
     q = np.asarray(joints, dtype=dtype)
     n = q.shape[0]
     out = {part: np.empty((n, 4, 4), dtype=dtype) for part in parts}
     left = np.empty(n, dtype=bool)
     for start in range(0, n, chunk):
         stop = min(n, start + chunk)
-        pose = solve(q[start:stop], None if fsr is None else fsr[start:stop], tie, dtype)
+        pose = solve(
+            q[start:stop],
+            None if fsr is None else fsr[start:stop],
+            tie,
+            dtype,
+            None if full_body else parts,
+        )
         left[start:stop] = pose.stance_left
         for part in parts:
             pose.in_base(part, out[part][start:stop])
