@@ -3,7 +3,10 @@
 Plays GAMES games of 2 x MINUTES min (shipped config at home against baselines/simple, seeds
 0..GAMES-1) and prints, per team and kick, how many kicks, the ball's progress towards the
 kicker's attacking goal until the next touch (m), and the opponents within 1 m of the ball at
-contact; then the shipped team's chaser changes a minute by cause.
+contact; per team, the duel at the ball (the chaser's seconds within 0.35 m of the ball per
+kick, the share of them with an opponent within 0.6 m of the ball, and how often a second its
+plan there turns it by more than 10 deg); then the shipped team's chaser
+changes a minute by cause.
 
     .venv/bin/python scripts/games_diagnostics.py [--games 6] [--minutes 5]
 """
@@ -21,13 +24,19 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from engine.config import load_tree  # noqa: E402
+from engine.geometry import wrap  # noqa: E402
+from engine.sim import walking  # noqa: E402
 from engine.sim.game import Game  # noqa: E402
+
+AT_BALL, CONTESTED, TURN = 0.35, 0.6, np.radians(10)  # m, m, rad
 
 
 class Watched(Game):
     """A game that records each kick's contact and each chaser change of the home team."""
 
     def __init__(self, *a, **kw):
+        self.duel: collections.Counter = collections.Counter()  # (team, measure) -> s or count
+        self.plans: dict = {}  # (team, robot) -> the last robot heading planned at the ball
         self.kicks: list[tuple] = []
         self.changes: collections.Counter = collections.Counter()
         self.last_kick = -99.0
@@ -47,6 +56,28 @@ class Watched(Game):
             if data["team"] == "home":
                 self.last_kick = self.t
         super().event(kind, **data)
+
+    def at_ball(self, cdt: float) -> None:
+        """One control tick of each team's chaser at the ball: time, contested time, re-aims."""
+        poses, (bx, by) = self.poses(), self.physics.ball_xy()
+        for name, team in self.teams.items():
+            for r in team.robots.values():
+                d = r.decision
+                if d is None or d.role != "chaser" or r.out_until > self.t or r.kick is not None:
+                    continue
+                x, y, _ = poses[(name, r.number)]
+                if np.hypot(bx - x, by - y) >= AT_BALL:
+                    self.plans.pop((name, r.number), None)
+                    continue
+                self.duel[name, "s"] += cdt
+                self.duel[name, "contested s"] += cdt * any(
+                    k[0] != name and np.hypot(p[0] - bx, p[1] - by) < CONTESTED
+                    for k, p in poses.items()
+                )
+                last = self.plans.get((name, r.number))
+                if last is not None:
+                    self.duel[name, "turned"] += abs(wrap(d.target[2] - last)) > TURN
+                self.plans[name, r.number] = d.target[2]
 
     def decide(self, team, state="playing", messages=True, look=True) -> None:
         prev = team.previous
@@ -75,10 +106,20 @@ def main() -> None:
     us, them = load_tree(REPO), load_tree(REPO / "baselines" / "simple")
     gains: dict[tuple, list] = collections.defaultdict(list)
     changes: collections.Counter = collections.Counter()
+    duel: collections.Counter = collections.Counter()
+    control = walking.control
+
+    def watched_control(game, cdt: float) -> None:
+        game.at_ball(cdt)
+        control(game, cdt)
+
+    walking.control = watched_control
     for seed in range(a.games):
         g = Watched(us, them, seed=seed, minutes=a.minutes, log=False)
         g.run()
         changes.update(g.changes)
+        duel.update(g.duel)
+        duel.update((k[1], "kicks") for k in g.kicks)
         for k0, k1 in zip(g.kicks, g.kicks[1:]):
             if k1[0] - k0[0] > 30:
                 continue  # a kickoff in between
@@ -90,6 +131,13 @@ def main() -> None:
     for (team, kick), v in sorted(gains.items()):
         arr = np.array(v)
         print(f"{team:<6}{kick:<26}{len(arr):>7}{arr[:, 0].mean():>12.2f}{arr[:, 1].mean():>16.2f}")
+    print(f"\n{'team':<6}{'at the ball s / kick':>22}{'contested':>11}{'re-aims > 10 deg / s':>22}")
+    for team in ("away", "home"):
+        print(
+            f"{team:<6}{duel[team, 's'] / max(1, duel[team, 'kicks']):>22.1f}"
+            f"{duel[team, 'contested s'] / max(1e-9, duel[team, 's']):>11.0%}"
+            f"{duel[team, 'turned'] / max(1e-9, duel[team, 's']):>22.1f}"
+        )
     print(
         f"\nshipped team's chaser changes a minute ({sum(changes.values()) / minutes:.1f} in all):"
     )

@@ -38,7 +38,11 @@ ROBOT = (1.0, 0.0, 0.0)
 DISTANCE, SPREAD = 1.2, 0.15  # balls 1.2 m ahead, 0.15 m either side of the centre line
 
 
-def scene_for(experiment: str) -> SceneConfig:
+SOCCER_RADIUS = 0.11  # m: a size-5 soccer ball (the paper does not give its decoy's size)
+
+
+def scene_for(experiment: str, soccer_radius: float = SOCCER_RADIUS) -> SceneConfig:
+    """The experiment's scene; `soccer_radius` (m) sizes the size experiment's decoy."""
     x = ROBOT[0] + DISTANCE
     left = BallObject(name="left", position=(x, SPREAD), label=True)
     right: list = [BallObject(name="right", position=(x, -SPREAD))]
@@ -51,7 +55,14 @@ def scene_for(experiment: str) -> SceneConfig:
             BallObject(name="right", position=(x, -SPREAD), lift=lift),
         ]
     elif experiment == "size":
-        right = [SoccerBallObject(name="right", position=(x, -SPREAD - 0.05), colour=(255, 110, 0))]
+        right = [
+            SoccerBallObject(
+                name="right",
+                position=(x, -SPREAD - 0.05),
+                radius=soccer_radius,
+                colour=(255, 110, 0),
+            )
+        ]
     return SceneConfig(
         description=f"Table 1 {experiment}",
         camera=SceneCamera(robot_pose=ROBOT, joints={"HeadPitch": 0.35}, size=(320, 240)),
@@ -137,10 +148,11 @@ def run_experiment(
     seed: int,
     size: tuple[int, int] | None = None,
     on_frame=None,
+    soccer_radius: float = SOCCER_RADIUS,
 ) -> Row:
     """One experiment of Table 1: each frame's fitness of the left and right ball and how often
     the Gaussian and the sequential method selected the left one."""
-    scene = scene_for(experiment)
+    scene = scene_for(experiment, soccer_radius)
     use_velocity = experiment == "velocity"
     det = _with_velocity(detector, use_velocity)
     od = det.ball
