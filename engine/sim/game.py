@@ -187,7 +187,15 @@ class Game:
             self.teams["away"].side = -self.teams["home"].side
             self.event("half", half=half)
             referee.kickoff(self, "home" if half == 1 else "away")
-            for k in range(steps):
+            # only the steps where something is due run Python; physics steps in between
+            events = sorted(
+                {
+                    k
+                    for every in (control_every, state_every, *decide_every.values())
+                    for k in range(0, steps, every)
+                }
+            )
+            for k, until in zip(events, [*events[1:], steps]):
                 self.t = (half - 1) * self.half_seconds + k * dt
                 due = [t for name, t in self.teams.items() if k % decide_every[name] == 0]
                 if due:  # all robots of the deciding teams look at once, then each team decides
@@ -216,8 +224,10 @@ class Game:
                     self.log_state()
                     if on_progress is not None:
                         on_progress(self.t)
-                self.physics.step(dt)
+                for _ in range(until - k):
+                    self.physics.step(dt)
                 self._poses_t = -1.0
+            self.t = (half - 1) * self.half_seconds + (steps - 1) * dt  # the half's last step
         self.t = 2 * self.half_seconds
         self.log_state()
 

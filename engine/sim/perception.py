@@ -75,15 +75,15 @@ def _see(game: Game, robots: list[Robot], poses: dict, ball, me, side, est) -> N
     ).tolist()
     sd = p.ball_noise + p.ball_noise_per_m * d
     bxy = (side[:, None] * (np.array(ball) + rng.normal(0.0, 1.0, (n, 2)) * sd[:, None])).tolist()
-    others = [(k, v) for k, v in poses.items() if game.teams[k[0]].robots[k[1]].out_until <= t]
-    okeys = [k for k, _ in others]
-    opos = np.array([v[:2] for _, v in others]).reshape(-1, 2)
+    okeys = [k for k in poses if game.teams[k[0]].robots[k[1]].out_until <= t]
+    opos = np.array([poses[k][:2] for k in okeys]).reshape(-1, 2)
     rx, ry = opos[None, :, 0] - me[:, None, 0], opos[None, :, 1] - me[:, None, 1]
     od = np.hypot(rx, ry)
     ob = np.abs((np.arctan2(ry, rx) - me[:, None, 2] + math.pi) % (2 * math.pi) - math.pi)
     visible = (od <= p.robot_range) & (ob <= half_fov) & (od > 1e-6)
     near = (visible & (od < p.obstacle_range) & (ob < p.obstacle_angle)).any(axis=1).tolist()
-    opponent = np.array([[k[0] != r.team for k in okeys] for r in robots], bool)
+    home = np.array([k[0] == "home" for k in okeys], bool)
+    opponent = np.array([r.team == "home" for r in robots], bool)[:, None] != home[None, :]
     sd_o = p.robot_noise + p.robot_noise_per_m * od
     ox = (side[:, None] * (opos[None, :, 0] + rng.normal(0.0, 1.0, od.shape) * sd_o)).tolist()
     oy = (side[:, None] * (opos[None, :, 1] + rng.normal(0.0, 1.0, od.shape) * sd_o)).tolist()

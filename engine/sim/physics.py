@@ -32,6 +32,10 @@ class Physics:
         self.deceleration = sim.ball.rolling_deceleration
         space.add(self.ball, shape)
         self.robots = {}
+        # the properties' setters, called directly: pymunk's __setattr__ wrapper doubles the cost
+        # of the two writes per robot and control tick
+        props = vars(pymunk.Body)
+        self._set_velocity, self._set_angle = props["velocity"].fset, props["angle"].fset
         rp = sim.robot
         for team in ("home", "away"):
             for n in range(1, players + 1):
@@ -152,4 +156,5 @@ class Physics:
 
     def drive(self, key, vx: float, vy: float, theta: float) -> None:
         b = self.robots[key]
-        b.velocity, b.angle = (vx, vy), theta
+        self._set_velocity(b, (vx, vy))
+        self._set_angle(b, theta)
