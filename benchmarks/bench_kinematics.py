@@ -129,7 +129,7 @@ def main() -> None:
                 body.base_frame("CameraTop"), body.base_frame("CameraBottom")
 
         rate = best_rate(one, 2000)[0]
-        what = "every frame" if parts is None else "cameras and soles"
+        what = "every frame" if parts is None else "cameras and the stance leg"
         print(f"one pose, {what}: {1e6 / rate:.1f} us (target < 30 us)")
     rate = best_rate(lambda: [solve(q[i], fsr[i]).in_base("CameraTop") for i in range(2000)], 2000)[
         0

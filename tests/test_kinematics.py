@@ -177,18 +177,21 @@ def test_batch_equals_single_pose():
 
 
 def test_parts_computes_only_what_a_camera_pose_needs():
-    """`parts` (cameras for a camera pose) gives exactly the full solve's frames and virtual base,
-    for one pose and a batch; a frame left out says how to get it."""
+    """`parts` (cameras for a camera pose) gives exactly the full solve's frames and virtual base:
+    a batch computes both legs, one pose only its stance leg; a frame left out says how to get
+    it."""
     q = random_poses(30, seed=11)
     fsr = np.random.default_rng(12).uniform(0, 25, (30, 8))
-    for joints, f in ((q, fsr), (q[3], fsr[3])):
+    head = {"Torso", "HeadYaw", "HeadPitch", "CameraTop"}
+
+    def leg(s):
+        joints = ("HipYawPitch", "HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll")
+        return {f"{s}{j}" for j in joints} | {f"{s}Sole"}
+
+    fsr[3, :4], fsr[4, 4:] = 30.0, 30.0  # pose 3 stands on its left foot, pose 4 on its right
+    for joints, f, legs in ((q, fsr, "LR"), (q[3], fsr[3], "L"), (q[4], fsr[4], "R")):
         full, cams = solve(joints, f), solve(joints, f, parts=("CameraTop",))
-        assert set(cams.frames) == {"Torso", "HeadYaw", "HeadPitch", "CameraTop"} | {
-            f"{s}{j}"
-            for s in "LR"
-            for j in ("HipYawPitch", "HipRoll", "HipPitch", "KneePitch", "AnklePitch")
-            + ("AnkleRoll", "Sole")
-        }
+        assert set(cams.frames) == head.union(*(leg(s) for s in legs))
         np.testing.assert_array_equal(full.in_base("CameraTop"), cams.in_base("CameraTop"))
         np.testing.assert_array_equal(full.stance_left, cams.stance_left)
         with pytest.raises(KeyError, match="LHand.*not computed.*parts="):

@@ -51,26 +51,26 @@ def _compile(links: tuple = LINKS) -> list[tuple]:
 _OPS = _compile()
 _SOLES = ("LSole", "RSole")
 _PARENT = {link.name: link.parent for link in LINKS}
-_PART_OPS: dict[frozenset, list[tuple]] = {}
+_PART_OPS: dict[tuple, tuple[list[tuple], list[int]]] = {}
 
 
-def _ops_for(parts: tuple[str, ...] | None) -> list[tuple]:
-    """The chain's operations for these parts, their ancestors and the soles (all: None)."""
-    if parts is None:
-        return _OPS
-    key = frozenset(parts)
-    ops = _PART_OPS.get(key)
-    if ops is None:
+def _ops_for(parts: tuple[str, ...], soles: tuple[str, ...]) -> tuple[list[tuple], list[int]]:
+    """The chain's operations for these parts, the soles and their ancestors, and the joints
+    they turn."""
+    key = (frozenset(parts), soles)
+    found = _PART_OPS.get(key)
+    if found is None:
         unknown = [p for p in parts if p not in PARTS]
         if unknown:
             raise KeyError(f"unknown body part '{unknown[0]}'; known: {', '.join(PARTS)}")
         need: set[str] = set()
-        for part in (*parts, *_SOLES):
+        for part in (*parts, *soles):
             while part in _PARENT and part not in need:
                 need.add(part)
                 part = _PARENT[part]
-        ops = _PART_OPS[key] = _compile(tuple(link for link in LINKS if link.name in need))
-    return ops
+        ops = _compile(tuple(link for link in LINKS if link.name in need))
+        found = _PART_OPS[key] = (ops, sorted({op[6] for op in ops if op[6] >= 0}))
+    return found
 
 
 def _rotation(kind: int, c: Any, s: Any, axis: Any) -> tuple:
@@ -137,12 +137,11 @@ def _chain(sq: Any, cq: Any, ops: list[tuple] = _OPS) -> dict[str, tf.Tf]:
 
 def _virtual_base(frames: dict[str, tf.Tf], left: Any, batch: bool) -> tf.Tf:
     """Algorithm 2: the virtual base in the torso frame, from the stance sole."""
-    lsole, rsole = frames["LSole"], frames["RSole"]
     if batch:
-        foot = tuple(np.where(left, a, b) for a, b in zip(lsole, rsole))
+        foot = tuple(np.where(left, a, b) for a, b in zip(frames["LSole"], frames["RSole"]))
         atan2, cos, sin = np.arctan2, np.cos, np.sin
     else:
-        foot = lsole if left else rsole
+        foot = frames["LSole" if left else "RSole"]
         atan2, cos, sin = math.atan2, math.cos, math.sin  # type: ignore[assignment]
     torso_in_foot = tf.inverse(foot)
     base_in_foot = tf.planar(
@@ -239,8 +238,8 @@ def solve(
 ) -> BodyPose:
     """Forward kinematics, stance foot and virtual base for one pose or a batch of poses.
     A batch is computed in `dtype`; float32 is about 1.5x faster with errors below 1e-6 m.
-    `parts`: compute only these frames (and the soles); default every frame."""
-    ops = _ops_for(parts)
+    `parts`: compute only these frames and the stance sole (a batch: both soles), which the
+    virtual base needs; default every frame."""
     if isinstance(joints, Mapping):
         q, _ = joint_vector(joints)
     else:
@@ -251,22 +250,29 @@ def solve(
         if q.shape != (len(JOINTS),):
             raise ValueError(f"expected {len(JOINTS)} joint angles, got {q.shape[0]}")
         values = q.tolist()
-        sq = [math.sin(v) for v in values]
-        cq = [math.cos(v) for v in values]
-        frames = _chain(sq, cq, ops)
         left = stance_is_left(fsr, tie)
+        if parts is None:
+            sq = [math.sin(v) for v in values]
+            cq = [math.cos(v) for v in values]
+            frames = _chain(sq, cq)
+        else:  # the stance leg is the only leg the virtual base needs
+            ops, used = _ops_for(parts, ("LSole",) if left else ("RSole",))
+            sq, cq = [0.0] * len(values), [1.0] * len(values)
+            for j in used:
+                sq[j], cq[j] = math.sin(values[j]), math.cos(values[j])
+            frames = _chain(sq, cq, ops)
         base = _virtual_base(frames, left, batch=False)
         return BodyPose(frames, base, tf.inverse(base), left, False)
     if q.ndim != 2 or q.shape[1] != len(JOINTS):
         raise ValueError(f"expected joint angles of shape (N, {len(JOINTS)}), got {q.shape}")
     qt = np.ascontiguousarray(q.T)
-    if ops is _OPS:
-        sines, cosines = np.sin(qt), np.cos(qt)
+    if parts is None:
+        frames = _chain(np.sin(qt), np.cos(qt))
     else:  # the trigonometry of the chain's joints only (a third of a batch's time)
-        used = sorted({op[6] for op in ops if op[6] >= 0})
+        ops, used = _ops_for(parts, _SOLES)
         sines, cosines = np.zeros_like(qt), np.ones_like(qt)
         sines[used], cosines[used] = np.sin(qt[used]), np.cos(qt[used])
-    frames = _chain(sines, cosines, ops)
+        frames = _chain(sines, cosines, ops)
     left = stance_is_left(fsr, tie)
     left = np.broadcast_to(np.asarray(left), (q.shape[0],))
     base = _virtual_base(frames, left, batch=True)
