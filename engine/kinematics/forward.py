@@ -4,7 +4,7 @@
 ((N, 24) array, columns in `JOINTS` order) and returns a `BodyPose`: every frame in the torso frame,
 the stance foot, and the virtual base. Body parts are re-expressed in the virtual base frame on
 request (`in_base`), so the hot path pays only for the parts it uses; `parts=` limits the chain
-to those parts and the soles (the virtual base needs them), e.g. the cameras for a camera pose.
+to those parts and the soles the virtual base needs, e.g. the cameras for a camera pose.
 """
 
 from __future__ import annotations

@@ -181,20 +181,15 @@ class Game:
         control_ticks = 0
         state_every = max(1, round(g.physics_rate * STATE_EVERY))
         steps = round(self.half_seconds * g.physics_rate)
+        # only the steps where something is due run Python; physics steps in between
+        everies = (control_every, state_every, *decide_every.values())
+        events = sorted({k for e in everies for k in range(0, steps, e)})
         for half in (1, 2):
             self.half = half
             self.teams["home"].side = 1.0 if half == 1 else -1.0
             self.teams["away"].side = -self.teams["home"].side
             self.event("half", half=half)
             referee.kickoff(self, "home" if half == 1 else "away")
-            # only the steps where something is due run Python; physics steps in between
-            events = sorted(
-                {
-                    k
-                    for every in (control_every, state_every, *decide_every.values())
-                    for k in range(0, steps, every)
-                }
-            )
             for k, until in zip(events, [*events[1:], steps]):
                 self.t = (half - 1) * self.half_seconds + k * dt
                 due = [t for name, t in self.teams.items() if k % decide_every[name] == 0]
@@ -211,15 +206,8 @@ class Game:
                         if team.last_world is not None:
                             yield team.name, team.last_world
                 if k % control_every == 0:
-                    cdt = control_every * dt
-                    if look_every:
-                        perception.vision_looks(self, control_ticks, look_every)
+                    self._control(control_every * dt, control_ticks, look_every)
                     control_ticks += 1
-                    self.physics.roll(cdt)
-                    walking.control(self, cdt)
-                    faults.faults(self, cdt)
-                    referee.referee(self)
-                    referee.possession(self, cdt)
                 if k % state_every == 0:
                     self.log_state()
                     if on_progress is not None:
@@ -227,9 +215,21 @@ class Game:
                 for _ in range(until - k):
                     self.physics.step(dt)
                 self._poses_t = -1.0
-            self.t = (half - 1) * self.half_seconds + (steps - 1) * dt  # the half's last step
+            # the clock rests on the half's last step until the next half starts
+            self.t = (half - 1) * self.half_seconds + (steps - 1) * dt
         self.t = 2 * self.half_seconds
         self.log_state()
+
+    def _control(self, cdt: float, tick: int, look_every: int) -> None:
+        """One control tick of cdt s: camera looks (every `look_every` ticks, 0: none), the
+        ball's rolling, walking control, faults, the referee."""
+        if look_every:
+            perception.vision_looks(self, tick, look_every)
+        self.physics.roll(cdt)
+        walking.control(self, cdt)
+        faults.faults(self, cdt)
+        referee.referee(self)
+        referee.possession(self, cdt)
 
     # -- team decisions ---------------------------------------------------------------------
 

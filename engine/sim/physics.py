@@ -31,21 +31,13 @@ class Physics:
         shape.elasticity, shape.friction, shape.collision_type = sim.ball.elasticity, 0.2, BALL
         self.deceleration = sim.ball.rolling_deceleration
         space.add(self.ball, shape)
-        self.robots = {}
+        self.robots = {
+            (team, n): self._robot(sim) for team in ("home", "away") for n in range(1, players + 1)
+        }
         # the properties' setters, called directly: pymunk's __setattr__ wrapper doubles the cost
         # of the two writes per robot and control tick
         props = vars(pymunk.Body)
         self._set_velocity, self._set_angle = props["velocity"].fset, props["angle"].fset
-        rp = sim.robot
-        for team in ("home", "away"):
-            for n in range(1, players + 1):
-                body = pymunk.Body(rp.mass, float("inf"))
-                body.position = OFF_FIELD
-                s = pymunk.Circle(body, rp.radius)
-                s.elasticity, s.friction, s.collision_type = 0.1, 0.5, ROBOT
-                s.filter = pymunk.ShapeFilter(categories=1)
-                space.add(body, s)
-                self.robots[(team, n)] = body
         self.touching: dict[tuple, int] = {}  # robot pairs in contact
         self.last_touch: tuple[str, int] | None = None
         self.touches = 0
@@ -80,6 +72,17 @@ class Physics:
 
         space.on_collision(ROBOT, ROBOT, begin=robots_begin, separate=robots_separate)
         space.on_collision(BALL, ROBOT, begin=ball_touch)
+
+    def _robot(self, sim: SimConfig):
+        """A robot's body (off the field) with its footprint, added to the space."""
+        pm, rp = self.pymunk, sim.robot
+        body = pm.Body(rp.mass, float("inf"))
+        body.position = OFF_FIELD
+        s = pm.Circle(body, rp.radius)
+        s.elasticity, s.friction, s.collision_type = 0.1, 0.5, ROBOT
+        s.filter = pm.ShapeFilter(categories=1)
+        self.space.add(body, s)
+        return body
 
     def _statics(self, field: FieldConfig, sim: SimConfig) -> None:
         pm = self.pymunk

@@ -42,11 +42,8 @@ def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) ->
     x, y, th = pose
     d = r.decision
     assert d is not None  # `control` walks only robots with a decision
-    side = team.side
-    tx, ty, tth = d.target
-    tx, ty = side * tx, side * ty  # team frame -> world frame
-    if side < 0:
-        tth = wrap(tth + math.pi)
+    side, (tx, ty, tth) = team.side, d.target
+    tx, ty, tth = side * tx, side * ty, tth if side > 0 else wrap(tth + math.pi)  # to the world
     reach = prof.radius + game.field.ball_diameter / 2 + prof.ball_margin
     dist_ball = math.hypot(ball[0] - x, ball[1] - y)
     if d.role == "chaser":
