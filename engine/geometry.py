@@ -41,7 +41,7 @@ def path_distance(
     abx, aby = (bx - a[0])[..., None], (by - a[1])[..., None]
     apx, apy = p[:, 0] - a[0], p[:, 1] - a[1]
     along = (apx * abx + apy * aby) / np.maximum(abx * abx + aby * aby, 1e-12)
-    t = np.clip(along, 0.0, 1.0)
+    t = np.minimum(np.maximum(along, 0.0), 1.0)  # np.clip's overhead is 4x on small arrays
     d = np.hypot(apx - t * abx, apy - t * aby)
     return np.where(along > 0.0, d, np.inf)
 

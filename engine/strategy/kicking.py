@@ -47,6 +47,7 @@ class KickTable:
     heading: np.ndarray  # (K,) rad, kick direction relative to the robot
     slow: np.ndarray  # (K,) bool
     clearance: np.ndarray  # (K,) m
+    clearance_max: float  # m, the largest of them
     passes: np.ndarray  # (K,) bool: the kick may be used for a pass
     land_dist: np.ndarray  # (K, 1, 4) m
     spread_cos: np.ndarray  # (K, 1, 4) cos/sin of the heading spread of the four points
@@ -74,6 +75,7 @@ class KickTable:
             np.array([k.heading for k in ks]),
             np.array([k.slow for k in ks]),
             np.array(clear),
+            max(clear),
             np.array(passes),
             dist[:, None, None] * dd,
             np.cos(dh),
@@ -177,7 +179,7 @@ def _refused(
     angle behind the kicker as it stands now (they cannot walk into the kick in time)."""
     st = table.strategy
     near = np.hypot(opponents[:, 0] - ball[0], opponents[:, 1] - ball[1])
-    if st.slow_kicks_always or near.min() >= table.clearance.max():
+    if st.slow_kicks_always or near.min() >= table.clearance_max:
         return np.zeros((len(table.names), 1), bool)
     kx, ky, kth = kicker
     to_opp = np.arctan2(opponents[:, 1] - ky, opponents[:, 0] - kx) - kth
@@ -292,7 +294,8 @@ def _kept(
     rows = np.flatnonzero(o.receiver == (keep.receiver or 0))
     if not len(rows):
         return None
-    j = int(rows[np.argmin(np.abs(np.angle(np.exp(1j * (o.heading[rows] - keep.heading)))))])
+    turn = (o.heading[rows] - keep.heading + math.pi) % (2 * math.pi) - math.pi
+    j = int(rows[np.argmin(np.abs(turn))])
     column = np.arange(free.shape[1])[None, :]
     kept = {**kinds, "kick": free & (column < _DS)}
     kind = next((k for k in table.strategy.order if kept[k][i, j]), None)
