@@ -22,6 +22,10 @@ chaser:
   ball_lost_after: 3s
   not_heard_after: 5s
   hysteresis: 0.15
+  # a chaser circling the ball to line up its kick is not charged for standing downfield of it:
+  # 45% of chaser changes handed the ball to a teammate behind it mid-manoeuvre (assumed; true
+  # is the published rule)
+  incumbent_downfield: false
   # a chaser in a duel at the ball keeps it: the obstacle penalty would hand the ball to a
   # teammate who walks into the same duel (assumed; off in the published rule)
   keep_at_ball: 0.5

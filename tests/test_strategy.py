@@ -128,6 +128,33 @@ def test_obstacle_and_keeper_multiplier(shipped):
     assert d.bids[2] == pytest.approx(1.0 + 0.8 + 0.5)  # downfield clamp 0.8, obstacle 0.5
 
 
+def test_a_chaser_lining_up_downfield_of_the_ball_is_not_charged_for_it(shipped):
+    # the chaser circles the ball to line up its kick, 0.6 m downfield of it and 0.7 m away
+    # (beyond keep_at_ball); a teammate 1.0 m behind the ball faces it
+    assert not shipped.formation.chaser.incumbent_downfield
+    ball = (0.0, 0.0)
+    d1 = decide(shipped, world([robot(2, -0.3, 0, ball=ball), robot(3, -1.5, 0, ball=ball)], ball))
+    assert d1.chaser == 2
+    later = {"seconds_remaining": 590.0}  # past the chaser's min_tenure
+    circling = [robot(2, 0.6, 0.36, -2.6, ball=ball), robot(3, -1.0, 0, ball=ball)]
+    bearing = abs(math.atan2(-0.36, -0.6) - -2.6)  # 0.06 rad: within the dead zone
+    assert bearing < math.radians(30)
+    kept = decide(shipped, world(circling, ball, **later), d1)
+    assert kept.chaser == 2 and kept.bids[2] == pytest.approx(math.hypot(0.6, 0.36))
+    assert kept.bids[3] == pytest.approx(1.0)
+    published = shipped.formation.model_copy(
+        update={
+            "chaser": shipped.formation.chaser.model_copy(update={"incumbent_downfield": True})
+        }
+    )
+    cfg = dataclasses.replace(shipped, formations={"default": published})
+    handed = decide(cfg, world(circling, ball, **later), d1)  # 0.70 + 0.6 against 1.0
+    assert handed.chaser == 3 and handed.bids[2] == pytest.approx(math.hypot(0.6, 0.36) + 0.6)
+    # a robot that is not the chaser pays the downfield cost as the 2013 rule says
+    fresh = decide(shipped, world(circling, ball, **later))
+    assert fresh.chaser == 3 and fresh.bids[2] == pytest.approx(math.hypot(0.6, 0.36) + 0.6)
+
+
 def test_hysteresis_keeps_the_chaser_unless_beaten_by_the_margin(shipped):
     ball = (0.0, 0.0)
     a = [robot(2, -1.0, 0, ball=ball), robot(3, -1.1, 0.05, ball=ball)]

@@ -118,6 +118,12 @@ class ChaserBid(ConfigModel):
         default=0.8,
         ge=0,
     )
+    incumbent_downfield: bool = Field(
+        default=True,
+        description="The current chaser pays the downfield cost too (the published rule); "
+        "false: a chaser that circles the ball to line up its kick is not charged for "
+        "standing downfield of it",
+    )
     obstacle_penalty: Length = described(
         "Cost when an obstacle was seen recently", "m", default=0.5, ge=0
     )

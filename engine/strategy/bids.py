@@ -19,19 +19,23 @@ def may_chase(robot: RobotState, bid: ChaserBid, keeper: Keeper) -> bool:
     return robot.ball is not None and robot.ball_age <= bid.ball_lost_after
 
 
-def chaser_bid(robot: RobotState, bid: ChaserBid, keeper: Keeper) -> float:
+def chaser_bid(
+    robot: RobotState, bid: ChaserBid, keeper: Keeper, incumbent: bool = False
+) -> float:
     """The robot's bid for the ball (m); `no_bid` for a robot that may not chase. A bid is not
-    capped: a ball far from everyone still has its best bidder."""
+    capped: a ball far from everyone still has its best bidder. `incumbent`: the robot is the
+    current chaser (see `incumbent_downfield`)."""
     if not may_chase(robot, bid, keeper):
         return bid.no_bid
     x, y, theta = robot.pose
     bx, by = robot.ball  # type: ignore[misc]
     dx, dy = bx - x, by - y
     bearing = abs(wrap(math.atan2(dy, dx) - theta))
+    downfield = min(max(x - bx, 0.0), bid.downfield_max)
     cost = (
         bid.distance_weight * math.hypot(dx, dy)
         + bid.bearing_weight * max(0.0, bearing - bid.bearing_dead_zone)
-        + min(max(x - bx, 0.0), bid.downfield_max)
+        + (downfield if bid.incumbent_downfield or not incumbent else 0.0)
     )
     if robot.obstacle_age is not None and robot.obstacle_age <= bid.obstacle_memory:
         cost += bid.obstacle_penalty
@@ -49,7 +53,11 @@ def elect_chaser(
 ) -> tuple[int | None, dict[int, float], str | None]:
     """The chaser (or None), every bid, and a note when hysteresis kept the previous chaser,
     which has held the job for `held` seconds (None: unknown)."""
-    live = {r.number: chaser_bid(r, bid, keeper) for r in world.robots if may_chase(r, bid, keeper)}
+    live = {
+        r.number: chaser_bid(r, bid, keeper, r.number == previous_chaser)
+        for r in world.robots
+        if may_chase(r, bid, keeper)
+    }
     bids = {r.number: live.get(r.number, bid.no_bid) for r in world.robots}
     if not live:
         return None, bids, None
