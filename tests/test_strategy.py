@@ -143,9 +143,7 @@ def test_a_chaser_lining_up_downfield_of_the_ball_is_not_charged_for_it(shipped)
     assert kept.chaser == 2 and kept.bids[2] == pytest.approx(math.hypot(0.6, 0.36))
     assert kept.bids[3] == pytest.approx(1.0)
     published = shipped.formation.model_copy(
-        update={
-            "chaser": shipped.formation.chaser.model_copy(update={"incumbent_downfield": True})
-        }
+        update={"chaser": shipped.formation.chaser.model_copy(update={"incumbent_downfield": True})}
     )
     cfg = dataclasses.replace(shipped, formations={"default": published})
     handed = decide(cfg, world(circling, ball, **later), d1)  # 0.70 + 0.6 against 1.0

@@ -19,9 +19,7 @@ def may_chase(robot: RobotState, bid: ChaserBid, keeper: Keeper) -> bool:
     return robot.ball is not None and robot.ball_age <= bid.ball_lost_after
 
 
-def chaser_bid(
-    robot: RobotState, bid: ChaserBid, keeper: Keeper, incumbent: bool = False
-) -> float:
+def chaser_bid(robot: RobotState, bid: ChaserBid, keeper: Keeper, incumbent: bool = False) -> float:
     """The robot's bid for the ball (m); `no_bid` for a robot that may not chase. A bid is not
     capped: a ball far from everyone still has its best bidder. `incumbent`: the robot is the
     current chaser (see `incumbent_downfield`)."""
