@@ -1,7 +1,6 @@
 """Simulator speed (issues 7 and 19): one full 2 x 10 minute 5-a-side game, headless, one core,
 in CPU time beside its limit measured in the same run - raw pymunk with the same bodies, the same
-100 Hz physics and a trivial 10 Hz control (every robot walks at the ball, the ball rolls) - and
-N games with --jobs."""
+100 Hz physics and a trivial 10 Hz control (`raw_pymunk`) - and N games with --jobs."""
 
 from __future__ import annotations
 

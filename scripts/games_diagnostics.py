@@ -25,7 +25,6 @@ sys.path.insert(0, str(REPO))
 
 from engine.config import load_tree  # noqa: E402
 from engine.geometry import wrap  # noqa: E402
-from engine.sim import walking  # noqa: E402
 from engine.sim.game import Game  # noqa: E402
 
 AT_BALL, CONTESTED, TURN = 0.35, 0.6, np.radians(10)  # m, m, rad
@@ -56,6 +55,10 @@ class Watched(Game):
             if data["team"] == "home":
                 self.last_kick = self.t
         super().event(kind, **data)
+
+    def _control(self, cdt: float, tick: int, look_every: int) -> None:
+        self.at_ball(cdt)
+        super()._control(cdt, tick, look_every)
 
     def at_ball(self, cdt: float) -> None:
         """One control tick of each team's chaser at the ball: time, contested time, re-aims."""
@@ -107,13 +110,6 @@ def main() -> None:
     gains: dict[tuple, list] = collections.defaultdict(list)
     changes: collections.Counter = collections.Counter()
     duel: collections.Counter = collections.Counter()
-    control = walking.control
-
-    def watched_control(game, cdt: float) -> None:
-        game.at_ball(cdt)
-        control(game, cdt)
-
-    walking.control = watched_control
     for seed in range(a.games):
         g = Watched(us, them, seed=seed, minutes=a.minutes, log=False)
         g.run()
