@@ -137,7 +137,7 @@ def test_a_chaser_lining_up_downfield_of_the_ball_is_not_charged_for_it(shipped)
     assert d1.chaser == 2
     later = {"seconds_remaining": 590.0}  # past the chaser's min_tenure
     circling = [robot(2, 0.6, 0.36, -2.6, ball=ball), robot(3, -1.0, 0, ball=ball)]
-    bearing = abs(math.atan2(-0.36, -0.6) - -2.6)  # 0.06 rad: within the dead zone
+    bearing = abs(math.atan2(-0.36, -0.6) - -2.6)  # 0.001 rad: within the dead zone
     assert bearing < math.radians(30)
     kept = decide(shipped, world(circling, ball, **later), d1)
     assert kept.chaser == 2 and kept.bids[2] == pytest.approx(math.hypot(0.6, 0.36))
