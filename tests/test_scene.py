@@ -56,6 +56,48 @@ def test_a_rendered_ball_lands_on_the_projected_pixel_with_the_projected_radius(
     ]
 
 
+@pytest.mark.parametrize(
+    "robot, pitch",
+    [((-1.2, 0.2, 0.1), 0.45), ((3.6, -2.2, -0.6), 0.05)],  # the centre circle; out to the wall
+)
+def test_the_floor_shows_the_texel_the_ray_through_each_pixel_meets(shipped, robot, pitch):
+    from engine.scene.shapes import MATERIALS, field_pose
+
+    r = Renderer(scene([], robot=robot, pitch=pitch), shipped.field, (320, 240))
+    f = r.render(np.random.default_rng(0))
+    # by hand, in float64: each pixel centre's ray, where it meets z = 0, the texel it lies in
+    pose = field_pose(*robot) @ r.camera.pose
+    u, v = np.meshgrid(np.arange(320) + 0.5, np.arange(240) + 0.5)
+    k = r.k
+    ray = np.stack([np.ones_like(u), -(u - k.cx) / k.fx, -(v - k.cy) / k.fy], -1) @ pose[:3, :3].T
+    o = pose[:3, 3]
+    with np.errstate(divide="ignore"):
+        t = -o[2] / ray[..., 2]
+    x, y = o[0] + t * ray[..., 0], o[1] + t * ray[..., 1]
+    fld, venue = shipped.field, r.scene.venue
+    ex, ey = fld.length / 2 + fld.border_strip, fld.width / 2 + fld.border_strip
+    walls = (ex + venue.wall_distance, ey + venue.wall_distance)
+    floor = (ray[..., 2] < 0) & (abs(x) < walls[0]) & (abs(y) < walls[1])
+    carpet = floor & (abs(x) < ex) & (abs(y) < ey)
+    col = np.clip(((x + ex) * 100).astype(int), 0, r.venue.texture.shape[1] - 1)
+    row = np.clip(((ey - y) * 100).astype(int), 0, r.venue.texture.shape[0] - 1)
+    line = carpet & (r.venue.texture[row, col] == venue.lines).all(-1)
+    expected = np.where(line, MATERIALS["line"], MATERIALS["carpet"])
+    expected = np.where(carpet, expected, np.where(floor, MATERIALS["floor"], -1))
+    seen = np.where(
+        np.isin(f.material, [MATERIALS[m] for m in ("carpet", "line", "floor")]),
+        f.material.astype(int),
+        -1,
+    )
+    assert (expected == MATERIALS["line"]).sum() > 500  # lines in view
+    # the warp rounds in double precision: a pixel whose centre lies within ~1e-6 of a texel
+    # edge may show the neighbouring texel; allow 1 in 10,000 pixels
+    goals = f.ids == -2  # the posts stand in front of some of the floor
+    assert (seen != expected)[~goals].sum() <= 8
+    wall = f.material == MATERIALS["wall"]
+    assert not (wall & floor).any() and wall.any() == (pitch < 0.1)
+
+
 def test_same_seed_same_images(shipped):
     sc = scene([BallObject(position=(1.5, 0.0), velocity=(0.3, 0.0))], variation=Variation())
     a = [

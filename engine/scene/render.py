@@ -1,17 +1,18 @@
-"""A ray-casting renderer: for each pixel, the ray through the camera model meets the carpet (its
-lines from the field config), the hall floor and walls, the goal posts, and the scene's balls,
-boxes and robots; the nearest hit gives the colour, shaded by a light from above. Then a lighting
-gain and sensor noise, and the camera pose jittered per frame, all from the seed.
+"""A ray-casting renderer: for each pixel, the ray through the camera model meets the venue (the
+carpet with the field config's lines, the hall floor and walls: `venue.py`), the goal posts, and
+the scene's balls, boxes and robots; the nearest hit gives the colour, shaded by a light from
+above. Then a lighting gain and sensor noise, and the camera pose jittered per frame, all from the
+seed.
 
 Objects are intersected only within their projected bounding box, so small objects cost little.
 An id buffer records which object each pixel shows: labels get exact visible boxes."""
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 
 from ..config.field import FieldConfig
@@ -29,8 +30,8 @@ from .shapes import (
     visible_box,
     yaw_matrix,
 )
+from .venue import VenueView
 
-TEXTURE_SCALE = 100.0  # texture pixels per metre (1 cm)
 LIGHT = np.array([0.3, 0.2, 1.0]) / math.sqrt(0.3**2 + 0.2**2 + 1.0)
 CEILING = (70, 70, 75)
 
@@ -44,26 +45,17 @@ class Frame:
     objects: list[dict]  # kind, name, world position, visible bbox (or None)
 
 
-@functools.lru_cache(maxsize=4)
-def field_texture(field_json: str, carpet: tuple, line: tuple) -> np.ndarray:
-    """The carpet seen from above at 1 cm per pixel, (rows: +y down, cols: +x)."""
-    from PIL import Image, ImageDraw
-
-    from ..pictures.field import FieldCanvas
-
-    field = FieldConfig.model_validate_json(field_json)
-    canvas = FieldCanvas(field, TEXTURE_SCALE)
-    img = Image.new("RGB", canvas.size)
-    canvas.draw(ImageDraw.Draw(img), carpet=carpet, line=line, goals=False)
-    return np.asarray(img)
-
-
 _CORNERS = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)], float)
 _NEAR = 0.01  # m, the near plane
 _EMPTY = np.zeros(0, np.int64)
 _EDGES = np.array(
     [(i, j) for i in range(8) for j in range(i + 1, 8) if bin(i ^ j).count("1") == 1]
 )  # the 12 edges of a box
+
+
+def _indices(u0: int, u1: int, v0: int, v1: int, width: int) -> np.ndarray:
+    """Flat indices of the pixels of columns u0..u1-1 and rows v0..v1-1."""
+    return (np.arange(v0, v1)[:, None] * width + np.arange(u0, u1)[None, :]).ravel()
 
 
 class Renderer:
@@ -85,14 +77,9 @@ class Renderer:
         self.rays_cam = self.camera.pixel_to_camera_ray(np.stack([u, v], -1).reshape(-1, 2)).astype(
             np.float32
         )
-        self.texture = field_texture(field.model_dump_json(), scene.venue.carpet, scene.venue.lines)
         v = scene.venue
-        # the carpet as materials (carpet or line), and one colour per venue material
-        self.texture_material = (
-            np.where((self.texture == v.lines).all(-1), MATERIALS["line"], MATERIALS["carpet"])
-            .astype(np.uint8)
-            .ravel()
-        )
+        self.venue = VenueView(field, v, self.k, self.size)
+        # one colour per venue material
         self.palette = np.zeros((len(MATERIALS), 3), np.float32)
         self.palette[MATERIALS["none"]] = CEILING
         for name, colour in (
@@ -184,8 +171,7 @@ class Renderer:
         (rgb (H, W, 3) uint8, object ids (H, W) int16, materials (H, W) uint8)."""
         var = self.scene.variation
         o = true_pose[:3, 3]
-        import cv2  # cv2.transform: 3x faster than a matmul here, and no BLAS threads
-
+        # cv2.transform: 3x faster than a matmul here, and no BLAS threads
         d = cv2.transform(
             self.rays_cam.reshape(-1, 1, 3), true_pose[:3, :3].astype(np.float32)
         ).reshape(-1, 3)
@@ -193,7 +179,7 @@ class Renderer:
         depth = np.full(n, np.inf, np.float32)
         ids = np.full(n, -1, np.int16)
         material = np.zeros(n, np.uint8)
-        self._venue(o, d, depth, material)
+        self.venue.draw(true_pose, d, depth, material)
         painted = []  # objects' (pixels, colours), applied over the venue in drawing order
         for s, idx in zip(shapes, self._pixels(shapes, true_pose)):
             if idx is not None and idx.size == 0:
@@ -216,43 +202,6 @@ class Renderer:
         rgb = np.clip(img, 0, 255).astype(np.uint8).reshape(h, w, 3)
         return rgb, ids.reshape(h, w), material.reshape(h, w)
 
-    def _venue(self, o, d, depth, material) -> None:
-        """Carpet (its lines from the texture), hall floor, and the walls (where a ray leaves
-        the hall): depth and material per pixel; colours come from the palette."""
-        f, v = self.field, self.scene.venue
-        ex, ey = f.length / 2 + f.border_strip, f.width / 2 + f.border_strip
-        wx, wy = ex + v.wall_distance, ey + v.wall_distance
-        dz = d[:, 2]
-        down = dz < -1e-9
-        gi = np.flatnonzero(down)
-        t = np.float32(-o[2]) / dz[gi]
-        x, y = o[0] + t * d[gi, 0], o[1] + t * d[gi, 1]
-        inside = (np.abs(x) < wx) & (np.abs(y) < wy)
-        if not inside.all():
-            gi, t, x, y = gi[inside], t[inside], x[inside], y[inside]
-            down[:] = False
-            down[gi] = True
-        depth[gi] = t
-        tex = (np.abs(x) < ex) & (np.abs(y) < ey)
-        th, tw = self.texture.shape[:2]
-        ix = np.clip(((x + ex) * TEXTURE_SCALE).astype(np.int32), 0, tw - 1)
-        iy = np.clip(((ey - y) * TEXTURE_SCALE).astype(np.int32), 0, th - 1)
-        material[gi] = np.where(tex, self.texture_material.take(iy * tw + ix), MATERIALS["floor"])
-        # the other rays leave the hall's floor rectangle through a wall (or over it)
-        ui = np.flatnonzero(~down)
-        if not ui.size:
-            return
-        du = d[ui]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            tx = (np.copysign(wx, du[:, 0]) - o[0]) / du[:, 0]
-            ty = (np.copysign(wy, du[:, 1]) - o[1]) / du[:, 1]
-        tw_ = np.fmin(np.where(tx > 0, tx, np.inf), np.where(ty > 0, ty, np.inf))
-        z = o[2] + tw_ * du[:, 2]
-        hit = np.isfinite(tw_) & (z >= 0) & (z <= v.wall_height)
-        wi = ui[hit]
-        depth[wi] = tw_[hit]
-        material[wi] = MATERIALS["wall"]
-
     def _pixels(self, shapes: list[Shape], pose: np.ndarray) -> list[np.ndarray | None]:
         """For every shape, the indices of the pixels that may show it (None: all), from one
         vectorised projection of all the shapes' corners; shapes that straddle the camera plane
@@ -273,16 +222,18 @@ class Renderer:
             u = k.cx - k.fx * rel[..., 1] / rel[..., 0]
             v = k.cy - k.fy * rel[..., 2] / rel[..., 0]
         allf, nonef = front.all(1), ~front.any(1)
-        u0, u1 = np.floor(u.min(1)).astype(int), np.ceil(u.max(1)).astype(int)
-        v0, v1 = np.floor(v.min(1)).astype(int), np.ceil(v.max(1)).astype(int)
-        out: list[np.ndarray | None] = []
-        for i, s in enumerate(shapes):
-            if nonef[i]:
-                out.append(_EMPTY)  # wholly behind the camera
-            elif allf[i]:
-                out.append(self._rect(u0[i], u1[i], v0[i], v1[i]))
-            else:
-                out.append(self._clipped(s, rel[i], pose))
+        w, h = self.size
+        with np.errstate(invalid="ignore"):  # shapes not wholly in front: clipped below
+            u0 = np.maximum(np.floor(u.min(1)) - 1, 0)
+            u1 = np.minimum(np.ceil(u.max(1)) + 2, w)
+            v0 = np.maximum(np.floor(v.min(1)) - 1, 0)
+            v1 = np.minimum(np.ceil(v.max(1)) + 2, h)
+            seen = allf & (u0 < u1) & (v0 < v1)
+        out: list[np.ndarray | None] = [_EMPTY] * len(shapes)
+        for i in np.flatnonzero(seen):
+            out[i] = _indices(int(u0[i]), int(u1[i]), int(v0[i]), int(v1[i]), w)
+        for i in np.flatnonzero(~allf & ~nonef):  # straddling the camera plane
+            out[i] = self._clipped(shapes[i], rel[i], pose)
         return out
 
     def _clipped(self, s: Shape, rel: np.ndarray, pose: np.ndarray) -> np.ndarray | None:
@@ -313,57 +264,76 @@ class Renderer:
         w, h = self.size
         a, b = max(0, u0 - 1), min(w, u1 + 2)
         c, d = max(0, v0 - 1), min(h, v1 + 2)
-        if a >= b or c >= d:
-            return _EMPTY
-        return (np.arange(c, d)[:, None] * w + np.arange(a, b)[None, :]).ravel()
+        return _indices(a, b, c, d, w) if a < b and c < d else _EMPTY
 
     def _shape(self, s, o, d, pose, depth, ids, material, idx):
         """Intersect one shape within pixels `idx` (None: all): updates depth, ids and
         materials; returns the (pixels, shaded colours) it won, or None."""
-        dd = d if idx is None else d[idx]
-        current = depth if idx is None else depth[idx]
-        if s.kind == "sphere":
-            oc = (o - s.centre).astype(np.float32)  # |d|^2 t^2 + 2 (d.oc) t + |oc|^2 - r^2 = 0
-            a = np.einsum("ij,ij->i", dd, dd)
-            b = dd @ oc
-            disc = b * b - a * np.float32(oc @ oc - s.radius**2)
-            ok = disc >= 0
-            t = (-b - np.sqrt(np.maximum(disc, 0.0))) / a
-            sel = np.flatnonzero(ok & (t > 0) & (t < current))
-            if not sel.size:
-                return None
-            t = t[sel]
-            nrm = (o + t[:, None] * dd[sel] - s.centre) / s.radius
-        else:
-            cy, sy = math.cos(s.yaw), math.sin(s.yaw)
-            rot = np.array([[cy, sy, 0], [-sy, cy, 0], [0, 0, 1.0]], np.float32)
-            lo = rot @ (o - s.centre).astype(np.float32)
-            ld = dd @ rot.T
-            ld[ld == 0] = np.float32(1e-12)
-            inv = np.float32(1.0) / ld
-            t1 = (-s.half.astype(np.float32) - lo) * inv
-            t2 = (s.half.astype(np.float32) - lo) * inv
-            tmin = np.minimum(t1, t2)
-            near = tmin.max(1)
-            far = np.maximum(t1, t2).min(1)
-            sel = np.flatnonzero((near <= far) & (near > 0) & (near < current))
-            if not sel.size:
-                return None
-            t = near[sel]
-            face = tmin[sel].argmax(1)
-            nrm = np.zeros((len(sel), 3), np.float32)
-            nrm[np.arange(len(sel)), face] = -np.sign(ld[sel, face])
-            nrm = nrm @ rot
+        dd = d if idx is None else d.take(idx, axis=0)
+        current = depth if idx is None else depth.take(idx)
+        hit = (_sphere_hits if s.kind == "sphere" else _box_hits)(s, o, dd, current)
+        if hit is None:
+            return None
+        sel, t, cols, mat = hit
         where = sel if idx is None else idx[sel]
-        shade = 0.65 + 0.35 * np.clip(nrm @ LIGHT, 0.0, 1.0)
-        base = np.empty((len(where), 3), np.float32)
-        base[:] = s.colour
-        mat = np.full(len(where), MATERIALS[s.material], np.uint8)
-        if s.patches is not None:
-            patch = (nrm @ PATCH_CENTRES.T).max(1) > math.cos(0.33)
-            base[patch] = s.patches
-            mat[patch] = MATERIALS["none"]
         depth[where] = t
         ids[where] = s.obj
         material[where] = mat
-        return where, base * shade[:, None].astype(np.float32)
+        return where, cols
+
+
+def _shade(nrm: np.ndarray) -> np.ndarray:
+    """Light on surfaces of normals `nrm` (N, 3): 0.65 (facing away) to 1.0 (facing LIGHT)."""
+    return 0.65 + 0.35 * np.clip(nrm @ LIGHT, 0.0, 1.0)
+
+
+def _sphere_hits(s: Shape, o, dd, current):
+    """The rays `dd` (N, 3) from `o` that meet sphere `s` nearer than `current`: (their
+    indices, distances, shaded colours (K, 3) float32, materials), or None."""
+    oc = (o - s.centre).astype(np.float32)  # |d|^2 t^2 + 2 (d.oc) t + |oc|^2 - r^2 = 0
+    a = np.einsum("ij,ij->i", dd, dd)
+    b = dd @ oc
+    disc = b * b - a * np.float32(oc @ oc - s.radius**2)
+    t = (-b - np.sqrt(np.maximum(disc, 0.0))) / a
+    sel = np.flatnonzero((disc >= 0) & (t > 0) & (t < current))
+    if not sel.size:
+        return None
+    t = t[sel]
+    nrm = (o + t[:, None] * dd[sel] - s.centre) / s.radius
+    base = np.empty((len(sel), 3), np.float32)
+    base[:] = s.colour
+    mat = np.full(len(sel), MATERIALS[s.material], np.uint8)
+    if s.patches is not None:
+        patch = (nrm @ PATCH_CENTRES.T).max(1) > math.cos(0.33)
+        base[patch] = s.patches
+        mat[patch] = MATERIALS["none"]
+    return sel, t, base * _shade(nrm)[:, None].astype(np.float32), mat
+
+
+def _box_hits(s: Shape, o, dd, current):
+    """As `_sphere_hits` for a yawed box (slab test in the box's frame); each face is flat, so
+    its six shaded colours are computed once."""
+    cy, sy = math.cos(s.yaw), math.sin(s.yaw)
+    rot = np.array([[cy, sy, 0], [-sy, cy, 0], [0, 0, 1.0]], np.float32)
+    lo = rot @ (o - s.centre).astype(np.float32)
+    ld = dd @ rot.T
+    ld[ld == 0] = np.float32(1e-12)
+    inv = np.float32(1.0) / ld
+    half = np.asarray(s.half, np.float32)
+    t1 = (-half - lo) * inv
+    t2 = (half - lo) * inv
+    tmin, tmax = np.minimum(t1, t2), np.maximum(t1, t2)
+    # column by column: the same values as .max(1) / .min(1), 3x faster on (N, 3)
+    near = np.maximum(np.maximum(tmin[:, 0], tmin[:, 1]), tmin[:, 2])
+    far = np.minimum(np.minimum(tmax[:, 0], tmax[:, 1]), tmax[:, 2])
+    sel = np.flatnonzero((near <= far) & (near > 0) & (near < current))
+    if not sel.size:
+        return None
+    t = near[sel]
+    tsel = tmin.take(sel, axis=0)  # the entry face: the first axis whose slab is entered last
+    face = np.where(tsel[:, 0] == t, 0, np.where(tsel[:, 1] == t, 1, 2))
+    # a ray entering through the face of axis k moves against its outward normal
+    outward = ld.ravel().take(sel * 3 + face) < 0
+    normals = np.concatenate([-np.eye(3, dtype=np.float32), np.eye(3, dtype=np.float32)]) @ rot
+    colours = np.array(s.colour, np.float32) * _shade(normals)[:, None].astype(np.float32)
+    return sel, t, colours.take(face + 3 * outward, axis=0), MATERIALS[s.material]

@@ -122,6 +122,24 @@ def compile_colors(
     return _compile(key, shade)
 
 
+_LIT: dict[tuple[int, float, str | None], tuple[dict, ColorTable]] = {}
+
+
+def lit_table(colors: dict, gain: float, shade: str | None = None) -> ColorTable:
+    """`compile_colors(scaled_colors(colors, gain), shade)`, remembered for this very `colors`
+    dict (a detector config's, which is never changed in place): a frame's table without
+    serialising the classes again (about 1-2 ms a frame)."""
+    key = (id(colors), gain, shade)
+    hit = _LIT.get(key)
+    if hit is not None and hit[0] is colors:
+        return hit[1]
+    table = compile_colors(scaled_colors(colors, gain), shade)
+    if len(_LIT) >= 256:
+        _LIT.clear()
+    _LIT[key] = (colors, table)  # holds `colors`: its id is not reused while remembered
+    return table
+
+
 @functools.lru_cache(maxsize=64)
 def _compile(key: str, shade: str | None) -> ColorTable:
     kinds: dict[str, Any] = {"gaussian": GaussianColor, "mixture": MixtureColor, "box": BoxColor}

@@ -18,7 +18,7 @@ import numpy as np
 from ..config.detectors import DetectorConfig, ObjectDetector, VelocityGate
 from ..config.field import FieldConfig
 from .blobs import Blob, coarse_blobs, find_blobs, grow_blob, merge_blobs
-from .colors import compile_colors, estimate_gain, scaled_colors
+from .colors import estimate_gain, lit_table
 from .features import (
     Measured,
     Scene,
@@ -79,7 +79,7 @@ def measure_frame(
         if ball is not None and ball.chroma_tolerance > 0 and ball.shadow_search
         else None
     )
-    colors = compile_colors(scaled_colors(detector.colors, gain), shade)
+    colors = lit_table(detector.colors, gain, shade)
     cells = colors.cells(frame.yuv)
     scene = Scene(
         colors.classify(frame.yuv, cells),

@@ -351,7 +351,7 @@ def _feet_discrepancy(
     col = scene.class_map[y1:, x0:x1]
     if col.size == 0 or not white:
         return None
-    rows = np.flatnonzero(np.isin(col, white).any(axis=1))
+    rows = np.flatnonzero(_members(white).take(col).any(axis=1))
     if rows.size == 0:
         return None
     assert scene.camera is not None  # called only with a camera model

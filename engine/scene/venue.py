@@ -1,0 +1,131 @@
+"""The venue as a camera sees it: the carpet with its lines (a 1 cm top-down texture drawn once),
+the hall floor beyond the border, and the walls around the hall.
+
+The floor is a plane, so the texture under every pixel is one perspective warp of the texture
+(OpenCV, nearest texel): the texel in which the ray through the pixel's centre meets the floor,
+as a per-pixel ray test would find it (up to the warp's rounding in double precision: a pixel
+whose centre lies within about 1e-6 of a texel's edge may show its neighbour). Walls are ray
+tests, on the image rows that see above or beyond the floor only."""
+
+from __future__ import annotations
+
+import functools
+
+import cv2
+import numpy as np
+
+from ..config.field import FieldConfig
+from ..config.scene import Venue
+from ..kinematics import Intrinsics
+from .shapes import MATERIALS
+
+TEXTURE_SCALE = 100.0  # texture pixels per metre (1 cm)
+_ONE = np.ones((1, 1), np.uint8)  # the hall's floor as one texel
+_NEAREST = cv2.INTER_NEAREST | cv2.WARP_INVERSE_MAP
+
+
+@functools.lru_cache(maxsize=4)
+def field_texture(field_json: str, carpet: tuple, line: tuple) -> np.ndarray:
+    """The carpet seen from above at 1 cm per pixel, (rows: +y down, cols: +x)."""
+    from PIL import Image, ImageDraw
+
+    from ..pictures.field import FieldCanvas
+
+    field = FieldConfig.model_validate_json(field_json)
+    canvas = FieldCanvas(field, TEXTURE_SCALE)
+    img = Image.new("RGB", canvas.size)
+    canvas.draw(ImageDraw.Draw(img), carpet=carpet, line=line, goals=False)
+    return np.asarray(img)
+
+
+class VenueView:
+    """Depth and material of the venue for every pixel of a camera of intrinsics `k`."""
+
+    def __init__(self, field: FieldConfig, venue: Venue, k: Intrinsics, size: tuple[int, int]):
+        self.venue, self.k, self.size = venue, k, size
+        self.texture = field_texture(field.model_dump_json(), venue.carpet, venue.lines)
+        # the carpet as materials: carpet or line
+        self.material = np.where(
+            (self.texture == venue.lines).all(-1), MATERIALS["line"], MATERIALS["carpet"]
+        ).astype(np.uint8)
+        self.carpet_half = (
+            field.length / 2 + field.border_strip,
+            field.width / 2 + field.border_strip,
+        )
+        self.hall_half = tuple(e + venue.wall_distance for e in self.carpet_half)
+
+    def draw(self, pose: np.ndarray, d: np.ndarray, depth: np.ndarray, material: np.ndarray):
+        """Fill `depth` (m along `d`) and `material` of the pixels whose rays `d` (N, 3, field
+        frame, from the camera at `pose`) meet the floor or a wall."""
+        w, h = self.size
+        dz = d[:, 2]
+        carpet = cv2.warpPerspective(
+            self.material,
+            self._floor_map(pose, True),
+            (w, h),
+            flags=_NEAREST,
+            borderMode=cv2.BORDER_CONSTANT,
+            borderValue=MATERIALS["floor"],
+        )
+        # 1 where the floor point lies within the walls
+        hall = cv2.warpPerspective(
+            _ONE,
+            self._floor_map(pose, False),
+            (w, h),
+            flags=_NEAREST,
+            borderMode=cv2.BORDER_CONSTANT,
+            borderValue=0,
+        )
+        down = (dz < -1e-9) & hall.ravel().view(bool)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            np.copyto(depth, np.float32(-pose[2, 3]) / dz, where=down)
+        np.copyto(material, carpet.ravel(), where=down)
+        if down.all():
+            return
+        rows = np.flatnonzero(~down.reshape(h, w).all(1))
+        part = slice(rows[0] * w, (rows[-1] + 1) * w)
+        self._walls(pose[:3, 3], d[part], ~down[part], depth[part], material[part])
+
+    def _floor_map(self, pose: np.ndarray, texels: bool) -> np.ndarray:
+        """3x3 homography from pixel (column, row) to where its centre's ray meets the floor:
+        in texels of the carpet texture, shifted half a texel so that the nearest texel is the
+        one the point lies in (`texels`), or in units of the hall's size about its centre
+        (within the walls: -0.5..0.5)."""
+        k, o = self.k, pose[:3, 3]
+        # pixel (column, row, 1) -> camera ray (x forward) through the pixel's centre
+        c = np.array(
+            [
+                [0.0, 0.0, 1.0],
+                [-1 / k.fx, 0.0, (k.cx - 0.5) / k.fx],
+                [0.0, -1 / k.fy, (k.cy - 0.5) / k.fy],
+            ]
+        )
+        a = pose[:3, :3] @ c  # rows: the ray's field x, y, z, linear in (column, row, 1)
+        if texels:
+            sx, sy, shift = TEXTURE_SCALE, -TEXTURE_SCALE, -0.5
+            x0, y0 = (e * TEXTURE_SCALE for e in self.carpet_half)
+        else:
+            (wx, wy), shift, x0, y0 = self.hall_half, 0.0, 0.0, 0.0
+            sx, sy = 1 / (2 * wx), -1 / (2 * wy)
+        # the floor point o - (o_z / d_z) d; its texel x0 + sx X + shift (and y alike), times d_z
+        return np.stack(
+            [
+                (x0 + sx * o[0] + shift) * a[2] - sx * o[2] * a[0],
+                (y0 + sy * o[1] + shift) * a[2] - sy * o[2] * a[1],
+                a[2],
+            ]
+        )
+
+    def _walls(self, o, d, up, depth, material) -> None:
+        """Rays `d` (where `up`) that leave the hall's floor rectangle meet a wall, or pass over
+        it (the ceiling: material and depth stay as they are)."""
+        wx, wy = self.hall_half
+        dx, dy, dz = d[:, 0], d[:, 1], d[:, 2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tx = (np.copysign(wx, dx) - o[0]) / dx
+            ty = (np.copysign(wy, dy) - o[1]) / dy
+            t = np.fmin(np.where(tx > 0, tx, np.inf), np.where(ty > 0, ty, np.inf))
+            z = o[2] + t * dz
+        wall = up & np.isfinite(t) & (z >= 0) & (z <= self.venue.wall_height)
+        np.copyto(depth, t, where=wall, casting="same_kind")
+        material[wall] = MATERIALS["wall"]
