@@ -1,5 +1,6 @@
-"""Issue 9 target: simulated seconds per wall second in vision mode, 5-a-side, 320x240 cameras at
-5 Hz per robot: at least 2 x real time on one core, scaling with --jobs."""
+"""Vision mode, 5-a-side, 320x240 cameras at 5 Hz per robot: simulated seconds per CPU second of
+one game on one core (issue 9: >= 2 x real time; issue 19: >= 4 x), and the wall time of a batch
+with --jobs 1 and 2 (it should scale with the jobs)."""
 
 from __future__ import annotations
 
@@ -22,20 +23,22 @@ def main() -> None:
     print(f"machine: {machine()}")
     home, away = load_tree(), load_tree(REPO / "baselines" / "simple")
     for venue in ("clean", "hall"):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         r = Game(home, away, seed=1, minutes=MINUTES, perception="vision", venue=venue).run()
-        dt = time.perf_counter() - t0
+        dt, cpu = time.perf_counter() - t0, time.process_time() - c0
         looks = r["home"]["vision"]["looks"] + r["away"]["vision"]["looks"]
         print(
-            f"vision mode, venue {venue}, one game of {2 * MINUTES * 60:.0f} s: {dt:.1f} s wall "
-            f"= {2 * MINUTES * 60 / dt:.2f} x real time ({looks} looks, "
-            f"{dt / looks * 1e3:.1f} ms each; target >= 2 x)"
+            f"vision mode, venue {venue}, one game of {2 * MINUTES * 60:.0f} s: {cpu:.1f} s CPU "
+            f"({dt:.1f} s wall) = {2 * MINUTES * 60 / cpu:.2f} x real time ({looks} looks, "
+            f"{cpu / looks * 1e3:.1f} ms each; target >= 4 x)"
         )
     for jobs in (1, 2):
         t0 = time.perf_counter()
         play_batch(home, away, 2, seed=1, jobs=jobs, minutes=MINUTES, perception="vision")
         dt = time.perf_counter() - t0
-        print(f"2 games, --jobs {jobs}: {dt:.1f} s ({2 * 2 * MINUTES * 60 / dt:.2f} x real time)")
+        print(
+            f"2 games, --jobs {jobs}: {dt:.1f} s wall ({2 * 2 * MINUTES * 60 / dt:.2f} x real time)"
+        )
 
 
 if __name__ == "__main__":

@@ -128,7 +128,7 @@ _LIT: dict[tuple[int, float, str | None], tuple[dict, ColorTable]] = {}
 def lit_table(colors: dict, gain: float, shade: str | None = None) -> ColorTable:
     """`compile_colors(scaled_colors(colors, gain), shade)`, remembered for this very `colors`
     dict (a detector config's, which is never changed in place): a frame's table without
-    serialising the classes again (about 1-2 ms a frame)."""
+    serialising the classes again (about 0.08 ms a frame in a vision game)."""
     key = (id(colors), gain, shade)
     hit = _LIT.get(key)
     if hit is not None and hit[0] is colors:
