@@ -4,6 +4,12 @@ with --jobs 1 and 2 (it should scale with the jobs)."""
 
 from __future__ import annotations
 
+import os
+
+# one core: OpenBLAS would otherwise run the renderer's larger matmuls on a second thread (15%
+# more CPU for a few % of wall time); set before numpy is first imported
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import sys
 import time
 from pathlib import Path
