@@ -5,8 +5,9 @@ Plays GAMES games of 2 x MINUTES min (shipped config at home against baselines/s
 kicker's attacking goal until the next touch (m), and the opponents within 1 m of the ball at
 contact; per team, the duel at the ball (the chaser's seconds within 0.35 m of the ball per
 kick, the share of them with an opponent within 0.6 m of the ball, and how often a second its
-plan there turns it by more than 10 deg); then the shipped team's chaser
-changes a minute by cause.
+plan there turns it by more than 10 deg); per team, the seconds a game its chaser spends at the
+ball with a shot planned and the shots it kicks; then the shipped team's chaser changes a minute
+by cause.
 
     .venv/bin/python scripts/games_diagnostics.py [--games 6] [--minutes 5]
 """
@@ -54,6 +55,7 @@ class Watched(Game):
             )
             if data["team"] == "home":
                 self.last_kick = self.t
+            self.duel[data["team"], "shots"] += bool(data.get("shot"))
         super().event(kind, **data)
 
     def _control(self, cdt: float, tick: int, look_every: int) -> None:
@@ -73,6 +75,7 @@ class Watched(Game):
                     self.plans.pop((name, r.number), None)
                     continue
                 self.duel[name, "s"] += cdt
+                self.duel[name, "shot s"] += cdt * bool(d.kick is not None and d.kick.goal)
                 self.duel[name, "contested s"] += cdt * any(
                     k[0] != name and np.hypot(p[0] - bx, p[1] - by) < CONTESTED
                     for k, p in poses.items()
@@ -133,6 +136,14 @@ def main() -> None:
             f"{team:<6}{duel[team, 's'] / max(1, duel[team, 'kicks']):>22.1f}"
             f"{duel[team, 'contested s'] / max(1e-9, duel[team, 's']):>11.0%}"
             f"{duel[team, 'turned'] / max(1e-9, duel[team, 's']):>22.1f}"
+        )
+    print(
+        f"\n{'team':<6}{'s at the ball with a shot planned / game':>42}{'shots kicked / game':>21}"
+    )
+    for team in ("away", "home"):
+        print(
+            f"{team:<6}{duel[team, 'shot s'] / a.games:>42.1f}"
+            f"{duel[team, 'shots'] / a.games:>21.2f}"
         )
     print(
         f"\nshipped team's chaser changes a minute ({sum(changes.values()) / minutes:.1f} in all):"
