@@ -228,12 +228,21 @@ class Renderer:
             v = k.cy - k.fy * rel[..., 2] / rel[..., 0]
         allf, nonef = front.all(1), ~front.any(1)
         w, h = self.size
+        # wholly outside one side of the view (the plane through the camera and an image edge,
+        # 2 px out): no pixel's ray can meet it, wherever it stands relative to the camera
+        xr, yr, zr = rel[..., 0], rel[..., 1], rel[..., 2]
+        nonef |= (
+            ((k.cx + 2) * xr - k.fx * yr < 0).all(1)
+            | ((w + 2 - k.cx) * xr + k.fx * yr < 0).all(1)
+            | ((k.cy + 2) * xr - k.fy * zr < 0).all(1)
+            | ((h + 2 - k.cy) * xr + k.fy * zr < 0).all(1)
+        )
         with np.errstate(invalid="ignore"):  # shapes not wholly in front: clipped below
             u0 = np.maximum(np.floor(u.min(1)) - 1, 0)
             u1 = np.minimum(np.ceil(u.max(1)) + 2, w)
             v0 = np.maximum(np.floor(v.min(1)) - 1, 0)
             v1 = np.minimum(np.ceil(v.max(1)) + 2, h)
-            seen = allf & (u0 < u1) & (v0 < v1)
+            seen = allf & ~nonef & (u0 < u1) & (v0 < v1)
         out: list[np.ndarray | None] = [_EMPTY] * len(shapes)
         for i in np.flatnonzero(seen):
             out[i] = _indices(int(u0[i]), int(u1[i]), int(v0[i]), int(v1[i]), w)

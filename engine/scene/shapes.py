@@ -67,27 +67,32 @@ def yaw_matrix(yaw: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def robot_shapes(obj: int, x: float, y: float, heading: float, jersey: tuple) -> list[Shape]:
-    """A Nao as boxes: white legs, head and shoulders, a 160 mm jersey band at chest height."""
-    out = []
+# a Nao as boxes: (centre height m, half sizes m, colour or None for the jersey's, material)
+_NAO_BOXES = tuple(
+    (dz, np.array(size) / 2, colour, mat)
     for dz, size, colour, mat in (
         (0.15, (0.10, 0.16, 0.30), (235, 235, 235), "robot"),  # legs
-        (0.38, (0.16, 0.16, 0.16), jersey, "jersey"),  # jersey band
+        (0.38, (0.16, 0.16, 0.16), None, "jersey"),  # jersey band
         (0.52, (0.12, 0.12, 0.12), (235, 235, 235), "robot"),  # head
-        (0.36, (0.08, 0.30, 0.10), (225, 225, 225), "robot"),
-    ):  # shoulders
-        out.append(
-            Shape(
-                obj,
-                "box",
-                np.array([x, y, dz]),
-                colour,
-                half=np.array(size) / 2,
-                yaw=heading,
-                material=mat,
-            )
+        (0.36, (0.08, 0.30, 0.10), (225, 225, 225), "robot"),  # shoulders
+    )
+)
+
+
+def robot_shapes(obj: int, x: float, y: float, heading: float, jersey: tuple) -> list[Shape]:
+    """A Nao as boxes: white legs, head and shoulders, a 160 mm jersey band at chest height."""
+    return [
+        Shape(
+            obj,
+            "box",
+            np.array([x, y, dz]),
+            jersey if colour is None else colour,
+            half=half,  # shared, never written
+            yaw=heading,
+            material=mat,
         )
-    return out
+        for dz, half, colour, mat in _NAO_BOXES
+    ]
 
 
 def goal_shapes(field: FieldConfig, colour: tuple) -> list[Shape]:
