@@ -80,6 +80,26 @@ def test_colour_table_classifies_pure_colours(det):
     assert compile_colors(det.colors) is table  # compiled once, cached
 
 
+def test_a_frames_colour_table_is_the_detectors_classes_under_its_gain(det):
+    from engine.vision.colors import lit_table, scaled_colors
+
+    yuv = rgb_to_yuv(np.array([[ORANGE, GREEN, WHITE, (60, 70, 60), (200, 90, 30)]], np.uint8))
+    seen = []
+    for gain in (1.0, 0.7, 1.3):
+        table = lit_table(det.colors, gain, "orange")
+        fresh = compile_colors(scaled_colors(det.colors, gain), "orange")
+        assert np.array_equal(table.classify(yuv), fresh.classify(yuv))
+        assert table.names == fresh.names
+        seen.append(tuple(table.classify(yuv)[0]))
+    assert len(set(seen)) == 3  # the gains give three different classifications of these pixels
+    # another detector's classes (a copy that differs) get their own table, not the remembered
+    other = {**det.colors, "orange": det.colors["green"]}
+    assert (
+        lit_table(other, 1.0, None).classify(yuv)[0, 0]
+        != lit_table(det.colors, 1.0, None).classify(yuv)[0, 0]
+    )
+
+
 def test_blobs_boxes_and_circle_fit(det):
     img = Image.new("RGB", (200, 120), GREEN)
     ImageDraw.Draw(img).ellipse([40, 30, 80, 70], fill=ORANGE)  # 41 px circle at (60, 50)

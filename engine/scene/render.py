@@ -209,8 +209,9 @@ class Renderer:
 
     def _pixels(self, shapes: list[Shape], pose: np.ndarray) -> list[np.ndarray | None]:
         """For every shape, the indices of the pixels that may show it (None: all), from one
-        vectorised projection of all the shapes' corners; shapes that straddle the camera plane
-        get the exact clipped box of `_clipped`."""
+        vectorised projection of all the shapes' corners: none for shapes wholly behind the
+        camera or beside the view, the exact clipped box of `_clipped` for shapes that straddle
+        the camera plane."""
         if not shapes:
             return []
         half = np.array([(s.radius,) * 3 if s.kind == "sphere" else s.half for s in shapes])

@@ -134,7 +134,7 @@ def lit_table(colors: dict, gain: float, shade: str | None = None) -> ColorTable
     if hit is not None and hit[0] is colors:
         return hit[1]
     table = compile_colors(scaled_colors(colors, gain), shade)
-    if len(_LIT) >= 256:
+    if len(_LIT) >= 32:  # a game uses two detectors at a few gains each
         _LIT.clear()
     _LIT[key] = (colors, table)  # holds `colors`: its id is not reused while remembered
     return table
