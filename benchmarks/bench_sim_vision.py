@@ -1,6 +1,7 @@
 """Vision mode, 5-a-side, 320x240 cameras at 5 Hz per robot: simulated seconds per CPU second of
 one game on one core (issue 9: >= 2 x real time; issue 19: >= 4 x), and the wall time of a batch
-with --jobs 1 and 2 (it should scale with the jobs)."""
+with --jobs 1 and 2 (it should scale with the jobs). A 60 s game also pays for compiling each
+detector's colour tables (about 0.7 s); `--minutes 2 --no-batch` shows a longer game's rate."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ import os
 # more CPU for a few % of wall time); set before numpy is first imported
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+import argparse
 import sys
 import time
 from pathlib import Path
@@ -22,28 +24,31 @@ from engine.config import load_tree  # noqa: E402
 from engine.sim.batch import play_batch  # noqa: E402
 from engine.sim.game import Game  # noqa: E402
 
-MINUTES = 0.5  # per half: 60 simulated seconds a game
-
 
 def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--minutes", type=float, default=0.5, help="per half (default: 60 s a game)")
+    ap.add_argument("--no-batch", action="store_true", help="the single games only")
+    a = ap.parse_args()
+    minutes = a.minutes
     print(f"machine: {machine()}")
     home, away = load_tree(), load_tree(REPO / "baselines" / "simple")
     for venue in ("clean", "hall"):
         t0, c0 = time.perf_counter(), time.process_time()
-        r = Game(home, away, seed=1, minutes=MINUTES, perception="vision", venue=venue).run()
+        r = Game(home, away, seed=1, minutes=minutes, perception="vision", venue=venue).run()
         dt, cpu = time.perf_counter() - t0, time.process_time() - c0
         looks = r["home"]["vision"]["looks"] + r["away"]["vision"]["looks"]
         print(
-            f"vision mode, venue {venue}, one game of {2 * MINUTES * 60:.0f} s: {cpu:.1f} s CPU "
-            f"({dt:.1f} s wall) = {2 * MINUTES * 60 / cpu:.2f} x real time ({looks} looks, "
+            f"vision mode, venue {venue}, one game of {2 * minutes * 60:.0f} s: {cpu:.1f} s CPU "
+            f"({dt:.1f} s wall) = {2 * minutes * 60 / cpu:.2f} x real time ({looks} looks, "
             f"{cpu / looks * 1e3:.1f} ms each; target >= 4 x)"
         )
-    for jobs in (1, 2):
+    for jobs in () if a.no_batch else (1, 2):
         t0 = time.perf_counter()
-        play_batch(home, away, 2, seed=1, jobs=jobs, minutes=MINUTES, perception="vision")
+        play_batch(home, away, 2, seed=1, jobs=jobs, minutes=minutes, perception="vision")
         dt = time.perf_counter() - t0
         print(
-            f"2 games, --jobs {jobs}: {dt:.1f} s wall ({2 * 2 * MINUTES * 60 / dt:.2f} x real time)"
+            f"2 games, --jobs {jobs}: {dt:.1f} s wall ({2 * 2 * minutes * 60 / dt:.2f} x real time)"
         )
 
 
