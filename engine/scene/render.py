@@ -332,7 +332,8 @@ def _box_hits(s: Shape, o, dd, current):
     rot = np.array([[cy, sy, 0], [-sy, cy, 0], [0, 0, 1.0]], np.float32)
     lo = rot @ (o - s.centre).astype(np.float32)
     ld = dd @ rot.T
-    ld[ld == 0] = np.float32(1e-12)
+    if not ld.all():
+        ld[ld == 0] = np.float32(1e-12)
     inv = np.float32(1.0) / ld
     half = np.asarray(s.half, np.float32)
     t1 = (-half - lo) * inv
@@ -349,6 +350,17 @@ def _box_hits(s: Shape, o, dd, current):
     face = np.where(tsel[:, 0] == t, 0, np.where(tsel[:, 1] == t, 1, 2))
     # a ray entering through the face of axis k moves against its outward normal
     outward = ld.ravel().take(sel * 3 + face) < 0
-    normals = np.concatenate([-rot, rot])  # the faces' outward normals: -x, -y, -z, +x, +y, +z
-    colours = np.array(s.colour, np.float32) * _shade(normals)[:, None].astype(np.float32)
+    colours = np.array(s.colour, np.float32) * _face_shades(float(rot[0, 0]), float(rot[0, 1]))
     return sel, t, colours.take(face + 3 * outward, axis=0), MATERIALS[s.material]
+
+
+_LX, _LY, _LZ = (float(x) for x in LIGHT)
+
+
+def _face_shades(c: float, s: float) -> np.ndarray:
+    """(6, 1) float32 `_shade` of a box's faces, outward normals -x, -y, -z, +x, +y, +z of a box
+    yawed by (cos, sin) = (c, s), in plain floats (a tenth of the numpy calls' time)."""
+    dots = (c * _LX + s * _LY, -s * _LX + c * _LY, _LZ)
+    out = [0.65 + 0.35 * min(max(-x, 0.0), 1.0) for x in dots]
+    out += [0.65 + 0.35 * min(max(x, 0.0), 1.0) for x in dots]
+    return np.array(out, np.float32)[:, None]
