@@ -246,6 +246,22 @@ def test_slow_kick_refused_with_an_opponent_in_front_allowed_behind(shipped):
     assert not shipped.kick_profiles[beside.kick].slow
 
 
+@pytest.mark.parametrize("twins", ["order", "turn"])
+def test_twin_kicks_by_list_order_or_by_the_kickers_turn(shipped, twins):
+    st = shipped.kick_strategies["default"].model_copy(
+        update={"kicks": ["walk_kick_angled_left", "walk_kick_angled_right"], "twins": twins}
+    )
+    table = KickTable.build(st, shipped.kick_profiles)
+    ball = (0.0, 0.0)  # the goal straight ahead: the ball goes at heading 0 either way
+    for facing in (0.6, -0.6):
+        plan, _ = choose_kick(table, shipped.field, ball, np.zeros((0, 2)), (-0.15, 0.0, facing))
+        assert plan.heading == pytest.approx(0.0)
+        # the left angled kick sends the ball 45 deg left of the robot: it must face -45 deg
+        left = twins == "order" or facing < 0
+        assert plan.kick == ("walk_kick_angled_left" if left else "walk_kick_angled_right")
+        assert plan.robot_heading == pytest.approx(-math.pi / 4 if left else math.pi / 4)
+
+
 def test_goal_counts_only_between_the_posts(shipped):
     plan, _ = kick_for(shipped, (2.5, 0.0), [])
     assert plan.goal and plan.kick == "super"  # straight at the goal

@@ -134,6 +134,13 @@ class KickStrategy(ConfigModel):
         "'direction' tries each direction, nearest the goal direction first, with "
         "every kick in the listed order",
     )
+    twins: Literal["order", "turn"] = Field(
+        default="order",
+        description="Between two listed kicks that send the ball alike (the same distance, "
+        "spread, time, slowness and clearance; e.g. the left and right angled walk kicks): 'order' "
+        "takes the one listed first (as published), 'turn' the one the kicker needs to turn "
+        "less for",
+    )
     passing: Passing = Field(
         default_factory=Passing, description="Passes in open play (used when `order` has 'pass')"
     )

@@ -13,6 +13,8 @@ strategy's `order` ranks what is taken first: `shot` (a kick whose four points a
 valid unblocked kick; `search` says whether kicks (the 2013 rule: the first kick in the listed
 order, straight at the goal first) or directions (the direction nearest the goal first, then the
 first kick in order) come first); then the first valid blocked kick; then the default kick.
+Of two *twin* kicks (listed kicks that send the ball alike, such as the left and right angled
+walk kicks), the strategy's `twins` takes the one listed first or the one needing less turn.
 """
 
 from __future__ import annotations
@@ -49,6 +51,7 @@ class KickTable:
     clearance: np.ndarray  # (K,) m
     clearance_max: float  # m, the largest of them
     passes: np.ndarray  # (K,) bool: the kick may be used for a pass
+    twin: np.ndarray  # (K,) index of the other kick that sends the ball alike, or -1
     land_dist: np.ndarray  # (K, 1, 4) m
     spread_cos: np.ndarray  # (K, 1, 4) cos/sin of the heading spread of the four points
     spread_sin: np.ndarray
@@ -69,6 +72,14 @@ class KickTable:
         ]
         p = strategy.passing
         passes = [n in p.kicks if p.kicks else True for n in strategy.kicks]
+        alike = [
+            (k.distance, k.distance_sd, k.heading_sd, k.time, k.slow, c, q)
+            for k, c, q in zip(ks, clear, passes)
+        ]
+        twin = [
+            next((j for j in range(len(ks)) if j != i and alike[j] == alike[i]), -1)
+            for i in range(len(ks))
+        ]
         return cls(
             tuple(strategy.kicks),
             dist,
@@ -77,6 +88,7 @@ class KickTable:
             np.array(clear),
             max(clear),
             np.array(passes),
+            np.array(twin),
             dist[:, None, None] * dd,
             np.cos(dh),
             np.sin(dh),
@@ -242,7 +254,10 @@ def choose_kick(
     for kind in st.order:
         mask = kinds[kind]
         if mask.any():
-            best = (kind, _pick(mask, o.nx) if kind == "pass" else _first(mask, st.search))
+            i, j = _pick(mask, o.nx) if kind == "pass" else _first(mask, st.search)
+            if st.twins == "turn":
+                i = _less_turn(table, o, mask, i, j, kicker[2])
+            best = (kind, (i, j))
             break
     kept = _kept(table, o, kinds, free, keep, best[0] if best is not None else None)
     if kept is not None and keep is not None:
@@ -328,6 +343,16 @@ def _first(mask: np.ndarray, search: str) -> tuple[int, int]:
         return int(np.flatnonzero(mask[:, j])[0]), j
     i = int(np.flatnonzero(mask.any(1))[0])
     return i, int(np.flatnonzero(mask[i])[0])
+
+
+def _less_turn(table: KickTable, o: _Options, mask: np.ndarray, i: int, j: int, th: float) -> int:
+    """Kick i in direction j, or its twin (the same ball, another foot or angle) when that is
+    allowed too and needs less turning from the kicker's heading th (rad)."""
+    t = int(table.twin[i])
+    if t < 0 or not mask[t, j]:
+        return i
+    turn = [abs(wrap(float(o.heading[j] - table.heading[k]) - th)) for k in (i, t)]
+    return t if turn[1] < turn[0] else i
 
 
 def _pick(mask: np.ndarray, nx: np.ndarray) -> tuple[int, int]:
