@@ -80,6 +80,19 @@ def test_colour_table_classifies_pure_colours(det):
     assert compile_colors(det.colors) is table  # compiled once, cached
 
 
+def test_the_gain_estimates_median_by_counting_is_numpys_median():
+    from engine.vision.colors import median_of_scaled
+
+    rng = np.random.default_rng(3)
+    for n in (1, 2, 3, 4, 999, 1000, 4800):
+        for y in (
+            rng.integers(0, 256, n).astype(np.uint8),
+            rng.choice(np.array([0, 97, 98, 255], np.uint8), n),  # few values, many ties
+        ):
+            scale = float(rng.uniform(1.0, 200.0))
+            assert median_of_scaled(y, scale) == float(np.median(y.astype(np.float32) / scale))
+
+
 def test_a_frames_colour_table_is_the_detectors_classes_under_its_gain(det):
     from engine.vision.colors import lit_table, scaled_colors
 
