@@ -297,9 +297,12 @@ class Renderer:
         return where, cols
 
 
+_AMBIENT, _DIFFUSE = 0.65, 0.35  # light on a surface facing away from LIGHT, and added facing it
+
+
 def _shade(nrm: np.ndarray) -> np.ndarray:
     """Light on surfaces of normals `nrm` (N, 3): 0.65 (facing away) to 1.0 (facing LIGHT)."""
-    return 0.65 + 0.35 * np.minimum(np.maximum(nrm @ LIGHT, 0.0), 1.0)
+    return _AMBIENT + _DIFFUSE * np.minimum(np.maximum(nrm @ LIGHT, 0.0), 1.0)
 
 
 def _sphere_hits(s: Shape, o, dd, current):
@@ -361,6 +364,5 @@ def _face_shades(c: float, s: float) -> np.ndarray:
     """(6, 1) float32 `_shade` of a box's faces, outward normals -x, -y, -z, +x, +y, +z of a box
     yawed by (cos, sin) = (c, s), in plain floats (a tenth of the numpy calls' time)."""
     dots = (c * _LX + s * _LY, -s * _LX + c * _LY, _LZ)
-    out = [0.65 + 0.35 * min(max(-x, 0.0), 1.0) for x in dots]
-    out += [0.65 + 0.35 * min(max(x, 0.0), 1.0) for x in dots]
+    out = [_AMBIENT + _DIFFUSE * min(max(x, 0.0), 1.0) for x in (*(-x for x in dots), *dots)]
     return np.array(out, np.float32)[:, None]

@@ -53,68 +53,68 @@ class VenueView:
             field.width / 2 + field.border_strip,
         )
         self.hall_half = tuple(e + venue.wall_distance for e in self.carpet_half)
-
-    def draw(self, pose: np.ndarray, d: np.ndarray, depth: np.ndarray, material: np.ndarray):
-        """Fill `depth` (m along `d`) and `material` of the pixels whose rays `d` (N, 3, field
-        frame, from the camera at `pose`) meet the floor or a wall."""
-        w, h = self.size
-        dz = d[:, 2]
-        carpet = cv2.warpPerspective(
-            self.material,
-            self._floor_map(pose, True),
-            (w, h),
-            flags=_NEAREST,
-            borderMode=cv2.BORDER_CONSTANT,
-            borderValue=MATERIALS["floor"],
-        )
-        # 1 where the floor point lies within the walls
-        hall = cv2.warpPerspective(
-            _ONE,
-            self._floor_map(pose, False),
-            (w, h),
-            flags=_NEAREST,
-            borderMode=cv2.BORDER_CONSTANT,
-            borderValue=0,
-        )
-        down = (dz < -1e-9) & hall.ravel().view(bool)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            np.copyto(depth, np.float32(-pose[2, 3]) / dz, where=down)
-        np.copyto(material, carpet.ravel(), where=down)
-        if down.all():
-            return
-        rows = np.flatnonzero(~down.reshape(h, w).all(1))
-        part = slice(rows[0] * w, (rows[-1] + 1) * w)
-        self._walls(pose[:3, 3], d[part], ~down[part], depth[part], material[part])
-
-    def _floor_map(self, pose: np.ndarray, texels: bool) -> np.ndarray:
-        """3x3 homography from pixel (column, row) to where its centre's ray meets the floor:
-        in texels of the carpet texture, shifted half a texel so that the nearest texel is the
-        one the point lies in (`texels`), or in units of the hall's size about its centre
-        (within the walls: -0.5..0.5)."""
-        k, o = self.k, pose[:3, 3]
         # pixel (column, row, 1) -> camera ray (x forward) through the pixel's centre
-        c = np.array(
+        self._pixel_ray = np.array(
             [
                 [0.0, 0.0, 1.0],
                 [-1 / k.fx, 0.0, (k.cx - 0.5) / k.fx],
                 [0.0, -1 / k.fy, (k.cy - 0.5) / k.fy],
             ]
         )
-        a = pose[:3, :3] @ c  # rows: the ray's field x, y, z, linear in (column, row, 1)
-        if texels:
-            sx, sy, shift = TEXTURE_SCALE, -TEXTURE_SCALE, -0.5
-            x0, y0 = (e * TEXTURE_SCALE for e in self.carpet_half)
-        else:
-            (wx, wy), shift, x0, y0 = self.hall_half, 0.0, 0.0, 0.0
-            sx, sy = 1 / (2 * wx), -1 / (2 * wy)
-        # the floor point o - (o_z / d_z) d; its texel x0 + sx X + shift (and y alike), times d_z
-        return np.stack(
-            [
-                (x0 + sx * o[0] + shift) * a[2] - sx * o[2] * a[0],
-                (y0 + sy * o[1] + shift) * a[2] - sy * o[2] * a[1],
-                a[2],
-            ]
-        )
+
+    def draw(self, pose: np.ndarray, d: np.ndarray, depth: np.ndarray, material: np.ndarray):
+        """Fill `depth` (m along `d`) and `material` of the pixels whose rays `d` (N, 3, field
+        frame, from the camera at `pose`) meet the floor or a wall."""
+        w, h = self.size
+        dz = d[:, 2]
+        to_texel, to_hall = self._floor_maps(pose)
+
+        def warp(image: np.ndarray, homography: np.ndarray, outside: int) -> np.ndarray:
+            return cv2.warpPerspective(
+                image,
+                homography,
+                (w, h),
+                flags=_NEAREST,
+                borderMode=cv2.BORDER_CONSTANT,
+                borderValue=outside,
+            ).ravel()
+
+        carpet = warp(self.material, to_texel, MATERIALS["floor"])
+        hall = warp(_ONE, to_hall, 0)  # 1 where the floor point lies within the walls
+        down = (dz < -1e-9) & hall.view(bool)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            np.copyto(depth, np.float32(-pose[2, 3]) / dz, where=down)
+        np.copyto(material, carpet, where=down)
+        if down.all():
+            return
+        rows = np.flatnonzero(~down.reshape(h, w).all(1))
+        part = slice(rows[0] * w, (rows[-1] + 1) * w)
+        self._walls(pose[:3, 3], d[part], ~down[part], depth[part], material[part])
+
+    def _floor_maps(self, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """3x3 homographies from pixel (column, row) to where its centre's ray meets the floor:
+        in texels of the carpet texture, shifted half a texel so that the nearest texel is the
+        one the point lies in; and in units of the hall's size about its centre (within the
+        walls: -0.5..0.5)."""
+        o = pose[:3, 3]
+        a = pose[:3, :3] @ self._pixel_ray  # rows: the ray's field x, y, z, linear in (u, v, 1)
+        wx, wy = self.hall_half
+        maps = []
+        for sx, sy, x0, y0, shift in (
+            (TEXTURE_SCALE, -TEXTURE_SCALE, *(e * TEXTURE_SCALE for e in self.carpet_half), -0.5),
+            (1 / (2 * wx), -1 / (2 * wy), 0.0, 0.0, 0.0),
+        ):
+            # the floor point o - (o_z / d_z) d; its texel x0 + sx X + shift (and y), times d_z
+            maps.append(
+                np.stack(
+                    [
+                        (x0 + sx * o[0] + shift) * a[2] - sx * o[2] * a[0],
+                        (y0 + sy * o[1] + shift) * a[2] - sy * o[2] * a[1],
+                        a[2],
+                    ]
+                )
+            )
+        return maps[0], maps[1]
 
     def _walls(self, o, d, up, depth, material) -> None:
         """Rays `d` (where `up`) that leave the hall's floor rectangle meet a wall, or pass over

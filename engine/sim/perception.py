@@ -82,8 +82,7 @@ def _see(game: Game, robots: list[Robot], poses: dict, ball, me, side, est) -> N
     ob = np.abs((np.arctan2(ry, rx) - me[:, None, 2] + math.pi) % (2 * math.pi) - math.pi)
     visible = (od <= p.robot_range) & (ob <= half_fov) & (od > 1e-6)
     near = (visible & (od < p.obstacle_range) & (ob < p.obstacle_angle)).any(axis=1).tolist()
-    home = np.array([k[0] == "home" for k in okeys], bool)
-    opponent = np.array([r.team == "home" for r in robots], bool)[:, None] != home[None, :]
+    opponent = np.array([r.team for r in robots])[:, None] != np.array([k[0] for k in okeys])
     sd_o = p.robot_noise + p.robot_noise_per_m * od
     ox = (side[:, None] * (opos[None, :, 0] + rng.normal(0.0, 1.0, od.shape) * sd_o)).tolist()
     oy = (side[:, None] * (opos[None, :, 1] + rng.normal(0.0, 1.0, od.shape) * sd_o)).tolist()

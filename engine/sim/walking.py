@@ -42,14 +42,13 @@ def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) ->
     x, y, th = pose
     d = r.decision
     assert d is not None  # `control` walks only robots with a decision
-    side, (tx, ty, tth) = team.side, d.target
-    tx, ty, tth = side * tx, side * ty, tth if side > 0 else wrap(tth + math.pi)  # to the world
+    tx, ty = team.to_world(d.target[0], d.target[1])
+    tth = team.heading_to_world(d.target[2])
     reach = prof.radius + game.field.ball_diameter / 2 + prof.ball_margin
     dist_ball = math.hypot(ball[0] - x, ball[1] - y)
     if d.role == "chaser":
         bx, by = ball  # the robot walks to what it sees: the ball
-        ex, ey = r.ball_estimate or d.target[:2]
-        ex, ey = side * ex, side * ey
+        ex, ey = team.to_world(*(r.ball_estimate or d.target[:2]))
         if math.hypot(ex - bx, ey - by) > prof.servo_error:
             bx, by = ex, ey
         ux, uy = math.cos(tth), math.sin(tth)
