@@ -14,9 +14,9 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from engine.config import load_tree  # noqa: E402
-from engine.scene.table1 import calibrate_for_renders, run_experiment  # noqa: E402
+from engine.scene.table1 import SOCCER_RADIUS, calibrate_for_renders, run_experiment  # noqa: E402
 
-DIAMETERS = (0.10, 0.12, 0.14, 0.16, 0.18, 0.22)  # m; 0.22: a size-5 ball, villa's decoy
+DIAMETERS = (0.10, 0.12, 0.14, 0.16, 0.18, 2 * SOCCER_RADIUS)  # m; the last: villa's decoy
 
 
 def main() -> None:
