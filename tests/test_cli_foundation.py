@@ -220,3 +220,18 @@ def test_the_shipped_schemas_are_current_and_every_shipped_yaml_names_its_own():
         first = p.read_text().splitlines()[0]
         want = os.path.relpath(REPO / "schema" / f"{kind}.schema.json", p.parent)
         assert first == f"# yaml-language-server: $schema={want}", p
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["simulate", "game", "--minutes", "nan"],
+        ["simulate", "game", "--minutes", "inf"],
+        ["detector", "new", "x", "--camera-height", "nan"],
+    ],
+)
+def test_a_number_option_refuses_nan_and_inf_in_one_line(args):
+    # click's FloatRange lets nan (and inf without a maximum) through: comparisons are false
+    r = CliRunner().invoke(cli, args)
+    assert r.exit_code == 2, r.output
+    assert f"'{args[-1]}' is not a finite number" in r.output

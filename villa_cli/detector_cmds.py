@@ -8,7 +8,7 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import cli, fail, fail_invalid, load_config, root_of, write_out
+from villa_cli.main import FiniteRange, cli, fail, fail_invalid, load_config, root_of, write_out
 from villa_cli.vision_cmds import pick_detector
 
 
@@ -46,7 +46,7 @@ def _fov(value: str | None) -> tuple[float, float] | None:
 )
 @click.option(
     "--ball-diameter",
-    type=click.FloatRange(0.03, 0.3),
+    type=FiniteRange(0.03, 0.3),
     help="Ball diameter, m (default: the template's, else the field's).",
 )
 @click.option(
@@ -57,10 +57,8 @@ def _fov(value: str | None) -> tuple[float, float] | None:
     help="The camera the frames come from; unknown: frames need their poses in sidecars.",
 )
 @click.option("--fov", help="Field of view H,V in degrees (default: the template's).")
-@click.option(
-    "--camera-height", type=click.FloatRange(0.05, 2.0), help="Standing camera height, m."
-)
-@click.option("--camera-pitch", type=click.FloatRange(-90, 90), help="Camera pitch down, deg.")
+@click.option("--camera-height", type=FiniteRange(0.05, 2.0), help="Standing camera height, m.")
+@click.option("--camera-pitch", type=FiniteRange(-90, 90), help="Camera pitch down, deg.")
 @click.option(
     "--out",
     type=click.Path(dir_okay=False, path_type=Path),

@@ -4,6 +4,7 @@ is imported inside each command so that `villa --help` stays fast."""
 from __future__ import annotations
 
 import json
+import math
 import os
 import sys
 import warnings
@@ -212,6 +213,18 @@ def read_json_object(path: Path, what: str) -> dict:
     if not isinstance(data, dict):
         fail(f'{path}: expected a JSON object of {what} names to numbers, e.g. {{"HeadYaw": 0.1}}')
     return data
+
+
+class FiniteRange(click.FloatRange):
+    """A click float range that refuses nan and inf (click's own lets them through)."""
+
+    name = "finite float range"
+
+    def convert(self, value, param, ctx):
+        rv = super().convert(value, param, ctx)
+        if not math.isfinite(rv):
+            self.fail(f"{value!r} is not a finite number.", param, ctx)
+        return rv
 
 
 def fail(message: str, code: int = 1) -> NoReturn:

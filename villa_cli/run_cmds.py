@@ -11,7 +11,15 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import cli, complete_formation, fail, fail_invalid, profile_of, root_of
+from villa_cli.main import (
+    FiniteRange,
+    cli,
+    complete_formation,
+    fail,
+    fail_invalid,
+    profile_of,
+    root_of,
+)
 
 STATE_CHOICES = ["initial", "ready", "set", "playing", "finished"]
 
@@ -53,7 +61,7 @@ STATE_CHOICES = ["initial", "ready", "set", "playing", "finished"]
 )
 @click.option(
     "--rate",
-    type=click.FloatRange(min=0.1, max=100),
+    type=FiniteRange(min=0.1, max=100),
     default=6.0,
     show_default=True,
     help="Decisions per second.",
@@ -171,7 +179,7 @@ def describe(state) -> str:
 @click.option("--bind", default="0.0.0.0", show_default=True)
 @click.option(
     "--seconds",
-    type=click.FloatRange(min=0, min_open=True),
+    type=FiniteRange(min=0, min_open=True),
     help="Stop after this long (default: until Ctrl-C).",
 )
 @click.option(
@@ -254,7 +262,7 @@ def loopback(host: str) -> str:
 )
 @click.option("--secs", type=int, default=600, show_default=True, help="Seconds remaining.")
 @click.option("--penalised", type=int, multiple=True, help="Our penalised player numbers.")
-@click.option("--interval", type=click.FloatRange(min=0.01), default=0.5, show_default=True)
+@click.option("--interval", type=FiniteRange(min=0.01), default=0.5, show_default=True)
 @click.option("--count", type=click.IntRange(min=1), default=20, show_default=True)
 def gc_send(
     host, port, version, team, opponent, state, kickoff, score, secs, penalised, interval, count

@@ -9,6 +9,7 @@ from pathlib import Path
 import click
 
 from villa_cli.main import (
+    FiniteRange,
     choose,
     cli,
     complete_formation,
@@ -92,7 +93,7 @@ def simulate() -> None:
 @click.option("--seed", type=int, default=0, show_default=True)
 @click.option(
     "--minutes",
-    type=click.FloatRange(min=0, min_open=True),
+    type=FiniteRange(min=0, min_open=True),
     help="Length of each half (default: the sim config's).",
 )
 @click.option(
@@ -228,7 +229,7 @@ def simulate_game(
 @click.option("--seed", type=int, default=0, show_default=True)
 @click.option(
     "--minutes",
-    type=click.FloatRange(min=0, min_open=True),
+    type=FiniteRange(min=0, min_open=True),
     help="Length of each half (default: the sim config's).",
 )
 @click.option(
@@ -407,7 +408,7 @@ def simulate_formation(
 )
 @click.option(
     "--every",
-    type=click.FloatRange(min=0.5),
+    type=FiniteRange(min=0.5),
     default=2.0,
     show_default=True,
     help="GIF: seconds of game time between frames.",
@@ -428,7 +429,7 @@ def simulate_formation(
 @click.option("--max-frames", type=click.IntRange(min=1), default=200, show_default=True)
 @click.option(
     "--scale",
-    type=click.FloatRange(4, 200),
+    type=FiniteRange(4, 200),
     default=24,
     show_default=True,
     help="GIF size: pixels a metre of field, border included.",

@@ -11,7 +11,16 @@ from pathlib import Path
 import click
 
 from engine.files import write_atomic  # standard library only: keeps start-up light
-from villa_cli.main import choose, cli, fail, fail_invalid, load_config, plural, write_out
+from villa_cli.main import (
+    FiniteRange,
+    choose,
+    cli,
+    fail,
+    fail_invalid,
+    load_config,
+    plural,
+    write_out,
+)
 
 OBJECT_CHOICES = {
     "ball": ("ball",),
@@ -393,7 +402,7 @@ def _explain(result, objects, methods, truth, full_only) -> None:
 )
 @click.option("--out", type=click.Path(dir_okay=False, path_type=Path), required=True)
 @click.option(
-    "--max-mahalanobis", type=click.FloatRange(min=0, min_open=True), default=3.0, show_default=True
+    "--max-mahalanobis", type=FiniteRange(min=0, min_open=True), default=3.0, show_default=True
 )
 @click.option(
     "--max-components",
