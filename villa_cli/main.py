@@ -246,9 +246,11 @@ def main() -> None:  # pragma: no cover
 
 # the commands register themselves on `cli`
 from villa_cli import (  # noqa: F401
+    calibration_cmds,
     config_cmds,
     detector_cmds,
     kinematics_cmds,
+    replay_cmds,
     run_cmds,
     scene_cmds,
     sim_cmds,

@@ -1,4 +1,4 @@
-"""`villa simulate game`, `villa simulate formation`, `villa replay`."""
+"""`villa simulate game` and `villa simulate formation`: games played, batches summarised."""
 
 from __future__ import annotations
 
@@ -176,6 +176,11 @@ def simulate_game(
     if fmt == "json":
         click.echo(json.dumps(result, indent=2))
         return
+    _game_table(result, seed)
+
+
+def _game_table(result: dict, seed: int) -> None:
+    """One game's summary, home and away side by side."""
     h, a = result["home"], result["away"]
     click.echo(
         f"home {h['goals']} : {a['goals']} away   (2 x {result['minutes'] / 2:g} min, seed {seed})"
@@ -289,13 +294,7 @@ def simulate_formation(
     if static:
         if out is None:
             raise click.UsageError("--static needs --out FILE.png")
-        import io
-
-        from engine.pictures.formation import formation_sheet
-
-        buf = io.BytesIO()
-        formation_sheet(config, name).save(buf, format="PNG")
-        write_out(out, buf.getvalue())
+        _formation_sheet(config, name, out)
         return
     from engine.sim.batch import play_batch, summarize
 
@@ -334,39 +333,58 @@ def simulate_formation(
             except KeyError as exc:
                 fail(str(exc).strip("'\""))
         summaries.append((label, summarize(records), records))
-    s0 = summaries[0][1]
     if picture:
-        import numpy as np
-
-        from engine.sim.replay import heat_map_png
-
-        heat = np.sum([r.heat for r in summaries[0][2]], axis=0)
-        title = (
-            f"formation {name}, {plural(games, 'game')}: where the ball was, attacking to the "
-            f"right; W {s0['wins']} D {s0['draws']} L {s0['losses']}"
-        )
-        write_out(picture, heat_map_png(heat, config.field, title))
+        _heat_picture(config, name, games, summaries[0], picture)
     if fmt == "json":
-        click.echo(
-            json.dumps(
-                {
-                    **s0,
-                    "results": [
-                        {
-                            "index": r.index,
-                            "seed": r.seed,
-                            "us_home": r.us_home,
-                            "us": r.us,
-                            "them": r.them,
-                        }
-                        for r in summaries[0][2]
-                    ],
-                    "compared": {label: sm for label, sm, _ in summaries[1:]},
-                },
-                indent=2,
-            )
-        )
+        click.echo(json.dumps(_batch_json(summaries), indent=2))
         return
+    _batch_table(config, them, name, games, seed, perception, summaries)
+
+
+def _formation_sheet(config, name: str, out: Path) -> None:
+    """`--static`: the formation's role targets over a grid of ball positions, as a PNG."""
+    import io
+
+    from engine.pictures.formation import formation_sheet
+
+    buf = io.BytesIO()
+    formation_sheet(config, name).save(buf, format="PNG")
+    write_out(out, buf.getvalue())
+
+
+def _heat_picture(config, name: str, games: int, variant: tuple, picture: Path) -> None:
+    """`--picture`: where the ball was over the batch, attacking to the right."""
+    import numpy as np
+
+    from engine.sim.replay import heat_map_png
+
+    _, s0, records = variant
+    heat = np.sum([r.heat for r in records], axis=0)
+    title = (
+        f"formation {name}, {plural(games, 'game')}: where the ball was, attacking to the "
+        f"right; W {s0['wins']} D {s0['draws']} L {s0['losses']}"
+    )
+    write_out(picture, heat_map_png(heat, config.field, title))
+
+
+def _batch_json(summaries: list) -> dict:
+    """The first variant's summary and per-game results; the others' summaries as `compared`."""
+    s0, records = summaries[0][1], summaries[0][2]
+    return {
+        **s0,
+        "results": [
+            {"index": r.index, "seed": r.seed, "us_home": r.us_home, "us": r.us, "them": r.them}
+            for r in records
+        ],
+        "compared": {label: sm for label, sm, _ in summaries[1:]},
+    }
+
+
+def _batch_table(config, them, name, games, seed, perception, summaries: list) -> None:
+    """Means with 95% intervals, one column per detector variant."""
+    from engine.sim.batch import share_interval
+
+    s0 = summaries[0][1]
     click.echo(
         f"formation {name} of {config.root} vs {them.team.name} ({them.root}): "
         f"{plural(games, 'game')}, "
@@ -377,8 +395,6 @@ def simulate_formation(
     click.echo(
         f"{'wins / draws / losses':<36}" + "".join(f"{wdl(sm):>20}" for _, sm, _ in summaries)
     )
-    from engine.sim.batch import share_interval
-
     click.echo("per game: mean +- 95% CI (shares: mean (95% interval))")
     for metric in s0["metrics"]:
         cells = []
@@ -394,102 +410,3 @@ def simulate_formation(
                 text = f"{v['mean']:.2f} +- {v['ci95']:.2f}"
             cells.append(f"{text:>20}")
         click.echo(f"{metric:<36}{''.join(cells)}")
-
-
-@cli.command()
-@click.argument(
-    "log_file", metavar="FILE.jsonl", type=click.Path(exists=True, dir_okay=False, path_type=Path)
-)
-@click.option(
-    "--gif",
-    "gif_file",
-    type=click.Path(dir_okay=False, path_type=Path),
-    help="Write the game from above as an animated GIF.",
-)
-@click.option(
-    "--every",
-    type=FiniteRange(min=0.5),
-    default=2.0,
-    show_default=True,
-    help="GIF: seconds of game time between frames.",
-)
-@click.option(
-    "--camera",
-    "robot",
-    metavar="TEAM:N",
-    help="Write robot N's camera frames (home:3, away:1) with its candidates boxed; "
-    "needs a log of --perception vision.",
-)
-@click.option(
-    "--out",
-    "out_dir",
-    type=click.Path(file_okay=False, path_type=Path),
-    help="Folder for the --camera frames.",
-)
-@click.option("--max-frames", type=click.IntRange(min=1), default=200, show_default=True)
-@click.option(
-    "--scale",
-    type=FiniteRange(4, 200),
-    default=24,
-    show_default=True,
-    help="GIF size: pixels a metre of field, border included.",
-)
-@click.pass_context
-def replay(
-    ctx,
-    log_file: Path,
-    gif_file: Path | None,
-    every: float,
-    robot: str | None,
-    out_dir: Path | None,
-    max_frames: int,
-    scale: float,
-) -> None:
-    """Draw a logged game again: from above (--gif), or through one robot's camera (--camera)."""
-    from engine.sim.replay import camera_frames, game_gif, read_log
-
-    if gif_file is None and robot is None:
-        raise click.UsageError("give --gif OUT.gif and/or --camera TEAM:N --out DIR")
-    if robot is not None and out_dir is None:
-        raise click.UsageError("--camera needs --out DIR")
-    try:
-        events = read_log(log_file)
-        config = load_config(ctx)
-        if gif_file is not None:
-            length, width = events[0].get("field", [9.0, 6.0])
-            span = max((e["t"] for e in events if e.get("type") == "state"), default=0.0)
-            with progress(span / every + 1, "GIF frames") as bar:
-                gif = game_gif(
-                    events,
-                    config.field.model_copy(update={"length": length, "width": width}),
-                    every,
-                    scale,
-                    on_frame=lambda: bar.update(1),
-                )
-            write_out(gif_file, gif)
-        if robot is not None:
-            team, _, num = robot.partition(":")
-            if team not in ("home", "away") or not num.isdigit():
-                raise click.BadParameter("use TEAM:N, e.g. home:3", param_hint="--camera")
-            from engine.files import write_atomic
-
-            assert out_dir is not None  # checked with the options above
-            looks = sum(
-                1
-                for e in events
-                if e.get("type") == "look" and e.get("team") == team and e.get("robot") == int(num)
-            )
-            n = 0
-            with progress(min(looks, max_frames), "camera frames") as bar:
-                for t, png in camera_frames(events, config, team, int(num), limit=max_frames):
-                    write_atomic(out_dir / f"{team}{num}_{t:08.2f}.png", png)
-                    n += 1
-                    bar.update(1)
-            click.echo(f"wrote {plural(n, 'camera frame')} of {team}:{num} to {out_dir}")
-            if looks > n:
-                click.echo(
-                    f"stopped at --max-frames {max_frames} of {looks} looks; raise --max-frames "
-                    "for the rest"
-                )
-    except (ValueError, OSError, UnicodeDecodeError) as exc:
-        fail(str(exc))

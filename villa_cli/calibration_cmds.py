@@ -1,0 +1,210 @@
+"""`villa calibrate-colors` and `villa fit-detector`: colour classes and feature statistics from
+labelled frames of a team's own robot and hall."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from engine.files import write_atomic  # standard library only: keeps start-up light
+from villa_cli.main import FiniteRange, cli, fail, load_config, write_out
+from villa_cli.vision_cmds import MAX_PIXELS_OPTION, OBJECT_CHOICES, parse_size, pick_detector
+
+
+@cli.command("calibrate-colors")
+@click.argument("images", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.argument("masks", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.option(
+    "--classes",
+    default="orange,green,white",
+    show_default=True,
+    help="Colour class names for mask values 1, 2, 3 ... (0 is unlabelled).",
+)
+@click.option(
+    "--cutouts",
+    is_flag=True,
+    help="MASKS holds cut-outs: MASKS/CLASS/NAME.png or MASKS/NAME_CLASS.png, whose pixels that "
+    "are neither white nor transparent are that class.",
+)
+@click.option("--out", type=click.Path(dir_okay=False, path_type=Path), required=True)
+@click.option(
+    "--max-mahalanobis", type=FiniteRange(min=0, min_open=True), default=3.0, show_default=True
+)
+@click.option(
+    "--max-components",
+    type=click.IntRange(1, 4),
+    default=2,
+    show_default=True,
+    help="Gaussians a class may take where one does not cover its objects (lit and shaded).",
+)
+@MAX_PIXELS_OPTION
+def calibrate_colors(
+    images: Path,
+    masks: Path,
+    classes: str,
+    cutouts: bool,
+    out: Path,
+    max_mahalanobis: float,
+    max_components: int,
+    max_pixels: int,
+) -> None:
+    """Fit colour classes from images and masks of the same names (a mask pixel's value names
+    its colour class) or cut-outs; each labelled region weighs the same. Writes a detector file
+    holding the colours and reports how each class covers its objects."""
+    import yaml
+
+    from engine.vision.calibrate import fit_colors
+    from engine.vision.images import FrameError, image_files, load_pixels, no_images_hint
+
+    names = [c.strip() for c in classes.split(",") if c.strip()]
+    pairs = []
+    if not image_files(images):
+        fail(no_images_hint(images))
+    for img in sorted(image_files(images)):
+        try:
+            yuv = load_pixels(img, None, None, max_pixels)
+            mask = (_cutout_mask if cutouts else _index_mask)(img, masks, names, yuv, max_pixels)
+        except (FrameError, OSError, ValueError) as exc:
+            click.echo(f"villa: warning: {exc}; skipped", err=True)
+            continue
+        if mask is None:
+            click.echo(f"villa: warning: {img.name}: no mask in {masks}; skipped", err=True)
+            continue
+        pairs.append((yuv, mask))
+    if not pairs:
+        fail(f"no image in {images} has a mask in {masks}")
+    colors, fits = fit_colors(pairs, names, max_mahalanobis, max_components)
+    click.echo(
+        f"{'class':<10}{'objects':>8}{'pixels':>10}  {'model':<14}{'covers':>7}{'worst':>7}"
+        "  takes of the other classes"
+    )
+    for f in fits:
+        if f.coverage is None:
+            click.echo(f"{f.name:<10}{f.objects:>8}{f.pixels:>10}  too few pixels, left out")
+            continue
+        takes = ", ".join(f"{o} {v:.0%}" for o, v in f.takes.items()) or "-"
+        click.echo(
+            f"{f.name:<10}{f.objects:>8}{f.pixels:>10}  {f.model:<14}{f.coverage:>7.0%}"
+            f"{f.worst:>7.0%}  {takes}"
+        )
+    if not colors:
+        fail("no colour class had enough labelled pixels")
+    text = (
+        "# Colour classes fitted by `villa calibrate-colors` from "
+        f"{len(pairs)} image(s) in {images}\n" + yaml.safe_dump({"colors": colors}, sort_keys=False)
+    )
+    write_out(out, text)
+
+
+def _read_mask(path: Path, max_pixels: int, channels: bool):
+    import numpy as np
+    from PIL import Image
+
+    from engine.vision.images import refuse_oversized
+
+    refuse_oversized(path, max_pixels)
+    with Image.open(path) as m:
+        if channels:
+            return np.asarray(m.convert("RGBA"))
+        return np.asarray(m.convert("L") if m.mode not in ("L", "P") else m)
+
+
+def _size_check(path: Path, mask, yuv, image: Path) -> None:
+    if mask.shape[:2] != yuv.shape[:2]:
+        raise ValueError(
+            f"{path}: mask is {mask.shape[1]} x {mask.shape[0]}, its image "
+            f"{image.name} {yuv.shape[1]} x {yuv.shape[0]}"
+        )
+
+
+def _index_mask(img: Path, masks: Path, names, yuv, max_pixels: int):
+    path = next((p for p in (masks / img.name, masks / f"{img.stem}.png") if p.exists()), None)
+    if path is None:
+        return None
+    mask = _read_mask(path, max_pixels, channels=False)
+    _size_check(path, mask, yuv, img)
+    return mask
+
+
+def _cutout_mask(img: Path, masks: Path, names, yuv, max_pixels: int):
+    from engine.vision.calibrate import cutout_mask
+
+    found = {}
+    for k, name in enumerate(names, start=1):
+        for path in (masks / name / f"{img.stem}.png", masks / f"{img.stem}_{name}.png"):
+            if path.exists():
+                cut = _read_mask(path, max_pixels, channels=True)
+                _size_check(path, cut, yuv, img)
+                found[k] = cut
+                break
+    return cutout_mask(found, yuv.shape[:2]) if found else None
+
+
+@cli.command("fit-detector")
+@click.argument("labels", type=click.Path(exists=True, dir_okay=False, path_type=Path))
+@click.option(
+    "--images",
+    "folder",
+    type=click.Path(exists=True, file_okay=False, path_type=Path),
+    required=True,
+)
+@click.option(
+    "--object",
+    "obj",
+    type=click.Choice(["ball", "robot", "cross"]),
+    default="ball",
+    show_default=True,
+)
+@click.option("--detector", help="Detector whose colours and features serve as the template.")
+@click.option("--out", type=click.Path(dir_okay=False, path_type=Path), required=True)
+@click.option("--size", help="Size of raw YUYV frames, WxH.")
+@MAX_PIXELS_OPTION
+@click.pass_context
+def fit_detector(
+    ctx,
+    labels: Path,
+    folder: Path,
+    obj: str,
+    detector: str | None,
+    out: Path,
+    size: str | None,
+    max_pixels: int,
+) -> None:
+    """Measure the features of labelled true detections and write their means and sds."""
+    import yaml
+
+    from engine.vision.fit import fit_detector as fit
+    from engine.vision.run import read_labels
+
+    config = load_config(ctx)
+    det_name, det = pick_detector(config, detector)
+    target = OBJECT_CHOICES[obj][0]
+    if getattr(det, target) is None:
+        fail(f"detector '{det_name}' has no {target} section to use as a template")
+    try:
+        truth = read_labels(labels, target)
+    except (ValueError, OSError, UnicodeDecodeError) as exc:
+        fail(str(exc))
+    fitted, used, errors = fit(
+        folder, truth, det, config.field, target, parse_size(size), max_pixels
+    )
+    for e in errors:
+        click.echo(f"villa: {e}", err=True)
+    if used == 0:
+        fail("no labelled detection could be measured")
+    counts = {f["name"]: f.pop("samples") for f in fitted["features"]}
+    doc = {"colors": {n: c.model_dump() for n, c in det.colors.items()}, target: fitted}
+    if det.ball_diameter is not None:
+        doc = {"ball_diameter": det.ball_diameter, **doc}
+    write_atomic(
+        out,
+        f"# Fitted by `villa fit-detector` from {used} labelled detections in "
+        f"{folder}\n" + yaml.safe_dump(doc, sort_keys=False),
+    )
+    for f in fitted["features"]:
+        click.echo(
+            f"{f['name']:<32} mean {f['mean']:>8.4f}  sd {f['sd']:>8.4f}  "
+            f"({counts[f['name']]} samples)"
+        )
+    click.echo(f"wrote {out} ({used} detections)")
