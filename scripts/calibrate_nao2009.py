@@ -28,6 +28,26 @@ sys.path.insert(0, str(REPO))
 from engine.vision.images import rgb_to_yuv  # noqa: E402
 
 
+def heuristic_mask(rgb: np.ndarray, bbox, partial: bool) -> np.ndarray:
+    """A class-index mask (1 orange, 2 green, 3 white, 0 unlabelled) of a 2009 frame (module
+    docstring) from its labelled ball box (x0, y0, x1, y1) or None."""
+    yuv = rgb_to_yuv(rgb).astype(int)
+    h, w = yuv.shape[:2]
+    mask = np.zeros((h, w), np.uint8)
+    y, u, v = yuv[..., 0], yuv[..., 1], yuv[..., 2]
+    rows = np.arange(h)[:, None] >= h // 3
+    mask[(u < 127) & (v < 131) & (y < 150) & rows] = 2
+    mask[(y > 160) & (abs(u - 122) < 12) & (abs(v - 128) < 12)] = 3
+    if bbox:
+        x0, y0, x1, y1 = bbox
+        mask[y0:y1, x0:x1] = 0
+        if not partial:
+            cx, cy, r = (x0 + x1) / 2, (y0 + y1) / 2, 0.8 * min(x1 - x0, y1 - y0) / 2
+            yy, xx = np.mgrid[0:h, 0:w]
+            mask[(xx + 0.5 - cx) ** 2 + (yy + 0.5 - cy) ** 2 < r * r] = 1
+    return mask
+
+
 def main() -> None:
     data = Path(sys.argv[1]) if len(sys.argv) > 1 else REPO.parent / "shared" / "data" / "nao2009"
     out = Path(sys.argv[2]) if len(sys.argv) > 2 else Path("nao2009_colors.yaml")
@@ -43,21 +63,8 @@ def main() -> None:
         for i in range(0, 80, 8):
             name = f"frame_{i:03d}.png"
             rgb = np.asarray(Image.open(data / name).convert("RGB"))
-            yuv = rgb_to_yuv(rgb).astype(int)
-            h, w = yuv.shape[:2]
-            mask = np.zeros((h, w), np.uint8)
-            y, u, v = yuv[..., 0], yuv[..., 1], yuv[..., 2]
-            rows = np.arange(h)[:, None] >= h // 3
-            mask[(u < 127) & (v < 131) & (y < 150) & rows] = 2
-            mask[(y > 160) & (abs(u - 122) < 12) & (abs(v - 128) < 12)] = 3
-            lab = labels.get(name)
-            if lab and lab["bbox"]:
-                x0, y0, x1, y1 = lab["bbox"]
-                mask[y0:y1, x0:x1] = 0
-                if not lab["partial"]:
-                    cx, cy, r = (x0 + x1) / 2, (y0 + y1) / 2, 0.8 * min(x1 - x0, y1 - y0) / 2
-                    yy, xx = np.mgrid[0:h, 0:w]
-                    mask[(xx + 0.5 - cx) ** 2 + (yy + 0.5 - cy) ** 2 < r * r] = 1
+            lab = labels.get(name) or {}
+            mask = heuristic_mask(rgb, lab.get("bbox"), lab.get("partial", False))
             Image.open(data / name).save(imgs / name)
             Image.fromarray(mask, mode="L").save(masks / name)
         villa = Path(sys.executable).with_name("villa")

@@ -310,6 +310,27 @@ def test_no_pose_leaves_kinematic_features_out(det, shipped):
     assert c.fitness > 0.9
 
 
+def test_without_a_pose_a_band_cut_by_the_bottom_edge_measures_nothing(det, shipped):
+    # a near ball at the bottom of the image, the robot's own (red) feet along the bottom edge:
+    # without a pose nothing says where they are, so the cut band below the ball is unavailable
+    img = Image.new("RGB", (640, 480), GREEN)
+    d = ImageDraw.Draw(img)
+    d.ellipse([280, 360, 360, 440], fill=ORANGE)  # r = 40 px: the band runs to row 520
+    d.rectangle([0, 450, 639, 479], fill=(150, 20, 30))
+    nopose = Frame("x.png", rgb_to_yuv(np.asarray(img)), K, None, "none")
+    [c] = measure_frame(nopose, det, shipped.field, ("ball",)).candidates["ball"]
+    assert c.measured.values["below_green_white_fraction"] is None
+    assert select([c], det.ball, "gaussian") is c
+    # the same ball higher up: its band (rows 340-420, red from 380) lies in the image, and counts
+    img = Image.new("RGB", (640, 480), GREEN)
+    d = ImageDraw.Draw(img)
+    d.ellipse([280, 260, 360, 340], fill=ORANGE)
+    d.rectangle([0, 380, 639, 479], fill=(150, 20, 30))
+    high = Frame("x.png", rgb_to_yuv(np.asarray(img)), K, None, "none")
+    [c] = measure_frame(high, det, shipped.field, ("ball",)).candidates["ball"]
+    assert c.measured.values["below_green_white_fraction"] == pytest.approx(0.5, abs=0.05)
+
+
 # -- images, sidecars, sequences -------------------------------------------------------------
 
 

@@ -156,3 +156,76 @@ def test_fit_detector_writes_a_valid_detector(frames, tmp_path):
     assert f["distance_discrepancy"]["mean"] == 0.0
     assert check_paths([out], family="detectors") == []
     assert "5 detections" in r.stdout
+
+
+def _matches(sel, truth) -> bool:
+    """IoU >= 0.3 or the selection's centre inside the true box (README: what a match is)."""
+    ix = max(0, min(sel[2], truth[2]) - max(sel[0], truth[0]))
+    iy = max(0, min(sel[3], truth[3]) - max(sel[1], truth[1]))
+    area = lambda b: (b[2] - b[0]) * (b[3] - b[1])  # noqa: E731
+    cx, cy = (sel[0] + sel[2]) / 2, (sel[1] + sel[3]) / 2
+    inside = truth[0] <= cx < truth[2] and truth[1] <= cy < truth[3]
+    return inside or ix * iy >= 0.3 * (area(sel) + area(truth) - ix * iy)
+
+
+@pytest.mark.slow
+def test_a_new_robot_by_the_readme_steps_on_pose_less_real_frames(shared_data, tmp_path):
+    # the 2009 frames without sidecars, colours from 5 masked frames, a detector with an unknown
+    # camera, scored on the other 75 (the README's step-by-step; scripts/rehearse_new_robot.py)
+    import sys
+
+    from helpers import REPO
+
+    sys.path.insert(0, str(REPO / "scripts"))
+    from rehearse_new_robot import prepare
+
+    prepare(shared_data / "nao2009", tmp_path, 1.0, False)
+    steps = [
+        ["calibrate-colors", tmp_path / "masked", tmp_path / "masks", "--out", tmp_path / "c.yaml"],
+        [
+            "detector",
+            "new",
+            "ours",
+            "--colors",
+            tmp_path / "c.yaml",
+            "--ball-diameter",
+            "0.086",
+            "--camera",
+            "unknown",
+            "--out",
+            tmp_path / "ours.yaml",
+        ],  # fmt: skip
+        [
+            "score-detections",
+            tmp_path / "frames",
+            "--detector",
+            tmp_path / "ours.yaml",
+            "--method",
+            "all",
+            "--out",
+            tmp_path / "sel.jsonl",
+        ],  # fmt: skip
+    ]
+    for args in steps:
+        r = CliRunner().invoke(cli, [str(a) for a in args])
+        assert r.exit_code == 0, r.output
+    assert "75 of 75 images: no camera pose" in r.output
+    labels = [json.loads(x) for x in (tmp_path / "labels.jsonl").read_text().splitlines()]
+    truth = {d["image"]: d["bbox"] for d in labels if not d["partial"]}
+    rows = [json.loads(x) for x in (tmp_path / "sel.jsonl").read_text().splitlines()]
+    counts = {}
+    for method in ("gaussian", "naive"):
+        tp = fp = fn = 0
+        for row in rows:
+            if row["method"] != method or row["image"] not in truth:
+                continue
+            box, sel = truth[row["image"]], row["selected"]
+            hit = sel is not None and box is not None and _matches(sel["bbox"], box)
+            tp, fp = tp + hit, fp + (sel is not None and not hit)
+            fn += box is not None and not hit
+        counts[method] = (tp, fp, fn)
+    tp, fp, fn = counts["gaussian"]
+    assert tp + fn == 47  # the 75 frames' full balls
+    assert tp / (tp + fp) >= 0.95 and tp / (tp + fn) >= 0.85  # the issue's goal, another robot
+    f1 = {m: 2 * t / (2 * t + f + n) for m, (t, f, n) in counts.items()}
+    assert f1["gaussian"] >= f1["naive"]

@@ -205,12 +205,13 @@ def ball_features(
     blob: Blob, scene: Scene, color: str, radius: float, grown: bool = False
 ) -> Measured:
     """Orange fraction, green/white below (the band 2 radii tall under the ball, stopping at the
-    robot's own feet; unavailable when under a quarter of it is on the field), circle deviation,
-    world height, distance discrepancy, distance outside the field. Velocity (m/s) needs the
-    previous frame and is filled in at selection. A ball cut by the image border is partial:
-    its width cannot be trusted, so the width-based features are unavailable and its distance
-    comes from the camera ray to the ground. A grown blob's own pixels give the orange
-    fraction (its dark side is not in the colour class)."""
+        robot's own feet; unavailable when under a quarter of it is in the image, or, without a pose,
+    when the image's bottom edge cuts it), circle deviation,
+        world height, distance discrepancy, distance outside the field. Velocity (m/s) needs the
+        previous frame and is filled in at selection. A ball cut by the image border is partial:
+        its width cannot be trusted, so the width-based features are unavailable and its distance
+        comes from the camera ray to the ground. A grown blob's own pixels give the orange
+        fraction (its dark side is not in the colour class)."""
     size = scene.size
     bx0, by0, bx1, by1 = blob.bbox
     partial = bx0 <= 0 or by0 <= 0 or bx1 >= size[0] or by1 >= size[1]
@@ -223,16 +224,21 @@ def ball_features(
         r += 0.5  # contour pixel centres lie half a pixel inside the blob's edge
     side = r * math.sqrt(2.0)
     square = (cx - side / 2, cy - side / 2, cx + side / 2, cy + side / 2)
+    # the band starts below the ball's own pixels as well as below its fitted circle
+    top = max(cy + r, by1)
     v: dict[str, float | list[float] | None] = {
         "orange_fraction": _mask_fraction(blob, size, *square)
         if grown
         else scene.fraction(*square, scene.ids(color)),
-        # the band starts below the ball's own pixels as well as below its fitted circle
-        "below_green_white_fraction": scene.fraction(
+        "below_green_white_fraction": None
+        # without a pose nothing places the robot's own feet, which enter the image from its
+        # bottom edge: a band that edge cuts may show them, so it measures nothing
+        if scene.camera is None and top + 2 * r > size[1]
+        else scene.fraction(
             cx - r,
-            max(cy + r, by1),
+            top,
             cx + r,
-            max(cy + r, by1) + 2 * r,
+            top + 2 * r,
             scene.ids("green", "white"),
             0.25,
             scene.own_feet_v,

@@ -1,0 +1,101 @@
+"""Rehearse the README's "Your own robot and hall, step by step" on the 2009 frames as if they
+came from a robot villa knows nothing of: no sidecars (no camera pose, no time), optionally
+resized and saved as JPEG, masks (`calibrate_nao2009.heuristic_mask`) for 5 frames only
+(`--masked`), and the detector scored on the other frames with villa commands alone.
+
+    .venv/bin/python scripts/rehearse_new_robot.py [--scale 2] [--jpeg] [--data DIR] [--keep DIR]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from calibrate_nao2009 import REPO, heuristic_mask  # noqa: E402
+
+MASKED = (4, 20, 36, 52, 68)  # spread over the log: near and far balls, lit and dim carpet
+
+
+def prepare(data: Path, work: Path, scale: float, jpeg: bool, masked=MASKED) -> None:
+    """frames/ (the frames not masked, no sidecars), masked/ and masks/, labels.jsonl."""
+    for sub in ("frames", "masked", "masks"):
+        (work / sub).mkdir(parents=True, exist_ok=True)
+    rows = [json.loads(line) for line in (data / "labels.jsonl").read_text().splitlines() if line]
+    lines = []
+    for i, lab in enumerate(rows):
+        im = Image.open(data / lab["image"]).convert("RGB")
+        if scale != 1:
+            im = im.resize((round(im.width * scale), round(im.height * scale)), Image.BILINEAR)
+        name = f"img{i:03d}" + (".jpg" if jpeg else ".png")
+        bbox = None if lab["bbox"] is None else [round(v * scale) for v in lab["bbox"]]
+        if i in masked:
+            im.save(work / "masked" / name, quality=80)
+            rgb = np.asarray(Image.open(work / "masked" / name).convert("RGB"))
+            mask = heuristic_mask(rgb, bbox, lab["partial"])
+            Image.fromarray(mask, mode="L").save(work / "masks" / f"img{i:03d}.png")
+        else:
+            im.save(work / "frames" / name, quality=80)
+            lines.append(json.dumps({"image": name, "bbox": bbox, "partial": lab["partial"]}))
+    (work / "labels.jsonl").write_text("\n".join(lines) + "\n")
+
+
+def villa(*args) -> None:
+    cmd = [str(Path(sys.executable).with_name("villa")), *map(str, args)]
+    print("$ villa " + " ".join(map(str, args)), flush=True)
+    subprocess.run(cmd, check=False)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--data", type=Path, default=REPO.parent / "shared" / "data" / "nao2009")
+    ap.add_argument("--scale", type=float, default=1.0, help="resize the frames by this factor")
+    ap.add_argument("--jpeg", action="store_true", help="save the frames as JPEG (quality 80)")
+    ap.add_argument("--keep", type=Path, help="work in this folder and keep it")
+    ap.add_argument(
+        "--masked", default=",".join(map(str, MASKED)), help="the frames to mask, e.g. 0,16,32"
+    )
+    a = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        work = a.keep or Path(tmp)
+        prepare(a.data, work, a.scale, a.jpeg, {int(i) for i in a.masked.split(",")})
+        colors, det = work / "colors.yaml", work / "ours.yaml"
+        villa("calibrate-colors", work / "masked", work / "masks", "--out", colors)
+        villa(
+            "detector",
+            "new",
+            "ours",
+            "--colors",
+            colors,
+            "--ball-diameter",
+            0.086,
+            "--camera",
+            "unknown",
+            "--out",
+            det,
+            "--force",
+        )
+        villa(
+            "score-detections",
+            work / "frames",
+            "--detector",
+            det,
+            "--labels",
+            work / "labels.jsonl",
+            "--method",
+            "all",
+            "--full-only",
+            "--explain-misses",
+        )
+
+
+if __name__ == "__main__":
+    main()
