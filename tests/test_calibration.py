@@ -1,5 +1,7 @@
 """Colour calibration that covers the object, not the pixel (issue 12 item 1)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from click.testing import CliRunner
@@ -7,8 +9,9 @@ from PIL import Image
 from pydantic import TypeAdapter
 
 from engine.config.detectors import ColorClass
-from engine.vision.calibrate import cutout_mask, fit_colors
+from engine.vision.calibrate import fit_colors
 from engine.vision.colors import compile_colors
+from engine.vision.masks import cutout_mask
 from villa_cli.main import cli
 
 
@@ -122,3 +125,50 @@ def test_calibrate_colors_cli_with_cutouts_and_a_bad_mask(tmp_path):
     assert "b_green.png: mask is 10 x 10, its image b.png 40 x 40; skipped" in r.stderr
     lines = {ln.split()[0]: ln.split() for ln in r.stdout.splitlines()[1:3]}
     assert lines["orange"][1:3] == ["1", "400"] and lines["green"][2] == "200"
+
+
+def test_cutouts_named_unlike_their_frames_are_matched_by_their_pixels(tmp_path):
+    imgs, cuts = tmp_path / "img", tmp_path / "cut"
+    (cuts / "orange").mkdir(parents=True)
+    imgs.mkdir()
+    rng = np.random.default_rng(3)
+    frames = {}
+    for name, (y, x) in (("f1", (5, 5)), ("f2", (20, 22)), ("f3", (12, 30))):
+        rgb = (rng.integers(0, 60, (40, 48, 3)) + (20, 110, 20)).astype(np.uint8)  # noisy carpet
+        rgb[y : y + 10, x : x + 10] = (250, 110, 0)
+        Image.fromarray(rgb).save(imgs / f"{name}.png")
+        frames[name] = rgb
+    # f2's ball and a few carpet pixels, cut out on white under a name of no frame
+    cut = np.full_like(frames["f2"], 255)
+    cut[18:32, 20:34] = frames["f2"][18:32, 20:34]
+    Image.fromarray(cut).save(cuts / "orange" / "ball_0017.png")
+    # a cut-out of pixels that no frame has
+    other = np.full_like(cut, 255)
+    other[0:8, 0:8] = (10, 10, 200)
+    Image.fromarray(other).save(cuts / "orange" / "stray.png")
+    out = tmp_path / "c.yaml"
+    args = ["calibrate-colors", imgs, cuts, "--cutouts", "--classes", "orange", "--out", out]
+    r = CliRunner().invoke(cli, [str(a) for a in args])
+    assert r.exit_code == 0, r.output
+    assert "1 cut-out matched to frames by their pixels" in r.stdout
+    assert "stray.png: matches no frame by name or pixels; skipped" in r.stderr
+    assert "f1.png: no cut-out" in r.stderr and "f3.png: no cut-out" in r.stderr
+    # the class holds f2's 14 x 14 cut-out pixels: its ball and the carpet around it
+    row = next(ln.split() for ln in r.stdout.splitlines() if ln.startswith("orange"))
+    assert row[2] == str(14 * 14)
+
+
+def test_a_cutout_goes_to_the_frame_it_equals_not_to_a_near_copy(tmp_path):
+    from engine.vision.images import rgb_to_yuv
+    from engine.vision.masks import match_cutouts
+
+    rng = np.random.default_rng(5)
+    a = rng.integers(30, 200, (30, 30, 3)).astype(np.uint8)
+    b = (a.astype(int) + rng.integers(-2, 3, a.shape)).clip(0, 255).astype(np.uint8)  # next frame
+    (tmp_path / "orange").mkdir()
+    cut = np.full_like(a, 255)
+    cut[5:15, 5:15] = b[5:15, 5:15]
+    Image.fromarray(cut).save(tmp_path / "orange" / "x.png")
+    frames = [(Path("a.png"), rgb_to_yuv(a)), (Path("b.png"), rgb_to_yuv(b))]
+    found = match_cutouts(frames, tmp_path, ["orange"], 10**6)
+    assert found.by_pixels == 1 and not found.by_frame[0] and 1 in found.by_frame[1]

@@ -8,7 +8,7 @@ from pathlib import Path
 import click
 
 from engine.files import write_atomic  # standard library only: keeps start-up light
-from villa_cli.main import FiniteRange, cli, fail, load_config, write_out
+from villa_cli.main import FiniteRange, cli, fail, load_config, plural, write_out
 from villa_cli.vision_cmds import MAX_PIXELS_OPTION, OBJECT_CHOICES, parse_size, pick_detector
 
 
@@ -56,15 +56,21 @@ def calibrate_colors(
 
     from engine.vision.calibrate import fit_colors
     from engine.vision.images import FrameError, image_files, load_pixels, no_images_hint
+    from engine.vision.masks import index_mask
 
     names = [c.strip() for c in classes.split(",") if c.strip()]
-    pairs = []
     if not image_files(images):
         fail(no_images_hint(images))
+    frames = []
     for img in sorted(image_files(images)):
         try:
-            yuv = load_pixels(img, None, None, max_pixels)
-            mask = (_cutout_mask if cutouts else _index_mask)(img, masks, names, yuv, max_pixels)
+            frames.append((img, load_pixels(img, None, None, max_pixels)))
+        except (FrameError, OSError, ValueError) as exc:
+            click.echo(f"villa: warning: {exc}; skipped", err=True)
+    pairs = _cutout_pairs(frames, masks, names, max_pixels) if cutouts else []
+    for img, yuv in frames if not cutouts else []:
+        try:
+            mask = index_mask(img, masks, yuv.shape, max_pixels)
         except (FrameError, OSError, ValueError) as exc:
             click.echo(f"villa: warning: {exc}; skipped", err=True)
             continue
@@ -97,48 +103,24 @@ def calibrate_colors(
     write_out(out, text)
 
 
-def _read_mask(path: Path, max_pixels: int, channels: bool):
-    import numpy as np
-    from PIL import Image
+def _cutout_pairs(frames: list, masks: Path, names: list[str], max_pixels: int) -> list:
+    """(yuv, index mask) of the frames that have cut-outs, matched by name or by pixels."""
+    from engine.vision.masks import cutout_mask, match_cutouts
 
-    from engine.vision.images import refuse_oversized
-
-    refuse_oversized(path, max_pixels)
-    with Image.open(path) as m:
-        if channels:
-            return np.asarray(m.convert("RGBA"))
-        return np.asarray(m.convert("L") if m.mode not in ("L", "P") else m)
-
-
-def _size_check(path: Path, mask, yuv, image: Path) -> None:
-    if mask.shape[:2] != yuv.shape[:2]:
-        raise ValueError(
-            f"{path}: mask is {mask.shape[1]} x {mask.shape[0]}, its image "
-            f"{image.name} {yuv.shape[1]} x {yuv.shape[0]}"
-        )
-
-
-def _index_mask(img: Path, masks: Path, names, yuv, max_pixels: int):
-    path = next((p for p in (masks / img.name, masks / f"{img.stem}.png") if p.exists()), None)
-    if path is None:
-        return None
-    mask = _read_mask(path, max_pixels, channels=False)
-    _size_check(path, mask, yuv, img)
-    return mask
-
-
-def _cutout_mask(img: Path, masks: Path, names, yuv, max_pixels: int):
-    from engine.vision.calibrate import cutout_mask
-
-    found = {}
-    for k, name in enumerate(names, start=1):
-        for path in (masks / name / f"{img.stem}.png", masks / f"{img.stem}_{name}.png"):
-            if path.exists():
-                cut = _read_mask(path, max_pixels, channels=True)
-                _size_check(path, cut, yuv, img)
-                found[k] = cut
-                break
-    return cutout_mask(found, yuv.shape[:2]) if found else None
+    found = match_cutouts(frames, masks, names, max_pixels)
+    for e in found.errors:
+        click.echo(f"villa: warning: {e}; skipped", err=True)
+    for path in found.unmatched:
+        click.echo(f"villa: warning: {path}: matches no frame by name or pixels; skipped", err=True)
+    if found.by_pixels:
+        click.echo(f"{plural(found.by_pixels, 'cut-out')} matched to frames by their pixels")
+    pairs = []
+    for (img, yuv), cuts in zip(frames, found.by_frame):
+        if not cuts:
+            click.echo(f"villa: warning: {img.name}: no cut-out in {masks}; skipped", err=True)
+            continue
+        pairs.append((yuv, cutout_mask(cuts, yuv.shape[:2])))
+    return pairs
 
 
 @cli.command("fit-detector")

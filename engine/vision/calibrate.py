@@ -234,21 +234,3 @@ def fit_features(samples: dict[str, list[float]], template: list[Feature]) -> li
                 entry["one_sided"] = side
         out.append(entry)
     return out
-
-
-def cutout_mask(cutouts: dict[int, np.ndarray], shape: tuple[int, int]) -> np.ndarray:
-    """An index mask from cut-outs: per class value k, an (H, W, 3 or 4) image whose pixels that
-    are neither white (all channels >= 245) nor transparent (alpha 0) are class k. Where cut-outs
-    overlap, the later class wins."""
-    mask = np.zeros(shape, np.uint8)
-    for k, img in cutouts.items():
-        if img.shape[:2] != shape:
-            raise ValueError(
-                f"cut-out size {img.shape[1::-1]} differs from the image's {shape[::-1]}"
-            )
-        rgb = img[..., :3]
-        keep = ~(rgb >= 245).all(-1)
-        if img.shape[-1] == 4:
-            keep &= img[..., 3] > 0
-        mask[keep] = k
-    return mask

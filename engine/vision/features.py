@@ -205,13 +205,13 @@ def ball_features(
     blob: Blob, scene: Scene, color: str, radius: float, grown: bool = False
 ) -> Measured:
     """Orange fraction, green/white below (the band 2 radii tall under the ball, stopping at the
-        robot's own feet; unavailable when under a quarter of it is in the image, or, without a pose,
-    when the image's bottom edge cuts it), circle deviation,
-        world height, distance discrepancy, distance outside the field. Velocity (m/s) needs the
-        previous frame and is filled in at selection. A ball cut by the image border is partial:
-        its width cannot be trusted, so the width-based features are unavailable and its distance
-        comes from the camera ray to the ground. A grown blob's own pixels give the orange
-        fraction (its dark side is not in the colour class)."""
+    robot's own feet; unavailable when under a quarter of it is in the image or, without a pose,
+    when the image's bottom edge cuts it), circle deviation, world height, distance discrepancy,
+    distance outside the field. Velocity (m/s) needs the previous frame and is filled in at
+    selection. A ball cut by the image border is partial: its width cannot be trusted, so the
+    width-based features are unavailable and its distance comes from the camera ray to the
+    ground. A grown blob's own pixels give the orange fraction (its dark side is not in the
+    colour class)."""
     size = scene.size
     bx0, by0, bx1, by1 = blob.bbox
     partial = bx0 <= 0 or by0 <= 0 or bx1 >= size[0] or by1 >= size[1]
