@@ -310,6 +310,28 @@ def test_no_pose_leaves_kinematic_features_out(det, shipped):
     assert c.fitness > 0.9
 
 
+def test_a_far_balls_size_features_get_the_sd_a_pixel_of_radius_error_makes(det, shipped):
+    cam = camera()
+    far = (6.0, 0.0, R)
+    rgb, _ = scene_image([(far, R)], cam=cam)
+    [c] = measure_frame(frame_of(rgb, cam), det, shipped.field, ("ball",)).candidates["ball"]
+    # by hand: d = R f / r, so one pixel of r moves d by d^2 / (R f); the centre's height moves by
+    # that times (camera height - R) / d, the discrepancy |dk - dw| / (dk + dw) by half over d
+    d = float(np.linalg.norm(np.array(far) - cam.position))
+    f = (K.fx + K.fy) / 2
+    height = d / (R * f) * (0.5 - R)
+    assert c.measured.per_px["world_height"] == pytest.approx(height, rel=0.03)
+    assert c.measured.per_px["distance_discrepancy"] == pytest.approx(d / (2 * R * f), rel=0.03)
+    sds = {}
+    for error in (0.0, 2.0):
+        ball = det.ball.model_copy(update={"radius_error": error})
+        select([c], ball, "gaussian")
+        sds[error] = {s.name: s.sd for s in c.scores}
+    assert sds[0.0]["world_height"] == 0.26  # the 2013 team's sd, as published
+    assert sds[2.0]["world_height"] == pytest.approx(max(0.26, 2 * height), rel=0.03)
+    assert sds[2.0]["orange_fraction"] == sds[0.0]["orange_fraction"]  # only the size features
+
+
 def test_without_a_pose_a_band_cut_by_the_bottom_edge_measures_nothing(det, shipped):
     # a near ball at the bottom of the image, the robot's own (red) feet along the bottom edge:
     # without a pose nothing says where they are, so the cut band below the ball is unavailable

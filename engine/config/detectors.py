@@ -161,6 +161,14 @@ class ObjectDetector(ConfigModel):
         default_factory=VelocityGate,
         description="When the velocity feature is measured between two frames",
     )
+    radius_error: Number = described(
+        "Ball: how far its image radius may be off (blur, the colour class's edge, chroma "
+        "shared by pixel pairs); the world-height and distance-discrepancy sds grow to what "
+        "that error makes of them at the ball's distance, a far ball's being larger (0: off)",
+        "px",
+        default=0.0,
+        ge=0,
+    )
 
 
 class GaussianColor(ConfigModel):

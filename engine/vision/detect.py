@@ -197,7 +197,10 @@ def select(
             speed, extra_sd = velocity(c.measured, previous, dt, od.velocity)
             values = {**values, "velocity": speed}
             extra = {"velocity": extra_sd}
-        c.fitness, c.scores = score_features(values, c.measured.distance, od.features, extra)
+        floor = {k: od.radius_error * v for k, v in c.measured.per_px.items()}
+        c.fitness, c.scores = score_features(
+            values, c.measured.distance, od.features, extra, floor if od.radius_error else None
+        )
         if method == "naive":
             c.accepted, c.failed = True, None
             if best is None or c.pixels > best.pixels:

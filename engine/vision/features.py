@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -104,6 +104,8 @@ class Measured:
     position: tuple[float, float] | None
     field_position: tuple[float, float] | None = None  # with the robot's pose, field frame
     partial: bool = False  # cut by the image border
+    # a ball's world height (m) and distance discrepancy per pixel of error in its image radius
+    per_px: dict[str, float] = field(default_factory=dict)
 
 
 @functools.cache
@@ -280,7 +282,13 @@ def _ball_geometry(v: dict, scene: Scene, circle, radius: float, partial: bool) 
     position = (float(ground[0]), float(ground[1]))
     on_field = scene.to_field(np.array(position))
     v["field_distance"] = outside_carpet(on_field, scene.field) if on_field else None
-    return Measured(v, math.hypot(*position), position, on_field, partial)
+    per_px = {}
+    if math.isfinite(d_kin) and not partial:
+        # d = radius f / r: a pixel of r moves d by d^2 / (radius f), the centre's height by that
+        # times (camera height over the ball) / d, the discrepancy by half of it over d
+        k = d_kin / (radius * f)
+        per_px = {"world_height": k * max(o[2] - radius, 0.0), "distance_discrepancy": k / 2}
+    return Measured(v, math.hypot(*position), position, on_field, partial, per_px)
 
 
 def _mask_fraction(

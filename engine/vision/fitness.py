@@ -35,9 +35,11 @@ def score_features(
     distance: float | None,
     features: list[Feature],
     extra_sd: dict[str, float] | None = None,
+    sd_floor: dict[str, float] | None = None,
 ) -> tuple[float, list[FeatureScore]]:
     """Fitness in [0, 1] and the per-feature breakdown; `extra_sd` adds to a feature's sd (the
-    velocity's position uncertainty over the frame interval)."""
+    velocity's position uncertainty over the frame interval), `sd_floor` raises it to at least
+    that (what the measurement's own error makes of a feature)."""
     fitness = 1.0
     out = []
     for f in features:
@@ -46,6 +48,8 @@ def score_features(
         sd = f.sd
         if f.sd_per_distance is not None and distance is not None and math.isfinite(distance):
             sd = max(sd, f.sd_per_distance * distance)
+        if sd_floor:
+            sd = max(sd, sd_floor.get(f.name, 0.0))
         if extra_sd:
             sd += extra_sd.get(f.name, 0.0)
         x = values.get(f.name)

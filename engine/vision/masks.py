@@ -48,7 +48,7 @@ def index_mask(image: Path, masks: Path, shape: tuple[int, ...], max_pixels: int
 
 def kept(cut: np.ndarray) -> np.ndarray:
     """(H, W) bool: a cut-out's object pixels, neither white nor transparent."""
-    keep = ~(cut[..., :3] >= WHITE).all(-1)
+    keep = np.logical_not(np.all(cut[..., :3] >= WHITE, axis=-1))
     if cut.shape[-1] == 4:
         keep &= cut[..., 3] > 0
     return keep
