@@ -424,7 +424,8 @@ def test_sidecar_pose_from_joints(det, tmp_path):
 
 
 def test_real_frames_ball_found_and_robot_parts_rejected(shipped, shared_data):
-    from engine.vision.run import evaluate, read_labels, score_directory
+    from engine.vision.labels import evaluate, read_labels
+    from engine.vision.run import score_directory
 
     folder = shared_data / "nao2009"
     det = shipped.detectors["nao2009"]

@@ -27,7 +27,8 @@ from engine.vision.detect import (
 )
 from engine.vision.features import Measured
 from engine.vision.images import rgb_to_yuv, yuv_to_rgb
-from engine.vision.run import Label, Selection, evaluate, frame_interval, read_labels
+from engine.vision.labels import Label, evaluate, read_labels
+from engine.vision.run import Selection, frame_interval
 from villa_cli.main import cli
 
 

@@ -157,7 +157,7 @@ def fit_detector(
     import yaml
 
     from engine.vision.fit import fit_detector as fit
-    from engine.vision.run import read_labels
+    from engine.vision.labels import read_labels
 
     config = load_config(ctx)
     det_name, det = pick_detector(config, detector)

@@ -158,7 +158,8 @@ def score_detections(
     strict: bool,
 ) -> None:
     """Score blob candidates in a directory of camera frames and select the best per image."""
-    from engine.vision.run import read_labels, score_directory
+    from engine.vision.labels import read_labels
+    from engine.vision.run import score_directory
 
     config = load_config(ctx)
     det_name, det = pick_detector(config, detector)
@@ -294,7 +295,7 @@ def _annotate(folder: Path, outdir: Path, selections, det, wh, label_all: bool) 
 
 
 def _summary(result, objects, methods, truth, det_name, full_only) -> None:
-    from engine.vision.run import evaluate
+    from engine.vision.labels import evaluate
 
     click.echo(
         f"detector {det_name}: {plural(result.images, 'image')}, {len(result.errors)} unreadable"
@@ -355,7 +356,7 @@ def _rate(v: float | None) -> str:
 
 
 def _explain(result, objects, methods, truth, full_only) -> None:
-    from engine.vision.run import explain_misses
+    from engine.vision.labels import explain_misses
 
     for obj in objects:
         for method in methods:

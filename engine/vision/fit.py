@@ -11,7 +11,8 @@ from ..geometry import box_matches, iou
 from .calibrate import fit_features
 from .detect import measure_frame
 from .images import MAX_PIXELS, FrameError, image_files, load_frame, sequence_order
-from .run import Label, frame_interval
+from .labels import Label
+from .run import frame_interval
 
 
 def fit_detector(
