@@ -25,7 +25,9 @@ from calibrate_nao2009 import REPO, heuristic_mask  # noqa: E402
 MASKED = (4, 20, 36, 52, 68)  # spread over the log: near and far balls, lit and dim carpet
 
 
-def prepare(data: Path, work: Path, scale: float, jpeg: bool, masked=MASKED) -> None:
+def prepare(
+    data: Path, work: Path, scale: float, jpeg: bool, masked=MASKED, sidecars: bool = False
+) -> None:
     """frames/ (the frames not masked, no sidecars), masked/ and masks/, labels.jsonl."""
     for sub in ("frames", "masked", "masks"):
         (work / sub).mkdir(parents=True, exist_ok=True)
@@ -44,6 +46,13 @@ def prepare(data: Path, work: Path, scale: float, jpeg: bool, masked=MASKED) -> 
             Image.fromarray(mask, mode="L").save(work / "masks" / f"img{i:03d}.png")
         else:
             im.save(work / "frames" / name, quality=80)
+            side = data / (Path(lab["image"]).stem + ".json")
+            if sidecars and side.exists():  # the log's own poses, frame numbers and times
+                meta = json.loads(side.read_text())
+                if scale != 1 and "intrinsics" in meta:
+                    k = meta["intrinsics"]
+                    meta["intrinsics"] = {n: k[n] * scale for n in ("fx", "fy", "cx", "cy")}
+                (work / "frames" / f"img{i:03d}.json").write_text(json.dumps(meta))
             lines.append(json.dumps({"image": name, "bbox": bbox, "partial": lab["partial"]}))
     (work / "labels.jsonl").write_text("\n".join(lines) + "\n")
 
@@ -60,13 +69,15 @@ def main() -> None:
     ap.add_argument("--scale", type=float, default=1.0, help="resize the frames by this factor")
     ap.add_argument("--jpeg", action="store_true", help="save the frames as JPEG (quality 80)")
     ap.add_argument("--keep", type=Path, help="work in this folder and keep it")
+    ap.add_argument("--sidecars", action="store_true", help="keep the log's sidecars (poses)")
     ap.add_argument(
         "--masked", default=",".join(map(str, MASKED)), help="the frames to mask, e.g. 0,16,32"
     )
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         work = a.keep or Path(tmp)
-        prepare(a.data, work, a.scale, a.jpeg, {int(i) for i in a.masked.split(",")})
+        masked = {int(i) for i in a.masked.split(",")}
+        prepare(a.data, work, a.scale, a.jpeg, masked, a.sidecars)
         colors, det = work / "colors.yaml", work / "ours.yaml"
         villa("calibrate-colors", work / "masked", work / "masks", "--out", colors)
         villa(

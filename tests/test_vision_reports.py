@@ -399,6 +399,12 @@ def test_detector_new_writes_a_valid_detector(tree, tmp_path):
     # the default detector's ball statistics; its robot section needs colour classes not given
     default = yaml.safe_load((REPO / "detectors" / "default.yaml").read_text())
     assert written["ball"]["features"][0]["sd"] == default["ball"]["features"][0]["sd"]
+    # ... but not its velocity gate, which fits the renderer's exact 30 fps (min_dt 0.03 s)
+    assert default["ball"]["velocity"]["min_dt"] == 0.03
+    assert (
+        written["ball"]["velocity"]["min_dt"] == 0.1
+        and written["ball"]["velocity"]["max_dt"] == 0.5
+    )
     assert "robot" not in written and "left out robot" in r.stdout
     assert run("--root", tree, "validate").exit_code == 0
     r = run("--root", tree, "detector", "new", "ours", "--colors", colours)

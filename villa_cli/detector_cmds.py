@@ -122,7 +122,8 @@ def new(
         fail(f"{target} exists; pass --force to replace it")
     head = (
         f"# Written by `villa detector new {name}`: colours from {colors_file}, statistics "
-        f"from the template detector; {describe_camera(cam)}.\n"
+        f"from the template detector; {describe_camera(cam)}; velocity measured 0.1-0.5 s "
+        "apart (the default gate: set ball.velocity for your logs' timing).\n"
     )
     write_out(target, head + yaml.safe_dump(data, sort_keys=False))
     try:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 
-from ..config.detectors import DetectorConfig
+from ..config.detectors import DetectorConfig, VelocityGate
 
 
 def new_detector(
@@ -17,7 +17,8 @@ def new_detector(
     """The new detector as plain data: `colors` (a colours file's `colors:`), the template's
     objects and statistics (only objects whose colour class the new colours define), the ball
     diameter (m; None: the field's) and the camera (name, fov rad, height m, pitch rad; None:
-    unknown, so frames without a pose in their sidecar get no pose features)."""
+    unknown, so frames without a pose in their sidecar get no pose features). The velocity gate
+    is the default one, not the template's."""
     out: dict = {}
     if ball_diameter is not None:
         out["ball_diameter"] = ball_diameter
@@ -34,6 +35,9 @@ def new_detector(
         od = template.__dict__.get(obj)
         if od is not None and od.color in colors:
             out[obj] = od.model_dump(exclude_defaults=False)
+            # the template's velocity gate fits its own frames' timing (the renderer's exact
+            # 30 fps): a new robot's logs get the default gate, 0.1 to 0.5 s between frames
+            out[obj]["velocity"] = VelocityGate().model_dump()
     return out
 
 
