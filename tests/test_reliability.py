@@ -84,6 +84,33 @@ def test_a_state_folder_that_is_a_file(tree):
     assert r.exit_code == 1 and "is a file" in r.output and "internal error" not in r.output
 
 
+def test_a_state_lock_that_cannot_be_opened_is_one_line(tree):
+    (tree / ".villa" / "lock").mkdir(parents=True)
+    r = run("--root", tree, "config", "use", "no_wireless")
+    assert r.exit_code == 1 and "cannot lock the profile state" in r.output
+    assert "internal error" not in r.output
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["render", "scenes/two_balls.yaml", "--frames", "1", "--out"],
+        ["config", "unbundle", "BUNDLE", "--into"],
+    ],
+)
+def test_commands_writing_folders_name_an_unwritable_one(tmp_path, args):
+    from helpers import REPO
+
+    blocker = tmp_path / "afile"  # a file where the folder should go
+    blocker.write_text("x")
+    bundle = tmp_path / "b.yaml"
+    assert run("config", "bundle", "--out", bundle).exit_code == 0
+    args = [REPO / a if a.startswith("scenes/") else bundle if a == "BUNDLE" else a for a in args]
+    r = run(*args, blocker / "sub")
+    assert r.exit_code == 1, r.output
+    assert f"cannot write {blocker}/sub" in r.output and "internal error" not in r.output
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("sig", ["TERM", "INT"])
 def test_a_signal_ends_a_batch_quickly_without_tracebacks_or_leftovers(sig):

@@ -141,7 +141,5 @@ def _write_tree(
     for rel, data in files.items():
         if not valid_target(rel):
             raise ConfigInvalid([ConfigError(source, 0, 0, f"files.{rel}", "not a tree file")])
-        target = Path(workdir) / rel
-        target.parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(target, dump(data))
+        write_atomic(Path(workdir) / rel, dump(data))  # it makes the folders
     return load_tree(workdir)

@@ -256,8 +256,14 @@ def locked(root: Path) -> Iterator[None]:
                 )
             ]
         )
-    folder.mkdir(exist_ok=True)
-    with open(folder / "lock", "a+") as fh:
+    try:
+        folder.mkdir(exist_ok=True)
+        fh = open(folder / "lock", "a+")
+    except OSError as exc:  # a read-only tree: nothing can be swapped, say so
+        raise ConfigInvalid(
+            [ConfigError(str(folder), 0, 0, "", f"cannot lock the profile state: {exc.strerror}")]
+        ) from None
+    with fh:
         fcntl.flock(fh.fileno(), fcntl.LOCK_EX)
         try:
             yield

@@ -33,7 +33,6 @@ def write_sequence(
     import cv2
 
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
     lines = []
     for i, t, frame in render_sequence(scene, field, frames, seed, size):
         name = f"frame_{i:04d}.png"
