@@ -56,7 +56,6 @@ def calibrate_colors(
 
     from engine.vision.calibrate import fit_colors
     from engine.vision.images import FrameError, image_files, load_pixels, no_images_hint
-    from engine.vision.masks import index_mask
 
     names = [c.strip() for c in classes.split(",") if c.strip()]
     if not image_files(images):
@@ -67,20 +66,22 @@ def calibrate_colors(
             frames.append((img, load_pixels(img, None, None, max_pixels)))
         except (FrameError, OSError, ValueError) as exc:
             click.echo(f"villa: warning: {exc}; skipped", err=True)
-    pairs = _cutout_pairs(frames, masks, names, max_pixels) if cutouts else []
-    for img, yuv in frames if not cutouts else []:
-        try:
-            mask = index_mask(img, masks, yuv.shape, max_pixels)
-        except (FrameError, OSError, ValueError) as exc:
-            click.echo(f"villa: warning: {exc}; skipped", err=True)
-            continue
-        if mask is None:
-            click.echo(f"villa: warning: {img.name}: no mask in {masks}; skipped", err=True)
-            continue
-        pairs.append((yuv, mask))
+    pairs = (_cutout_pairs if cutouts else _index_pairs)(frames, masks, names, max_pixels)
     if not pairs:
         fail(f"no image in {images} has a mask in {masks}")
     colors, fits = fit_colors(pairs, names, max_mahalanobis, max_components)
+    _coverage_table(fits)
+    if not colors:
+        fail("no colour class had enough labelled pixels")
+    text = (
+        "# Colour classes fitted by `villa calibrate-colors` from "
+        f"{len(pairs)} image(s) in {images}\n" + yaml.safe_dump({"colors": colors}, sort_keys=False)
+    )
+    write_out(out, text)
+
+
+def _coverage_table(fits) -> None:
+    """Per class: objects, pixels, model, how much of its objects it covers, what it takes."""
     click.echo(
         f"{'class':<10}{'objects':>8}{'pixels':>10}  {'model':<14}{'covers':>7}{'worst':>7}"
         "  takes of the other classes"
@@ -94,13 +95,25 @@ def calibrate_colors(
             f"{f.name:<10}{f.objects:>8}{f.pixels:>10}  {f.model:<14}{f.coverage:>7.0%}"
             f"{f.worst:>7.0%}  {takes}"
         )
-    if not colors:
-        fail("no colour class had enough labelled pixels")
-    text = (
-        "# Colour classes fitted by `villa calibrate-colors` from "
-        f"{len(pairs)} image(s) in {images}\n" + yaml.safe_dump({"colors": colors}, sort_keys=False)
-    )
-    write_out(out, text)
+
+
+def _index_pairs(frames: list, masks: Path, names: list[str], max_pixels: int) -> list:
+    """(yuv, index mask) of the frames that have a mask of their name."""
+    from engine.vision.images import FrameError
+    from engine.vision.masks import index_mask
+
+    pairs = []
+    for img, yuv in frames:
+        try:
+            mask = index_mask(img, masks, yuv.shape, max_pixels)
+        except (FrameError, OSError, ValueError) as exc:
+            click.echo(f"villa: warning: {exc}; skipped", err=True)
+            continue
+        if mask is None:
+            click.echo(f"villa: warning: {img.name}: no mask in {masks}; skipped", err=True)
+            continue
+        pairs.append((yuv, mask))
+    return pairs
 
 
 def _cutout_pairs(frames: list, masks: Path, names: list[str], max_pixels: int) -> list:

@@ -197,10 +197,12 @@ def select(
             speed, extra_sd = velocity(c.measured, previous, dt, od.velocity)
             values = {**values, "velocity": speed}
             extra = {"velocity": extra_sd}
-        floor = {k: od.radius_error * v for k, v in c.measured.per_px.items()}
-        c.fitness, c.scores = score_features(
-            values, c.measured.distance, od.features, extra, floor if od.radius_error else None
+        floor = (
+            {k: od.radius_error * v for k, v in c.measured.per_px.items()}
+            if od.radius_error
+            else None
         )
+        c.fitness, c.scores = score_features(values, c.measured.distance, od.features, extra, floor)
         if method == "naive":
             c.accepted, c.failed = True, None
             if best is None or c.pixels > best.pixels:
