@@ -210,3 +210,21 @@ def test_the_gif_has_a_legend_and_the_heat_map_a_colour_scale():
     bar = img[field_h + 8 : field_h + 18, 10:210]
     assert bar[:, 0, 0].min() > 240 and abs(int(bar[5, 0, 1]) - 219) < 3  # yellow at the low end
     assert bar[5, -1, 1] < 5  # red at the top end
+
+
+def test_millimetres_copied_from_the_2013_tables_are_refused_with_the_fix(tree):
+    kicks = tree / "kicks" / "default.yaml"
+    kicks.write_text(kicks.read_text().replace("{distance: 1.5,", "{distance: 1500,", 1))
+    sim = tree / "sim" / "default.yaml"
+    sim.write_text(sim.read_text().replace("forward_speed: 0.25", "forward_speed: 250", 1))
+    r = CliRunner().invoke(cli, ["--root", str(tree), "validate"])
+    assert r.exit_code == 1
+    assert (
+        "profiles.short_straight.distance: 1500 m is no length on an SPL field: write metres "
+        "(1.5) or give the unit ('1500mm')" in r.output
+    )
+    assert "robot.forward_speed: Input should be less than or equal to 3" in r.output
+    # the unit written out is read as it says
+    kicks.write_text(kicks.read_text().replace("{distance: 1500,", "{distance: 1500mm,", 1))
+    sim.write_text(sim.read_text().replace("forward_speed: 250", "forward_speed: 0.25", 1))
+    assert CliRunner().invoke(cli, ["--root", str(tree), "validate"]).exit_code == 0

@@ -297,12 +297,17 @@ def test_gc_listen_shows_an_oversized_packet_and_refuses_a_shared_port():
 
 def test_world_positions_no_game_can_hold_are_refused_with_a_hint(tmp_path):
     w = tmp_path / "w.yaml"
+    w.write_text("robots:\n  - {number: 1, pose: [-4200, 0, 0]}\n")  # millimetres
+    r = run("decide", w)
+    assert r.exit_code == 1
+    assert "robots[0].pose[0]: -4200 m is no length on an SPL field: write metres (-4.2)" in (
+        r.stderr
+    )
     # 6.3 m ahead is 1.1 m beyond the carpet (4.5 m half field + 0.7 m border); 6.1 m is 0.9
     w.write_text(
-        "ball: [6.1, 0]\nrobots:\n  - {number: 1, pose: [-4200, 0, 0]}\nopponents: [[0, 4.8]]\n"
+        "ball: [6.1, 0]\nrobots:\n  - {number: 1, pose: [0, 0, 0]}\nopponents: [[0, 4.8]]\n"
     )
     r = run("decide", w)
     assert r.exit_code == 1
-    assert "robots[0].pose: (-4200, 0) lies 4194.8 m beyond the carpet" in r.stderr
-    assert "(millimetres? positions are in metres)" in r.stderr
-    assert "opponents[0]: (0, 4.8) lies 1.1 m beyond" in r.stderr and "ball:" not in r.stderr
+    assert "opponents[0]: (0, 4.8) lies 1.1 m beyond the carpet" in r.stderr
+    assert "ball:" not in r.stderr

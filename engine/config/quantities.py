@@ -111,13 +111,23 @@ def _hint(text: str, kind: str) -> str:
     )
 
 
+# no length in a robot-soccer config or world comes near this: a larger one is a unit mistake
+# (millimetres, as the 2013 team's tables are written)
+MAX_LENGTH = 100.0  # m
+
+
 def _validator(kind: str) -> BeforeValidator:
     def validate(value: Any, info: ValidationInfo) -> Any:
         if isinstance(value, bool):
             raise ValueError(f"expected a {kind}, got {str(value).lower()}")
         if isinstance(value, str):
             names = (info.context or {}).get("names", {}) if kind == "length" else {}
-            return evaluate(value, kind, names)
+            value = evaluate(value, kind, names)
+        if kind == "length" and isinstance(value, int | float) and abs(value) > MAX_LENGTH:
+            raise ValueError(
+                f"{value:g} m is no length on an SPL field: write metres ({value / 1000:g}) or "
+                f"give the unit ('{value:g}mm')"
+            )
         return value
 
     return BeforeValidator(validate, json_schema_input_type=float | str)

@@ -11,6 +11,8 @@ from .base import ConfigModel
 from .quantities import Angle, Duration, Length, Number, described
 from .references import Ref
 
+WALK_LIMIT = 3.0  # m/s
+
 
 class RobotProfile(ConfigModel):
     """How a simulated Nao moves."""
@@ -19,11 +21,19 @@ class RobotProfile(ConfigModel):
         "Footprint radius (a Nao is about 0.3 x 0.2 m)", "m", default=0.12, gt=0
     )
     mass: Number = described("Mass", "kg", default=5.3, gt=0)
-    forward_speed: Number = described("Top walking speed forwards", "m/s", default=0.25, gt=0)
-    backward_speed: Number = described("Top walking speed backwards", "m/s", default=0.12, gt=0)
-    side_speed: Number = described("Top walking speed sideways", "m/s", default=0.12, gt=0)
-    turn_rate: Number = described("Top turning rate", "rad/s", default=1.2, gt=0)
-    acceleration: Number = described("Walking acceleration", "m/s^2", default=0.5, gt=0)
+    # the upper bounds are far above any Nao's (about 0.5 m/s at best): what lies beyond is a
+    # unit mistake (mm/s), not an experiment
+    forward_speed: Number = described(
+        "Top walking speed forwards", "m/s", default=0.25, gt=0, le=WALK_LIMIT
+    )
+    backward_speed: Number = described(
+        "Top walking speed backwards", "m/s", default=0.12, gt=0, le=WALK_LIMIT
+    )
+    side_speed: Number = described(
+        "Top walking speed sideways", "m/s", default=0.12, gt=0, le=WALK_LIMIT
+    )
+    turn_rate: Number = described("Top turning rate", "rad/s", default=1.2, gt=0, le=20)
+    acceleration: Number = described("Walking acceleration", "m/s^2", default=0.5, gt=0, le=20)
     kick_reach: Length = described(
         "The ball must be this close to the front of the robot to be kicked",
         "m",

@@ -58,13 +58,12 @@ def _off_the_carpet(world: WorldSnapshot, doc: Document, config: TeamConfig) -> 
         if p is None:
             continue
         out = math.hypot(max(abs(p[0]) - hx, 0.0), max(abs(p[1]) - hy, 0.0))
-        if out > OFF_CARPET:
-            hint = " (millimetres? positions are in metres)" if max(map(abs, p)) > 100 else ""
+        if out > OFF_CARPET:  # (beyond 100 m, lengths are refused as millimetres already)
             errors.append(
                 doc.error(
                     at,
                     f"({p[0]:g}, {p[1]:g}) lies {out:.1f} m beyond the carpet ({f.length:g} x "
-                    f"{f.width:g} m field, {f.border_strip:g} m border){hint}",
+                    f"{f.width:g} m field, {f.border_strip:g} m border)",
                 )
             )
     return errors
