@@ -214,7 +214,11 @@ def test_the_gif_has_a_legend_and_the_heat_map_a_colour_scale():
 
 def test_millimetres_copied_from_the_2013_tables_are_refused_with_the_fix(tree):
     kicks = tree / "kicks" / "default.yaml"
-    kicks.write_text(kicks.read_text().replace("{distance: 1.5,", "{distance: 1500,", 1))
+    kicks.write_text(
+        kicks.read_text()
+        .replace("{distance: 1.5,", "{distance: 1500,", 1)
+        .replace("heading: 45deg,", "heading: 45,", 1)  # degrees without their unit
+    )
     sim = tree / "sim" / "default.yaml"
     sim.write_text(sim.read_text().replace("forward_speed: 0.25", "forward_speed: 250", 1))
     r = CliRunner().invoke(cli, ["--root", str(tree), "validate"])
@@ -224,7 +228,13 @@ def test_millimetres_copied_from_the_2013_tables_are_refused_with_the_fix(tree):
         "(1.5) or give the unit ('1500mm')" in r.output
     )
     assert "robot.forward_speed: Input should be less than or equal to 3" in r.output
+    turn = "heading: 45 rad is more than a full turn: write radians (0.7854) or give the unit"
+    assert f"{turn} ('45deg')" in r.output
     # the unit written out is read as it says
-    kicks.write_text(kicks.read_text().replace("{distance: 1500,", "{distance: 1500mm,", 1))
+    kicks.write_text(
+        kicks.read_text()
+        .replace("{distance: 1500,", "{distance: 1500mm,", 1)
+        .replace("heading: 45,", "heading: 45deg,", 1)
+    )
     sim.write_text(sim.read_text().replace("forward_speed: 250", "forward_speed: 0.25", 1))
     assert CliRunner().invoke(cli, ["--root", str(tree), "validate"]).exit_code == 0

@@ -114,6 +114,7 @@ def _hint(text: str, kind: str) -> str:
 # no length in a robot-soccer config or world comes near this: a larger one is a unit mistake
 # (millimetres, as the 2013 team's tables are written)
 MAX_LENGTH = 100.0  # m
+MAX_ANGLE = 2 * math.pi + 1e-9  # rad: beyond a full turn, an angle was meant in degrees
 
 
 def _validator(kind: str) -> BeforeValidator:
@@ -127,6 +128,11 @@ def _validator(kind: str) -> BeforeValidator:
             raise ValueError(
                 f"{value:g} m is no length on an SPL field: write metres ({value / 1000:g}) or "
                 f"give the unit ('{value:g}mm')"
+            )
+        if kind == "angle" and isinstance(value, int | float) and abs(value) > MAX_ANGLE:
+            raise ValueError(
+                f"{value:g} rad is more than a full turn: write radians "
+                f"({math.radians(value):.4g}) or give the unit ('{value:g}deg')"
             )
         return value
 
