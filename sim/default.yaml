@@ -30,6 +30,7 @@ perception:
   miss_rate: 0.1              # (assumed)
   ball_noise: 0.03            # (assumed)
   ball_noise_per_m: 0.05      # (assumed)
+  ball_filter_time: 0         # a ball filter's memory of past looks, off: independent looks (assumed)
   pose_noise: 0.05            # (assumed)
   pose_bias: 0                # drifting localisation error, off (assumed)
   pose_bias_time: 3s

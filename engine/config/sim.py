@@ -121,6 +121,14 @@ class Perception(ConfigModel):
     ball_noise_per_m: Number = described(
         "Growth of the ball noise with distance", "m per m", default=0.05, ge=0
     )
+    ball_filter_time: Duration = described(
+        "Correlation time of a robot's ball error: its ball model (a filter over looks, as in "
+        "every SPL code base) makes the errors of consecutive looks alike, an Ornstein-Uhlenbeck "
+        "error of the same sd; 0: every look's error independent",
+        "s",
+        default=0.0,
+        ge=0,
+    )
     pose_noise: Length = described(
         "Self-localisation noise (sd of x and y)", "m", default=0.05, ge=0
     )

@@ -74,7 +74,10 @@ def _see(game: Game, robots: list[Robot], poses: dict, ball, me, side, est) -> N
         (d <= p.ball_range) & (np.abs(bearing) <= half_fov) & (rng.random(n) >= p.miss_rate)
     ).tolist()
     sd = p.ball_noise + p.ball_noise_per_m * d
-    bxy = (side[:, None] * (np.array(ball) + rng.normal(0.0, 1.0, (n, 2)) * sd[:, None])).tolist()
+    z = rng.normal(0.0, 1.0, (n, 2))
+    if p.ball_filter_time > 0:
+        z = _filtered(robots, z, t, p.ball_filter_time)
+    bxy = (side[:, None] * (np.array(ball) + z * sd[:, None])).tolist()
     okeys = [k for k in poses if game.teams[k[0]].robots[k[1]].out_until <= t]
     opos = np.array([poses[k][:2] for k in okeys]).reshape(-1, 2)
     rx, ry = opos[None, :, 0] - me[:, None, 0], opos[None, :, 1] - me[:, None, 1]
@@ -101,6 +104,17 @@ def _see(game: Game, robots: list[Robot], poses: dict, ball, me, side, est) -> N
         robots[i].seen_opponents[okeys[j]] = (t, (ox[i][j], oy[i][j]))
     for r in robots:
         r.forget_sightings(t, p.opponent_memory)
+
+
+def _filtered(robots: list[Robot], z: np.ndarray, t: float, tau: float) -> np.ndarray:
+    """Each robot's ball error (in sds) an Ornstein-Uhlenbeck step on from its last look: this
+    look's draws z (n, 2) enter by sqrt(1 - k^2), k = exp(-dt / tau); the sd stays the same."""
+    prev = np.array([r.ball_error for r in robots])
+    keep = np.exp(-np.array([t - r.ball_error_at for r in robots]) / tau)[:, None]
+    out = prev * keep + z * np.sqrt(1.0 - keep * keep)
+    for r, e in zip(robots, out.tolist()):
+        r.ball_error, r.ball_error_at = (e[0], e[1]), t
+    return out
 
 
 def vision_looks(game: Game, tick: int, every: int) -> None:

@@ -31,6 +31,8 @@ class Robot:
     velocity: tuple[float, float] = (0.0, 0.0)  # commanded, world frame
     pose_bias: tuple[float, float] = (0.0, 0.0)  # drifting localisation error, m
     bias_at: float = -1e9
+    ball_error: tuple[float, float] = (0.0, 0.0)  # filtered ball error, in sds of the noise
+    ball_error_at: float = -1e9
     ball_false: bool = False  # the ball estimate came from a false detection (vision)
     last_selection: tuple[float, float] | None = None  # world frame, vision velocity
     last_look: float | None = None
