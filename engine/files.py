@@ -61,9 +61,11 @@ def read_text(path: Path | str, what: str) -> str:
     """A UTF-8 text file; ValueError naming the file and the first bad byte otherwise (`what`
     says what the file should hold, e.g. 'a villa game log (JSON lines)')."""
     data = Path(path).read_bytes()
+    skip = 3 if data.startswith(b"\xef\xbb\xbf") else 0  # a byte-order mark (Windows editors)
     try:
-        return data.decode("utf-8")
+        return data[skip:].decode("utf-8")
     except UnicodeDecodeError as exc:
+        at = exc.start + skip
         raise ValueError(
-            f"{path}: not UTF-8 text (byte {exc.start} is 0x{data[exc.start]:02x}); expected {what}"
+            f"{path}: not UTF-8 text (byte {at} is 0x{data[at]:02x}); expected {what}"
         ) from None

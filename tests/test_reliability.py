@@ -214,6 +214,30 @@ def test_non_utf8_logs_and_labels_are_named(tmp_path):
     assert r.exit_code == 1 and f"{labels}: not UTF-8 text (byte 33 is 0xff)" in r.stderr
 
 
+def test_files_from_a_windows_editor_are_read_as_written(tmp_path):
+    # a byte-order mark and CRLF line ends: labels, a sidecar, a joints file
+    from engine.vision.labels import read_labels
+
+    bom = b"\xef\xbb\xbf"
+    labels = tmp_path / "l.jsonl"
+    labels.write_bytes(bom + b'{"image": "a.png", "bbox": [1, 2, 11, 12]}\r\n')
+    assert read_labels(labels)["a.png"].boxes == ((1, 2, 11, 12),)
+    joints = tmp_path / "j.json"
+    joints.write_bytes(bom + b'{"HeadYaw": 0.5}\r\n')
+    r = run("kinematics", "--joints", joints, "--format", "json")
+    assert r.exit_code == 0, r.output
+    frames = tmp_path / "frames"
+    frames.mkdir()
+    _png(frames / "a.png")
+    (frames / "a.json").write_bytes(bom + b'{"frame": 7, "time": 1.5}\r\n')
+    r = run("score-detections", frames)
+    assert r.exit_code == 0 and "sidecar" not in r.stderr, r.output
+    # a bad byte after the mark is still named where it is in the file
+    labels.write_bytes(bom + b'{"image": "a.png", "bbox": null}\n\xff\n')
+    with pytest.raises(ValueError, match="byte 36 is 0xff"):
+        read_labels(labels)
+
+
 def _png(path, extra: bytes = b"") -> None:
     import struct
     import zlib

@@ -203,7 +203,7 @@ def cli(root: Path | None, profile: str | None) -> None:
 def read_json_object(path: Path, what: str) -> dict:
     """A JSON file holding one object of name -> number, or exit 1 with a one-line error."""
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")
     except (OSError, UnicodeDecodeError) as exc:
         fail(f"{path}: cannot read the {what} file ({exc.__class__.__name__}); check the path")
     try:

@@ -191,7 +191,7 @@ def read_sidecar(path: Path) -> Sidecar | None:
     if not side.exists():
         return None
     try:
-        data = json.loads(side.read_text(encoding="utf-8"))
+        data = json.loads(side.read_text(encoding="utf-8-sig"))
     except (OSError, UnicodeDecodeError) as exc:
         raise FrameError(f"{side}: cannot read the sidecar ({exc.__class__.__name__})") from None
     except json.JSONDecodeError as exc:
