@@ -319,7 +319,8 @@ def _summary(result, objects, methods, truth, det_name, full_only) -> None:
             if matched == 0 and obj != objects[0]:
                 click.echo(f"labels: no {obj} labels: its precision and recall are n/a")
                 continue
-            click.echo(f"labels: {matched} of {plural(len(names), 'image')} have a {obj} label")
+            verb = "has" if len(names) == 1 else "have"
+            click.echo(f"labels: {matched} of {plural(len(names), 'image')} {verb} a {obj} label")
             if matched == 0:
                 click.echo(
                     f"villa: warning: no {obj} label matches an image name: precision and "
