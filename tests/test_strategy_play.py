@@ -2,6 +2,7 @@
 area offsets and hysteresis, and previous decisions from world files."""
 
 import dataclasses
+import json
 import math
 
 import numpy as np
@@ -291,3 +292,31 @@ def test_readme_decide_example_matches_the_command():
         return [line.rstrip() for line in text.strip().splitlines()]
 
     assert norm(r.stdout) == norm(shown)
+
+
+def test_the_published_2013_profile_decides_by_the_published_hysteresis(tmp_path):
+    # robot 2 chased last decision, 0.4 m from the ball; robot 3 stands 0.1 m from it. By the
+    # published rule a robot bidding more than 0.15 m better takes over (0.30 here); the shipped
+    # tree's assumed keep_at_ball (0.5 m) keeps the chaser in its duel at the ball
+    world = tmp_path / "w.yaml"
+    world.write_text(
+        "ball: [1.0, 0.0]\nrobots:\n"
+        "  - {number: 1, pose: [-4.2, 0, 0], ball: [1.0, 0.0]}\n"
+        "  - {number: 2, pose: [0.6, 0, 0], ball: [1.0, 0.0]}\n"
+        "  - {number: 3, pose: [0.9, 0, 0], ball: [1.0, 0.0]}\n"
+        "previous: {chaser: 2}\n"
+    )
+    chaser = {}
+    for profile in ("base", "published_2013"):
+        r = CliRunner().invoke(
+            cli, ["--profile", profile, "decide", str(world), "--format", "json"]
+        )
+        assert r.exit_code == 0, r.output
+        chaser[profile] = json.loads(r.stdout)["chaser"]
+    assert chaser == {"base": 2, "published_2013": 3}
+    # within the hysteresis the published rule keeps the chaser too: robot 3 at 0.3 m, 0.1 better
+    world.write_text(world.read_text().replace("pose: [0.9, 0, 0]", "pose: [0.7, 0, 0]"))
+    r = CliRunner().invoke(
+        cli, ["--profile", "published_2013", "decide", str(world), "--format", "json"]
+    )
+    assert json.loads(r.stdout)["chaser"] == 2
