@@ -43,3 +43,13 @@ def time_command(argv: list[str], repeat: int = 7) -> tuple[float, float]:
 def villa() -> list[str]:
     exe = Path(sys.executable).with_name("villa")
     return [str(exe)] if exe.exists() else [sys.executable, "-m", "villa_cli"]
+
+
+def bare_detection(table, colour: int, yuv) -> None:
+    """The least any ball detector does with a frame, the limit its speed is measured beside: a
+    colour-table lookup and the connected components of one colour (OpenCV's fastest)."""
+    import cv2
+    import numpy as np
+
+    mask = (table.classify(yuv) == colour).astype(np.uint8)
+    cv2.connectedComponentsWithStats(mask, connectivity=8)

@@ -18,11 +18,39 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from _util import REPO, machine  # noqa: E402
+from _util import REPO, bare_detection, machine  # noqa: E402
 
 from engine.config import load_tree  # noqa: E402
 from engine.sim.batch import play_batch  # noqa: E402
 from engine.sim.game import Game  # noqa: E402
+
+LOOKS_PER_S = 50  # ten robots at 5 looks a second (sim/default.yaml vision.rate)
+
+
+def bare_look(config, frames: int = 20, repeat: int = 10) -> float:
+    """CPU seconds of the bare detection pass over one rendered 320x240 hall frame (the team's
+    detector's ball colour), the median of `repeat` rounds over `frames` frames."""
+    import numpy as np
+
+    from engine.scene.io import load_scene
+    from engine.scene.render import Renderer
+    from engine.vision.colors import compile_colors
+    from engine.vision.images import rgb_to_yuv
+
+    scene = load_scene(REPO / "scenes" / "two_balls.yaml", config.field)
+    renderer = Renderer(scene, config.field, (320, 240))
+    rng = np.random.default_rng(0)
+    yuvs = [rgb_to_yuv(renderer.render(rng).rgb) for _ in range(frames)]
+    det = config.detectors[config.team.detector]
+    table = compile_colors(det.colors)
+    colour = table.id(det.ball.color)
+    times = []
+    for _ in range(repeat):
+        t0 = time.process_time()
+        for yuv in yuvs:
+            bare_detection(table, colour, yuv)
+        times.append((time.process_time() - t0) / frames)
+    return sorted(times)[repeat // 2]
 
 
 def main() -> None:
@@ -42,6 +70,12 @@ def main() -> None:
             f"vision mode, venue {venue}, one game of {2 * minutes * 60:.0f} s: {cpu:.1f} s CPU "
             f"({dt:.1f} s wall) = {2 * minutes * 60 / cpu:.2f} x real time ({looks} looks, "
             f"{cpu / looks * 1e3:.1f} ms each; target >= 4 x)"
+        )
+        bare = bare_look(home)
+        print(
+            f"  beside the limit, same run: a bare colour-table + components pass over a "
+            f"320x240 frame {bare * 1e3:.2f} ms, so {1 / (LOOKS_PER_S * bare):.0f} x real time "
+            f"if a look cost only that; this game's look is {cpu / looks / bare:.1f} x the pass"
         )
     for jobs in () if a.no_batch else (1, 2):
         t0 = time.perf_counter()

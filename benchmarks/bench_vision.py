@@ -19,7 +19,7 @@ from PIL import Image
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from _util import REPO, machine, villa  # noqa: E402
+from _util import REPO, bare_detection, machine, villa  # noqa: E402
 
 from engine.config import load_tree  # noqa: E402
 from engine.kinematics import Intrinsics  # noqa: E402
@@ -82,8 +82,6 @@ def main() -> None:
 def raw_yuyv(frames, det, config, k, cam) -> None:
     """Issue 12: from raw YUYV bytes, CPU time on one core, beside the limit measured in the same
     run: a bare colour-table lookup + connected components of the ball colour."""
-    import cv2
-
     from engine.vision.colors import compile_colors
     from engine.vision.images import decode_yuyv, encode_yuyv
 
@@ -99,8 +97,7 @@ def raw_yuyv(frames, det, config, k, cam) -> None:
 
     def bare() -> None:
         for raw in raws:
-            mask = (table.classify(decode_yuyv(raw, 640, 480)) == orange).astype(np.uint8)
-            cv2.connectedComponentsWithStats(mask, connectivity=8)
+            bare_detection(table, orange, decode_yuyv(raw, 640, 480))
 
     for fn in (pipeline, bare):
         fn()  # warm-up
