@@ -74,6 +74,8 @@ def main() -> None:
         "--masked", default=",".join(map(str, MASKED)), help="the frames to mask, e.g. 0,16,32"
     )
     a = ap.parse_args()
+    if not (a.data / "labels.jsonl").is_file():
+        sys.exit(f"{a.data}: no labels.jsonl here; give the 2009 frames' folder with --data")
     with tempfile.TemporaryDirectory() as tmp:
         work = a.keep or Path(tmp)
         masked = {int(i) for i in a.masked.split(",")}
