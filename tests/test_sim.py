@@ -107,7 +107,7 @@ def test_perception_sees_only_in_range_and_view(baseline, shipped):
 
 @pytest.mark.parametrize("tau", [0.0, 1.0])
 def test_a_ball_filter_makes_consecutive_ball_errors_alike(baseline, shipped, tau):
-    # a robot 3 m from the ball looks 400 times, 0.05 s apart: the errors of consecutive looks
+    # a robot 3 m from the ball looks 1000 times, 0.05 s apart: the errors of consecutive looks
     # correlate by exp(-0.05 / tau) (0 without a filter), their sd is the per-look sd either way
     g = short_game(shipped, baseline)
     team = g.teams["home"]
@@ -117,7 +117,7 @@ def test_a_ball_filter_makes_consecutive_ball_errors_alike(baseline, shipped, ta
     poses = {k: (0.0, 90.0 + i, 0.0) for i, k in enumerate(g.physics.robots)}
     poses[("home", 1)] = (0.0, 0.0, 0.0)
     errors = []
-    for i in range(400):
+    for i in range(1000):
         g.t = 0.05 * i
         perception.look(g, [team.robots[1]], poses, (3.0, 0.0))
         errors.append(team.robots[1].ball_estimate[0] - 3.0)
@@ -125,7 +125,7 @@ def test_a_ball_filter_makes_consecutive_ball_errors_alike(baseline, shipped, ta
     mean = sum(errors) / len(errors)
     var = sum((e - mean) ** 2 for e in errors) / len(errors)
     lag1 = sum((a - mean) * (b - mean) for a, b in zip(errors, errors[1:])) / len(errors) / var
-    assert lag1 == pytest.approx(math.exp(-0.05 / tau) if tau else 0.0, abs=0.12)
+    assert lag1 == pytest.approx(math.exp(-0.05 / tau) if tau else 0.0, abs=0.1)
     if not tau:  # a filtered series wanders slowly: its sample sd converges slower
         assert math.sqrt(var) == pytest.approx(sd, rel=0.15)
 
