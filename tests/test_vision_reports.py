@@ -208,6 +208,9 @@ def test_an_image_over_the_pixel_limit_is_refused_and_the_rest_scored(frames):
     assert "f9.png: the header claims an image far over any pixel limit" in r.stderr
     assert "detector default: 6 images, 2 unreadable" in r.stdout
     assert "ball          gaussian          4        4" in r.stdout
+    r = run("score-detections", folder, "--max-pixels", 10)  # every image refused
+    assert r.exit_code == 1 and "no image could be scored: nothing to report" in r.stdout
+    assert "gaussian" not in r.stdout
 
 
 def test_pose_option_and_the_default_camera_is_reported(frames):

@@ -327,6 +327,9 @@ def _summary(result, objects, methods, truth, det_name, full_only) -> None:
                     "recall are n/a",
                     err=True,
                 )
+    if not result.selections:
+        click.echo("no image could be scored: nothing to report")
+        return
     head = f"{'object':<14}{'method':<12}{'images':>7}{'selected':>9}{'cands/img':>10}"
     if truth is not None:
         head += f"{'TP':>5}{'FP':>5}{'FN':>5}{'TN':>5}{'precision':>10}{'recall':>8}{'F1':>7}"
