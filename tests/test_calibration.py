@@ -172,3 +172,22 @@ def test_a_cutout_goes_to_the_frame_it_equals_not_to_a_near_copy(tmp_path):
     frames = [(Path("a.png"), rgb_to_yuv(a)), (Path("b.png"), rgb_to_yuv(b))]
     found = match_cutouts(frames, tmp_path, ["orange"], 10**6)
     assert found.by_pixels == 1 and not found.by_frame[0] and 1 in found.by_frame[1]
+
+
+def test_mask_values_beyond_the_classes_are_named(tmp_path):
+    imgs, masks = tmp_path / "img", tmp_path / "mask"
+    imgs.mkdir()
+    masks.mkdir()
+    rgb = np.zeros((40, 40, 3), np.uint8)
+    rgb[:] = (40, 140, 40)
+    Image.fromarray(rgb).save(imgs / "a.png")
+    mask = np.full((40, 40), 1, np.uint8)
+    mask[:10] = 7  # no seventh class: a mask painted for another --classes list
+    Image.fromarray(mask).save(masks / "a.png")
+    out = tmp_path / "c.yaml"
+    args = ["calibrate-colors", imgs, masks, "--classes", "green,white", "--out", out]
+    r = CliRunner().invoke(cli, [str(a) for a in args])
+    assert r.exit_code == 0, r.output
+    assert "a.png: mask values [7] name no class (--classes names 1-2)" in r.stderr
+    row = next(ln.split() for ln in r.stdout.splitlines() if ln.startswith("green"))
+    assert row[2] == str(30 * 40)

@@ -100,7 +100,7 @@ def _coverage_table(fits) -> None:
 def _index_pairs(frames: list, masks: Path, names: list[str], max_pixels: int) -> list:
     """(yuv, index mask) of the frames that have a mask of their name."""
     from engine.vision.images import FrameError
-    from engine.vision.masks import index_mask
+    from engine.vision.masks import index_mask, unknown_values
 
     pairs = []
     for img, yuv in frames:
@@ -112,6 +112,13 @@ def _index_pairs(frames: list, masks: Path, names: list[str], max_pixels: int) -
         if mask is None:
             click.echo(f"villa: warning: {img.name}: no mask in {masks}; skipped", err=True)
             continue
+        stray = unknown_values(mask, len(names))
+        if stray:
+            click.echo(
+                f"villa: warning: {img.name}: mask values {stray} name no class (--classes names "
+                f"1-{len(names)}); their pixels are left out",
+                err=True,
+            )
         pairs.append((yuv, mask))
     return pairs
 

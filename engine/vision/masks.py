@@ -46,6 +46,12 @@ def index_mask(image: Path, masks: Path, shape: tuple[int, ...], max_pixels: int
     return mask
 
 
+def unknown_values(mask: np.ndarray, classes: int) -> list[int]:
+    """The values of an index mask above the last class's (1..classes; 0 is unlabelled)."""
+    counts = np.bincount(mask.ravel(), minlength=classes + 1)
+    return [int(v) for v in np.flatnonzero(counts[classes + 1 :]) + classes + 1]
+
+
 def kept(cut: np.ndarray) -> np.ndarray:
     """(H, W) bool: a cut-out's object pixels, neither white nor transparent."""
     keep = np.logical_not(np.all(cut[..., :3] >= WHITE, axis=-1))
