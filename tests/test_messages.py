@@ -170,7 +170,7 @@ def test_kinematics_tables_show_no_signed_zeros(tmp_path):
     "words, cword, expected",
     [
         ("villa config use e", "3", ["eindhoven"]),
-        ("villa --profile ", "2", ["base", "eindhoven", "no_wireless"]),
+        ("villa --profile ", "2", ["base", "eindhoven", "no_wireless", "published_2013"]),
         ("villa simulate formation d", "3", ["default"]),
         ("villa decide w.yaml --formation ", "4", ["default"]),
     ],
