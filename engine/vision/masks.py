@@ -88,15 +88,13 @@ def cutout_files(masks: Path, names: list[str]) -> list[tuple[int, str, Path]]:
     return out
 
 
-def difference(cut: np.ndarray, yuv: np.ndarray) -> tuple[float, float]:
-    """(share of the cut-out's kept pixels within MATCH_LEVELS of the frame's in Y, U and V,
-    their mean absolute difference in levels); (0, inf) for another size or no kept pixel."""
-    if cut.shape[:2] != yuv.shape[:2]:
+def difference(keep: np.ndarray, shown: np.ndarray, yuv: np.ndarray) -> tuple[float, float]:
+    """(share of a cut-out's kept pixels (`keep`, their YUV `shown` (K, 3)) within MATCH_LEVELS
+    of the frame's in Y, U and V, their mean absolute difference in levels); (0, inf) for a
+    frame of another size or a cut-out of no kept pixel."""
+    if keep.shape != yuv.shape[:2] or not len(shown):
         return 0.0, float("inf")
-    keep = kept(cut)
-    if not keep.any():
-        return 0.0, float("inf")
-    d = np.abs(rgb_to_yuv(cut[..., :3][keep][None]).astype(int)[0] - yuv[keep].astype(int))
+    d = np.abs(shown - yuv[keep].astype(int))
     return float((d.max(-1) <= MATCH_LEVELS).mean()), float(d.mean())
 
 
@@ -124,7 +122,9 @@ def match_cutouts(
                 i = stems[stem]
                 check_size(path, cut, frames[i][1].shape, frames[i][0].name)
             else:
-                diffs = [difference(cut, yuv) for _, yuv in frames]
+                keep = kept(cut)
+                shown = rgb_to_yuv(cut[..., :3][keep][None]).astype(int)[0]
+                diffs = [difference(keep, shown, yuv) for _, yuv in frames]
                 good = [(d, i) for i, (s, d) in enumerate(diffs) if s >= MATCH_SHARE]
                 if not good:
                     res.unmatched.append(path)
