@@ -146,12 +146,14 @@ def test_cutouts_named_unlike_their_frames_are_matched_by_their_pixels(tmp_path)
     other = np.full_like(cut, 255)
     other[0:8, 0:8] = (10, 10, 200)
     Image.fromarray(other).save(cuts / "orange" / "stray.png")
+    Image.fromarray(np.full_like(cut, 255)).save(cuts / "orange" / "blank.png")  # all white
     out = tmp_path / "c.yaml"
     args = ["calibrate-colors", imgs, cuts, "--cutouts", "--classes", "orange", "--out", out]
     r = CliRunner().invoke(cli, [str(a) for a in args])
     assert r.exit_code == 0, r.output
     assert "1 cut-out matched to frames by their pixels" in r.stdout
     assert "stray.png: matches no frame by name or pixels; skipped" in r.stderr
+    assert "blank.png: every pixel is white or transparent, no object; skipped" in r.stderr
     assert "f1.png: no cut-out" in r.stderr and "f3.png: no cut-out" in r.stderr
     # the class holds f2's 14 x 14 cut-out pixels: its ball and the carpet around it
     row = next(ln.split() for ln in r.stdout.splitlines() if ln.startswith("orange"))

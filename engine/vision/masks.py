@@ -91,8 +91,8 @@ def cutout_files(masks: Path, names: list[str]) -> list[tuple[int, str, Path]]:
 def difference(keep: np.ndarray, shown: np.ndarray, yuv: np.ndarray) -> tuple[float, float]:
     """(share of a cut-out's kept pixels (`keep`, their YUV `shown` (K, 3)) within MATCH_LEVELS
     of the frame's in Y, U and V, their mean absolute difference in levels); (0, inf) for a
-    frame of another size or a cut-out of no kept pixel."""
-    if keep.shape != yuv.shape[:2] or not len(shown):
+    frame of another size."""
+    if keep.shape != yuv.shape[:2]:
         return 0.0, float("inf")
     d = np.abs(shown - yuv[keep].astype(int))
     return float((d.max(-1) <= MATCH_LEVELS).mean()), float(d.mean())
@@ -123,6 +123,8 @@ def match_cutouts(
                 check_size(path, cut, frames[i][1].shape, frames[i][0].name)
             else:
                 keep = kept(cut)
+                if not keep.any():
+                    raise ValueError(f"{path}: every pixel is white or transparent, no object")
                 shown = rgb_to_yuv(cut[..., :3][keep][None]).astype(int)[0]
                 diffs = [difference(keep, shown, yuv) for _, yuv in frames]
                 good = [(d, i) for i, (s, d) in enumerate(diffs) if s >= MATCH_SHARE]
