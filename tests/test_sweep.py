@@ -165,3 +165,22 @@ def test_the_summary_is_the_same_for_one_two_and_four_workers(tmp_path, tree, sw
         records = run_sweep(sw, tmp_path / f"w{workers}.jsonl", 3, workers=workers)
         summaries.append(sweep_summary(["shipped", "careful"], "shipped", records))
     assert summaries[0] == summaries[1] == summaries[2]
+
+
+@pytest.mark.parametrize(
+    "address, message",
+    [
+        ("notaurl", "--cluster 'notaurl' is not a scheduler address"),
+        pytest.param(  # Dask retries until its 20 s timeout
+            "tcp://127.0.0.1:1",
+            "cannot reach the Dask scheduler at tcp://127.0.0.1:1",
+            marks=pytest.mark.slow,
+        ),
+    ],
+)
+def test_a_cluster_address_that_leads_nowhere_is_one_line(tmp_path, sweep_file, address, message):
+    out = tmp_path / "s.jsonl"
+    args = ["sweep", str(sweep_file), "--out", str(out), "--cluster", address]
+    r = CliRunner().invoke(cli, args)
+    assert r.exit_code == 1 and message in r.output and "internal error" not in r.output
+    assert not out.exists()

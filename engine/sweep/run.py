@@ -131,6 +131,11 @@ def _client(cluster: str | None, workers: int):
                 f"cannot reach the Dask scheduler at {cluster} ({exc.__class__.__name__}); start "
                 "one with `dask scheduler` and workers with `dask worker ADDR`"
             ) from None
+        except ValueError as exc:  # not an address at all
+            raise ClusterUnreachable(
+                f"--cluster {cluster!r} is not a scheduler address ({exc}); give one such as "
+                "tcp://10.0.0.5:8786"
+            ) from None
     # measured on games of 2 x 1 min: the nanny's MALLOC_TRIM_THRESHOLD_=65536 costs a game loop
     # about 15% more CPU (1.10 s against 0.91 s), the worker's sampling profiler (a stack walk
     # every 10 ms) about 5% more; without both a game costs what it costs in this process
