@@ -236,3 +236,25 @@ def test_experiment_table1_cli(tmp_path):
     assert "paper" in r.stdout and "0.7291" in r.stdout
     assert (tmp_path / "table1.png").read_bytes()[:4] == b"\x89PNG"
     assert len((tmp_path / "table1.csv").read_text().splitlines()) == 5
+
+
+@pytest.mark.parametrize(
+    "camera, problem",
+    [
+        ("size: [100000, 100000]", "size 100000 x 100000 is 10000 MP, more than a camera frame"),
+        ("size: [0, 480]", "camera.size[0]: Input should be greater than or equal to 2"),
+        ("fov: [0deg, 40deg]", "camera.fov[0]: Input should be greater than 0"),
+        ("fov: [200deg, 40deg]", "camera.fov[0]: Input should be less than 3.1416"),
+    ],
+)
+def test_a_camera_no_renderer_can_have_is_refused_in_one_line(tmp_path, camera, problem):
+    scene = tmp_path / "s.yaml"
+    scene.write_text(f"camera:\n  {camera}\nobjects: []\n")
+    r = CliRunner().invoke(cli, ["render", str(scene), "--frames", "1", "--out", str(tmp_path)])
+    assert r.exit_code == 1 and problem in r.output and "internal error" not in r.output
+
+
+def test_a_render_size_over_a_camera_frame_is_a_usage_error(tmp_path):
+    args = ["render", str(REPO / "scenes" / "two_balls.yaml"), "--out", str(tmp_path)]
+    r = CliRunner().invoke(cli, [*args, "--size", "9000x9000"])
+    assert r.exit_code == 2 and "'9000x9000' is 81 MP, more than a camera frame" in r.output

@@ -29,17 +29,26 @@ OBJECT_CHOICES = {
 
 
 def parse_size(value: str | None) -> tuple[int, int] | None:
+    """`--size WxH`: positive, and no more pixels than a frame may have (16 MP)."""
+    from engine.vision.images import MAX_PIXELS
+
     if value is None:
         return None
     try:
         w, h = (int(v) for v in value.lower().split("x"))
         if w <= 0 or h <= 0:
             raise ValueError
-        return w, h
     except ValueError:
         raise click.BadParameter(
             f"'{value}' is not WxH, e.g. 640x480", param_hint="--size"
         ) from None
+    if w * h > MAX_PIXELS:
+        raise click.BadParameter(
+            f"'{value}' is {w * h / 1e6:.0f} MP, more than a camera frame villa handles "
+            f"({MAX_PIXELS / 1e6:.0f} MP)",
+            param_hint="--size",
+        )
+    return w, h
 
 
 def pick_detector(config, name: str | None):

@@ -7,7 +7,7 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from .base import ConfigModel
-from .quantities import Angle, Duration, Length, Number, described
+from .quantities import Angle, Duration, FieldOfView, Length, Number, described
 from .references import Ref
 
 # The measurements the vision engine computes, per object type (paper Section III-A; the robot list
@@ -254,7 +254,7 @@ class CameraDefaults(ConfigModel):
     """Camera used for images without a sidecar."""
 
     name: Literal["top", "bottom"] = Field(default="top", description="Which Nao camera")
-    fov: tuple[Angle, Angle] = described(
+    fov: tuple[FieldOfView, FieldOfView] = described(
         "Horizontal and vertical field of view", "rad", default=(1.0641, 0.8315)
     )
     height: Length = described(

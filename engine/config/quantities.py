@@ -141,6 +141,8 @@ def _validator(kind: str) -> BeforeValidator:
 
 Length = Annotated[float, _validator("length")]
 Angle = Annotated[float, _validator("angle")]
+# a pinhole camera's field of view: more than nothing, less than 180 deg
+FieldOfView = Annotated[float, _validator("angle"), Field(gt=0, lt=3.1416)]
 Duration = Annotated[float, _validator("duration")]
 Number = Annotated[float, _validator("number")]
 

@@ -5,12 +5,14 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from .base import ConfigModel
-from .quantities import Angle, Length, Number, described
+from .quantities import Angle, FieldOfView, Length, Number, described
 
 RGB = tuple[int, int, int]
+MAX_FRAME_PIXELS = 16_000_000  # px, as images villa reads (`--max-pixels`' default)
+_Side = Annotated[int, Field(ge=2, description="px")]
 
 
 class SceneCamera(ConfigModel):
@@ -24,13 +26,23 @@ class SceneCamera(ConfigModel):
     camera_pose: list[list[float]] | None = Field(
         default=None, description="4x4 camera pose in the robot frame instead of joints [m]"
     )
-    fov: tuple[Angle, Angle] = described(
+    fov: tuple[FieldOfView, FieldOfView] = described(
         "Horizontal and vertical field of view", "rad", default=(1.0641, 0.8315)
     )
-    size: tuple[int, int] = Field(default=(640, 480), description="Image size (W, H) [px]")
+    size: tuple[_Side, _Side] = Field(default=(640, 480), description="Image size (W, H) [px]")
     fps: Number = described(
         "Frame rate (time stamps of the rendered sequence)", "Hz", default=30.0, gt=0
     )
+
+    @model_validator(mode="after")
+    def _camera_sized(self) -> SceneCamera:
+        w, h = self.size
+        if w * h > MAX_FRAME_PIXELS:
+            raise ValueError(
+                f"size {w} x {h} is {w * h / 1e6:.0f} MP, more than a camera frame villa renders "
+                f"({MAX_FRAME_PIXELS / 1e6:.0f} MP)"
+            )
+        return self
 
 
 class Variation(ConfigModel):
