@@ -125,3 +125,5 @@ def test_cli_compares_two_detectors_on_the_same_seeds():
         cli, ["simulate", "formation", "default", "--games", "1", "--detectors", "default"]
     )
     assert r.exit_code == 2 and "need --perception vision" in r.output
+    r = CliRunner().invoke(cli, ["simulate", "game", "--vs-detectors", "nao2009"])
+    assert r.exit_code == 2 and "need --perception vision" in r.output  # not ignored silently

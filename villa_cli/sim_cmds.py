@@ -136,6 +136,8 @@ def simulate_game(
     """Play one game and print its summary."""
     from engine.sim.game import Game
 
+    if (home_det or away_det) and perception != "vision":
+        raise click.UsageError("--detectors and --vs-detectors need --perception vision")
     home = load_other(home_root) if home_root else load_config(ctx)
     away = load_other(away_root)
     check_venue(home, venue, perception)
