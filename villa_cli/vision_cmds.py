@@ -29,7 +29,7 @@ OBJECT_CHOICES = {
 
 
 def parse_size(value: str | None) -> tuple[int, int] | None:
-    """`--size WxH`: positive, and no more pixels than a frame may have (16 MP)."""
+    """`--size WxH`: positive, and no more pixels than a frame may have (`MAX_PIXELS`)."""
     from engine.vision.images import MAX_PIXELS
 
     if value is None:

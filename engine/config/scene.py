@@ -11,7 +11,7 @@ from .base import ConfigModel
 from .quantities import Angle, FieldOfView, Length, Number, described
 
 RGB = tuple[int, int, int]
-MAX_FRAME_PIXELS = 16_000_000  # px, as images villa reads (`--max-pixels`' default)
+MAX_FRAME_PIXELS = 16_000_000  # px: frames villa renders, and images it reads by default
 _Side = Annotated[int, Field(ge=2, description="px")]
 
 

@@ -29,6 +29,7 @@ from pydantic import (
     model_validator,
 )
 
+from ..config.scene import MAX_FRAME_PIXELS
 from ..kinematics import CameraModel, Intrinsics, nao_camera
 from ..kinematics.camera import NAO_FOV
 
@@ -206,7 +207,7 @@ def read_sidecar(path: Path) -> Sidecar | None:
         raise FrameError(f"{side}: {where}: {e['msg']}") from None
 
 
-MAX_PIXELS = 16_000_000  # default limit on an image's pixels, checked before decoding
+MAX_PIXELS = MAX_FRAME_PIXELS  # default limit on an image's pixels, checked before decoding
 
 
 def check_pixels(path: Path, width: int, height: int, max_pixels: int) -> None:
