@@ -62,6 +62,24 @@ def test_ball_bounces_off_a_goal_post(shipped):
     assert ph.ball.velocity.x < 0  # came back off the post at (4.5, 0.8)
 
 
+def test_fast_step_and_batched_poses_match_pymunks_own(shipped):
+    """The direct chipmunk step and the batched pose read are pymunk's public step and
+    per-body accessors, bit for bit: robots walking into each other and the ball for 3 s."""
+    spaces = [Physics(shipped.field, shipped.sim, 2) for _ in range(2)]
+    spaces[1]._step_c = None  # the public `Space.step`
+    for ph in spaces:
+        for i, key in enumerate(ph.robots):
+            ph.place_robot(key, 0.5 * i - 1.0, 0.1 * (i % 2), 0.3 * i)
+            ph.drive(key, 0.25 if i % 2 else -0.25, 0.05 * i, 0.3 * i)
+        ph.place_ball(-0.2, 0.05)
+        ph.step(0.01, 300)
+    fast, public = spaces
+    accessors = {k: (b.position.x, b.position.y, b.angle) for k, b in public.robots.items()}
+    assert fast.poses() == public.poses() == accessors
+    assert fast.ball_xy() == public.ball_xy() and fast.touches == public.touches > 0
+    assert len({p[:2] for p in accessors.values()}) == 4  # they moved apart, none parked
+
+
 def test_goal_between_the_posts_and_out_of_bounds_rules(baseline, shipped):
     g = short_game(shipped, baseline)
     g.teams["home"].side, g.teams["away"].side = 1.0, -1.0

@@ -212,8 +212,7 @@ class Game:
                     self.log_state()
                     if on_progress is not None:
                         on_progress(self.t)
-                for _ in range(until - k):
-                    self.physics.step(dt)
+                self.physics.step(dt, until - k)
                 self._poses_t = -1.0
             # the clock rests on the half's last step until the next half starts
             self.t = (half - 1) * self.half_seconds + (steps - 1) * dt

@@ -23,7 +23,11 @@ def fuse(points: list, radius: float = 0.4) -> list:
     out: list = []
     r2 = radius * radius
     for p in points:
-        if all((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2 > r2 for q in out):
+        px, py = p
+        for q in out:
+            if (px - q[0]) ** 2 + (py - q[1]) ** 2 <= r2:
+                break
+        else:
             out.append(p)
     return out
 
@@ -85,11 +89,13 @@ def _see(game: Game, robots: list[Robot], poses: dict, ball, me, side, est) -> N
     ob = np.abs((np.arctan2(ry, rx) - me[:, None, 2] + math.pi) % (2 * math.pi) - math.pi)
     visible = (od <= p.robot_range) & (ob <= half_fov) & (od > 1e-6)
     near = (visible & (od < p.obstacle_range) & (ob < p.obstacle_angle)).any(axis=1).tolist()
-    opponent = np.array([r.team for r in robots])[:, None] != np.array([k[0] for k in okeys])
+    opponent = np.array([r.team == "home" for r in robots])[:, None] != np.array(
+        [k[0] == "home" for k in okeys]
+    )
     sd_o = p.robot_noise + p.robot_noise_per_m * od
     ox = (side[:, None] * (opos[None, :, 0] + rng.normal(0.0, 1.0, od.shape) * sd_o)).tolist()
     oy = (side[:, None] * (opos[None, :, 1] + rng.normal(0.0, 1.0, od.shape) * sd_o)).tolist()
-    pairs = np.argwhere(visible & opponent).tolist()
+    seen_i, seen_j = np.nonzero(visible & opponent)
     est_l, side_l = est.tolist(), side.tolist()
     for i, r in enumerate(robots):
         ex, ey, eth = est_l[i]
@@ -100,7 +106,7 @@ def _see(game: Game, robots: list[Robot], poses: dict, ball, me, side, est) -> N
             r.ball_seen_at = t
         if near[i]:
             r.obstacle_seen_at = t
-    for i, j in pairs:
+    for i, j in zip(seen_i.tolist(), seen_j.tolist()):
         robots[i].seen_opponents[okeys[j]] = (t, (ox[i][j], oy[i][j]))
     for r in robots:
         r.forget_sightings(t, p.opponent_memory)

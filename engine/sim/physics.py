@@ -72,6 +72,26 @@ class Physics:
 
         space.on_collision(ROBOT, ROBOT, begin=robots_begin, separate=robots_separate)
         space.on_collision(BALL, ROBOT, begin=ball_touch)
+        self._pose_reader()
+        try:
+            from pymunk._chipmunk import lib
+
+            self._step_c, self._space_c = lib.cpSpaceStep, space._space
+        except (ImportError, AttributeError):  # another pymunk: its public step
+            self._step_c = None
+
+    def _pose_reader(self) -> None:
+        """Where each robot's (angle, x, y) lies in one batched read of every body (pymunk's
+        per-body accessors cost about 2 us each; the batch reads all eleven bodies in one call)."""
+        from pymunk import batch
+
+        self._batch, self._buffer = batch, batch.Buffer()
+        self._pose_fields = batch.BodyFields.ANGLE | batch.BodyFields.POSITION
+        batch.get_space_bodies(self.space, batch.BodyFields.BODY_ID, self._buffer)
+        ids = memoryview(self._buffer.int_buf()).cast("Q").tolist()
+        row = {b: i for i, b in enumerate(ids)}
+        # the bodies' order is fixed: none is added or removed after this
+        self._pose_rows = [(k, 3 * row[b.id]) for k, b in self.robots.items()]
 
     def _robot(self, sim: SimConfig):
         """A robot's body (off the field) with its footprint, added to the space."""
@@ -110,8 +130,17 @@ class Physics:
 
     # -- state ------------------------------------------------------------------------------
 
-    def step(self, dt: float) -> None:
-        self.space.step(dt)
+    def step(self, dt: float, steps: int = 1) -> None:
+        """`steps` physics steps of dt s. Straight into chipmunk when pymunk exposes it: pymunk's
+        `Space.step` adds about 3 us of Python bookkeeping a step (adding and removing bodies
+        queued during a step, post-step callbacks), none of which this space uses after setup."""
+        if self._step_c is None:
+            for _ in range(steps):
+                self.space.step(dt)
+            return
+        step, space = self._step_c, self._space_c
+        for _ in range(steps):
+            step(space, dt)
 
     def roll(self, interval: float) -> None:
         """Rolling resistance: the ball's speed drops by deceleration x interval. Applied at the
@@ -144,8 +173,12 @@ class Physics:
         return x, y, b.angle
 
     def poses(self) -> dict:
-        """(x, y, theta) of every robot, read once (pymunk's accessors are slow)."""
-        return {k: (*b.position, b.angle) for k, b in self.robots.items()}
+        """(x, y, theta) of every robot, read in one batch (pymunk's accessors are slow)."""
+        buf = self._buffer
+        buf.clear()
+        self._batch.get_space_bodies(self.space, self._pose_fields, buf)
+        v = memoryview(buf.float_buf()).cast("d").tolist()  # per body: angle, x, y
+        return {k: (v[i + 1], v[i + 2], v[i]) for k, i in self._pose_rows}
 
     def place_robot(self, key, x: float, y: float, theta: float) -> None:
         b = self.robots[key]

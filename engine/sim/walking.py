@@ -42,8 +42,9 @@ def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) ->
     x, y, th = pose
     d = r.decision
     assert d is not None  # `control` walks only robots with a decision
-    tx, ty = team.to_world(d.target[0], d.target[1])
-    tth = team.heading_to_world(d.target[2])
+    sg, (tx, ty, tth) = team.side, d.target  # team.to_world and heading_to_world, inlined
+    tx, ty = sg * tx, sg * ty
+    tth = tth if sg > 0 else wrap(tth + math.pi)
     reach = prof.radius + game.field.ball_diameter / 2 + prof.ball_margin
     dist_ball = math.hypot(ball[0] - x, ball[1] - y)
     if d.role == "chaser":
@@ -74,15 +75,16 @@ def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) ->
         dx, dy = steer_around(game, key, x, y, dx, dy, dist, avoid)
     face = tth if dist < prof.face_within else math.atan2(dy, dx)
     err = wrap(face - th)
-    turn = max(-prof.turn_rate * cdt, min(prof.turn_rate * cdt, err))
+    # conditional expressions rather than min/max: this runs for every robot every tick
+    step = prof.turn_rate * cdt
+    turn = err if -step <= err <= step else (step if err > step else -step)
     nth = th + turn
     # desired velocity in the robot frame, limited to the walk's speed ellipse
     c, s = math.cos(th), math.sin(th)
-    speed = min(prof.forward_speed, prof.slow_down * dist)
-    vfx, vfy = (
-        (c * dx + s * dy) / max(dist, 1e-9) * speed,
-        (-s * dx + c * dy) / max(dist, 1e-9) * speed,
-    )
+    slow = prof.slow_down * dist
+    speed = prof.forward_speed if prof.forward_speed <= slow else slow
+    norm = dist if dist > 1e-9 else 1e-9
+    vfx, vfy = (c * dx + s * dy) / norm * speed, (-s * dx + c * dy) / norm * speed
     fmax = prof.forward_speed if vfx >= 0 else prof.backward_speed
     scale = math.hypot(vfx / fmax, vfy / prof.side_speed)
     if scale > 1.0:
