@@ -341,3 +341,21 @@ def test_villa_kinematics_errors_and_warnings(tmp_path):
     f.write_text(json.dumps({"LFsr": 1}))
     r = CliRunner().invoke(cli, ["kinematics", "--joints", str(j), "--fsr", str(f)])
     assert r.exit_code == 1 and "unknown FSR name(s) 'LFsr'" in r.stderr
+
+
+def test_villa_kinematics_says_what_it_assumed(tmp_path):
+    """Joints the file leaves out are 0 rad and, without FSR readings, the stance foot is the tie
+    foot: both are said, so a truncated joint file or a forgotten --fsr cannot pass unnoticed."""
+    j, f = tmp_path / "j.json", tmp_path / "f.json"
+    j.write_text(json.dumps({"HeadYaw": 0.1, "RHipYawPitch": -0.2}))
+    r = CliRunner().invoke(cli, ["kinematics", "--joints", str(j), "--tie", "left"])
+    assert r.exit_code == 0
+    assert "21 of 24 joints not given (HeadPitch, LShoulderPitch," in r.stderr  # hips: one motor
+    assert "stance foot is assumed to be the left foot" in r.stderr
+    assert r.stdout.startswith("stance foot: left (assumed)")
+    j.write_text(json.dumps({n: (LIMITS[n][0] + LIMITS[n][1]) / 2 for n in JOINTS}))
+    f.write_text(json.dumps({"LFsrFL": 20.0}))
+    r = CliRunner().invoke(cli, ["kinematics", "--joints", str(j), "--fsr", str(f)])
+    assert r.exit_code == 0 and r.stderr == "" and r.stdout.startswith("stance foot: left  ")
+    out = CliRunner().invoke(cli, ["kinematics", "--joints", str(j), "--format", "json"])
+    assert json.loads(out.stdout)["stance_from"] == "assumed (no FSR readings)"

@@ -56,11 +56,17 @@ def kinematics(joints_file: Path, fsr_file: Path | None, fmt: str, frame: str, t
     report, warnings = body_report(joints, fsr, frame, tie)
     for w in warnings:
         click.echo(f"villa: warning: {joints_file}: {w}", err=True)
+    if fsr is None:
+        click.echo(
+            f"villa: note: no --fsr readings: the stance foot is assumed to be the {tie} foot "
+            "(--tie); the virtual base sits under it",
+            err=True,
+        )
     if fmt == "json":
         click.echo(json.dumps(report, indent=2))
         return
     click.echo(
-        f"stance foot: {report['stance_foot']}    frame: "
+        f"stance foot: {report['stance_foot']}{'' if fsr is not None else ' (assumed)'}    frame: "
         f"{'virtual base' if frame == 'base' else 'torso'}    (metres, radians)"
     )
     click.echo(f"{'part':<16}{'x':>10}{'y':>10}{'z':>10}{'roll':>10}{'pitch':>10}{'yaw':>10}")

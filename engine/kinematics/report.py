@@ -7,7 +7,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from .forward import fsr_vector, joint_vector, solve
-from .nao import PARTS
+from .nao import JOINTS, PARTS
 from .transforms import rpy
 
 
@@ -22,6 +22,7 @@ def body_report(
     if frame not in ("base", "torso"):
         raise ValueError("frame must be 'base' or 'torso'")
     q, warnings = joint_vector(joints)
+    warnings += missing_joints(joints)
     body = solve(q, None if fsr is None else fsr_vector(fsr), tie)
     pick = body.in_base if frame == "base" else body.in_torso
 
@@ -38,9 +39,22 @@ def body_report(
         footprint = base_in_torso @ footprint
     report = {
         "stance_foot": "left" if body.stance_left else "right",
+        "stance_from": "assumed (no FSR readings)" if fsr is None else "FSR",
         "frame": frame,
         "parts": {name: entry(pick(name)) for name in PARTS},
         "virtual_base_in_torso": entry(base_in_torso),
         "base_footprint": entry(footprint),
     }
     return report, warnings
+
+
+def missing_joints(joints: Mapping[str, float]) -> list[str]:
+    """A note when joints are taken as 0 rad because the input does not give them."""
+    given = set(joints)
+    if given & {"LHipYawPitch", "RHipYawPitch"}:  # one motor: either name gives both
+        given |= {"LHipYawPitch", "RHipYawPitch"}
+    missing = [j for j in JOINTS if j not in given]
+    if not missing:
+        return []
+    shown = ", ".join(missing[:4]) + (", ..." if len(missing) > 4 else "")
+    return [f"{len(missing)} of {len(JOINTS)} joints not given ({shown}): taken as 0 rad"]
