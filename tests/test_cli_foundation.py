@@ -235,3 +235,20 @@ def test_a_number_option_refuses_nan_and_inf_in_one_line(args):
     r = CliRunner().invoke(cli, args)
     assert r.exit_code == 2, r.output
     assert f"'{args[-1]}' is not a finite number" in r.output
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["simulate", "game", "--minutes", "0.05"],
+        ["simulate", "formation", "default", "--games", "1", "--minutes", "0.05"],
+        ["render", "scenes/two_balls.yaml", "--out", "unused", "--frames", "1"],
+        ["experiment", "table1", "--frames", "2"],
+        ["decide", "examples/world_midfield.yaml"],
+        ["sweep", "examples/sweep_chaser.yaml", "--out", "unused.jsonl"],
+    ],
+)
+def test_a_negative_seed_is_a_usage_error_not_an_internal_one(args):
+    # numpy's generators refuse negative seeds with a ValueError deep in a game
+    r = CliRunner().invoke(cli, [*args, "--seed", "-5"])
+    assert r.exit_code == 2 and "'--seed': -5 is not in the range x>=0" in r.output, r.output

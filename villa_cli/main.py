@@ -215,6 +215,10 @@ def read_json_object(path: Path, what: str) -> dict:
     return data
 
 
+# seeds of numpy's and Python's generators: any non-negative integer
+SEED = click.IntRange(min=0)
+
+
 class FiniteRange(click.FloatRange):
     """A click float range that refuses nan and inf (click's own lets them through)."""
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import cli, fail, fail_invalid, load_config
+from villa_cli.main import SEED, cli, fail, fail_invalid, load_config
 from villa_cli.vision_cmds import parse_size, pick_detector
 
 
@@ -17,7 +17,7 @@ from villa_cli.vision_cmds import parse_size, pick_detector
 )
 @click.option("--frames", type=click.IntRange(1, 100000), default=1, show_default=True)
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True)
-@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--seed", type=SEED, default=0, show_default=True)
 @click.option("--size", help="Image size WxH (default: the scene's).")
 @click.pass_context
 def render_cmd(ctx, scene_file: Path, frames: int, out: Path, seed: int, size: str | None) -> None:
@@ -47,7 +47,7 @@ def experiment() -> None:
 
 @experiment.command("table1")
 @click.option("--frames", type=click.IntRange(2, 100000), default=500, show_default=True)
-@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--seed", type=SEED, default=0, show_default=True)
 @click.option(
     "--out",
     type=click.Path(file_okay=False, path_type=Path),

@@ -9,6 +9,7 @@ from pathlib import Path
 import click
 
 from villa_cli.main import (
+    SEED,
     FiniteRange,
     choose,
     cli,
@@ -90,7 +91,7 @@ def simulate() -> None:
     type=click.Path(file_okay=False, path_type=Path),
     help="Away config tree (default: the shipped baseline, baselines/simple).",
 )
-@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--seed", type=SEED, default=0, show_default=True)
 @click.option(
     "--minutes",
     type=FiniteRange(min=0, min_open=True),
@@ -233,7 +234,7 @@ def _game_table(result: dict, seed: int) -> None:
 )
 @click.option("--vs-formation", help="The opponent's formation (default: its team's).")
 @click.option("--jobs", type=click.IntRange(1, 64), default=1, show_default=True)
-@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--seed", type=SEED, default=0, show_default=True)
 @click.option(
     "--minutes",
     type=FiniteRange(min=0, min_open=True),

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import choose, cli, complete_formation, fail_invalid, load_config
+from villa_cli.main import SEED, choose, cli, complete_formation, fail_invalid, load_config
 
 
 def load_world_or_exit(path: Path, config):
@@ -35,7 +35,7 @@ def check_formation(config, name: str | None) -> str:
 )
 @click.option(
     "--seed",
-    type=int,
+    type=SEED,
     default=0,
     show_default=True,
     help="Seed of the set plays' random preference.",

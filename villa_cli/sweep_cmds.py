@@ -8,7 +8,7 @@ from pathlib import Path
 
 import click
 
-from villa_cli.main import cli, fail, fail_invalid, plural, root_of, write_out
+from villa_cli.main import SEED, cli, fail, fail_invalid, plural, root_of, write_out
 
 
 def cluster_options(f):
@@ -38,7 +38,7 @@ def cluster_options(f):
 @click.option(
     "--games", type=click.IntRange(1, 100000), help="Games per cell (default: the file's)."
 )
-@click.option("--seed", type=int, help="Seed of every cell's games (default: the file's).")
+@click.option("--seed", type=SEED, help="Seed of every cell's games (default: the file's).")
 @cluster_options
 @click.option(
     "--picture",

@@ -65,7 +65,9 @@ class SweepFile(ConfigModel):
     minutes: float | None = Field(
         default=None, gt=0, description="Length of each half, min (default: the sim config's)"
     )
-    seed: int = Field(default=0, description="Seed of every cell's games (paired comparisons)")
+    seed: int = Field(
+        default=0, ge=0, description="Seed of every cell's games (paired comparisons)"
+    )
     formation: str | None = Field(default=None, description="Our formation (default: the team's)")
     opponent: Opponent = Field(default_factory=Opponent, description="The opponent")
     reference: str | None = Field(

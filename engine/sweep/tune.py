@@ -90,7 +90,7 @@ class TuneFile(ConfigModel):
     minutes: float | None = Field(
         default=None, gt=0, description="Length of each half, min (default: the sim config's)"
     )
-    seed: int = Field(default=0, description="Seed of the games and of CMA-ES")
+    seed: int = Field(default=0, ge=0, description="Seed of the games and of CMA-ES")
     formation: str | None = Field(default=None, description="Our formation (default: the team's)")
     opponent: Opponent = Field(default_factory=Opponent, description="The opponent")
     objective: Objective = Field(default_factory=Objective, description="The objective")
