@@ -174,3 +174,43 @@ def test_return_packet_byte_by_byte():
     assert floats == pytest.approx((1500.0, -250.0, 0.5, 0.75, 400.0, 100.0))
     never = return_packet(1, 12, False, (0.0, 0.0, 0.0), None, None)
     assert never[7] == 0 and struct.unpack("<f", never[20:24])[0] == -1.0
+
+
+@pytest.mark.parametrize("version", ["7", "18"])
+def test_villa_gc_send_packets_decode_to_what_was_asked(version):
+    from click.testing import CliRunner
+
+    from villa_cli.main import cli
+
+    rx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    rx.bind(("127.0.0.1", 0))
+    rx.settimeout(5)
+    port = str(rx.getsockname()[1])
+    args = ["gc", "send", "--port", port, "--version", version, "--team", "5", "--opponent", "9"]
+    args += ["--state", "playing", "--score", "3", "2", "--secs", "321", "--penalised", "2"]
+    r = CliRunner().invoke(cli, [*args, "--count", "1"])
+    assert r.exit_code == 0, r.output
+    gs = parse(rx.recv(1024))
+    rx.close()
+    ours, theirs = gs.team(5), gs.team(9)
+    assert gs.state == "playing" and gs.secs_remaining == 321
+    assert (ours.score, theirs.score) == (3, 2)
+    assert ours.penalties[1][0] != 0 and ours.penalties[0][0] == 0  # player 2 penalised, 1 not
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (["--score", "300", "1"], "300 is not in the range 0<=x<=255"),
+        (["--secs", "40000"], "40000 is not in the range 0<=x<=32767"),
+        (["--version", "7", "--penalised", "15"], "a version 7 packet has players 1-11"),
+        (["--penalised", "25"], "25 is not in the range 1<=x<=20"),
+    ],
+)
+def test_villa_gc_send_refuses_what_a_packet_cannot_hold(extra, message):
+    from click.testing import CliRunner
+
+    from villa_cli.main import cli
+
+    r = CliRunner().invoke(cli, ["gc", "send", "--count", "1", "--port", "9", *extra])
+    assert r.exit_code == 2 and message in r.output, r.output

@@ -258,19 +258,40 @@ def loopback(host: str) -> str:
     "--kickoff", type=click.Choice(["us", "them", "drop"]), default="us", show_default=True
 )
 @click.option(
-    "--score", nargs=2, type=int, default=(0, 0), show_default=True, help="Our goals and theirs."
+    "--score",
+    nargs=2,
+    type=click.IntRange(0, 255),
+    default=(0, 0),
+    show_default=True,
+    help="Our goals and theirs.",
 )
-@click.option("--secs", type=int, default=600, show_default=True, help="Seconds remaining.")
-@click.option("--penalised", type=int, multiple=True, help="Our penalised player numbers.")
+@click.option(
+    "--secs",
+    type=click.IntRange(0, 32767),
+    default=600,
+    show_default=True,
+    help="Seconds remaining.",
+)
+@click.option(
+    "--penalised",
+    type=click.IntRange(1, 20),
+    multiple=True,
+    help="Our penalised player numbers (1-11 in version 7 packets, 1-20 in version 18).",
+)
 @click.option("--interval", type=FiniteRange(min=0.01), default=0.5, show_default=True)
 @click.option("--count", type=click.IntRange(min=1), default=20, show_default=True)
 def gc_send(
     host, port, version, team, opponent, state, kickoff, score, secs, penalised, interval, count
 ) -> None:
     """Send GameController packets on loopback, to rehearse without the real GameController."""
-    from engine.gamecontroller import build
+    from engine.gamecontroller import V7_PLAYERS, V18_PLAYERS, build
 
     addr = loopback(host)
+    slots = V7_PLAYERS if int(version) == 7 else V18_PLAYERS
+    if any(n > slots for n in penalised):
+        raise click.BadParameter(
+            f"a version {version} packet has players 1-{slots}", param_hint="'--penalised'"
+        )
     kicking = {"us": team, "them": opponent, "drop": None}[kickoff]
     plan = (
         ["initial"] * 2 + ["ready"] * 4 + ["set"] * 2 + ["playing"] * max(0, count - 8)
