@@ -72,18 +72,20 @@ class Physics:
 
         space.on_collision(ROBOT, ROBOT, begin=robots_begin, separate=robots_separate)
         space.on_collision(BALL, ROBOT, begin=ball_touch)
-        self._pose_reader()
+        self._fast_paths()
+
+    def _fast_paths(self) -> None:
+        """The direct chipmunk step (see `step`) and where each robot's (angle, x, y) lies in one
+        batched read of every body (pymunk's per-body accessors cost about 2 us each; the batch
+        reads all eleven bodies in one call)."""
+        from pymunk import batch
+
         try:
             from pymunk._chipmunk import lib
 
-            self._step_c, self._space_c = lib.cpSpaceStep, space._space
+            self._step_c, self._space_c = lib.cpSpaceStep, self.space._space
         except (ImportError, AttributeError):  # another pymunk: its public step
             self._step_c = None
-
-    def _pose_reader(self) -> None:
-        """Where each robot's (angle, x, y) lies in one batched read of every body (pymunk's
-        per-body accessors cost about 2 us each; the batch reads all eleven bodies in one call)."""
-        from pymunk import batch
 
         self._batch, self._buffer = batch, batch.Buffer()
         self._pose_fields = batch.BodyFields.ANGLE | batch.BodyFields.POSITION
