@@ -5,6 +5,8 @@
 robot:            # a Nao H25 walking on carpet (this team's robots; each team has its own)
   radius: 0.12          # a circle for a Nao's footprint of about 0.3 x 0.2 m (assumed)
   mass: 5.3             # kg: a V5 is 5.305 kg (spl-facts 2)
+  elasticity: 0.1       # bounce off the body, multiplied with the other body's (assumed)
+  friction: 0.5         # surface friction, multiplied with the other body's (assumed)
   forward_speed: 0.25   # m/s (assumed: a 2013-era walk)
   backward_speed: 0.12  # (assumed)
   side_speed: 0.12      # (assumed)
@@ -22,7 +24,9 @@ robot:            # a Nao H25 walking on carpet (this team's robots; each team h
   getup_time: 5s        # (assumed: a get-up motion and re-localisation)
 ball:
   rolling_deceleration: 0.4   # m/s^2: a ball kicked at 2.5 m/s rolls about 8 m (assumed)
-  elasticity: 0.5             # (assumed)
+  elasticity: 0.5             # posts and walls take the same (assumed)
+  friction: 0.2               # (assumed)
+  wall_friction: 0.3          # walls, goal posts and nets (assumed)
 perception:
   ball_range: 5.0             # (assumed)
   robot_range: 3.5            # (assumed)

@@ -148,6 +148,22 @@ def test_a_ball_filter_makes_consecutive_ball_errors_alike(baseline, shipped, ta
         assert math.sqrt(var) == pytest.approx(sd, rel=0.15)
 
 
+def test_each_teams_bodies_come_from_its_own_robot_profile(baseline, shipped):
+    """A team's robot profile sets its bodies' footprint, mass, bounce and friction in the
+    physics, not only its walking: a heavier, wider away team with a bouncier body."""
+    robot = shipped.sim.robot.model_copy(
+        update={"radius": 0.2, "mass": 7.0, "elasticity": 0.6, "friction": 0.9}
+    )
+    sim = shipped.sim.model_copy(update={"robot": robot})
+    away = type(shipped)(**{**shipped.__dict__, "sims": {"default": sim}})
+    g = short_game(shipped, baseline, away=away)
+    home_body, away_body = g.physics.robots[("home", 1)], g.physics.robots[("away", 1)]
+    (h,), (a,) = home_body.shapes, away_body.shapes
+    assert (h.radius, home_body.mass, h.elasticity, h.friction) == (0.12, 5.3, 0.1, 0.5)
+    assert (a.radius, away_body.mass, a.elasticity, a.friction) == (0.2, 7.0, 0.6, 0.9)
+    assert g.profiles["away"].radius == 0.2  # walking uses the same profile
+
+
 def test_without_wireless_every_robot_decides_alone(baseline, shipped):
     sim = shipped.sim.model_copy(
         update={"wireless": shipped.sim.wireless.model_copy(update={"enabled": False})}

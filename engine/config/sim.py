@@ -21,6 +21,21 @@ class RobotProfile(ConfigModel):
         "Footprint radius (a Nao is about 0.3 x 0.2 m)", "m", default=0.12, gt=0
     )
     mass: Number = described("Mass", "kg", default=5.3, gt=0)
+    elasticity: Number = described(
+        "Bounce of the body (the physics engine multiplies both bodies' values: ball on robot "
+        "0.5 x 0.1)",
+        "0..1",
+        default=0.1,
+        ge=0,
+        le=1,
+    )
+    friction: Number = described(
+        "Surface friction of the body (multiplied with the other body's)",
+        "coefficient",
+        default=0.5,
+        ge=0,
+        le=2,
+    )
     # the upper bounds are far above any Nao's (about 0.5 m/s at best): what lies beyond is a
     # unit mistake (mm/s), not an experiment
     forward_speed: Number = described(
@@ -95,7 +110,21 @@ class BallProfile(ConfigModel):
         "Constant deceleration of a rolling ball", "m/s^2", default=0.4, gt=0
     )
     elasticity: Number = described(
-        "Bounce off posts, walls and robots", "0..1", default=0.5, ge=0, le=1
+        "Bounce off posts, walls and robots (posts and walls take the same value)",
+        "0..1",
+        default=0.5,
+        ge=0,
+        le=1,
+    )
+    friction: Number = described(
+        "Surface friction of the ball (multiplied with the other body's)",
+        "coefficient",
+        default=0.2,
+        ge=0,
+        le=2,
+    )
+    wall_friction: Number = described(
+        "Surface friction of the walls, goal posts and nets", "coefficient", default=0.3, ge=0, le=2
     )
 
 

@@ -64,8 +64,8 @@ class Game:
             "home": Team("home", home, home_formation, g.players),
             "away": Team("away", away, away_formation, g.players),
         }
-        self.physics = Physics(self.field, self.sim, g.players)
         self.profiles = {"home": home.sim.robot, "away": away.sim.robot}
+        self.physics = Physics(self.field, self.sim, g.players, self.profiles)
         self.t = 0.0  # game time, s
         self._poses_t = -1.0
         self._poses_cache: dict[tuple[str, int], tuple[float, float, float]] = {}

@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 
 from ..config.field import FieldConfig
-from ..config.sim import SimConfig
+from ..config.sim import RobotProfile, SimConfig
 
 BALL, ROBOT, STATIC = 1, 2, 3
 OFF_FIELD = (0.0, 100.0)  # where removed robots wait, far away from everything
@@ -16,7 +16,15 @@ OFF_FIELD = (0.0, 100.0)  # where removed robots wait, far away from everything
 class Physics:
     """pymunk space with the field, the ball and 2 x n robots keyed (team, number)."""
 
-    def __init__(self, field: FieldConfig, sim: SimConfig, players: int):
+    def __init__(
+        self,
+        field: FieldConfig,
+        sim: SimConfig,
+        players: int,
+        robots: dict[str, RobotProfile] | None = None,
+    ):
+        """The match's field and `sim` settings; each team's bodies from its own robot profile
+        in `robots` (team -> profile; default: `sim.robot` for both)."""
         import pymunk
 
         self.pymunk = pymunk
@@ -28,11 +36,15 @@ class Physics:
         r = field.ball_diameter / 2
         self.ball = pymunk.Body(field.ball_mass, pymunk.moment_for_circle(field.ball_mass, 0, r))
         shape = pymunk.Circle(self.ball, r)
-        shape.elasticity, shape.friction, shape.collision_type = sim.ball.elasticity, 0.2, BALL
+        shape.elasticity, shape.friction = sim.ball.elasticity, sim.ball.friction
+        shape.collision_type = BALL
         self.deceleration = sim.ball.rolling_deceleration
         space.add(self.ball, shape)
+        profiles = robots or {"home": sim.robot, "away": sim.robot}
         self.robots = {
-            (team, n): self._robot(sim) for team in ("home", "away") for n in range(1, players + 1)
+            (team, n): self._robot(profiles[team])
+            for team in ("home", "away")
+            for n in range(1, players + 1)
         }
         # the properties' setters, called directly: pymunk's __setattr__ wrapper doubles the cost
         # of the two writes per robot and control tick
@@ -95,13 +107,13 @@ class Physics:
         # the bodies' order is fixed: none is added or removed after this
         self._pose_rows = [(k, 3 * row[b.id]) for k, b in self.robots.items()]
 
-    def _robot(self, sim: SimConfig):
+    def _robot(self, rp: RobotProfile):
         """A robot's body (off the field) with its footprint, added to the space."""
-        pm, rp = self.pymunk, sim.robot
+        pm = self.pymunk
         body = pm.Body(rp.mass, float("inf"))
         body.position = OFF_FIELD
         s = pm.Circle(body, rp.radius)
-        s.elasticity, s.friction, s.collision_type = 0.1, 0.5, ROBOT
+        s.elasticity, s.friction, s.collision_type = rp.elasticity, rp.friction, ROBOT
         s.filter = pm.ShapeFilter(categories=1)
         self.space.add(body, s)
         return body
@@ -127,7 +139,8 @@ class Physics:
         shapes = [pm.Segment(sb, a, b, 0.02) for a, b in segs]
         shapes += [pm.Circle(sb, pr, (sx * hl, sy * gw)) for sx in (-1, 1) for sy in (-1, 1)]
         for s in shapes:
-            s.elasticity, s.friction, s.collision_type = sim.ball.elasticity, 0.3, STATIC
+            s.elasticity, s.friction = sim.ball.elasticity, sim.ball.wall_friction
+            s.collision_type = STATIC
         self.space.add(*shapes)
 
     # -- state ------------------------------------------------------------------------------
