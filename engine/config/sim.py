@@ -71,10 +71,16 @@ class RobotProfile(ConfigModel):
         ge=0,
     )
     walk_around: tuple[Length, Length] = described(
-        "A chaser in front of the ball (within 0.6 m) first walks to this point: (behind the "
-        "ball, beside it)",
+        "A chaser in front of the ball (within `walk_around_within`) first walks to this point: "
+        "(behind the ball, beside it)",
         "m, m",
         default=(0.3, 0.35),
+    )
+    walk_around_within: Length = described(
+        "A chaser this close to the ball, in front of it, walks around it first",
+        "m",
+        default=0.6,
+        ge=0,
     )
     face_within: Length = described(
         "Within this distance of its target a robot turns to the "
@@ -99,6 +105,12 @@ class RobotProfile(ConfigModel):
         "m",
         default=0.0,
         ge=0,
+    )
+    avoid_corridor: tuple[Length, Length] = described(
+        "Robots count as ahead on the walking path up to this far beyond `avoid_distance` and "
+        "this far to either side of the path",
+        "m, m",
+        default=(0.3, 0.35),
     )
     getup_time: Duration = described(
         "Time a fallen robot needs to stand up", "s", default=5.0, ge=0

@@ -55,7 +55,9 @@ def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) ->
         ux, uy = math.cos(tth), math.sin(tth)
         ax, ay = bx - reach * ux, by - reach * uy  # stand behind the ball
         # in front of the ball: walk around it first
-        if (x - bx) * ux + (y - by) * uy > -0.05 and math.hypot(x - bx, y - by) < 0.6:
+        if (x - bx) * ux + (y - by) * uy > -0.05 and math.hypot(
+            x - bx, y - by
+        ) < prof.walk_around_within:
             side = 1.0 if (x - bx) * -uy + (y - by) * ux > 0 else -1.0
             back, aside = prof.walk_around
             ax, ay = bx - back * ux - side * aside * uy, by - back * uy + side * aside * ux
@@ -72,7 +74,7 @@ def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) ->
     dist = math.hypot(dx, dy)
     avoid = prof.avoid_distance
     if avoid > 0 and dist > 0.05 and not (d.role == "chaser" and dist_ball < 2 * avoid):
-        dx, dy = steer_around(game, key, x, y, dx, dy, dist, avoid)
+        dx, dy = steer_around(game, key, x, y, dx, dy, dist, avoid, prof.avoid_corridor)
     face = tth if dist < prof.face_within else math.atan2(dy, dx)
     err = wrap(face - th)
     # conditional expressions rather than min/max: this runs for every robot every tick
@@ -100,10 +102,20 @@ def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) ->
 
 
 def steer_around(
-    game: Game, key, x: float, y: float, dx: float, dy: float, dist: float, avoid: float
+    game: Game,
+    key,
+    x: float,
+    y: float,
+    dx: float,
+    dy: float,
+    dist: float,
+    avoid: float,
+    corridor: tuple[float, float],
 ) -> tuple[float, float]:
     """The walk direction bent sideways around robots ahead within `avoid` m (the sonar
-    obstacle avoidance of a Nao's walking behaviour)."""
+    obstacle avoidance of a Nao's walking behaviour); `corridor`: how far beyond `avoid` and
+    how far to either side of the path a robot counts (m)."""
+    beyond, width = corridor
     ux, uy = dx / dist, dy / dist
     sx = sy = 0.0
     for k, (ox, oy, _) in game.poses().items():
@@ -111,12 +123,12 @@ def steer_around(
             continue
         rx, ry = ox - x, oy - y
         ahead = rx * ux + ry * uy
-        if ahead <= 0 or ahead > min(avoid, dist) + 0.3:
+        if ahead <= 0 or ahead > min(avoid, dist) + beyond:
             continue
         side = -rx * uy + ry * ux  # > 0: the robot is to the left of the path
-        if abs(side) > 0.35:
+        if abs(side) > width:
             continue
-        w = 1.0 - ahead / (avoid + 0.3)
+        w = 1.0 - ahead / (avoid + beyond)
         sgn = -1.0 if side >= 0 else 1.0
         sx, sy = sx + sgn * w * -uy, sy + sgn * w * ux
     if sx == 0.0 and sy == 0.0:
