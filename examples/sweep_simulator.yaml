@@ -1,6 +1,7 @@
 # yaml-language-server: $schema=../schema/sweep.schema.json
 # Which simulator settings change how often goals fall: the shipped config against the baseline
-# with one perception, fault or walking setting changed for the match (robot: for our team only).
+# with one perception, fault, walking or body setting changed for the match (robot: for our team
+# only).
 #   villa sweep examples/sweep_simulator.yaml --out out/sweep_simulator.jsonl
 description: perception, falls and walking speed against goal rates
 games: 12
@@ -14,3 +15,4 @@ cells:
   - {name: pose_bias 0.3, overrides: {sim/default.yaml: {perception: {pose_bias: 0.3}}}}
   - {name: no falls, overrides: {sim/default.yaml: {faults: {fall_rate: 0.0}}}}
   - {name: speed 0.35, overrides: {sim/default.yaml: {robot: {forward_speed: 0.35}}}}
+  - {name: bouncy robots 0.6, overrides: {sim/default.yaml: {robot: {elasticity: 0.6}}}}
