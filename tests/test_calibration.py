@@ -193,3 +193,18 @@ def test_mask_values_beyond_the_classes_are_named(tmp_path):
     assert "a.png: mask values [7] name no class (--classes names 1-2)" in r.stderr
     row = next(ln.split() for ln in r.stdout.splitlines() if ln.startswith("green"))
     assert row[2] == str(30 * 40)
+
+
+@pytest.mark.parametrize(
+    "classes, message",
+    [
+        ("orange,,white", "mask value 2 has no name"),  # would have shifted white to value 2
+        ("orange,green,orange", "'orange' names two mask values"),
+        ("orange,field line", "mask value 2 is named 'field line'"),
+    ],
+)
+def test_class_names_that_would_mislabel_masks_are_refused(tmp_path, classes, message):
+    args = ["calibrate-colors", str(tmp_path), str(tmp_path), "--classes", classes]
+    r = CliRunner().invoke(cli, [*args, "--out", str(tmp_path / "c.yaml")])
+    assert r.exit_code == 2 and message in r.output, r.output
+    assert not (tmp_path / "c.yaml").exists()

@@ -3,6 +3,7 @@ labelled frames of a team's own robot and hall."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import click
@@ -10,6 +11,25 @@ import click
 from engine.files import write_atomic  # standard library only: keeps start-up light
 from villa_cli.main import FiniteRange, cli, fail, load_config, plural, write_out
 from villa_cli.vision_cmds import MAX_PIXELS_OPTION, OBJECT_CHOICES, parse_size, pick_detector
+
+CLASS_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*$")
+
+
+def class_names(value: str) -> list[str]:
+    """The comma-separated class names of mask values 1, 2, 3 ...: each a name a detector file
+    can use, none twice, none left out (an empty entry would shift every later value)."""
+    names = [c.strip() for c in value.split(",")]
+    for i, name in enumerate(names, 1):
+        if not CLASS_NAME.match(name):
+            what = "has no name" if not name else f"is named '{name}'"
+            raise click.BadParameter(
+                f"mask value {i} {what}; give names of letters, digits and _, e.g. "
+                "orange,green,white"
+            )
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise click.BadParameter(f"'{twice[0]}' names two mask values; give each class once")
+    return names
 
 
 @cli.command("calibrate-colors")
@@ -19,6 +39,7 @@ from villa_cli.vision_cmds import MAX_PIXELS_OPTION, OBJECT_CHOICES, parse_size,
     "--classes",
     default="orange,green,white",
     show_default=True,
+    callback=lambda ctx, param, value: class_names(value),
     help="Colour class names for mask values 1, 2, 3 ... (0 is unlabelled).",
 )
 @click.option(
@@ -42,7 +63,7 @@ from villa_cli.vision_cmds import MAX_PIXELS_OPTION, OBJECT_CHOICES, parse_size,
 def calibrate_colors(
     images: Path,
     masks: Path,
-    classes: str,
+    classes: list[str],
     cutouts: bool,
     out: Path,
     max_mahalanobis: float,
@@ -57,7 +78,7 @@ def calibrate_colors(
     from engine.vision.calibrate import fit_colors
     from engine.vision.images import FrameError, image_files, load_pixels, no_images_hint
 
-    names = [c.strip() for c in classes.split(",") if c.strip()]
+    names = classes
     if not image_files(images):
         fail(no_images_hint(images))
     frames = []
