@@ -279,3 +279,21 @@ def test_cli_simulate_formation_batch(tmp_path):
         cli, ["simulate", "formation", "default", "--games", "1", "--vs", str(tmp_path)]
     )
     assert r.exit_code == 1 and "no formation 'default'" in r.stderr
+
+
+def test_replay_names_a_broken_event_and_draws_a_log_cut_mid_line(tmp_path):
+    log = tmp_path / "g.jsonl"
+    r = CliRunner().invoke(cli, ["simulate", "game", "--minutes", "0.1", "--log", str(log)])
+    assert r.exit_code == 0, r.output
+    lines = log.read_text().splitlines(keepends=True)
+    broken = tmp_path / "broken.jsonl"
+    state = next(i for i, ln in enumerate(lines) if '"type":"state"' in ln)
+    broken.write_text("".join(lines[:state] + [lines[state].replace('"t":', '"time":')]))
+    r = CliRunner().invoke(cli, ["replay", str(broken), "--gif", str(tmp_path / "b.gif")])
+    assert r.exit_code == 1 and "Traceback" not in r.output
+    assert f"broken.jsonl:{state + 1}: a 'state' event without 't'" in r.stderr
+    cut = tmp_path / "cut.jsonl"  # a game stopped while its log was written
+    cut.write_text("".join(lines[:-1]) + lines[-1][: len(lines[-1]) // 2])
+    r = CliRunner().invoke(cli, ["replay", str(cut), "--gif", str(tmp_path / "c.gif")])
+    assert r.exit_code == 0 and (tmp_path / "c.gif").exists()
+    assert f"cut.jsonl:{len(lines)}: the last line is cut off (left out)" in r.stderr

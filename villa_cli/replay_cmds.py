@@ -67,7 +67,10 @@ def replay(
     if robot is not None and out_dir is None:
         raise click.UsageError("--camera needs --out DIR")
     try:
-        events = read_log(log_file)
+        notes: list[str] = []
+        events = read_log(log_file, notes)
+        for note in notes:
+            click.echo(f"villa: warning: {note}", err=True)
         config = load_config(ctx)
         if gif_file is not None:
             length, width = events[0].get("field", [9.0, 6.0])

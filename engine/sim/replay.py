@@ -16,17 +16,35 @@ from ..pictures.field import BALL, FieldCanvas
 TEAM_COLOURS = {"home": (40, 90, 230), "away": (220, 40, 40)}
 
 
-def read_log(path: Path) -> list[dict]:
-    """Events of a JSONL game log; raises ValueError naming the line of a bad one."""
+# what a replay reads of each kind of event
+REQUIRED = {
+    "state": ("t", "home", "away"),
+    "goal": ("t", "score"),
+    "look": ("t", "team", "robot", "camera", "head", "pose", "ball", "robots", "cands"),
+}
+
+
+def read_log(path: Path, notes: list[str] | None = None) -> list[dict]:
+    """Events of a JSONL game log; raises ValueError naming the line of a bad one. A cut last
+    line (a game stopped while it was written) is left out, with a note in `notes`."""
     events = []
     text = read_text(path, "a villa game log (JSON lines)")
-    for i, line in enumerate(text.splitlines(), start=1):
-        if not line.strip():
-            continue
+    lines = [(i, ln) for i, ln in enumerate(text.splitlines(), start=1) if ln.strip()]
+    for i, line in lines:
         try:
-            events.append(json.loads(line))
+            e = json.loads(line)
         except json.JSONDecodeError as exc:
+            if i == lines[-1][0] and len(lines) > 1 and not text.endswith("\n"):
+                if notes is not None:
+                    notes.append(f"{path}:{i}: the last line is cut off (left out)")
+                break
             raise ValueError(f"{path}:{i}: not a JSON line ({exc.msg})") from None
+        kind = e.get("type") if isinstance(e, dict) else None
+        missing = [k for k in REQUIRED.get(kind, ()) if k not in e] if isinstance(kind, str) else []
+        if not isinstance(kind, str) or missing:
+            what = f"a '{kind}' event without '{missing[0]}'" if missing else "not an event"
+            raise ValueError(f"{path}:{i}: {what}: not a villa game log (of this version?)")
+        events.append(e)
     if not events or events[0].get("type") != "header":
         raise ValueError(f"{path}: not a villa game log (no header line)")
     return events
