@@ -140,3 +140,22 @@ def test_run_sim_decides_with_and_without_wireless(profile):
     assert len(decisions) == 3 and all(x["profile"] == profile for x in decisions)
     robots = decisions[0]["decision"]["robots"]
     assert len(robots) == (1 if profile == "no_wireless" else 5)
+
+
+def test_villa_run_out_appends_in_a_new_folder_and_names_an_unwritable_one(tmp_path):
+    from click.testing import CliRunner
+
+    from villa_cli.main import cli
+
+    world = str(REPO / "examples" / "world_midfield.yaml")
+    out = tmp_path / "new" / "run.jsonl"
+    args = ["run", "--world", world, "--no-gc", "--ticks", "2", "--rate", "50", "--out"]
+    for _ in range(2):  # appended, not overwritten
+        r = CliRunner().invoke(cli, [*args, str(out)])
+        assert r.exit_code == 0, r.output
+    assert sum(json.loads(ln)["type"] == "decision" for ln in out.read_text().splitlines()) == 4
+    blocked = tmp_path / "file"
+    blocked.write_text("a file where a folder should be")
+    r = CliRunner().invoke(cli, [*args, str(blocked / "run.jsonl")])
+    assert r.exit_code == 1 and "Traceback" not in r.output
+    assert f"cannot write {blocked / 'run.jsonl'}" in r.stderr

@@ -105,6 +105,7 @@ def run_cmd(
         source: SimWorld | FileWorld = SimWorld(loop.config, load_other(None))
     else:
         source = FileWorld(world_file, loop.config)
+    out = open_log(out_file) if out_file else sys.stdout
     receiver = None
     if not no_gc:
         try:
@@ -114,7 +115,6 @@ def run_cmd(
                 f"cannot listen on {gc_bind}:{gc_port}: {exc.strerror or exc}; "
                 "use --gc-port or --no-gc"
             )
-    out = open(out_file, "a", encoding="utf-8") if out_file else sys.stdout
 
     def emit(record: dict) -> None:
         out.write(json.dumps(record, separators=(",", ":")) + "\n")
@@ -140,6 +140,15 @@ def run_cmd(
             receiver.close()
         if out_file:
             out.close()
+
+
+def open_log(path: Path):
+    """The --out stream, appended to (its folder made if need be), or a one-line failure."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        return open(path, "a", encoding="utf-8")
+    except OSError as exc:
+        fail(f"cannot write {path}: {exc.strerror or exc}; give another --out")
 
 
 @cli.group()
