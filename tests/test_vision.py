@@ -453,3 +453,27 @@ def test_raw_hall_frame_has_no_ball(det, shipped, shared_data):
     f = Frame("hall", yuv, K, camera(height=0.52, pitch=math.radians(1.2)), "default")
     cands = measure_frame(f, det, shipped.field, ("ball",)).candidates["ball"]
     assert select(cands, det.ball, "gaussian") is None
+
+
+def test_a_blob_cut_by_the_border_does_not_win_by_the_features_it_lacks(det):
+    """Hand-made values with the shipped ball features and no pose (the pose features lacking
+    for all alike): a whole ball (orange fraction 0.9 -> factor exp(-0.5 (0.1 / 0.5)^2)) beside
+    a blob cut by the image's top edge whose orange fraction cannot be measured. Left out, the
+    cut blob's product of fewer factors would win (1.0 > 0.980); counted at the expected factor
+    of a ball's feature, 1 / sqrt(2), it does not (0.707 < 0.980). Alone it is still taken."""
+    from engine.vision.detect import Candidate
+    from engine.vision.features import Measured
+
+    def cand(orange):
+        values = {"orange_fraction": orange, "below_green_white_fraction": 1.0}
+        values |= {"circle_deviation": 0.0, "velocity": None, "world_height": None}
+        values |= {"distance_discrepancy": None, "field_distance": None}
+        return Candidate((0, 0, 10, 10), 80, Measured(values, None, None, partial=orange is None))
+
+    whole, cut = cand(0.9), cand(None)
+    assert select([cut, whole], det.ball, "gaussian") is whole
+    assert whole.fitness == pytest.approx(math.exp(-0.5 * (0.1 / 0.5) ** 2))
+    assert cut.fitness == pytest.approx(1.0) and cut.accepted  # its own fitness is unchanged
+    assert select([cand(None)], det.ball, "gaussian").measured.partial  # alone: selected
+    both = [cand(0.9), cand(0.95)]  # features lacking for every candidate change no ranking
+    assert select(both, det.ball, "gaussian") is both[1]

@@ -210,8 +210,6 @@ def select(
         elif method == "gaussian":
             c.accepted = c.fitness > od.threshold
             c.failed = None
-            if c.accepted and (best is None or c.fitness > best.fitness):
-                best = c
         else:
             c.accepted, c.failed = (
                 passes_checks(c.measured.values, od.checks)
@@ -221,8 +219,36 @@ def select(
             if c.accepted and best is None:
                 best = c
         c.selected = False
+    if method == "gaussian":
+        best = _best_ranked(cands)
     if best is not None:
         best.selected = True
+    return best
+
+
+# E[exp(-z^2 / 2)] for z ~ N(0, 1) (or its half on a one-sided feature's penalised side): the
+# factor a true ball's feature has on average under the model
+EXPECTED_FACTOR = 1 / math.sqrt(2)
+
+
+def _best_ranked(cands: list[Candidate]) -> Candidate | None:
+    """The accepted candidate of the best fitness, a feature that this candidate lacks but
+    another candidate of the frame has (a blob cut by the image border) counted at its
+    expected factor rather than left out: a product of fewer factors is not a better ball.
+    Features no candidate has (no camera pose) change no ranking."""
+    accepted = [c for c in cands if c.accepted]
+    if len(accepted) < 2:
+        return accepted[0] if accepted else None
+    seen = {s.name for c in accepted for s in c.scores if s.factor is not None}
+
+    def rank(c: Candidate) -> float:
+        lacks = sum(1 for s in c.scores if s.factor is None and s.name in seen)
+        return c.fitness * EXPECTED_FACTOR**lacks
+
+    best = accepted[0]
+    for c in accepted[1:]:  # the first of equals, as before
+        if rank(c) > rank(best):
+            best = c
     return best
 
 
