@@ -36,7 +36,9 @@ def prepare(
     for i, lab in enumerate(rows):
         im = Image.open(data / lab["image"]).convert("RGB")
         if scale != 1:
-            im = im.resize((round(im.width * scale), round(im.height * scale)), Image.Resampling.BILINEAR)
+            im = im.resize(
+                (round(im.width * scale), round(im.height * scale)), Image.Resampling.BILINEAR
+            )
         name = f"img{i:03d}" + (".jpg" if jpeg else ".png")
         bbox = None if lab["bbox"] is None else [round(v * scale) for v in lab["bbox"]]
         if i in masked:

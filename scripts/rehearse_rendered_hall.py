@@ -56,12 +56,17 @@ def scene(rng: np.random.Generator) -> tuple[SceneConfig, bool]:
     """One frame's scene: a robot somewhere on the field looking at a ball (or, one frame in
     ten, away from it); returns the scene and whether the ball should be in view."""
     near = rng.random() < 0.35
-    dist = rng.uniform(0.3, 0.9) if near else rng.uniform(0.9, 5.0)
-    rx, ry, rth = rng.uniform(-3.0, 1.0), rng.uniform(-2.0, 2.0), rng.uniform(-0.6, 0.6)
     in_view = rng.random() >= 0.1
-    # the bearing: inside the view, near its edges (cut by the border) now and then
-    bearing = rng.uniform(-0.58, 0.58) if in_view else rng.uniform(1.6, 2.6) * rng.choice([-1, 1])
-    bx, by = rx + dist * math.cos(rth + bearing), ry + dist * math.sin(rth + bearing)
+    while True:  # a game ball: inside the field's lines
+        dist = rng.uniform(0.3, 0.9) if near else rng.uniform(0.9, 5.0)
+        rx, ry, rth = rng.uniform(-3.0, 1.0), rng.uniform(-2.0, 2.0), rng.uniform(-0.6, 0.6)
+        # the bearing: inside the view, near its edges (cut by the border) now and then
+        bearing = (
+            rng.uniform(-0.58, 0.58) if in_view else rng.uniform(1.6, 2.6) * rng.choice([-1, 1])
+        )
+        bx, by = rx + dist * math.cos(rth + bearing), ry + dist * math.sin(rth + bearing)
+        if abs(bx) < 4.4 and abs(by) < 2.9:
+            break
     pitch = rng.uniform(-0.05, 0.2) if near else float(np.clip(0.9 / dist, 0.05, 0.45))
     cam = SceneCamera(
         robot_pose=(rx, ry, rth),
