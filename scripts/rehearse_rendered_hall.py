@@ -7,7 +7,7 @@ built and scored on the other frames with villa commands alone, without sidecars
 pose), or with `--sidecars` (each frame's camera pose, as a robot logs it; stills 10 s apart).
 
     .venv/bin/python scripts/rehearse_rendered_hall.py [--frames 80] [--seed 0] [--sidecars]
-        [--keep DIR]
+        [--size 640x480] [--keep DIR]
 """
 
 from __future__ import annotations
@@ -52,7 +52,7 @@ CLUTTER = ((228, 172, 140), (240, 84, 34), (120, 30, 30))  # skin, an orange cha
 MASKED = 10
 
 
-def scene(rng: np.random.Generator) -> tuple[SceneConfig, bool]:
+def scene(rng: np.random.Generator, size=(640, 480)) -> tuple[SceneConfig, bool]:
     """One frame's scene: a robot somewhere on the field looking at a ball (or, one frame in
     ten, away from it); returns the scene and whether the ball should be in view."""
     near = rng.random() < 0.35
@@ -72,7 +72,7 @@ def scene(rng: np.random.Generator) -> tuple[SceneConfig, bool]:
         robot_pose=(rx, ry, rth),
         camera="bottom" if near else "top",
         joints={"HeadPitch": pitch, "HeadYaw": rng.uniform(-0.1, 0.1)},
-        size=(640, 480),
+        size=size,
     )
     objects: list = [BallObject(position=(bx, by), colour=BALL, label=True)]
     for colour in CLUTTER:  # beyond the border, roughly ahead of the robot
@@ -101,7 +101,7 @@ def mask_of(frame) -> np.ndarray:
     return m
 
 
-def prepare(work: Path, frames: int, seed: int, sidecars: bool = False) -> dict:
+def prepare(work: Path, frames: int, seed: int, sidecars: bool = False, size=(640, 480)) -> dict:
     """frames/ (sidecars optional) and labels.jsonl; masked/ and masks/ for the first frames
     whose ball is in view. Returns counts."""
     for sub in ("frames", "masked", "masks"):
@@ -110,7 +110,7 @@ def prepare(work: Path, frames: int, seed: int, sidecars: bool = False) -> dict:
     rng = np.random.default_rng(seed)
     lines, masked, counts = [], 0, {"frames": 0, "balls": 0, "partial": 0}
     for i in range(frames + MASKED):
-        sc, _ = scene(rng)
+        sc, _ = scene(rng, size)
         f = Renderer(sc, field).render(rng)
         ball = next(o for o in f.objects if o.get("kind") == "ball")
         box = ball.get("bbox")
@@ -138,11 +138,13 @@ def main() -> None:
     ap.add_argument("--frames", type=int, default=80, help="frames to score (besides the masked)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--sidecars", action="store_true", help="write each frame's camera pose")
+    ap.add_argument("--size", default="640x480", help="image size WxH")
     ap.add_argument("--keep", type=Path, help="work in this folder and keep it")
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         work = a.keep or Path(tmp)
-        counts = prepare(work, a.frames, a.seed, a.sidecars)
+        w, h = (int(v) for v in a.size.split("x"))
+        counts = prepare(work, a.frames, a.seed, a.sidecars, (w, h))
         print(
             f"{counts['frames']} frames to score: {counts['balls']} with the ball in view "
             f"({counts['partial']} cut by the border); {MASKED} more masked",
