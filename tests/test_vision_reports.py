@@ -239,6 +239,17 @@ def test_detector_by_path(frames, tmp_path):
     )
     r = run("score-detections", folder, "--detector", bad)
     assert r.exit_code == 1 and "unknown colour class 'orang'" in r.output
+    text = (REPO / "detectors" / "default.yaml").read_text()
+    # a file given by its path gets the checks a tree gives it: feature names, value ranges
+    for old, new, problem in (
+        ("name: orange_fraction,", "name: orange_fractoin,", "did you mean 'orange_fraction'?"),
+        ("min_dt: 0.03", "min_dt: 0.9", "min_dt 0.9 s is above max_dt"),
+        ("mean: [104.83,", "mean: [300,", "less than or equal to 255, got 300"),
+    ):
+        assert old in text, old
+        bad.write_text(text.replace(old, new, 1))
+        r = run("score-detections", folder, "--detector", bad)
+        assert r.exit_code == 1 and problem in r.output and f"{bad.name}:" in r.output, r.output
 
 
 def fm(name, frame=None, time=None):

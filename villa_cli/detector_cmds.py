@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import re
+import tempfile
 from pathlib import Path
 
 import click
@@ -87,6 +88,7 @@ def new(
     from engine.config import ConfigInvalid, default_root
     from engine.config.detectors import DetectorConfig
     from engine.config.documents import load_validated
+    from engine.config.references import detector_file_errors
     from engine.config.yaml_loader import YamlProblem, load_document
     from engine.vision.builder import describe_camera, new_detector
 
@@ -125,11 +127,18 @@ def new(
         f"from the template detector; {describe_camera(cam)}; velocity measured 0.1-0.5 s "
         "apart (the default gate: set ball.velocity for your logs' timing).\n"
     )
-    write_out(target, head + yaml.safe_dump(data, sort_keys=False))
-    try:
-        load_validated(target, DetectorConfig)
-    except ConfigInvalid as exc:
-        fail_invalid(exc, f"in {target}")
+    text = head + yaml.safe_dump(data, sort_keys=False)
+    with tempfile.TemporaryDirectory() as tmp:  # validated before it reaches the tree
+        draft = Path(tmp) / target.name
+        draft.write_text(text, encoding="utf-8")
+        try:
+            det, doc = load_validated(draft, DetectorConfig)
+            errors = detector_file_errors(doc, det)
+            if errors:
+                raise ConfigInvalid(errors)
+        except ConfigInvalid as exc:
+            fail_invalid(exc, f"in the detector written for {target}; nothing was written")
+    write_out(target, text)
     for o in missing:
         click.echo(f"left out {o}: its colour class is not in {colors_file}")
     click.echo(f"valid: {target}")

@@ -62,17 +62,15 @@ def pick_detector(config, name: str | None):
         path = Path(name)
         if not path.is_file():
             fail(f"{name}: no such detector file")
+        from engine.config.references import detector_file_errors
+
         try:
-            det, _ = load_validated(path, DetectorConfig)
+            det, doc = load_validated(path, DetectorConfig)
+            errors = detector_file_errors(doc, det)
+            if errors:
+                raise ConfigInvalid(errors)
         except ConfigInvalid as exc:
             fail_invalid(exc, f"in {name}")
-        for obj in ("ball", "robot", "penalty_cross"):
-            od = getattr(det, obj)
-            if od is not None and od.color not in det.colors:
-                fail(
-                    f"{name}: {obj}.color: unknown colour class '{od.color}'; the file defines "
-                    f"{', '.join(det.colors) or 'none'}"
-                )
         return path.stem, det
     name = choose(name or config.team.detector or "", config.detectors, "detector", "--detector")
     return name, config.detectors[name]

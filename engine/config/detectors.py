@@ -10,6 +10,8 @@ from .base import ConfigModel
 from .quantities import Angle, Duration, FieldOfView, Length, Number, described
 from .references import Ref
 
+CodeValue = Annotated[Number, Field(ge=0, le=255)]  # an 8-bit Y, U or V code value
+
 # The measurements the vision engine computes, per object type (paper Section III-A; the robot list
 # adds the 2013 code's torso/feet discrepancy and white fraction, spl-facts section 5).
 FEATURES: dict[str, tuple[str, ...]] = {
@@ -104,6 +106,14 @@ class VelocityGate(ConfigModel):
         "Growth of the position uncertainty with distance", "m per m", default=0.1, ge=0
     )
 
+    @model_validator(mode="after")
+    def _ordered(self) -> VelocityGate:
+        if self.min_dt > self.max_dt:
+            raise ValueError(
+                f"min_dt {self.min_dt:g} s is above max_dt {self.max_dt:g} s: no interval passes"
+            )
+        return self
+
 
 class Check(ConfigModel):
     """One binary sanity check of the 2012 sequential detector: the measurement must lie within
@@ -175,7 +185,7 @@ class GaussianColor(ConfigModel):
     """A colour class as a Gaussian in YUV with a Mahalanobis cut-off."""
 
     model: Literal["gaussian"] = Field(description="Colour model kind")
-    mean: tuple[Number, Number, Number] = described("Mean (Y, U, V)", "0..255 code values")
+    mean: tuple[CodeValue, CodeValue, CodeValue] = described("Mean (Y, U, V)", "0..255 code values")
     covariance: tuple[
         tuple[Number, Number, Number], tuple[Number, Number, Number], tuple[Number, Number, Number]
     ] = described("3x3 covariance of (Y, U, V)", "code values squared")
@@ -219,9 +229,9 @@ class BoxColor(ConfigModel):
     """A colour class as a box in YUV."""
 
     model: Literal["box"] = Field(description="Colour model kind")
-    y: tuple[Number, Number] = described("Y range, inclusive", "0..255 code values")
-    u: tuple[Number, Number] = described("U range, inclusive", "0..255 code values")
-    v: tuple[Number, Number] = described("V range, inclusive", "0..255 code values")
+    y: tuple[CodeValue, CodeValue] = described("Y range, inclusive", "0..255 code values")
+    u: tuple[CodeValue, CodeValue] = described("U range, inclusive", "0..255 code values")
+    v: tuple[CodeValue, CodeValue] = described("V range, inclusive", "0..255 code values")
 
     @model_validator(mode="after")
     def _ordered(self) -> BoxColor:

@@ -265,6 +265,25 @@ def _check_is_a_tree(ld: _Loader, files: dict[str, dict[str, Path]], team_path: 
         )
 
 
+def detector_file_errors(doc: Document, det: Any) -> list:
+    """The checks a detector file gets in a tree, for one given by its path (`--detector
+    FILE`): its colour classes named where it defines them, its feature names by object."""
+    from .detectors import FEATURES
+
+    errors: list = []
+
+    def ref(doc: Document, path: tuple, kind: str, name: str, known: Any, *_: Any) -> None:
+        known = list(known)
+        if name not in known:
+            errors.append(doc.error(path, f"unknown {kind} '{name}'; {did_you_mean(name, known)}"))
+
+    for path, r, name in refs_in(det):
+        if r.local:
+            ref(doc, path, r.kind, name, getattr(det, r.table))
+    _check_features(doc, det, FEATURES, errors.append, ref)
+    return errors
+
+
 def _check_features(doc: Document, det: Any, features: dict, err: _Err, ref: _Ref) -> None:
     """Feature names by object type, each listed once."""
     for obj in features:
