@@ -96,6 +96,23 @@ def test_labels_with_folders_and_one_line_per_ball(tmp_path):
     assert labels["b.png"] == Label(())
 
 
+@pytest.mark.parametrize(
+    "line, problem",
+    [
+        ('{"image": "a.png", "bbox": [20, 20, 10, 30]}', "is empty or reversed"),
+        ('{"image": "a.png", "bbox": [1e400, 0, 10, 10]}', "four finite pixel numbers"),
+        ('{"image": "a.png", "bbox": [0, 0, 10]}', "a box is [x0, y0, x1, y1], got [0, 0, 10]"),
+        ('{"image": 7, "bbox": null}', '"image" is 7, not a file name'),
+    ],
+)
+def test_a_bad_label_line_says_what_is_wrong_with_it(tmp_path, line, problem):
+    f = tmp_path / "l.jsonl"
+    f.write_text('{"image": "b.png", "bbox": null}\n' + line + "\n")
+    with pytest.raises(ValueError, match="l.jsonl:2: ") as exc:  # no OverflowError, no guessing
+        read_labels(f)
+    assert problem in str(exc.value)
+
+
 def test_labels_are_of_one_object_the_ball_by_default(tmp_path):
     f = tmp_path / "l.jsonl"
     f.write_text(

@@ -4,6 +4,7 @@ them: precision and recall per object and method, and why each labelled object w
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 from typing import TYPE_CHECKING
@@ -61,12 +62,16 @@ def read_labels(path: Path, obj: str = "ball") -> dict[str, Label]:
             else:
                 raw = [] if d["bbox"] is None else [d["bbox"]]
             boxes = tuple(_box(b) for b in raw)
-            name = PurePosixPath(str(d["image"]).replace("\\", "/")).name
+            if not isinstance(d["image"], str):
+                raise LabelProblem(f'"image" is {d["image"]!r}, not a file name')
+            name = PurePosixPath(d["image"].replace("\\", "/")).name
             partial = bool(d.get("partial", False))
             if name in out:
                 boxes, partial = out[name].boxes + boxes, out[name].partial or partial
             out[name] = Label(boxes, partial)
-        except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        except LabelProblem as exc:
+            raise ValueError(f"{path}:{i}: {exc}") from None
+        except (KeyError, TypeError, ValueError, AttributeError, OverflowError) as exc:
             raise ValueError(
                 f'{path}:{i}: expected {{"image": NAME, "bbox": [x0, y0, x1, y1] or null}} or '
                 f'{{"image": NAME, "bboxes": [[x0, y0, x1, y1], ...]}} ({exc.__class__.__name__})'
@@ -74,10 +79,23 @@ def read_labels(path: Path, obj: str = "ball") -> dict[str, Label]:
     return out
 
 
+class LabelProblem(ValueError):
+    """What is wrong with one label line, said plainly."""
+
+
 def _box(b) -> Box:
+    """A pixel box [x0, y0, x1, y1] (x1 and y1 exclusive) from a label."""
+    if not isinstance(b, (list, tuple)) or len(b) != 4:
+        raise LabelProblem(f"a box is [x0, y0, x1, y1], got {b!r}")
+    if not all(isinstance(v, (int, float)) and math.isfinite(v) for v in b):
+        raise LabelProblem(f"a box holds four finite pixel numbers, got {b!r}")
     x0, y0, x1, y1 = (int(v) for v in b)
-    if not (x1 > x0 and y1 > y0) or min(x0, y0) < 0 or max(x1, y1) > 1_000_000:
-        raise ValueError("not a box")
+    if not (x1 > x0 and y1 > y0):
+        raise LabelProblem(
+            f"box {b!r} is empty or reversed: x1 > x0 and y1 > y0 (x1, y1 exclusive)"
+        )
+    if min(x0, y0) < 0 or max(x1, y1) > 1_000_000:
+        raise LabelProblem(f"box {b!r} has negative or implausible pixel coordinates")
     return x0, y0, x1, y1
 
 
