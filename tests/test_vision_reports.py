@@ -261,7 +261,7 @@ def test_detector_by_path(frames, tmp_path):
     for old, new, problem in (
         ("name: orange_fraction,", "name: orange_fractoin,", "did you mean 'orange_fraction'?"),
         ("min_dt: 0.03", "min_dt: 0.9", "min_dt 0.9 s is above max_dt"),
-        ("mean: [104.83,", "mean: [300,", "less than or equal to 255, got 300"),
+        ("mean: [104.83,", "mean: [300,", "[300.0, 69.4, 188.55]: Y, U and V are code values"),
     ):
         assert old in text, old
         bad.write_text(text.replace(old, new, 1))

@@ -4,13 +4,11 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from .base import ConfigModel
 from .quantities import Angle, Duration, FieldOfView, Length, Number, described
 from .references import Ref
-
-CodeValue = Annotated[Number, Field(ge=0, le=255)]  # an 8-bit Y, U or V code value
 
 # The measurements the vision engine computes, per object type (paper Section III-A; the robot list
 # adds the 2013 code's torso/feet discrepancy and white fraction, spl-facts section 5).
@@ -181,17 +179,27 @@ class ObjectDetector(ConfigModel):
     )
 
 
+def check_code_values(values: tuple, info: ValidationInfo) -> tuple:
+    """Y, U and V are 8-bit code values, except in a class scaled by a lighting gain (the
+    colour tables' own copies, validated with context {"scaled": True})."""
+    if not (info.context or {}).get("scaled") and not all(0 <= x <= 255 for x in values):
+        raise ValueError(f"{list(values)}: Y, U and V are code values from 0 to 255")
+    return values
+
+
 class GaussianColor(ConfigModel):
     """A colour class as a Gaussian in YUV with a Mahalanobis cut-off."""
 
     model: Literal["gaussian"] = Field(description="Colour model kind")
-    mean: tuple[CodeValue, CodeValue, CodeValue] = described("Mean (Y, U, V)", "0..255 code values")
+    mean: tuple[Number, Number, Number] = described("Mean (Y, U, V)", "0..255 code values")
     covariance: tuple[
         tuple[Number, Number, Number], tuple[Number, Number, Number], tuple[Number, Number, Number]
     ] = described("3x3 covariance of (Y, U, V)", "code values squared")
     max_mahalanobis: Number = described(
         "Pixels within this Mahalanobis distance belong to the class", "sd", default=3.0, gt=0
     )
+
+    _code_values = field_validator("mean")(lambda v, info: check_code_values(v, info))
 
     @model_validator(mode="after")
     def _positive_definite(self) -> GaussianColor:
@@ -229,9 +237,11 @@ class BoxColor(ConfigModel):
     """A colour class as a box in YUV."""
 
     model: Literal["box"] = Field(description="Colour model kind")
-    y: tuple[CodeValue, CodeValue] = described("Y range, inclusive", "0..255 code values")
-    u: tuple[CodeValue, CodeValue] = described("U range, inclusive", "0..255 code values")
-    v: tuple[CodeValue, CodeValue] = described("V range, inclusive", "0..255 code values")
+    y: tuple[Number, Number] = described("Y range, inclusive", "0..255 code values")
+    u: tuple[Number, Number] = described("U range, inclusive", "0..255 code values")
+    v: tuple[Number, Number] = described("V range, inclusive", "0..255 code values")
+
+    _code_values = field_validator("y", "u", "v")(lambda v, info: check_code_values(v, info))
 
     @model_validator(mode="after")
     def _ordered(self) -> BoxColor:

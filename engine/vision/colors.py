@@ -144,7 +144,10 @@ def lit_table(colors: dict, gain: float, shade: str | None = None) -> ColorTable
 @functools.lru_cache(maxsize=64)
 def _compile(key: str, shade: str | None) -> ColorTable:
     kinds: dict[str, Any] = {"gaussian": GaussianColor, "mixture": MixtureColor, "box": BoxColor}
-    models = {n: kinds[c["model"]].model_validate(c) for n, c in json.loads(key)}
+    # the key holds classes scaled by a gain: their values may leave 0..255
+    models = {
+        n: kinds[c["model"]].model_validate(c, context={"scaled": True}) for n, c in json.loads(key)
+    }
     pts = _centres()
     best = np.full(len(pts), np.inf)
     lut = np.zeros(len(pts), np.uint8)
