@@ -65,6 +65,22 @@ def villa(*args) -> None:
     subprocess.run(cmd, check=False)
 
 
+def score(work: Path, det: Path, *extra) -> None:
+    """Step 6: every method on work/frames against work/labels.jsonl."""
+    labels = work / "labels.jsonl"
+    villa(
+        "score-detections",
+        work / "frames",
+        "--detector",
+        det,
+        "--labels",
+        labels,
+        "--method",
+        "all",
+        *extra,
+    )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--data", type=Path, default=REPO.parent / "shared" / "data" / "nao2009")
@@ -98,18 +114,7 @@ def main() -> None:
             det,
             "--force",
         )
-        villa(
-            "score-detections",
-            work / "frames",
-            "--detector",
-            det,
-            "--labels",
-            work / "labels.jsonl",
-            "--method",
-            "all",
-            "--full-only",
-            "--explain-misses",
-        )
+        score(work, det, "--full-only", "--explain-misses")
 
 
 if __name__ == "__main__":

@@ -26,7 +26,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from rehearse_new_robot import villa  # noqa: E402
+from rehearse_new_robot import score, villa  # noqa: E402
 
 from engine.config import load_tree  # noqa: E402
 from engine.config.scene import (  # noqa: E402
@@ -153,18 +153,8 @@ def main() -> None:
         colors, det = work / "colors.yaml", work / "ours.yaml"
         villa("calibrate-colors", work / "masked", work / "masks", "--out", colors)
         villa("detector", "new", "ours", "--colors", colors, "--camera", "unknown", "--out", det)
-        for extra in (["--full-only"], []):
-            villa(
-                "score-detections",
-                work / "frames",
-                "--detector",
-                det,
-                "--labels",
-                work / "labels.jsonl",
-                "--method",
-                "all",
-                *extra,
-            )
+        score(work, det, "--full-only")
+        score(work, det)
 
 
 if __name__ == "__main__":

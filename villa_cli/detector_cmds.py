@@ -87,8 +87,7 @@ def new(
 
     from engine.config import ConfigInvalid, default_root
     from engine.config.detectors import DetectorConfig
-    from engine.config.documents import load_validated
-    from engine.config.references import detector_file_errors
+    from engine.config.references import load_detector_file
     from engine.config.yaml_loader import YamlProblem, load_document
     from engine.vision.builder import describe_camera, new_detector
 
@@ -132,10 +131,7 @@ def new(
         draft = Path(tmp) / target.name
         draft.write_text(text, encoding="utf-8")
         try:
-            det, doc = load_validated(draft, DetectorConfig)
-            errors = detector_file_errors(doc, det)
-            if errors:
-                raise ConfigInvalid(errors)
+            load_detector_file(draft)
         except ConfigInvalid as exc:
             fail_invalid(exc, f"in the detector written for {target}; nothing was written")
     write_out(target, text)

@@ -56,19 +56,14 @@ def pick_detector(config, name: str | None):
     over the tree's colours and features), or of the team's."""
     if name and (name.endswith((".yaml", ".yml")) or "/" in name):
         from engine.config import ConfigInvalid
-        from engine.config.detectors import DetectorConfig
-        from engine.config.documents import load_validated
 
         path = Path(name)
         if not path.is_file():
             fail(f"{name}: no such detector file")
-        from engine.config.references import detector_file_errors
+        from engine.config.references import load_detector_file
 
         try:
-            det, doc = load_validated(path, DetectorConfig)
-            errors = detector_file_errors(doc, det)
-            if errors:
-                raise ConfigInvalid(errors)
+            det = load_detector_file(path)
         except ConfigInvalid as exc:
             fail_invalid(exc, f"in {name}")
         return path.stem, det

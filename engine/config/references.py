@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 
 from pydantic import BaseModel
 
-from .errors import ConfigError, did_you_mean
+from .errors import ConfigError, ConfigInvalid, did_you_mean
 from .yaml_loader import Document
 
 if TYPE_CHECKING:
@@ -282,6 +282,19 @@ def detector_file_errors(doc: Document, det: Any) -> list:
             ref(doc, path, r.kind, name, getattr(det, r.table))
     _check_features(doc, det, FEATURES, errors.append, ref)
     return errors
+
+
+def load_detector_file(path: Path) -> Any:
+    """A detector file outside a tree, validated as a tree validates its own (raises
+    ConfigInvalid with every problem)."""
+    from .detectors import DetectorConfig
+    from .documents import load_validated
+
+    det, doc = load_validated(path, DetectorConfig)
+    errors = detector_file_errors(doc, det)
+    if errors:
+        raise ConfigInvalid(errors)
+    return det
 
 
 def _check_features(doc: Document, det: Any, features: dict, err: _Err, ref: _Ref) -> None:
