@@ -210,9 +210,19 @@ def test_a_new_robot_by_the_readme_steps_on_pose_less_real_frames(shared_data, t
         r = CliRunner().invoke(cli, [str(a) for a in args])
         assert r.exit_code == 0, r.output
     assert "75 of 75 images: no camera pose" in r.output
-    labels = [json.loads(x) for x in (tmp_path / "labels.jsonl").read_text().splitlines()]
-    truth = {d["image"]: d["bbox"] for d in labels if not d["partial"]}
-    rows = [json.loads(x) for x in (tmp_path / "sel.jsonl").read_text().splitlines()]
+    counts = _counts(tmp_path / "labels.jsonl", tmp_path / "sel.jsonl", full_only=True)
+    tp, fp, fn = counts["gaussian"]
+    assert tp + fn == 47  # the 75 frames' full balls
+    assert tp / (tp + fp) >= 0.95 and tp / (tp + fn) >= 0.85  # the issue's goal, another robot
+    f1 = {m: 2 * t / (2 * t + f + n) for m, (t, f, n) in counts.items()}
+    assert f1["gaussian"] >= f1["naive"]
+
+
+def _counts(labels_path, selections_path, full_only: bool) -> dict:
+    """(TP, FP, FN) of each method, counted by hand from the labels and the --out JSONL."""
+    labels = [json.loads(x) for x in labels_path.read_text().splitlines()]
+    truth = {d["image"]: d["bbox"] for d in labels if not (full_only and d["partial"])}
+    rows = [json.loads(x) for x in selections_path.read_text().splitlines()]
     counts = {}
     for method in ("gaussian", "naive"):
         tp = fp = fn = 0
@@ -224,8 +234,41 @@ def test_a_new_robot_by_the_readme_steps_on_pose_less_real_frames(shared_data, t
             tp, fp = tp + hit, fp + (sel is not None and not hit)
             fn += box is not None and not hit
         counts[method] = (tp, fp, fn)
-    tp, fp, fn = counts["gaussian"]
-    assert tp + fn == 47  # the 75 frames' full balls
-    assert tp / (tp + fp) >= 0.95 and tp / (tp + fn) >= 0.85  # the issue's goal, another robot
-    f1 = {m: 2 * t / (2 * t + f + n) for m, (t, f, n) in counts.items()}
-    assert f1["gaussian"] >= f1["naive"]
+    return counts
+
+
+@pytest.mark.slow
+def test_the_readme_steps_in_a_rendered_hall_villa_was_not_calibrated_for(tmp_path):
+    # scripts/rehearse_rendered_hall.py, smaller: another carpet, floor, walls and ball colour,
+    # ball-coloured clutter, 10 exactly masked frames, 40 scored with their camera poses
+    import sys
+
+    from helpers import REPO
+
+    sys.path.insert(0, str(REPO / "scripts"))
+    from rehearse_rendered_hall import prepare
+
+    prepare(tmp_path, 40, 0, sidecars=True, size=(320, 240))
+    colors, det, sel = tmp_path / "c.yaml", tmp_path / "ours.yaml", tmp_path / "sel.jsonl"
+    steps = [
+        ["calibrate-colors", tmp_path / "masked", tmp_path / "masks", "--out", colors],
+        ["detector", "new", "ours", "--colors", colors, "--camera", "unknown", "--out", det],
+        [
+            "score-detections",
+            tmp_path / "frames",
+            "--detector",
+            det,
+            "--method",
+            "all",
+            "--out",
+            sel,
+        ],
+    ]
+    for args in steps:
+        r = CliRunner().invoke(cli, [str(a) for a in args])
+        assert r.exit_code == 0, r.output
+    counts = _counts(tmp_path / "labels.jsonl", sel, full_only=False)
+    (tp, fp, fn), (ntp, nfp, nfn) = counts["gaussian"], counts["naive"]
+    assert tp + fn >= 25  # balls in view, the cut ones included
+    assert tp / (tp + fp) >= 0.95 and tp / (tp + fn) >= 0.95
+    assert 2 * tp / (2 * tp + fp + fn) > 2 * ntp / (2 * ntp + nfp + nfn)
