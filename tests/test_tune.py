@@ -131,6 +131,15 @@ def test_tune_plays_real_games_and_writes_a_profile_config_use_accepts(tmp_path,
         (("path: roles.defender.offset.0", "path: roles.defender.x_clamp"), 9, "not a number"),
         (("metric: goal difference", "metric: goals"), 5, "unknown metric 'goals'"),
         (("min: -3.0, max: -1.0", "min: -1.0, max: -3.0"), 9, "must be below max"),
+        (("name: defender_x", "name: clearance"), 1, "parameter name 'clearance' is given twice"),
+        (
+            (
+                "formations/default.yaml, path: roles.defender.offset.0",
+                "kicks/default.yaml, path: strategies.default.slow_kick_clearance",
+            ),  # noqa: E501
+            1,
+            "slow_kick_clearance is tuned twice",
+        ),
     ],
 )
 def test_bad_tune_files_get_file_and_line(tmp_path, tree, edit, line, message):

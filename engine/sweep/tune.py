@@ -102,6 +102,18 @@ class TuneFile(ConfigModel):
         default=0.3, gt=0, le=1, description="First step, as a share of each parameter's range"
     )
 
+    @model_validator(mode="after")
+    def _distinct(self) -> TuneFile:
+        names = [p.name for p in self.parameters]
+        twice = sorted({n for n in names if names.count(n) > 1})
+        if twice:  # the history and the best profile name each parameter
+            raise ValueError(f"parameter name '{twice[0]}' is given twice; name each once")
+        places = [(p.file, p.path) for p in self.parameters]
+        same = next((pl for pl in places if places.count(pl) > 1), None)
+        if same is not None:
+            raise ValueError(f"{same[0]}: {same[1]} is tuned twice; tune each number once")
+        return self
+
 
 def score(metric: str, rec: dict) -> float | None:
     """One game's score for the objective."""
