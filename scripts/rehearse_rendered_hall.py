@@ -7,7 +7,7 @@ built and scored on the other frames with villa commands alone, without sidecars
 pose), or with `--sidecars` (each frame's camera pose, as a robot logs it; stills 10 s apart).
 
     .venv/bin/python scripts/rehearse_rendered_hall.py [--frames 80] [--seed 0] [--sidecars]
-        [--size 640x480] [--keep DIR]
+        [--size 640x480] [--jpeg] [--keep DIR]
 """
 
 from __future__ import annotations
@@ -101,9 +101,16 @@ def mask_of(frame) -> np.ndarray:
     return m
 
 
-def prepare(work: Path, frames: int, seed: int, sidecars: bool = False, size=(640, 480)) -> dict:
-    """frames/ (sidecars optional) and labels.jsonl; masked/ and masks/ for the first frames
-    whose ball is in view. Returns counts."""
+def prepare(
+    work: Path,
+    frames: int,
+    seed: int,
+    sidecars: bool = False,
+    size=(640, 480),
+    jpeg: bool = False,
+) -> dict:
+    """frames/ (sidecars optional; PNG, or JPEG of quality 75) and labels.jsonl; masked/ and
+    masks/ (PNG) for the first frames whose ball is in view. Returns counts."""
     for sub in ("frames", "masked", "masks"):
         (work / sub).mkdir(parents=True, exist_ok=True)
     field = load_tree(REPO).field
@@ -114,15 +121,15 @@ def prepare(work: Path, frames: int, seed: int, sidecars: bool = False, size=(64
         f = Renderer(sc, field).render(rng)
         ball = next(o for o in f.objects if o.get("kind") == "ball")
         box = ball.get("bbox")
-        name = f"img{i:03d}.png"
+        name = f"img{i:03d}" + (".jpg" if jpeg else ".png")
         if box is not None and masked < MASKED:
-            Image.fromarray(f.rgb).save(work / "masked" / name)
-            Image.fromarray(mask_of(f), mode="L").save(work / "masks" / name)
+            Image.fromarray(f.rgb).save(work / "masked" / name, quality=75)
+            Image.fromarray(mask_of(f), mode="L").save(work / "masks" / f"img{i:03d}.png")
             masked += 1
             continue
         w, h = sc.camera.size
         partial = box is not None and (box[0] <= 0 or box[1] <= 0 or box[2] >= w or box[3] >= h)
-        Image.fromarray(f.rgb).save(work / "frames" / name)
+        Image.fromarray(f.rgb).save(work / "frames" / name, quality=75)
         if sidecars:  # stills 10 s apart: no velocity between them
             (work / "frames" / f"img{i:03d}.json").write_text(sidecar(sc, f, i, 10.0 * i))
         lines.append(json.dumps({"image": name, "bbox": box, "partial": partial}))
@@ -139,12 +146,13 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--sidecars", action="store_true", help="write each frame's camera pose")
     ap.add_argument("--size", default="640x480", help="image size WxH")
+    ap.add_argument("--jpeg", action="store_true", help="frames as JPEG of quality 75")
     ap.add_argument("--keep", type=Path, help="work in this folder and keep it")
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         work = a.keep or Path(tmp)
         w, h = (int(v) for v in a.size.split("x"))
-        counts = prepare(work, a.frames, a.seed, a.sidecars, (w, h))
+        counts = prepare(work, a.frames, a.seed, a.sidecars, (w, h), a.jpeg)
         print(
             f"{counts['frames']} frames to score: {counts['balls']} with the ball in view "
             f"({counts['partial']} cut by the border); {MASKED} more masked",
