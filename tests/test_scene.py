@@ -245,6 +245,15 @@ def test_experiment_table1_cli(tmp_path):
         ("size: [0, 480]", "camera.size[0]: Input should be greater than or equal to 2"),
         ("fov: [0deg, 40deg]", "camera.fov[0]: Input should be greater than 0"),
         ("fov: [200deg, 40deg]", "camera.fov[0]: Input should be less than 3.1416"),
+        ("camera_pose: [[1, 0], [0, 1]]", "camera_pose must be a 4x4 matrix"),
+        (
+            "camera_pose: [[2, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.5], [0, 0, 0, 1]]",
+            "rotation must be orthonormal and right-handed",
+        ),
+        (
+            "camera_pose: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.5], [0, 0, 1, 1]]",
+            "its last row 0 0 0 1",
+        ),
     ],
 )
 def test_a_camera_no_renderer_can_have_is_refused_in_one_line(tmp_path, camera, problem):
@@ -258,3 +267,11 @@ def test_a_render_size_over_a_camera_frame_is_a_usage_error(tmp_path):
     args = ["render", str(REPO / "scenes" / "two_balls.yaml"), "--out", str(tmp_path)]
     r = CliRunner().invoke(cli, [*args, "--size", "9000x9000"])
     assert r.exit_code == 2 and "'9000x9000' is 81 MP, more than a camera frame" in r.output
+
+
+def test_colours_beyond_a_byte_are_refused_by_line(tmp_path):
+    scene = tmp_path / "s.yaml"
+    scene.write_text("objects:\n  - {kind: robot, position: [1, 0], jersey: [300, 0, 0]}\n")
+    r = CliRunner().invoke(cli, ["render", str(scene), "--frames", "1", "--out", str(tmp_path)])
+    assert r.exit_code == 1 and "s.yaml:2:" in r.output
+    assert "objects[0].jersey[0]: Input should be less than or equal to 255, got 300" in r.output

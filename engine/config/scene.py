@@ -3,14 +3,16 @@ and the per-frame variation. Field frame, metres and radians; colours are sRGB 0
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from .base import ConfigModel
 from .quantities import Angle, FieldOfView, Length, Number, described
 
-RGB = tuple[int, int, int]
+_Channel = Annotated[int, Field(ge=0, le=255)]
+RGB = tuple[_Channel, _Channel, _Channel]  # sRGB, 0..255 a channel
 MAX_FRAME_PIXELS = 16_000_000  # px: frames villa renders, and images it reads by default
 _Side = Annotated[int, Field(ge=2, description="px")]
 
@@ -29,6 +31,28 @@ class SceneCamera(ConfigModel):
     fov: tuple[FieldOfView, FieldOfView] = described(
         "Horizontal and vertical field of view", "rad", default=(1.0641, 0.8315)
     )
+
+    @field_validator("camera_pose")
+    @classmethod
+    def _rigid(cls, m: list[list[float]] | None) -> list[list[float]] | None:
+        """A rigid 4x4 transform, checked in plain floats (validation needs no numpy)."""
+        if m is None:
+            return m
+        if len(m) != 4 or any(len(row) != 4 for row in m):
+            raise ValueError("camera_pose must be a 4x4 matrix: 4 rows of 4 numbers")
+        if not all(math.isfinite(v) for row in m for v in row) or m[3] != [0, 0, 0, 1]:
+            raise ValueError("camera_pose must be finite, its last row 0 0 0 1")
+        r = [row[:3] for row in m[:3]]
+        gram = [[sum(a * b for a, b in zip(r[i], r[j])) for j in range(3)] for i in range(3)]
+        det = (
+            r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
+            - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
+            + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0])
+        )
+        if any(abs(gram[i][j] - (i == j)) > 1e-6 for i in range(3) for j in range(3)) or det < 0:
+            raise ValueError("camera_pose's rotation must be orthonormal and right-handed")
+        return m
+
     size: tuple[_Side, _Side] = Field(default=(640, 480), description="Image size (W, H) [px]")
     fps: Number = described(
         "Frame rate (time stamps of the rendered sequence)", "Hz", default=30.0, gt=0

@@ -10,6 +10,7 @@ from pydantic import Field
 from .base import ConfigModel
 from .quantities import Angle, Duration, Length, Number, described
 from .references import Ref
+from .scene import RGB
 
 WALK_LIMIT = 3.0  # m/s
 
@@ -285,7 +286,7 @@ class VisionSettings(ConfigModel):
     venue: Annotated[str, Ref("venues", "venue")] = Field(
         default="clean", description="Venue from `venues/`: hall colours and off-field clutter"
     )
-    jerseys: dict[str, tuple[int, int, int]] = Field(
+    jerseys: dict[str, RGB] = Field(
         default_factory=lambda: {"home": (0, 60, 200), "away": (220, 20, 40)},
         description="Jersey colours (RGB) of the home and away team",
     )
