@@ -5,6 +5,7 @@ import json
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from helpers import REPO
 
 from engine.sim.game import Game
 from engine.sim.vision import VisionPerception
@@ -127,3 +128,14 @@ def test_cli_compares_two_detectors_on_the_same_seeds():
     assert r.exit_code == 2 and "need --perception vision" in r.output
     r = CliRunner().invoke(cli, ["simulate", "game", "--vs-detectors", "nao2009"])
     assert r.exit_code == 2 and "need --perception vision" in r.output  # not ignored silently
+
+
+def test_vision_games_take_a_detector_file_by_its_path(tmp_path):
+    det = tmp_path / "ours.yaml"
+    det.write_text((REPO / "detectors" / "default.yaml").read_text())
+    args = ["simulate", "game", "--perception", "vision", "--minutes", "0.02"]
+    r = CliRunner().invoke(cli, [*args, "--detectors", str(det)])
+    assert r.exit_code == 0, r.output
+    det.write_text(det.read_text().replace("name: orange_fraction,", "name: orange_frac,", 1))
+    r = CliRunner().invoke(cli, [*args, "--vs-detectors", str(det)])
+    assert r.exit_code == 1 and "did you mean 'orange_fraction'?" in r.output

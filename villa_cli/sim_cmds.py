@@ -21,6 +21,7 @@ from villa_cli.main import (
     write_out,
 )
 from villa_cli.strategy_cmds import check_formation
+from villa_cli.vision_cmds import pick_detector
 
 BASELINE = Path(__file__).resolve().parents[1] / "baselines" / "simple"
 
@@ -58,10 +59,8 @@ def perception_options(f):
 
 
 def detector_of(config, name: str | None, what: str):
-    """The named detector, or None for no name."""
-    return (
-        None if name is None else config.detectors[choose(name, config.detectors, "detector", what)]
-    )
+    """The detector of that name or file, or None for no name."""
+    return None if name is None else pick_detector(config, name, what)[1]
 
 
 def wdl(summary: dict) -> str:

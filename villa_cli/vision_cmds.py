@@ -51,23 +51,22 @@ def parse_size(value: str | None) -> tuple[int, int] | None:
     return w, h
 
 
-def pick_detector(config, name: str | None):
+def pick_detector(config, name: str | None, what: str = "--detector"):
     """(name, config) of the named detector, of a detector file given by its path (validated
-    over the tree's colours and features), or of the team's."""
+    as the tree validates its own), or of the team's."""
     if name and (name.endswith((".yaml", ".yml")) or "/" in name):
         from engine.config import ConfigInvalid
+        from engine.config.references import load_detector_file
 
         path = Path(name)
         if not path.is_file():
             fail(f"{name}: no such detector file")
-        from engine.config.references import load_detector_file
-
         try:
             det = load_detector_file(path)
         except ConfigInvalid as exc:
             fail_invalid(exc, f"in {name}")
         return path.stem, det
-    name = choose(name or config.team.detector or "", config.detectors, "detector", "--detector")
+    name = choose(name or config.team.detector or "", config.detectors, "detector", what)
     return name, config.detectors[name]
 
 
