@@ -252,3 +252,16 @@ def test_a_negative_seed_is_a_usage_error_not_an_internal_one(args):
     # numpy's generators refuse negative seeds with a ValueError deep in a game
     r = CliRunner().invoke(cli, [*args, "--seed", "-5"])
     assert r.exit_code == 2 and "'--seed': -5 is not in the range x>=0" in r.output, r.output
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["score-detections", "/dev/null"],
+        ["calibrate-colors", "/dev/null", "/dev/null", "--out", "unused.yaml"],
+    ],
+)
+def test_a_device_given_as_a_folder_is_a_usage_error(args):
+    # click's Path(file_okay=False) lets a device through: listing it was an internal error
+    r = CliRunner().invoke(cli, args)
+    assert r.exit_code == 2 and "'/dev/null' is not a folder" in r.output, r.output

@@ -9,7 +9,7 @@ from pathlib import Path
 import click
 
 from engine.files import write_atomic  # standard library only: keeps start-up light
-from villa_cli.main import FiniteRange, cli, fail, load_config, plural, write_out
+from villa_cli.main import FiniteRange, Folder, cli, fail, load_config, plural, write_out
 from villa_cli.vision_cmds import MAX_PIXELS_OPTION, OBJECT_CHOICES, parse_size, pick_detector
 
 CLASS_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*$")
@@ -33,8 +33,8 @@ def class_names(value: str) -> list[str]:
 
 
 @cli.command("calibrate-colors")
-@click.argument("images", type=click.Path(exists=True, file_okay=False, path_type=Path))
-@click.argument("masks", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.argument("images", type=Folder())
+@click.argument("masks", type=Folder())
 @click.option(
     "--classes",
     default="orange,green,white",
@@ -169,7 +169,7 @@ def _cutout_pairs(frames: list, masks: Path, names: list[str], max_pixels: int) 
 @click.option(
     "--images",
     "folder",
-    type=click.Path(exists=True, file_okay=False, path_type=Path),
+    type=Folder(),
     required=True,
 )
 @click.option(

@@ -215,6 +215,19 @@ def read_json_object(path: Path, what: str) -> dict:
     return data
 
 
+class Folder(click.Path):
+    """An existing folder to read (click's Path lets a device such as /dev/null through)."""
+
+    def __init__(self) -> None:
+        super().__init__(exists=True, file_okay=False, path_type=Path)
+
+    def convert(self, value, param, ctx):
+        path = super().convert(value, param, ctx)
+        if not os.path.isdir(path):
+            self.fail(f"'{value}' is not a folder", param, ctx)
+        return path
+
+
 # seeds of numpy's and Python's generators: any non-negative integer
 SEED = click.IntRange(min=0)
 

@@ -12,6 +12,7 @@ import click
 
 from engine.files import write_atomic  # standard library only: keeps start-up light
 from villa_cli.main import (
+    Folder,
     choose,
     cli,
     fail,
@@ -80,7 +81,7 @@ MAX_PIXELS_OPTION = click.option(
 
 
 @cli.command("score-detections")
-@click.argument("folder", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.argument("folder", type=Folder())
 @click.option(
     "--object", "obj", type=click.Choice(list(OBJECT_CHOICES)), default="ball", show_default=True
 )
