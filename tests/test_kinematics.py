@@ -359,3 +359,6 @@ def test_villa_kinematics_says_what_it_assumed(tmp_path):
     assert r.exit_code == 0 and r.stderr == "" and r.stdout.startswith("stance foot: left  ")
     out = CliRunner().invoke(cli, ["kinematics", "--joints", str(j), "--format", "json"])
     assert json.loads(out.stdout)["stance_from"] == "assumed (no FSR readings)"
+    f.write_text(json.dumps({"LFsrFL": 20.0, "RFsrRR": -3.0}))  # a bad calibration
+    r = CliRunner().invoke(cli, ["kinematics", "--joints", str(j), "--fsr", str(f)])
+    assert r.exit_code == 0 and f"{f}: RFsrRR = -3 N is negative" in r.stderr

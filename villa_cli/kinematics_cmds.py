@@ -44,6 +44,7 @@ from villa_cli.main import cli, fail, read_json_object
 def kinematics(joints_file: Path, fsr_file: Path | None, fmt: str, frame: str, tie: str) -> None:
     """Nao forward kinematics: every body part, the stance foot and both cameras."""
     from engine.kinematics import body_report, fsr_vector, joint_vector
+    from engine.kinematics.report import fsr_warnings
 
     joints = read_json_object(joints_file, "joint")
     fsr = read_json_object(fsr_file, "FSR") if fsr_file else None
@@ -56,6 +57,8 @@ def kinematics(joints_file: Path, fsr_file: Path | None, fmt: str, frame: str, t
     report, warnings = body_report(joints, fsr, frame, tie)
     for w in warnings:
         click.echo(f"villa: warning: {joints_file}: {w}", err=True)
+    for w in fsr_warnings(fsr or {}):
+        click.echo(f"villa: warning: {fsr_file}: {w}", err=True)
     if fsr is None:
         click.echo(
             f"villa: note: no --fsr readings: the stance foot is assumed to be the {tie} foot "

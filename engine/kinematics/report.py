@@ -58,3 +58,12 @@ def missing_joints(joints: Mapping[str, float]) -> list[str]:
         return []
     shown = ", ".join(missing[:4]) + (", ..." if len(missing) > 4 else "")
     return [f"{len(missing)} of {len(JOINTS)} joints not given ({shown}): taken as 0 rad"]
+
+
+def fsr_warnings(fsr: Mapping[str, float]) -> list[str]:
+    """Readings no FSR gives: negative forces (used as given, as joint angles are)."""
+    return [
+        f"{name} = {value:g} N is negative (a sensor reads 0 or more); used as given"
+        for name, value in fsr.items()
+        if value < 0
+    ]
