@@ -57,8 +57,11 @@ class GameInfo:
     half: Annotated[Literal[1, 2], Field(description="Half")] = 1
     seconds_remaining: Annotated[Duration, described("Time left in the half", "s", ge=0)] = 600.0
     score: Annotated[
-        tuple[Annotated[int, Strict(), Field(ge=0)], Annotated[int, Strict(), Field(ge=0)]],
-        Field(description="Goals (own, opponent)"),
+        tuple[
+            Annotated[int, Strict(), Field(ge=0, le=255)],
+            Annotated[int, Strict(), Field(ge=0, le=255)],
+        ],
+        Field(description="Goals (own, opponent); the GameController's score is one byte"),
     ] = (0, 0)
     kickoff: Annotated[
         Literal["own", "opponent", "drop_ball"] | None,
