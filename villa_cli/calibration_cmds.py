@@ -26,7 +26,9 @@ def class_names(value: str) -> list[str]:
                 f"mask value {i} {what}; give names of letters, digits and _, e.g. "
                 "orange,green,white"
             )
-    twice = sorted({n for n in names if names.count(n) > 1})
+    from engine.config.errors import repeated
+
+    twice = repeated(names)
     if twice:
         raise click.BadParameter(f"'{twice[0]}' names two mask values; give each class once")
     return names

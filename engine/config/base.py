@@ -1,8 +1,19 @@
 """The base of every config model: unknown keys rejected, non-finite numbers rejected, immutable."""
 
+from collections.abc import Sequence
+
 from pydantic import BaseModel, ConfigDict, model_validator
 
 from .quantities import Length, described
+
+
+def det3(m: Sequence[Sequence[float]]) -> float:
+    """Determinant of a 3x3 matrix (rows), in plain floats: validation needs no numpy."""
+    return float(
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+        - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    )
 
 
 class ConfigModel(BaseModel):

@@ -6,7 +6,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
-from .base import ConfigModel
+from .base import ConfigModel, det3
 from .quantities import Angle, Duration, FieldOfView, Length, Number, described
 from .references import Ref
 
@@ -213,12 +213,7 @@ class GaussianColor(ConfigModel):
         # Sylvester's criterion: a symmetric matrix is positive definite iff its leading
         # principal minors are positive (plain Python: validation needs no numpy)
         m2 = c[0][0] * c[1][1] - c[0][1] * c[1][0]
-        m3 = (
-            c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1])
-            - c[0][1] * (c[1][0] * c[2][2] - c[1][2] * c[2][0])
-            + c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0])
-        )
-        if not (c[0][0] > 0 and m2 > 0 and m3 > 0):
+        if not (c[0][0] > 0 and m2 > 0 and det3(c) > 0):
             raise ValueError("covariance must be positive definite (all eigenvalues > 0)")
         return self
 

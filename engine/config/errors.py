@@ -50,6 +50,12 @@ def format_path(path: tuple) -> str:
     return out
 
 
+def repeated(items: Iterable) -> list:
+    """The items that occur more than once, each once, in the order they first occur."""
+    items = list(items)
+    return [x for i, x in enumerate(items) if items.count(x) > 1 and items.index(x) == i]
+
+
 def did_you_mean(name: str, known: Iterable[str]) -> str:
     """A hint for an unknown name: the closest known one, then every known name."""
     known = sorted(set(known))

@@ -8,7 +8,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from .base import ConfigModel
+from .base import ConfigModel, det3
 from .quantities import Angle, FieldOfView, Length, Number, described
 
 _Channel = Annotated[int, Field(ge=0, le=255)]
@@ -31,6 +31,10 @@ class SceneCamera(ConfigModel):
     fov: tuple[FieldOfView, FieldOfView] = described(
         "Horizontal and vertical field of view", "rad", default=(1.0641, 0.8315)
     )
+    size: tuple[_Side, _Side] = Field(default=(640, 480), description="Image size (W, H) [px]")
+    fps: Number = described(
+        "Frame rate (time stamps of the rendered sequence)", "Hz", default=30.0, gt=0
+    )
 
     @field_validator("camera_pose")
     @classmethod
@@ -44,19 +48,10 @@ class SceneCamera(ConfigModel):
             raise ValueError("camera_pose must be finite, its last row 0 0 0 1")
         r = [row[:3] for row in m[:3]]
         gram = [[sum(a * b for a, b in zip(r[i], r[j])) for j in range(3)] for i in range(3)]
-        det = (
-            r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
-            - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
-            + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0])
-        )
-        if any(abs(gram[i][j] - (i == j)) > 1e-6 for i in range(3) for j in range(3)) or det < 0:
+        off = any(abs(gram[i][j] - (i == j)) > 1e-6 for i in range(3) for j in range(3))
+        if off or det3(r) < 0:
             raise ValueError("camera_pose's rotation must be orthonormal and right-handed")
         return m
-
-    size: tuple[_Side, _Side] = Field(default=(640, 480), description="Image size (W, H) [px]")
-    fps: Number = described(
-        "Frame rate (time stamps of the rendered sequence)", "Hz", default=30.0, gt=0
-    )
 
     @model_validator(mode="after")
     def _camera_sized(self) -> SceneCamera:

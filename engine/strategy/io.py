@@ -7,6 +7,7 @@ from pathlib import Path
 
 from ..config import ConfigInvalid, TeamConfig
 from ..config.documents import load_validated
+from ..config.errors import repeated
 from ..config.yaml_loader import Document
 from .world import WorldSnapshot
 
@@ -16,8 +17,7 @@ def load_world(path: Path | str, config: TeamConfig | None = None) -> WorldSnaps
     names = config.field.names() if config is not None else {}
     world: WorldSnapshot
     world, doc = load_validated(path, WorldSnapshot, {"names": names})
-    numbers = [r.number for r in world.robots]
-    dup = sorted({n for n in numbers if numbers.count(n) > 1})
+    dup = sorted(repeated(r.number for r in world.robots))
     if dup:
         raise ConfigInvalid([doc.error(("robots",), f"player number(s) {dup} listed twice")])
     if config is not None:

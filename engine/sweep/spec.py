@@ -29,7 +29,7 @@ from pydantic import Field, model_validator
 
 from ..config.base import ConfigModel
 from ..config.documents import load_validated
-from ..config.errors import ConfigError, ConfigInvalid
+from ..config.errors import ConfigError, ConfigInvalid, repeated
 from ..config.profiles import BASE, files_of, layers_for, override_errors
 from ..config.tree import TeamConfig, check_tree_docs, digest
 from ..config.yaml_loader import Document
@@ -159,9 +159,9 @@ def load_sweep(path: Path, root: Path) -> Sweep:
     spec, doc = load_validated(path, SweepFile)
     expanded = _expand(spec)
     names = [n for n, _ in expanded]
-    dup = next((n for n in names if names.count(n) > 1), None)
-    if dup is not None:
-        raise ConfigInvalid([doc.error(("cells",), f"two cells are named '{dup}'")])
+    dup = repeated(names)
+    if dup:
+        raise ConfigInvalid([doc.error(("cells",), f"two cells are named '{dup[0]}'")])
     reference = spec.reference or names[0]
     if reference not in names:
         raise ConfigInvalid(

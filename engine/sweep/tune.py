@@ -31,7 +31,7 @@ from pydantic import Field, model_validator
 
 from ..config.base import ConfigModel
 from ..config.documents import load_validated
-from ..config.errors import ConfigError, ConfigInvalid
+from ..config.errors import ConfigError, ConfigInvalid, repeated
 from ..config.profiles import resolved_files
 from ..config.yaml_loader import Document
 from ..sim.batch import METRICS
@@ -104,14 +104,12 @@ class TuneFile(ConfigModel):
 
     @model_validator(mode="after")
     def _distinct(self) -> TuneFile:
-        names = [p.name for p in self.parameters]
-        twice = sorted({n for n in names if names.count(n) > 1})
+        twice = repeated(p.name for p in self.parameters)
         if twice:  # the history and the best profile name each parameter
             raise ValueError(f"parameter name '{twice[0]}' is given twice; name each once")
-        places = [(p.file, p.path) for p in self.parameters]
-        same = next((pl for pl in places if places.count(pl) > 1), None)
-        if same is not None:
-            raise ValueError(f"{same[0]}: {same[1]} is tuned twice; tune each number once")
+        same = repeated((p.file, p.path) for p in self.parameters)
+        if same:
+            raise ValueError(f"{same[0][0]}: {same[0][1]} is tuned twice; tune each number once")
         return self
 
 
