@@ -39,6 +39,7 @@ def class_names(value: str) -> list[str]:
 @click.argument("masks", type=Folder())
 @click.option(
     "--classes",
+    "names",
     default="orange,green,white",
     show_default=True,
     callback=lambda ctx, param, value: class_names(value),
@@ -65,7 +66,7 @@ def class_names(value: str) -> list[str]:
 def calibrate_colors(
     images: Path,
     masks: Path,
-    classes: list[str],
+    names: list[str],
     cutouts: bool,
     out: Path,
     max_mahalanobis: float,
@@ -80,7 +81,6 @@ def calibrate_colors(
     from engine.vision.calibrate import fit_colors
     from engine.vision.images import FrameError, image_files, load_pixels, no_images_hint
 
-    names = classes
     if not image_files(images):
         fail(no_images_hint(images))
     frames = []

@@ -55,9 +55,8 @@ def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) ->
         ux, uy = math.cos(tth), math.sin(tth)
         ax, ay = bx - reach * ux, by - reach * uy  # stand behind the ball
         # in front of the ball: walk around it first
-        if (x - bx) * ux + (y - by) * uy > -0.05 and math.hypot(
-            x - bx, y - by
-        ) < prof.walk_around_within:
+        in_front = (x - bx) * ux + (y - by) * uy > -0.05
+        if in_front and math.hypot(x - bx, y - by) < prof.walk_around_within:
             side = 1.0 if (x - bx) * -uy + (y - by) * ux > 0 else -1.0
             back, aside = prof.walk_around
             ax, ay = bx - back * ux - side * aside * uy, by - back * uy + side * aside * ux

@@ -237,19 +237,13 @@ def _best_ranked(cands: list[Candidate]) -> Candidate | None:
     expected factor rather than left out: a product of fewer factors is not a better ball.
     Features no candidate has (no camera pose) change no ranking."""
     accepted = [c for c in cands if c.accepted]
-    if len(accepted) < 2:
-        return accepted[0] if accepted else None
     seen = {s.name for c in accepted for s in c.scores if s.factor is not None}
 
     def rank(c: Candidate) -> float:
         lacks = sum(1 for s in c.scores if s.factor is None and s.name in seen)
         return c.fitness * EXPECTED_FACTOR**lacks
 
-    best = accepted[0]
-    for c in accepted[1:]:  # the first of equals, as before
-        if rank(c) > rank(best):
-            best = c
-    return best
+    return max(accepted, key=rank, default=None)  # the first of equals, as before
 
 
 def velocity(
