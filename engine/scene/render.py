@@ -47,15 +47,13 @@ class Frame:
 
 _CORNERS = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)], float)
 _NEAR = 0.01  # m, the near plane
-_EMPTY = np.zeros(0, np.int64)
+_EMPTY = (0, 0, 0, 0)  # a pixel window (u0, u1, v0, v1) with no pixels
 _EDGES = np.array(
     [(i, j) for i in range(8) for j in range(i + 1, 8) if bin(i ^ j).count("1") == 1]
 )  # the 12 edges of a box
 
 
-def _indices(u0: int, u1: int, v0: int, v1: int, width: int) -> np.ndarray:
-    """Flat indices of the pixels of columns u0..u1-1 and rows v0..v1-1."""
-    return (np.arange(v0, v1)[:, None] * width + np.arange(u0, u1)[None, :]).ravel()
+Window = tuple[int, int, int, int]  # pixels of columns u0..u1-1 and rows v0..v1-1
 
 
 class Renderer:
@@ -180,12 +178,15 @@ class Renderer:
         depth = np.full(n, np.inf, np.float32)
         ids = np.full(n, -1, np.int16)
         material = np.zeros(n, np.uint8)
-        self.venue.draw(true_pose, d, depth, material)
+        w, h = self.size
+        # the rays' x, y and z as three (H, W) images (a copy 1.5x faster than cv2.split)
+        planes = np.ascontiguousarray(d.reshape(h, w, 3).transpose(2, 0, 1))
+        self.venue.draw(true_pose, planes, depth, material)
         painted = []  # objects' (pixels, colours), applied over the venue in drawing order
-        for s, idx in zip(shapes, self._pixels(shapes, true_pose)):
-            if idx is not None and idx.size == 0:
+        for s, win in zip(shapes, self._pixels(shapes, true_pose)):
+            if win[0] >= win[1] or win[2] >= win[3]:
                 continue
-            hit = self._shape(s, o, d, true_pose, depth, ids, material, idx)
+            hit = self._shape(s, o, planes, depth, ids, material, win)
             if hit is not None:
                 painted.append(hit)
         balls = [s for s in shapes if s.material == "ball"]
@@ -193,22 +194,22 @@ class Renderer:
         gain = np.float32(var.gain * (1.0 + rng.normal(0.0, var.gain_sd)))
         off = int(rng.integers(0, len(self.noise) - 3 * n))
         if light is None:  # the gain applied to the palette and objects' colours, not per pixel
-            colour = (self.palette * gain).take(material, axis=0)  # take: 6x fancy indexing
+            colour = _gather(self.palette * gain, material)
             for where, cols in painted:
                 colour[where] = cols * gain
         else:
-            colour = self.palette.take(material, axis=0)
+            colour = _gather(self.palette, material)
             for where, cols in painted:
                 colour[where] = cols
-            colour *= light[:, None]
+            # not colour * light[:, None]: numpy runs that in 3-element loops
+            colour = (colour.reshape(-1) * np.repeat(light, 3)).reshape(n, 3)
             colour *= gain
         colour += self.noise[off : off + 3 * n].reshape(n, 3)
-        w, h = self.size
         rgb = np.clip(colour, 0, 255, out=colour).astype(np.uint8).reshape(h, w, 3)
         return rgb, ids.reshape(h, w), material.reshape(h, w)
 
-    def _pixels(self, shapes: list[Shape], pose: np.ndarray) -> list[np.ndarray | None]:
-        """For every shape, the indices of the pixels that may show it (None: all), from one
+    def _pixels(self, shapes: list[Shape], pose: np.ndarray) -> list[Window]:
+        """For every shape, the window of the pixels that may show it, from one
         vectorised projection of all the shapes' corners: none for shapes wholly behind the
         camera or beside the view, the exact clipped box of `_clipped` for shapes that straddle
         the camera plane."""
@@ -244,21 +245,21 @@ class Renderer:
             v0 = np.maximum(np.floor(v.min(1)) - 1, 0)
             v1 = np.minimum(np.ceil(v.max(1)) + 2, h)
             seen = allf & ~nonef & (u0 < u1) & (v0 < v1)
-        out: list[np.ndarray | None] = [_EMPTY] * len(shapes)
+        out: list[Window] = [_EMPTY] * len(shapes)
         for i in np.flatnonzero(seen):
-            out[i] = _indices(int(u0[i]), int(u1[i]), int(v0[i]), int(v1[i]), w)
+            out[i] = (int(u0[i]), int(u1[i]), int(v0[i]), int(v1[i]))
         for i in np.flatnonzero(~allf & ~nonef):  # straddling the camera plane
             out[i] = self._clipped(shapes[i], rel[i], pose)
         return out
 
-    def _clipped(self, s: Shape, rel: np.ndarray, pose: np.ndarray) -> np.ndarray | None:
+    def _clipped(self, s: Shape, rel: np.ndarray, pose: np.ndarray) -> Window:
         """Pixels of a shape straddling the camera plane: its edges (`rel`, its 8 corners in
         the camera frame) clipped at the near plane, so a shape beside the camera costs only
-        what it covers; None (all pixels) when the camera is inside it."""
+        what it covers; the whole image when the camera is inside it."""
         half = np.full(3, s.radius) if s.kind == "sphere" else s.half
         axes = np.eye(3) if s.kind == "sphere" else yaw_matrix(s.yaw)
         if np.all(np.abs((pose[:3, 3] - s.centre) @ axes) <= half):
-            return None
+            return (0, self.size[0], 0, self.size[1])
         front = rel[:, 0] > _NEAR
         a, b = rel[_EDGES[:, 0]], rel[_EDGES[:, 1]]
         cross = (a[:, 0] > _NEAR) != (b[:, 0] > _NEAR)
@@ -274,27 +275,45 @@ class Renderer:
             int(np.ceil(v.max())),
         )
 
-    def _rect(self, u0: int, u1: int, v0: int, v1: int) -> np.ndarray:
-        """Pixel indices of a rectangle (with a margin), clipped to the image."""
+    def _rect(self, u0: int, u1: int, v0: int, v1: int) -> Window:
+        """The window of a rectangle (with a margin), clipped to the image."""
         w, h = self.size
         a, b = max(0, u0 - 1), min(w, u1 + 2)
         c, d = max(0, v0 - 1), min(h, v1 + 2)
-        return _indices(a, b, c, d, w) if a < b and c < d else _EMPTY
+        return (a, b, c, d) if a < b and c < d else _EMPTY
 
-    def _shape(self, s, o, d, pose, depth, ids, material, idx):
-        """Intersect one shape within pixels `idx` (None: all): updates depth, ids and
-        materials; returns the (pixels, shaded colours) it won, or None."""
-        dd = d if idx is None else d.take(idx, axis=0)
-        current = depth if idx is None else depth.take(idx)
+    def _shape(self, s, o, planes, depth, ids, material, win: Window):
+        """Intersect one shape within the pixel window `win` (rays from `planes`, (3, H, W):
+        their x, y, z): updates depth, ids and materials (flat, row by row); returns the
+        (pixels, shaded colours) it won, or None."""
+        w, h = self.size
+        u0, u1, v0, v1 = win
+        # (3, N) rays, each coordinate contiguous: numpy's loops over an (N, 3) array broadcast
+        # against a 3-vector run 3 elements at a time, 10x slower; slicing the window's rows is
+        # 7x faster than gathering it by flat indices
+        dd = planes[:, v0:v1, u0:u1].reshape(3, -1)
+        current = depth.reshape(h, w)[v0:v1, u0:u1].ravel()
         hit = (_sphere_hits if s.kind == "sphere" else _box_hits)(s, o, dd, current)
         if hit is None:
             return None
         sel, t, cols, mat = hit
-        where = sel if idx is None else idx[sel]
+        rw = u1 - u0
+        where = sel + v0 * w if rw == w else (sel // rw + v0) * w + sel % rw + u0
         depth[where] = t
         ids[where] = s.obj
         material[where] = mat
         return where, cols
+
+
+def _gather(palette: np.ndarray, material: np.ndarray) -> np.ndarray:
+    """palette[material]: (N, 3) float32 colours of (N,) material codes. The rows are gathered
+    as 16-byte units (padded to four floats) and the padding dropped by OpenCV: 3-5x faster than
+    `take(axis=0)` on 12-byte rows (itself 6x faster than fancy indexing), the same values."""
+    padded = np.zeros((len(palette), 4), np.float32)
+    padded[:, :3] = palette
+    rows = padded.view(np.complex128).ravel().take(material).view(np.float32)
+    out: np.ndarray = cv2.cvtColor(rows.reshape(1, -1, 4), cv2.COLOR_BGRA2BGR)
+    return out.reshape(-1, 3)
 
 
 _AMBIENT, _DIFFUSE = 0.65, 0.35  # light on a surface facing away from LIGHT, and added facing it
@@ -306,18 +325,18 @@ def _shade(nrm: np.ndarray) -> np.ndarray:
 
 
 def _sphere_hits(s: Shape, o, dd, current):
-    """The rays `dd` (N, 3) from `o` that meet sphere `s` nearer than `current`: (their
+    """The rays `dd` (3, N) from `o` that meet sphere `s` nearer than `current`: (their
     indices, distances, shaded colours (K, 3) float32, materials), or None."""
     oc = (o - s.centre).astype(np.float32)  # |d|^2 t^2 + 2 (d.oc) t + |oc|^2 - r^2 = 0
-    a = dd[:, 0] * dd[:, 0] + dd[:, 1] * dd[:, 1] + dd[:, 2] * dd[:, 2]  # 3x einsum's speed
-    b = dd @ oc
+    a = dd[0] * dd[0] + dd[1] * dd[1] + dd[2] * dd[2]  # 3x einsum's speed
+    b = oc @ dd
     disc = b * b - a * np.float32(oc @ oc - s.radius**2)
     t = (-b - np.sqrt(np.maximum(disc, 0.0))) / a
     sel = np.flatnonzero((disc >= 0) & (t > 0) & (t < current))
     if not sel.size:
         return None
     t = t[sel]
-    nrm = (o + t[:, None] * dd[sel] - s.centre) / s.radius
+    nrm = (o + t[:, None] * dd[:, sel].T - s.centre) / s.radius
     base = np.empty((len(sel), 3), np.float32)
     base[:] = s.colour
     mat = np.full(len(sel), MATERIALS[s.material], np.uint8)
@@ -334,25 +353,24 @@ def _box_hits(s: Shape, o, dd, current):
     cy, sy = math.cos(s.yaw), math.sin(s.yaw)
     rot = np.array([[cy, sy, 0], [-sy, cy, 0], [0, 0, 1.0]], np.float32)
     lo = rot @ (o - s.centre).astype(np.float32)
-    ld = dd @ rot.T
+    ld = rot @ dd  # (3, N): the same values as (N, 3) @ rot.T
     if not ld.all():
         ld[ld == 0] = np.float32(1e-12)
     inv = np.float32(1.0) / ld
     half = np.asarray(s.half, np.float32)
-    t1 = (-half - lo) * inv
-    t2 = (half - lo) * inv
+    t1 = (-half - lo)[:, None] * inv
+    t2 = (half - lo)[:, None] * inv
     tmin, tmax = np.minimum(t1, t2), np.maximum(t1, t2)
-    # column by column: the same values as .max(1) / .min(1), 3x faster on (N, 3)
-    near = np.maximum(np.maximum(tmin[:, 0], tmin[:, 1]), tmin[:, 2])
-    far = np.minimum(np.minimum(tmax[:, 0], tmax[:, 1]), tmax[:, 2])
+    near = np.maximum(np.maximum(tmin[0], tmin[1]), tmin[2])
+    far = np.minimum(np.minimum(tmax[0], tmax[1]), tmax[2])
     sel = np.flatnonzero((near <= far) & (near > 0) & (near < current))
     if not sel.size:
         return None
     t = near[sel]
-    tsel = tmin.take(sel, axis=0)  # the entry face: the first axis whose slab is entered last
-    face = np.where(tsel[:, 0] == t, 0, np.where(tsel[:, 1] == t, 1, 2))
+    tsel = tmin[:, sel]  # the entry face: the first axis whose slab is entered last
+    face = np.where(tsel[0] == t, 0, np.where(tsel[1] == t, 1, 2))
     # a ray entering through the face of axis k moves against its outward normal
-    outward = ld.ravel().take(sel * 3 + face) < 0
+    outward = ld.ravel().take(face * ld.shape[1] + sel) < 0
     colours = np.array(s.colour, np.float32) * _face_shades(float(rot[0, 0]), float(rot[0, 1]))
     return sel, t, colours.take(face + 3 * outward, axis=0), MATERIALS[s.material]
 

@@ -62,11 +62,13 @@ class VenueView:
             ]
         )
 
-    def draw(self, pose: np.ndarray, d: np.ndarray, depth: np.ndarray, material: np.ndarray):
-        """Fill `depth` (m along `d`) and `material` of the pixels whose rays `d` (N, 3, field
-        frame, from the camera at `pose`) meet the floor or a wall."""
+    def draw(self, pose: np.ndarray, planes, depth: np.ndarray, material: np.ndarray):
+        """Fill `depth` (m along the ray) and `material` of the pixels whose rays (field frame,
+        from the camera at `pose`; `planes`: their x, y and z, (3, H, W)) meet the
+        floor or a wall."""
         w, h = self.size
-        dz = d[:, 2]
+        d = [p.ravel() for p in planes]  # contiguous views: 2x the speed of an (N, 3) column
+        dz = d[2]
         to_texel, to_hall = self._floor_maps(pose)
 
         def warp(image: np.ndarray, homography: np.ndarray, outside: int) -> np.ndarray:
@@ -89,7 +91,7 @@ class VenueView:
             return
         rows = np.flatnonzero(~down.reshape(h, w).all(1))
         part = slice(rows[0] * w, (rows[-1] + 1) * w)
-        self._walls(pose[:3, 3], d[part], ~down[part], depth[part], material[part])
+        self._walls(pose[:3, 3], [x[part] for x in d], ~down[part], depth[part], material[part])
 
     def _floor_maps(self, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """3x3 homographies from pixel (column, row) to where its centre's ray meets the floor:
@@ -117,10 +119,10 @@ class VenueView:
         return maps[0], maps[1]
 
     def _walls(self, o, d, up, depth, material) -> None:
-        """Rays `d` (where `up`) that leave the hall's floor rectangle meet a wall, or pass over
-        it (the ceiling: material and depth stay as they are)."""
+        """Rays `d` (their x, y, z; where `up`) that leave the hall's floor rectangle meet a
+        wall, or pass over it (the ceiling: material and depth stay as they are)."""
         wx, wy = self.hall_half
-        dx, dy, dz = d[:, 0], d[:, 1], d[:, 2]
+        dx, dy, dz = d
         with np.errstate(divide="ignore", invalid="ignore"):
             tx = (np.copysign(wx, dx) - o[0]) / dx
             ty = (np.copysign(wy, dy) - o[1]) / dy
