@@ -98,6 +98,49 @@ def test_the_floor_shows_the_texel_the_ray_through_each_pixel_meets(shipped, rob
     assert not (wall & floor).any() and wall.any() == (pitch < 0.1)
 
 
+def test_boxes_show_on_the_pixels_whose_ray_meets_them(shipped):
+    """Each pixel's object against a float64 slab test of its centre's ray: a yawed box, one
+    behind it, and one so near and wide that it spans the image's full width (its window is
+    whole rows)."""
+    from engine.scene.shapes import field_pose
+
+    boxes = [
+        ((1.6, 0.1), (0.3, 0.4, 0.5), 0.6),
+        ((2.4, -0.1), (0.5, 0.8, 0.3), -0.3),
+        ((0.45, 0.0), (0.2, 3.0, 0.12), 0.0),
+    ]
+    objects = [
+        BoxObject(name=f"b{i}", position=p, size=size, yaw=yaw, colour=(200, 30, 30))
+        for i, (p, size, yaw) in enumerate(boxes)
+    ]
+    r = Renderer(scene(objects, pitch=0.4), shipped.field, (320, 240))
+    f = r.render(np.random.default_rng(0))
+    pose = field_pose(0.0, 0.0, 0.0) @ r.camera.pose
+    u, v = np.meshgrid(np.arange(320) + 0.5, np.arange(240) + 0.5)
+    k = r.k
+    ray = np.stack([np.ones_like(u), -(u - k.cx) / k.fx, -(v - k.cy) / k.fy], -1) @ pose[:3, :3].T
+    o = pose[:3, 3]
+    nearest = np.full(u.shape, np.inf)
+    expected = np.full(u.shape, -1)
+    for i, ((x, y), size, yaw) in enumerate(boxes):
+        c, s_ = math.cos(yaw), math.sin(yaw)
+        axes = np.array([[c, s_, 0.0], [-s_, c, 0.0], [0.0, 0.0, 1.0]])  # field -> box frame
+        lo = axes @ (o - np.array([x, y, size[2] / 2]))
+        ld = ray @ axes.T
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t1 = (-np.array(size) / 2 - lo) / ld
+            t2 = (np.array(size) / 2 - lo) / ld
+        t_in = np.minimum(t1, t2).max(-1)
+        t_out = np.maximum(t1, t2).min(-1)
+        hit = (t_in <= t_out) & (t_in > 0) & (t_in < nearest)
+        nearest[hit], expected[hit] = t_in[hit], i
+    for i in range(3):
+        assert (expected == i).sum() > 300  # each box in view
+    assert (expected == 2).any(axis=0).all()  # the near box spans every column
+    # float32 rays: a pixel whose centre's ray grazes an edge may fall either way
+    assert (np.where(f.ids >= 0, f.ids, -1) != expected).sum() <= 8
+
+
 def test_same_seed_same_images(shipped):
     sc = scene([BallObject(position=(1.5, 0.0), velocity=(0.3, 0.0))], variation=Variation())
     a = [
