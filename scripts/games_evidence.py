@@ -17,7 +17,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from engine.config import load_tree  # noqa: E402
-from engine.sim.batch import mean_ci, play_batch, summarize  # noqa: E402
+from engine.sim.batch import play_batch, summarize  # noqa: E402
 
 
 def strategy(cfg, **update):
@@ -62,7 +62,7 @@ def main() -> None:
         records = play_batch(cfg, them, a.games, seed=a.seed, jobs=a.jobs, minutes=a.minutes)
         s = summarize(records)
         m = s["metrics"]
-        gd, gd_ci = mean_ci([r.us["goals"] - r.them["goals"] for r in records])
+        gd, gd_ci = m["goal difference"]["mean"], m["goal difference"]["ci95"]
 
         def f(key: str, m: dict = m) -> str:
             return f"{m[key]['mean']:.2f} +- {m[key]['ci95']:.2f}"

@@ -4,6 +4,7 @@ import hashlib
 import json
 import math
 
+import numpy as np
 import pytest
 from click.testing import CliRunner
 
@@ -211,6 +212,37 @@ def test_batch_results_do_not_depend_on_jobs_and_sides_alternate(baseline, shipp
     assert s["metrics"]["goals for"]["n"] == 4
 
 
+def test_a_batch_says_which_team_is_better_only_where_its_interval_excludes_zero():
+    from engine.sim.batch import GameRecord
+
+    def batch(scores):
+        keys = ("shots", "passes", "passes_completed", "passes_intercepted", "possession")
+        keys += ("role_switches_per_min", "refill_s", "penalties", "falls")
+        return [
+            GameRecord(
+                i,
+                i,
+                i % 2 == 0,
+                {"goals": g, **dict.fromkeys(keys, 0)},
+                {"goals": a, **dict.fromkeys(keys, 0)},
+                np.zeros((1, 1)),
+            )
+            for i, (g, a) in enumerate(scores)
+        ]
+
+    wins = summarize(batch([(2, 0), (1, 0), (3, 1), (1, 1)]))
+    gd = wins["metrics"]["goal difference"]
+    # by hand: differences 2, 1, 2, 0: mean 1.25, sd 0.9574, t(3) = 3.1824
+    assert gd["mean"] == 1.25 and gd["ci95"] == pytest.approx(3.1824 * 0.9574 / 2, rel=1e-3)
+    assert wins["verdict"].startswith("not distinguishable")  # 1.25 - 1.52 < 0
+    clear = summarize(batch([(2, 0), (1, 0), (3, 1), (2, 1), (2, 0), (1, 0)]))
+    assert clear["verdict"].startswith("better than the opponent")
+    worse = summarize(batch([(0, 2), (0, 1), (1, 3), (1, 2), (0, 2), (0, 1)]))
+    assert worse["verdict"].startswith("worse than the opponent")
+    assert "ended level" in summarize(batch([(0, 0), (1, 1)]))["verdict"]
+    assert summarize(batch([(5, 0)]))["verdict"].startswith("one game")
+
+
 def test_mean_ci_uses_students_t():
     m, ci = mean_ci([1.0, 2.0, 3.0])
     assert m == 2.0 and ci == pytest.approx(4.3027 * 1.0 / math.sqrt(3), rel=1e-4)
@@ -275,6 +307,13 @@ def test_cli_simulate_formation_batch(tmp_path):
     out = json.loads(r.stdout[r.stdout.index("{") :])
     assert out["games"] == 2 and len(out["results"]) == 2
     assert pic.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    diffs = [g["us"]["goals"] - g["them"]["goals"] for g in out["results"]]
+    assert out["metrics"]["goal difference"]["mean"] == sum(diffs) / 2
+    assert out["verdict"].split(":")[0] in (
+        "better than the opponent",
+        "worse than the opponent",
+        "not distinguishable from the opponent",
+    )
     r = CliRunner().invoke(
         cli, ["simulate", "formation", "default", "--games", "1", "--vs", str(tmp_path)]
     )

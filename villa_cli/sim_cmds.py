@@ -412,3 +412,5 @@ def _batch_table(config, them, name, games, seed, perception, summaries: list) -
                 text = f"{v['mean']:.2f} +- {v['ci95']:.2f}"
             cells.append(f"{text:>20}")
         click.echo(f"{metric:<36}{''.join(cells)}")
+    for label, sm, _ in summaries:
+        click.echo(f"verdict{f' ({label})' if len(summaries) > 1 else ''}: {sm['verdict']}")

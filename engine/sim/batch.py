@@ -60,6 +60,11 @@ class GameRecord:
         g, a = self.us["goals"], self.them["goals"]
         return "win" if g > a else "loss" if g < a else "draw"
 
+    @property
+    def goal_difference(self) -> int:
+        """Our goals less the opponent's."""
+        return int(self.us["goals"] - self.them["goals"])
+
 
 _JOB: dict = {}
 
@@ -194,6 +199,7 @@ def play_batch(
 METRICS = (
     ("goals for", lambda r: r.us["goals"]),
     ("goals against", lambda r: r.them["goals"]),
+    ("goal difference", lambda r: r.goal_difference),
     ("shots", lambda r: r.us["shots"]),
     ("passes", lambda r: r.us["passes"]),
     ("passes completed", lambda r: r.us["passes_completed"]),
@@ -211,8 +217,26 @@ VISION_METRICS = (
 )
 
 
+def verdict(goal_difference: dict) -> str:
+    """What a batch's goal difference ({"mean", "ci95", "n"}) says about the two teams: which is
+    better where its 95% interval excludes 0, else that the games cannot tell them apart."""
+    m, ci, n = goal_difference["mean"], goal_difference["ci95"], goal_difference["n"]
+    if n < 2:
+        return "one game: no interval - play more games before judging"
+    if m == 0 and ci == 0:
+        return f"not distinguishable from the opponent: all {n} games ended level"
+    if m - ci > 0:
+        return f"better than the opponent: goal difference {m:+.2f} +- {ci:.2f} a game"
+    if m + ci < 0:
+        return f"worse than the opponent: goal difference {m:+.2f} +- {ci:.2f} a game"
+    return (
+        f"not distinguishable from the opponent: goal difference {m:+.2f} +- {ci:.2f} a game "
+        f"over {n} games spans 0 (more games narrow the interval)"
+    )
+
+
 def summarize(records: list[GameRecord]) -> dict:
-    """Means with 95% confidence intervals, and win/draw/loss counts."""
+    """Means with 95% confidence intervals, win/draw/loss counts and the verdict."""
     out: dict[str, Any] = {
         "games": len(records),
         "wins": sum(r.outcome == "win" for r in records),
@@ -225,4 +249,5 @@ def summarize(records: list[GameRecord]) -> dict:
         vals = [v for v in (get(r) for r in records) if v is not None]
         m, ci = mean_ci(vals)
         out["metrics"][name] = {"mean": m, "ci95": ci, "n": len(vals)}
+    out["verdict"] = verdict(out["metrics"]["goal difference"])
     return out
