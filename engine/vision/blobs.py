@@ -98,18 +98,30 @@ def find_blobs(
     import cv2
 
     mask = np.equal(class_map, class_id).view(np.uint8)
-    n, labels, stats, cents = components(mask)
+    # the components of the rows and columns that hold the class only: the same components
+    # (raster order is kept), for the cost of what the class covers rather than of the image
+    rows = np.flatnonzero(mask.any(1))
+    if not rows.size:
+        return []
+    cols = np.flatnonzero(mask.any(0))
+    r0, c0 = int(rows[0]), int(cols[0])
+    crop = np.ascontiguousarray(mask[r0 : int(rows[-1]) + 1, c0 : int(cols[-1]) + 1])
+    n, labels, stats, cents = components(crop)
     blobs = []
     order = np.argsort(-stats[1:, cv2.CC_STAT_AREA]) + 1
     for i in order[:max_blobs]:
         x, y, w, h, area = (int(v) for v in stats[i])
         if w < min_width or h < min_height:
             continue
+        # the centroid as OpenCV gives it for the whole image: the sums of the pixels'
+        # coordinates (integers, exact in a double) over the area
+        cx = (round(float(cents[i][0]) * area) + c0 * area) / area
+        cy = (round(float(cents[i][1]) * area) + r0 * area) / area
         blobs.append(
             Blob(
-                (x, y, x + w, y + h),
+                (x + c0, y + r0, x + c0 + w, y + r0 + h),
                 area,
-                (float(cents[i][0]) + 0.5, float(cents[i][1]) + 0.5),
+                (cx + 0.5, cy + 0.5),
                 labels[y : y + h, x : x + w] == i,
             )
         )
