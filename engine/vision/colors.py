@@ -300,18 +300,19 @@ def estimate_gain(yuv: np.ndarray, reference, auto) -> float:
     ref = reference.components[0] if isinstance(reference, MixtureColor) else reference
     if not isinstance(ref, GaussianColor):
         return 1.0
-    sub = yuv[::4, ::4].reshape(-1, 3)
-    px = sub.astype(np.float32)
+    sub = yuv[::4, ::4]
+    # each channel a plane of its own: arithmetic on (N, 3) columns runs strided
+    y, u, v = (sub[..., k].astype(np.float32) for k in range(3))
     my, mu, mv = ref.mean[0], ref.mean[1] - 128, ref.mean[2] - 128
-    g = px[:, 0] / max(my, 1.0)
-    du, dv = px[:, 1] - 128 - g * mu, px[:, 2] - 128 - g * mv
+    g = y / max(my, 1.0)
+    du, dv = u - 128 - g * mu, v - 128 - g * mv
     su, sv = math.sqrt(ref.covariance[1][1]), math.sqrt(ref.covariance[2][2])
     gy = np.maximum(g, 0.2)
     vote = (np.abs(du) <= 3 * su * gy) & (np.abs(dv) <= 3 * sv * gy)
     vote &= (g >= auto.min) & (g <= auto.max)
-    if vote.sum() < 0.02 * len(px):
+    if np.count_nonzero(vote) < 0.02 * vote.size:
         return 1.0
-    gain = median_of_scaled(sub[vote, 0], max(my, 1.0))
+    gain = median_of_scaled(sub[..., 0][vote], max(my, 1.0))
     return min(auto.max, max(auto.min, round(gain / auto.step) * auto.step))
 
 
