@@ -175,9 +175,9 @@ class Renderer:
             self.rays_cam.reshape(-1, 1, 3), true_pose[:3, :3].astype(np.float32)
         ).reshape(-1, 3)
         n = len(d)
-        depth = np.full(n, np.inf, np.float32)
+        depth = np.empty(n, np.float32)  # the venue sets both for every pixel
         ids = np.full(n, -1, np.int16)
-        material = np.zeros(n, np.uint8)
+        material = np.empty(n, np.uint8)
         w, h = self.size
         # the rays' x, y and z as three (H, W) images (a copy 1.5x faster than cv2.split)
         planes = np.ascontiguousarray(d.reshape(h, w, 3).transpose(2, 0, 1))

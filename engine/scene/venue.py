@@ -63,9 +63,9 @@ class VenueView:
         )
 
     def draw(self, pose: np.ndarray, planes, depth: np.ndarray, material: np.ndarray):
-        """Fill `depth` (m along the ray) and `material` of the pixels whose rays (field frame,
-        from the camera at `pose`; `planes`: their x, y and z, (3, H, W)) meet the
-        floor or a wall."""
+        """Set `depth` (m along the ray) and `material` of every pixel: the floor's or a wall's
+        where its ray (field frame, from the camera at `pose`; `planes`: the rays' x, y and z,
+        (3, H, W)) meets them, inf and 0 elsewhere."""
         w, h = self.size
         d = [p.ravel() for p in planes]  # contiguous views: 2x the speed of an (N, 3) column
         dz = d[2]
@@ -84,14 +84,17 @@ class VenueView:
         carpet = warp(self.material, to_texel, MATERIALS["floor"])
         hall = warp(_ONE, to_hall, 0)  # 1 where the floor point lies within the walls
         down = (dz < -1e-9) & hall.view(bool)
+        # every pixel written (not copies under a mask: 2x faster)
         with np.errstate(divide="ignore", invalid="ignore"):
-            np.copyto(depth, np.float32(-pose[2, 3]) / dz, where=down)
-        np.copyto(material, carpet, where=down)
+            np.divide(np.float32(-pose[2, 3]), dz, out=depth)
+        up = ~down
+        depth[up] = np.inf
+        np.multiply(carpet, down, out=material)
         if down.all():
             return
         rows = np.flatnonzero(~down.reshape(h, w).all(1))
         part = slice(rows[0] * w, (rows[-1] + 1) * w)
-        self._walls(pose[:3, 3], [x[part] for x in d], ~down[part], depth[part], material[part])
+        self._walls(pose[:3, 3], [x[part] for x in d], up[part], depth[part], material[part])
 
     def _floor_maps(self, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """3x3 homographies from pixel (column, row) to where its centre's ray meets the floor:
