@@ -94,20 +94,22 @@ def _centres() -> np.ndarray:
 
 
 def _scores(model, pts: np.ndarray) -> np.ndarray:
-    """Normalised distance of each point (<= 1 inside the class)."""
+    """Normalised distance of each of the (3, N) points (Y, U, V rows; <= 1 inside the class).
+    Rows, not (N, 3) columns: numpy runs arithmetic and sums over a last axis of 3 in 3-element
+    loops, 3x slower here (the same tables, cell for cell)."""
     if isinstance(model, MixtureColor):
         return np.min([_scores(c, pts) for c in model.components], axis=0)
     if isinstance(model, GaussianColor):
         inv = np.linalg.inv(np.asarray(model.covariance, dtype=float))
-        d = pts - np.asarray(model.mean, dtype=float)
-        # (d inv) . d row by row: BLAS, 3x einsum's speed here (the same tables, cell for cell)
-        return np.sqrt(((d @ inv) * d).sum(1)) / model.max_mahalanobis
+        d = pts - np.asarray(model.mean, dtype=float)[:, None]
+        # (d inv) . d point by point: BLAS, 3x einsum's speed
+        return np.sqrt(((inv.T @ d) * d).sum(0)) / model.max_mahalanobis
     lo = np.array([model.y[0], model.u[0], model.v[0]], dtype=float)
     hi = np.array([model.y[1], model.u[1], model.v[1]], dtype=float)
     half = np.maximum((hi - lo) / 2, 1e-9)
     # inside: within [lo, hi] on every axis (cell centres within a code value count)
-    out = np.abs(pts - (lo + hi) / 2) / (half + 2**SHIFT / 2)
-    return out.max(-1)
+    out = np.abs(pts - ((lo + hi) / 2)[:, None]) / (half + 2**SHIFT / 2)[:, None]
+    return out.max(0)
 
 
 SHADE = " (shaded)"  # suffix of a class's shade (`compile_colors`)
@@ -149,10 +151,11 @@ def _compile(key: str, shade: str | None) -> ColorTable:
         n: kinds[c["model"]].model_validate(c, context={"scaled": True}) for n, c in json.loads(key)
     }
     pts = _centres()
+    planar = np.ascontiguousarray(pts.T)
     best = np.full(len(pts), np.inf)
     lut = np.zeros(len(pts), np.uint8)
     for i, model in enumerate(models.values(), start=1):
-        s = _scores(model, pts)
+        s = _scores(model, planar)
         take = (s <= 1.0) & (s < best)
         lut[take] = i
         best[take] = s[take]
@@ -161,7 +164,7 @@ def _compile(key: str, shade: str | None) -> ColorTable:
         shaded, lit = _relit(pts, _brightness(_chroma(models[shade])))
         free = lut[shaded] == 0
         shaded, lit = shaded[free], lit[free]
-        lut[shaded[_scores(models[shade], lit) <= 1.0]] = len(names) + 1
+        lut[shaded[_scores(models[shade], np.ascontiguousarray(lit.T)) <= 1.0]] = len(names) + 1
         names, chroma = names + (shade + SHADE,), chroma + (_chroma(models[shade]),)
     return ColorTable(names, lut, chroma)
 
