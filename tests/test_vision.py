@@ -125,6 +125,38 @@ def test_blobs_boxes_and_circle_fit(det):
     assert r + 0.5 == pytest.approx(20.5, abs=0.5) and dev < 0.05
 
 
+def test_blobs_are_the_whole_image_components_of_their_class():
+    """Blobs (found over the rows and columns the class covers) against OpenCV's components of
+    the whole image: boxes, pixel counts, centroids and masks, classes touching every border."""
+    import cv2
+
+    rng = np.random.default_rng(3)
+    for k in range(40):
+        cm = np.zeros((60, 80), np.uint8)
+        for _ in range(int(rng.integers(1, 8))):
+            x, y, r = (int(v) for v in rng.integers((15, 12, 1), (65, 48, 12)))
+            cv2.circle(cm, (x, y), r, int(rng.integers(1, 3)), -1)
+        if k % 2:  # specks anywhere, the class touching the top and bottom borders
+            cm[rng.random(cm.shape) < 0.01] = 1
+            cm[0, int(rng.integers(0, 80))] = cm[59, int(rng.integers(0, 80))] = 1
+        n, labels, stats, cents = cv2.connectedComponentsWithStats((cm == 1).view(np.uint8), 8)
+        expected = sorted(
+            (
+                (int(x), int(y), int(x + w), int(y + h)),
+                int(a),
+                (float(cx) + 0.5, float(cy) + 0.5),
+                (labels[y : y + h, x : x + w] == i).tobytes(),
+            )
+            for i, ((x, y, w, h, a), (cx, cy)) in enumerate(zip(stats, cents))
+            if i > 0
+        )
+        got = sorted(
+            (b.bbox, b.count, b.centroid, b.mask.tobytes())
+            for b in find_blobs(cm, 1, max_blobs=4800)
+        )
+        assert got == expected
+
+
 # -- features on a ball drawn where the camera model says it is -----------------------------
 
 
