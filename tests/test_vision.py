@@ -80,6 +80,37 @@ def test_colour_table_classifies_pure_colours(det):
     assert compile_colors(det.colors) is table  # compiled once, cached
 
 
+def test_a_gaussian_class_takes_the_cells_within_its_mahalanobis_cut_off():
+    """The table against each cell centre's Mahalanobis distance worked out per cell with
+    np.linalg.solve (cells within 1e-9 of the cut-off may fall either way), and the chroma
+    test of `chroma_near` against the (U, V) distance the same way."""
+    from engine.config.detectors import GaussianColor
+    from engine.vision.colors import BITS, SHIFT
+
+    colour = GaussianColor(
+        model="gaussian",
+        mean=(120.0, 90.0, 170.0),
+        covariance=((300.0, -40.0, 60.0), (-40.0, 60.0, -20.0), (60.0, -20.0, 80.0)),
+        max_mahalanobis=2.5,
+    )
+    table = compile_colors({"c": colour})
+    c = (np.arange(2**BITS) << SHIFT) + (2**SHIFT - 1) / 2
+    pts = np.stack(np.meshgrid(c, c, c, indexing="ij"), -1).reshape(-1, 3)
+    d = pts - colour.mean
+    dist = np.sqrt((d * np.linalg.solve(np.array(colour.covariance), d.T).T).sum(1))
+    clear = np.abs(dist - 2.5) > 1e-9
+    assert ((table.lut == 1) == (dist <= 2.5))[clear].all()
+    assert 1000 < (table.lut == 1).sum() < len(pts) // 2
+    u, v = (a.ravel() for a in np.meshgrid(np.arange(256), np.arange(256), indexing="ij"))
+    yuv = np.stack([np.full(u.shape, 250), u, v], -1).astype(np.uint8)[None]  # no class's Y
+    duv = np.stack([u - 90.0, v - 170.0], -1)
+    cov_uv = np.array(colour.covariance)[1:, 1:]
+    dist_uv = np.sqrt((duv * np.linalg.solve(cov_uv, duv.T).T).sum(1))
+    near = table.chroma_near(yuv, 1, 2.0)[0]
+    clear = np.abs(dist_uv - 2.0) > 1e-9
+    assert (near == (dist_uv <= 2.0))[clear].all() and near.sum() > 100
+
+
 def test_the_gain_estimates_median_by_counting_is_numpys_median():
     from engine.vision.colors import median_of_scaled
 
