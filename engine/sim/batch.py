@@ -63,7 +63,8 @@ class GameRecord:
     @property
     def goal_difference(self) -> int:
         """Our goals less the opponent's."""
-        return int(self.us["goals"] - self.them["goals"])
+        out: int = self.us["goals"] - self.them["goals"]
+        return out
 
 
 _JOB: dict = {}
@@ -222,7 +223,7 @@ def verdict(goal_difference: dict) -> str:
     better where its 95% interval excludes 0, else that the games cannot tell them apart."""
     m, ci, n = goal_difference["mean"], goal_difference["ci95"], goal_difference["n"]
     if n < 2:
-        return "one game: no interval - play more games before judging"
+        return f"{'one game' if n else 'no games'}: no interval - play more games before judging"
     if m == 0 and ci == 0:
         return f"not distinguishable from the opponent: all {n} games ended level"
     if m - ci > 0:

@@ -16,33 +16,30 @@ def _record(r: dict) -> GameRecord:
     return GameRecord(r["index"], r["seed"], r["us_home"], r["us"], r["them"], np.zeros(HEAT_BINS))
 
 
-def goal_difference(r: dict) -> int:
-    return r["us"]["goals"] - r["them"]["goals"]
-
-
 def sweep_summary(cells: list[str], reference: str, records: list[dict]) -> list[dict]:
     """One row per cell, in cell order: name, games, summary, goal difference (mean, ci95) and
     the paired difference to the reference (None for the reference itself). Depends only on
     the records, never on their arrival order."""
-    by_cell: dict[str, dict[int, dict]] = {c: {} for c in cells}
+    by_cell: dict[str, dict[int, GameRecord]] = {c: {} for c in cells}
     for r in records:
-        by_cell[r["cell"]][r["index"]] = r
+        by_cell[r["cell"]][r["index"]] = _record(r)
     ref = by_cell[reference]
     rows = []
     for c in cells:
         games = [by_cell[c][i] for i in sorted(by_cell[c])]
-        gd = mean_ci([float(goal_difference(r)) for r in games])
+        summary = summarize(games)
+        gd = summary["metrics"]["goal difference"]
         paired = None
         if c != reference:
             common = sorted(set(by_cell[c]) & set(ref))
-            diffs = [goal_difference(by_cell[c][i]) - goal_difference(ref[i]) for i in common]
+            diffs = [by_cell[c][i].goal_difference - ref[i].goal_difference for i in common]
             paired = (*mean_ci(diffs), len(common))
         rows.append(
             {
                 "cell": c,
                 "games": len(games),
-                "summary": summarize([_record(r) for r in games]),
-                "goal_difference": gd,
+                "summary": summary,
+                "goal_difference": (gd["mean"], gd["ci95"]),
                 "vs_reference": paired,
             }
         )

@@ -38,7 +38,7 @@ from ..sim.batch import METRICS
 from .run import Games, Stream, StreamMismatch, dask_client, play_on
 from .spec import Cell, Opponent, Variant, check_formation, resolve_cell, resolve_opponent
 
-SCORES = ("goal difference", "win rate", "points")  # besides the batch summary's metrics
+SCORES = ("win rate", "points")  # besides the batch summary's metrics (goal difference is one)
 NO_HEAT = np.zeros((0, 0))  # a game record read back from a stream has no heat map
 
 
@@ -116,8 +116,6 @@ class TuneFile(ConfigModel):
 def score(metric: str, rec: dict) -> float | None:
     """One game's score for the objective."""
     g, a = rec["us"]["goals"], rec["them"]["goals"]
-    if metric == "goal difference":
-        return float(g - a)
     if metric == "win rate":
         return float(g > a)
     if metric == "points":
