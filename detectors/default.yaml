@@ -59,6 +59,7 @@ ball:
     - {name: orange_fraction,            mean: 1.0, sd: 0.5,  one_sided: above}
     - {name: below_green_white_fraction, mean: 1.0, sd: 0.4,  one_sided: above}
     - {name: circle_deviation,           mean: 0.0, sd: 0.3,  one_sided: below}
+    - {name: above_field_boundary,       mean: 0.0, sd: 0.3,  one_sided: below}   # share of the ball's height (assumed sd)
     - {name: world_height,               mean: 0.0, sd: 0.26}                     # m
     - {name: distance_discrepancy,       mean: 0.0, sd: 0.4,  one_sided: below}
     - {name: field_distance,             mean: 0.0, sd: 0.1,  sd_per_distance: 0.2, one_sided: below}

@@ -17,6 +17,7 @@ FEATURES: dict[str, tuple[str, ...]] = {
         "orange_fraction",
         "below_green_white_fraction",
         "circle_deviation",
+        "above_field_boundary",
         "world_height",
         "distance_discrepancy",
         "field_distance",

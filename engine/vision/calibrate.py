@@ -199,6 +199,7 @@ BOUNDED = {
     "orange_fraction": (1.0, "above"),
     "below_green_white_fraction": (1.0, "above"),
     "circle_deviation": (0.0, "below"),
+    "above_field_boundary": (0.0, "below"),
     "distance_discrepancy": (0.0, "below"),
     "field_distance": (0.0, "below"),
     "velocity": (0.0, "below"),
@@ -212,12 +213,21 @@ BOUNDED = {
 }
 
 
+# features whose true value is its bound but for rare errors: true detections say nothing of
+# how far from it a ball may be, so the template's sd is kept
+NOT_FITTED = {"above_field_boundary"}
+
+
 def fit_features(samples: dict[str, list[float]], template: list[Feature]) -> list[dict]:
     """Feature entries from measured values of true detections. The sd is the root mean square
     deviation from the chosen mean (so a bounded feature's sd measures how far real detections
-    fall from the optimum); template settings (sd_per_distance, enabled) are kept."""
+    fall from the optimum); template settings (sd_per_distance, enabled) are kept, and so is
+    the whole entry of a feature in NOT_FITTED."""
     out = []
     for f in template:
+        if f.name in NOT_FITTED:
+            out.append(f.model_dump(exclude_none=True))
+            continue
         vals = [
             v
             for x in samples.get(f.name, [])

@@ -17,8 +17,11 @@ from ..config.field import FieldConfig
 from ..kinematics import CameraModel, Intrinsics
 from .blobs import Blob
 from .colors import ColorTable
+from .field_boundary import FieldBoundary, field_boundary, sample_grid, share_above
 
 JERSEY_SIZE = 0.16  # m, the jersey band is 160 x 160 mm (spl-facts section 5)
+# assumed: a carpet class that takes less of the carpet it shows is lit unlike its masks
+DENSE_CARPET = 0.6
 
 
 @dataclass
@@ -83,6 +86,28 @@ class Scene:
         toe = self.camera.project(np.array([self.own_feet, 0.0, 0.0]))
         return float(toe[1]) if np.isfinite(toe[1]) else math.inf
 
+    @functools.cached_property
+    def boundary(self) -> FieldBoundary | None:
+        """The field boundary in the image (`field_boundary`): the carpet by its class or,
+        where that takes under DENSE_CARPET of the carpet it shows (a hall lit unlike its
+        masks) and the detector has a chroma tolerance, also by its chroma at any brightness;
+        None without a green class or when too little carpet is in view."""
+        green = self.ids("green")
+        if not green:
+            return None
+        cols, rows = sample_grid(*self.size)
+        sub = self.class_map[rows, cols]
+        pixels = _field_lookup(green, self.ids("white")).take(sub, axis=0)
+        found = field_boundary(pixels, cols, self.size[1])
+        if (found is not None and found.density >= DENSE_CARPET) or (
+            self.yuv is None or self.chroma_tolerance <= 0
+        ):
+            return found
+        cells = None if self.cells is None else self.cells[rows, cols]
+        tol = self.chroma_tolerance
+        pixels[self.colors.chroma_near(self.yuv[rows, cols], green, tol, cells)] = 1
+        return field_boundary(pixels, cols, self.size[1])
+
     def ids(self, *names: str) -> tuple[int, ...]:
         return tuple(self.colors.id(n) for n in names if n in self.colors.names)
 
@@ -113,6 +138,16 @@ def _members(ids: tuple[int, ...]) -> np.ndarray:
     """(256,) bool: which class ids are in `ids` (a lookup is faster than np.isin)."""
     out = np.zeros(256, bool)
     out[list(ids)] = True
+    return out
+
+
+@functools.cache
+def _field_lookup(carpet: tuple[int, ...], lines: tuple[int, ...]) -> np.ndarray:
+    """(256, 2) uint8: for each class id, 1 if it is the carpet's, and 1 if it is a field
+    colour (the carpet's or the lines')."""
+    out = np.zeros((256, 2), np.uint8)
+    out[list(carpet)] = 1
+    out[list(lines), 1] = 1
     return out
 
 
@@ -208,12 +243,13 @@ def ball_features(
 ) -> Measured:
     """Orange fraction, green/white below (the band 2 radii tall under the ball, stopping at the
     robot's own feet; unavailable when under a quarter of it is in the image or, without a pose,
-    when the image's bottom edge cuts it), circle deviation, world height, distance discrepancy,
-    distance outside the field. Velocity (m/s) needs the previous frame and is filled in at
-    selection. A ball cut by the image border is partial: its width cannot be trusted, so the
-    width-based features are unavailable and its distance comes from the camera ray to the
-    ground. A grown blob's own pixels give the orange fraction (its dark side is not in the
-    colour class)."""
+    when the image's bottom edge cuts it), circle deviation, the share of the ball's height
+    above the field boundary (unavailable when no boundary is in view), world height, distance
+    discrepancy, distance outside the field. Velocity (m/s) needs the previous frame and is
+    filled in at selection. A ball cut by the image border is partial: its width cannot be
+    trusted, so the width-based features are unavailable and its distance comes from the camera
+    ray to the ground. A grown blob's own pixels give the orange fraction (its dark side is not
+    in the colour class)."""
     size = scene.size
     bx0, by0, bx1, by1 = blob.bbox
     partial = bx0 <= 0 or by0 <= 0 or bx1 >= size[0] or by1 >= size[1]
@@ -247,6 +283,7 @@ def ball_features(
             shade=True,
         ),
         "circle_deviation": dev,
+        "above_field_boundary": share_above(scene.boundary, cx, cy, r),
         "velocity": None,
     }
     return _ball_geometry(v, scene, (cx, cy, r), radius, partial)

@@ -1,0 +1,140 @@
+"""The field boundary in the image: where the carpet's far edge runs, found from the colour
+classes alone (no camera pose needed). A ball on the field lies below it; clutter beyond the
+carpet (chairs, bags, people: the paper's motivation) stands above it. Best teams look for balls
+below it only (B-Human's and HULKs' field-boundary modules); villa scores how much of a ball
+candidate lies above it (`above_field_boundary`).
+
+Each sampled column (a band of BAND adjacent ones) is scanned from the top for the first window
+of rows as green as the frame's carpet is: at least half the mean green share of the windows
+that show any green, and half their share of field colour (green or white; a white wall alone is
+not the carpet); the edge is where that window is half full. The boundary is the convex hull
+over those points from above. The carpet is a convex polygon on the ground, so its image's upper
+edge is convex: robots and balls standing in front of the edge make dips that the hull bridges,
+and the hull never lies lower than any column's own finding. A class that takes all the carpet
+gives its edge to within a pixel, one that takes a third of it to within 3 px
+(tests/test_field_boundary.py); the scene adds the carpet's chroma where the class takes little
+of it.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+COLUMNS = 32  # columns sampled across the image (assumed: every 10 px at 320, 20 px at 640)
+ROW_STEP = 2  # px between sampled rows: the edge to within 2 px is enough for a ball's share
+BAND = 3  # adjacent columns summed at each sampled column: a sparse class's edge, three times
+# the evidence
+WINDOW = 1 / 80  # of the image height, at least 3 rows: what a scan needs to call it the field
+ANY_GREEN = 0.05  # assumed: a window with more green than this shows carpet
+GREEN_SHARE = 0.5  # assumed: of the carpet windows' mean green share
+FIELD_SHARE = 0.5  # assumed: of their mean share of field colour (green or white)
+
+
+@dataclass(frozen=True)
+class FieldBoundary:
+    """The boundary as hull vertices: columns xs (px, rising) and rows ys (px, image rows
+    growing downward; rows far above the image where the carpet reaches the image's top)."""
+
+    xs: np.ndarray
+    ys: np.ndarray
+    step: float  # px between sampled columns
+    density: float  # the carpet class's mean share of the windows that show carpet
+
+    def highest(self, x0: float, x1: float) -> float | None:
+        """The boundary's highest row (px, smallest) over columns x0..x1: where a candidate
+        hides the edge behind it, the columns beside it tell. None when no sampled column that
+        saw the field lies within a column step of the range."""
+        a, b = max(x0, self.xs[0]), min(x1, self.xs[-1])
+        if a > b:  # beyond the ends: the nearest end, within a step
+            if x0 > self.xs[-1] + self.step or x1 < self.xs[0] - self.step:
+                return None
+            return float(self.ys[-1] if x0 > self.xs[-1] else self.ys[0])
+        inner = self.ys[(self.xs >= a) & (self.xs <= b)]
+        ends = np.interp([a, b], self.xs, self.ys)
+        return float(min(ends.min(), inner.min(initial=np.inf)))
+
+
+@functools.cache
+def sample_grid(width: int, height: int) -> tuple[np.ndarray, slice]:
+    """The image columns (px) the boundary is looked for in, BAND adjacent ones around each
+    sampled column (band by band), and the rows (every ROW_STEP-th)."""
+    step = max(BAND, width // COLUMNS)
+    centres = np.arange(step // 2, width - BAND // 2, step)
+    band = np.arange(BAND) - BAND // 2
+    return (centres[:, None] + band).ravel(), slice(0, height, ROW_STEP)
+
+
+def field_boundary(pixels: np.ndarray, cols: np.ndarray, height: int) -> FieldBoundary | None:
+    """The boundary from the sampled grid (`sample_grid` of an image `height` px tall) as an
+    (H', C x BAND, 2) uint8 image of 0 or 1: carpet pixels, and every field colour's (carpet
+    and lines). None when fewer than two columns show the field."""
+    h = pixels.shape[0]
+    rows = max(3, round(height * WINDOW / ROW_STEP))  # of the grid, a window's
+    centres = cols[BAND // 2 :: BAND]
+    if h < rows or len(centres) < 2:
+        return None
+    counts = cv2.boxFilter(
+        pixels,
+        cv2.CV_16U,
+        (BAND, rows),
+        anchor=(0, 0),
+        normalize=False,
+        borderType=cv2.BORDER_CONSTANT,
+    )
+    # each window of n rows down each band of BAND columns, for every window inside
+    wg, wf = (np.ascontiguousarray(counts[: h - rows + 1, ::BAND, k]) for k in (0, 1))
+    n = rows * BAND  # pixels in a window
+    carpet = wg > ANY_GREEN * n
+    count = np.count_nonzero(carpet)
+    if not count:
+        return None
+    # at least the shares of the carpet windows' mean (in pixel counts, as integers)
+    green = int(wg[carpet].sum())
+    need_g = math.ceil(GREEN_SHARE * green / count)
+    need_f = math.ceil(FIELD_SHARE * int(wf[carpet].sum()) / count)
+    ok = wg >= need_g
+    ok &= wf >= need_f
+    seen = ok.any(0)
+    if np.count_nonzero(seen) < 2:
+        return None
+    # the row where the first such window is about half full: the edge
+    first = ok.argmax(0)[seen]
+    ys = np.maximum((first + rows // 2 - 1) * ROW_STEP, 0).astype(float)
+    # carpet in most of a band's top row: it goes on above the image, its edge out of view
+    top = pixels[0, :, 0].reshape(-1, BAND).sum(1)[seen] * 2 > BAND
+    ys[(first == 0) & top] = -float(height)
+    xs = centres[seen].astype(float)
+    step = float(centres[1] - centres[0])
+    return FieldBoundary(*_upper_hull(xs, ys), step, green / (count * n))
+
+
+def _upper_hull(xs: np.ndarray, ys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The hull of points (x rising) from above in the image (smallest rows): the convex
+    chain that no point lies above."""
+    hx: list[float] = []
+    hy: list[float] = []
+    for x, y in zip(xs.tolist(), ys.tolist()):
+        # drop the last vertex while it lies on or below the chord from the one before to here
+        while (
+            len(hx) >= 2
+            and (hx[-1] - hx[-2]) * (y - hy[-2]) - (hy[-1] - hy[-2]) * (x - hx[-2]) <= 0
+        ):
+            hx.pop()
+            hy.pop()
+        hx.append(x)
+        hy.append(y)
+    return np.array(hx), np.array(hy)
+
+
+def share_above(boundary: FieldBoundary | None, cx: float, cy: float, r: float) -> float | None:
+    """Share (0..1) of a circle's height (centre cx, cy and radius r, px) above the boundary's
+    highest row within a diameter either side of its centre; None where no boundary is seen."""
+    row = None if boundary is None or r <= 0 else boundary.highest(cx - 2 * r, cx + 2 * r)
+    if row is None:
+        return None
+    return float(min(1.0, max(0.0, (row - (cy - r)) / (2 * r))))

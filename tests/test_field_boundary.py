@@ -1,0 +1,123 @@
+"""The field boundary in the image and the ball's share above it: clutter beyond the carpet is
+told from a ball on it without a camera pose."""
+
+import math
+
+import numpy as np
+import pytest
+from PIL import Image, ImageDraw
+
+from engine.config.detectors import Feature
+from engine.kinematics import Intrinsics
+from engine.vision.calibrate import fit_features
+from engine.vision.detect import measure_frame, select
+from engine.vision.field_boundary import (
+    FieldBoundary,
+    field_boundary,
+    sample_grid,
+    share_above,
+)
+from engine.vision.images import Frame, rgb_to_yuv
+
+ORANGE, GREEN, WHITE, WALL = (255, 110, 0), (40, 140, 40), (250, 250, 250), (190, 150, 110)
+K = Intrinsics.from_fov(math.radians(60.97), math.radians(47.64), 640, 480)
+
+
+def boundary_of(carpet, field):
+    """`field_boundary` of whole-image carpet and field-colour masks."""
+    h, w = carpet.shape
+    x, y = sample_grid(w, h)
+    return field_boundary(np.stack([carpet[y, x], field[y, x]], -1).view(np.uint8), x, h)
+
+
+def edge(x):
+    """A convex carpet edge (image rows grow downward): highest at the middle column."""
+    return 60 + 0.002 * (x - 160) ** 2
+
+
+@pytest.mark.parametrize("coverage, tolerance", [(1.0, 1.0), (0.35, 3.0)])
+def test_the_boundary_follows_a_convex_edge_and_bridges_what_stands_before_it(coverage, tolerance):
+    """A class that takes all the carpet gives its edge to within a pixel, one that takes a
+    third of a dim carpet's pixels to within 3 px."""
+    h, w = 240, 320
+    rng = np.random.default_rng(3)
+    rows, cols = np.mgrid[:h, :w]
+    carpet = rows >= edge(cols)
+    green = carpet & (rng.random((h, w)) < coverage)
+    lines = np.zeros((h, w), bool)
+    lines[:60, 200:] = True  # a white wall above the carpet on the right: not the field
+    robot = (cols >= 100) & (cols < 140) & (rows >= 30) & (rows < 120)  # hides the edge
+    green &= ~robot
+    b = boundary_of(green, green | lines)
+    assert b is not None
+    for c in range(10, 311, 10):
+        assert b.highest(c, c) == pytest.approx(edge(c), abs=tolerance), c
+    assert b.density == pytest.approx(coverage, abs=0.05)
+    # where nothing but the sky shows, there is no boundary to judge by
+    assert boundary_of(np.zeros_like(green), lines) is None
+
+
+def test_a_carpet_reaching_the_image_top_puts_the_boundary_out_of_view():
+    green = np.ones((240, 320), bool)
+    b = boundary_of(green, green)
+    assert b is not None and b.highest(0, 319) < -200
+
+
+def test_share_of_a_circle_above_the_boundary():
+    flat = FieldBoundary(np.array([0.0, 320.0]), np.array([100.0, 100.0]), 5.0, 1.0)
+    assert share_above(flat, 160, 80, 10) == 1.0  # rows 70-90: wholly above row 100
+    assert share_above(flat, 160, 100, 10) == pytest.approx(0.5)
+    assert share_above(flat, 160, 120, 10) == 0.0
+    assert share_above(None, 160, 80, 10) is None
+    # a column beside the candidate that sees the carpet higher up speaks for it (a ball that
+    # hides the edge behind itself); one three diameters away does not
+    peak = FieldBoundary(np.array([0.0, 150.0, 320.0]), np.array([100.0, -240.0, 100.0]), 5, 1)
+    assert share_above(peak, 140, 80, 10) == 0.0
+    far = FieldBoundary(np.array([0.0, 200.0, 320.0]), np.array([100.0, 80.0, 100.0]), 5, 1)
+    expected = (np.interp(140, [0, 200], [100, 80]) - 80) / 20  # the highest row within reach
+    assert expected == pytest.approx(0.3)
+    assert share_above(far, 120, 90, 10) == pytest.approx(expected)
+
+
+def hall(ball=True, chair=True):
+    """A frame without a pose: a wall above the carpet (edge at row 150), an orange chair
+    standing on the floor beyond it, and an orange ball on the carpet."""
+    img = Image.new("RGB", (640, 480), GREEN)
+    d = ImageDraw.Draw(img)
+    d.rectangle([0, 0, 639, 149], fill=WALL)
+    if chair:
+        d.rectangle([420, 70, 470, 140], fill=ORANGE)
+    if ball:
+        d.ellipse([185, 285, 215, 315], fill=ORANGE)
+    return Frame("x.png", rgb_to_yuv(np.asarray(img)), K, None, "none")
+
+
+def test_without_a_pose_clutter_beyond_the_carpet_loses_to_a_ball_and_alone_is_no_ball(
+    det, shipped
+):
+    cands = measure_frame(hall(), det, shipped.field, ("ball",)).candidates["ball"]
+    chair = next(c for c in cands if c.bbox[0] >= 400)
+    ball = next(c for c in cands if c.bbox[0] < 400)
+    assert chair.measured.values["above_field_boundary"] == 1.0
+    assert ball.measured.values["above_field_boundary"] == 0.0
+    assert select(cands, det.ball, "gaussian") is ball
+    # alone, the chair is no ball: the boundary's factor, exp(-(1 / 0.3)^2 / 2), rejects it
+    # where the other features, a rectangle's colour and shape, would have let it pass
+    [alone] = measure_frame(hall(ball=False), det, shipped.field, ("ball",)).candidates["ball"]
+    assert select([alone], det.ball, "gaussian") is None
+    factor = {s.name: s.factor for s in alone.scores}
+    assert factor["above_field_boundary"] == pytest.approx(math.exp(-0.5 / 0.3**2), rel=1e-6)
+    del factor["above_field_boundary"]
+    others = math.prod(f for f in factor.values() if f is not None)
+    assert others > det.ball.threshold
+
+
+def test_fitting_keeps_the_template_sd_of_the_boundary_feature():
+    template = [
+        Feature(name="circle_deviation", mean=0.0, sd=0.3, one_sided="below"),
+        Feature(name="above_field_boundary", mean=0.0, sd=0.3, one_sided="below"),
+    ]
+    samples = {"circle_deviation": [0.1, 0.1, 0.1], "above_field_boundary": [0.0, 0.0, 0.0]}
+    fitted = {e["name"]: e for e in fit_features(samples, template)}
+    assert fitted["circle_deviation"]["sd"] == pytest.approx(0.1)  # rms from the bound
+    assert fitted["above_field_boundary"]["sd"] == 0.3  # true balls all at 0 say nothing
