@@ -8,7 +8,7 @@ import pytest
 from PIL import Image, ImageDraw
 
 from engine.config.detectors import Feature
-from engine.kinematics import Intrinsics
+from engine.kinematics import CameraModel, Intrinsics
 from engine.vision.calibrate import fit_features
 from engine.vision.detect import measure_frame, select
 from engine.vision.field_boundary import (
@@ -110,6 +110,17 @@ def test_without_a_pose_clutter_beyond_the_carpet_loses_to_a_ball_and_alone_is_n
     del factor["above_field_boundary"]
     others = math.prod(f for f in factor.values() if f is not None)
     assert others > det.ball.threshold
+
+
+def test_with_the_robots_field_pose_the_distance_outside_the_carpet_judges_instead(det, shipped):
+    pose = np.eye(4)
+    pose[2, 3] = 0.5
+    cam = CameraModel(K, pose)
+    frame = hall()
+    for robot_pose, expected in ((None, {0.0, 1.0}), ((0.0, 0.0, 0.0), {None})):
+        f = Frame("x.png", frame.yuv, K, cam, "test", robot_pose=robot_pose)
+        cands = measure_frame(f, det, shipped.field, ("ball",)).candidates["ball"]
+        assert {c.measured.values["above_field_boundary"] for c in cands} == expected
 
 
 def test_fitting_keeps_the_template_sd_of_the_boundary_feature():

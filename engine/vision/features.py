@@ -244,7 +244,8 @@ def ball_features(
     """Orange fraction, green/white below (the band 2 radii tall under the ball, stopping at the
     robot's own feet; unavailable when under a quarter of it is in the image or, without a pose,
     when the image's bottom edge cuts it), circle deviation, the share of the ball's height
-    above the field boundary (unavailable when no boundary is in view), world height, distance
+    above the field boundary (without the robot's field pose only: with it the distance outside
+    the carpet says more; unavailable when no boundary is in view), world height, distance
     discrepancy, distance outside the field. Velocity (m/s) needs the previous frame and is
     filled in at selection. A ball cut by the image border is partial: its width cannot be
     trusted, so the width-based features are unavailable and its distance comes from the camera
@@ -283,7 +284,10 @@ def ball_features(
             shade=True,
         ),
         "circle_deviation": dev,
-        "above_field_boundary": share_above(scene.boundary, cx, cy, r),
+        # where the field pose is known, field_distance says where the carpet ends
+        "above_field_boundary": None
+        if scene.camera is not None and scene.robot_pose is not None
+        else share_above(scene.boundary, cx, cy, r),
         "velocity": None,
     }
     return _ball_geometry(v, scene, (cx, cy, r), radius, partial)
