@@ -80,6 +80,19 @@ def test_the_report_shows_what_a_class_takes_of_the_others():
     assert fits[0].takes["skin"] > 0.5
 
 
+def test_the_report_shows_how_much_of_the_unlabelled_pixels_a_class_takes():
+    # carpet labelled on top; below it unlabelled, half more carpet and half a grey wall
+    yuv, mask = image(
+        [
+            (1, (100, 110, 110), slice(0, 20), slice(0, 80)),
+            (0, (100, 110, 110), slice(20, 40), slice(0, 80)),
+            (0, (180, 128, 128), slice(40, 60), slice(0, 80)),
+        ]
+    )
+    _, fits = fit_colors([(yuv, mask)], ["green"])
+    assert fits[0].takes["unlabelled"] == pytest.approx(0.5, abs=0.03)
+
+
 def test_cutouts_become_an_index_mask():
     ball = np.full((4, 5, 4), 255, np.uint8)
     ball[1, 2] = (200, 80, 0, 255)  # an orange pixel on white

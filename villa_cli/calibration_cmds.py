@@ -107,7 +107,7 @@ def _coverage_table(fits) -> None:
     """Per class: objects, pixels, model, how much of its objects it covers, what it takes."""
     click.echo(
         f"{'class':<10}{'objects':>8}{'pixels':>10}  {'model':<14}{'covers':>7}{'worst':>7}"
-        "  takes of the other classes"
+        "  takes of the other classes (and of the unlabelled pixels)"
     )
     for f in fits:
         if f.coverage is None:

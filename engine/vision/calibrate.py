@@ -33,6 +33,9 @@ class ClassFit:
     takes: dict[str, float] = field(default_factory=dict)  # other class -> share taken
 
 
+# the unlabelled pixels (walls, floor, people, unmasked field) a class takes, every 7th of them:
+# a carpet class that takes the walls leaves the field boundary nothing to find
+UNLABELLED, UNLABELLED_STEP = "unlabelled", 7
 MIN_OBJECT = 20  # px: smaller regions (specks of a painted or thresholded mask) are pooled
 
 
@@ -105,7 +108,7 @@ def fit_colors(
     far and small objects shape the class as much as near ones; outliers are trimmed; a class
     gets two Gaussians where one does not fit (two cover clearly more, or as much in under half
     the colour space). Returns the colour entries for a detector file and how each class covers
-    its objects and takes the other classes' pixels."""
+    its objects and takes the other classes' pixels and the unlabelled ones."""
     samples: dict[str, list[np.ndarray]] = {c: [] for c in classes}
     weights: dict[str, list[np.ndarray]] = {c: [] for c in classes}
     owners: dict[str, list[np.ndarray]] = {c: [] for c in classes}
@@ -142,6 +145,7 @@ def fit_colors(
                 *cover,
             )
         )
+    rest = np.concatenate([yuv[mask == 0][::UNLABELLED_STEP] for yuv, mask in pairs])
     for f in fits:
         if f.name not in models:
             continue
@@ -149,6 +153,10 @@ def fit_colors(
             if other != f.name and samples[other]:
                 opx = np.concatenate(samples[other])
                 f.takes[other] = float(_inside(opx, models[f.name], max_mahalanobis).mean())
+        if len(rest) and UNLABELLED not in classes:
+            f.takes[UNLABELLED] = float(
+                _inside(rest.astype(float), models[f.name], max_mahalanobis).mean()
+            )
     return colors, fits
 
 
