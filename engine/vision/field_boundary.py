@@ -29,7 +29,7 @@ COLUMNS = 32  # columns sampled across the image (assumed: every 10 px at 320, 2
 ROW_STEP = 2  # px between sampled rows: the edge to within 2 px is enough for a ball's share
 BAND = 3  # adjacent columns summed at each sampled column: a sparse class's edge, three times
 # the evidence
-WINDOW = 1 / 80  # of the image height, at least 3 rows: what a scan needs to call it the field
+WINDOW = 1 / 80  # assumed: of the image height, at least 3 rows, what a scan calls the field
 ANY_GREEN = 0.05  # assumed: a window with more green than this shows carpet
 GREEN_SHARE = 0.5  # assumed: of the carpet windows' mean green share
 FIELD_SHARE = 0.5  # assumed: of their mean share of field colour (green or white)
@@ -86,7 +86,7 @@ def field_boundary(pixels: np.ndarray, cols: np.ndarray, height: int) -> FieldBo
         normalize=False,
         borderType=cv2.BORDER_CONSTANT,
     )
-    # each window of n rows down each band of BAND columns, for every window inside
+    # each window of `rows` rows down each band of BAND columns, for every window inside
     wg, wf = (np.ascontiguousarray(counts[: h - rows + 1, ::BAND, k]) for k in (0, 1))
     n = rows * BAND  # pixels in a window
     carpet = wg > ANY_GREEN * n
