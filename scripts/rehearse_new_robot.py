@@ -4,6 +4,7 @@ resized and saved as JPEG, masks (`calibrate_nao2009.heuristic_mask`) for 5 fram
 (`--masked`), and the detector scored on the other frames with villa commands alone.
 
     .venv/bin/python scripts/rehearse_new_robot.py [--scale 2] [--jpeg] [--data DIR] [--keep DIR]
+        [--sidecars] [--masked 0,16,32] [--auto-gain]
 """
 
 from __future__ import annotations
@@ -91,6 +92,7 @@ def main() -> None:
     ap.add_argument(
         "--masked", default=",".join(map(str, MASKED)), help="the frames to mask, e.g. 0,16,32"
     )
+    ap.add_argument("--auto-gain", action="store_true", help="detector new --auto-gain")
     a = ap.parse_args()
     if not (a.data / "labels.jsonl").is_file():
         sys.exit(f"{a.data}: no labels.jsonl here; give the 2009 frames' folder with --data")
@@ -113,6 +115,7 @@ def main() -> None:
             "--out",
             det,
             "--force",
+            *(["--auto-gain"] if a.auto_gain else []),
         )
         score(work, det, "--full-only", "--explain-misses")
 

@@ -7,7 +7,7 @@ built and scored on the other frames with villa commands alone, without sidecars
 pose), or with `--sidecars` (each frame's camera pose, as a robot logs it; stills 10 s apart).
 
     .venv/bin/python scripts/rehearse_rendered_hall.py [--frames 80] [--seed 0] [--sidecars]
-        [--size 640x480] [--jpeg] [--keep DIR]
+        [--size 640x480] [--jpeg] [--keep DIR] [--auto-gain]
 """
 
 from __future__ import annotations
@@ -148,6 +148,7 @@ def main() -> None:
     ap.add_argument("--size", default="640x480", help="image size WxH")
     ap.add_argument("--jpeg", action="store_true", help="frames as JPEG of quality 75")
     ap.add_argument("--keep", type=Path, help="work in this folder and keep it")
+    ap.add_argument("--auto-gain", action="store_true", help="detector new --auto-gain")
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         work = a.keep or Path(tmp)
@@ -160,7 +161,19 @@ def main() -> None:
         )
         colors, det = work / "colors.yaml", work / "ours.yaml"
         villa("calibrate-colors", work / "masked", work / "masks", "--out", colors)
-        villa("detector", "new", "ours", "--colors", colors, "--camera", "unknown", "--out", det)
+        gain = ["--auto-gain"] if a.auto_gain else []
+        villa(
+            "detector",
+            "new",
+            "ours",
+            "--colors",
+            colors,
+            "--camera",
+            "unknown",
+            "--out",
+            det,
+            *gain,
+        )
         score(work, det, "--full-only")
         score(work, det)
 

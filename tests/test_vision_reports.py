@@ -442,9 +442,16 @@ def test_detector_new_writes_a_valid_detector(tree, tmp_path):
     assert r.exit_code == 1 and "exists; pass --force" in r.output
     r = run("--root", tree, "detector", "new", "blind", "--colors", colours, "--camera", "unknown")
     assert r.exit_code == 0
-    assert (
-        yaml.safe_load((tree / "detectors" / "blind.yaml").read_text())["camera"]["known"] is False
-    )
+    blind = yaml.safe_load((tree / "detectors" / "blind.yaml").read_text())
+    assert blind["camera"]["known"] is False and "auto_gain" not in blind
+    r = run("--root", tree, "detector", "new", "lit", "--colors", colours, "--auto-gain")
+    assert r.exit_code == 0, r.output
+    lit = yaml.safe_load((tree / "detectors" / "lit.yaml").read_text())
+    assert lit["auto_gain"] == {"reference": "green"}
+    no_carpet = tmp_path / "no_carpet.yaml"
+    no_carpet.write_text(yaml.safe_dump({"colors": {"orange": nao["colors"]["orange"]}}))
+    r = run("--root", tree, "detector", "new", "y", "--colors", no_carpet, "--auto-gain")
+    assert r.exit_code == 1 and "lacks" in r.output and "Traceback" not in r.output
     colours.write_text("nothing: here\n")
     r = run("--root", tree, "detector", "new", "x", "--colors", colours)
     assert r.exit_code == 1 and "no colors: section" in r.output

@@ -65,6 +65,13 @@ def _fov(value: str | None) -> tuple[float, float] | None:
     type=click.Path(dir_okay=False, path_type=Path),
     help="Write here instead of detectors/NAME.yaml in the tree.",
 )
+@click.option(
+    "--auto-gain",
+    is_flag=True,
+    help="Follow each frame's lighting by the carpet (`auto_gain: {reference: green}`). Off by "
+    "default: it assumes a carpet of one brightness, which a camera that darkens towards its "
+    "corners defeats; compare the scores with and without it.",
+)
 @click.option("--force", is_flag=True, help="Replace an existing file.")
 @click.pass_context
 def new(
@@ -78,6 +85,7 @@ def new(
     camera_height: float | None,
     camera_pitch: float | None,
     out: Path | None,
+    auto_gain: bool,
     force: bool,
 ) -> None:
     """Write a detector file NAME from a colours file, the ball's size, the camera and the
@@ -111,7 +119,9 @@ def new(
             "pitch": None if camera_pitch is None else math.radians(camera_pitch),
         }
     diameter = ball_diameter if ball_diameter is not None else tmpl.ball_diameter
-    data = new_detector(colors, tmpl, diameter, cam)
+    if auto_gain and "green" not in colors:
+        fail(f"{colors_file}: --auto-gain follows the carpet class 'green', which it lacks")
+    data = new_detector(colors, tmpl, diameter, cam, auto_gain)
     try:
         DetectorConfig.model_validate(data)
     except ValidationError as exc:

@@ -13,12 +13,14 @@ def new_detector(
     template: DetectorConfig,
     ball_diameter: float | None,
     camera: dict | None,
+    auto_gain: bool = False,
 ) -> dict:
     """The new detector as plain data: `colors` (a colours file's `colors:`), the template's
     objects and statistics (only objects whose colour class the new colours define), the ball
     diameter (m; None: the field's) and the camera (name, fov rad, height m, pitch rad; None:
-    unknown, so frames without a pose in their sidecar get no pose features). The velocity gate
-    is the default one, not the template's."""
+    unknown, so frames without a pose in their sidecar get no pose features) and, with
+    `auto_gain`, a lighting gain followed frame by frame from the carpet class `green`. The
+    velocity gate is the default one, not the template's."""
     out: dict = {}
     if ball_diameter is not None:
         out["ball_diameter"] = ball_diameter
@@ -31,6 +33,8 @@ def new_detector(
     out["camera"] = cam
     out["own_feet"] = template.own_feet
     out["colors"] = colors
+    if auto_gain:
+        out["auto_gain"] = {"reference": "green"}
     for obj in ("ball", "robot", "penalty_cross"):
         od = template.__dict__.get(obj)
         if od is not None and od.color in colors:
