@@ -66,6 +66,29 @@ def villa(*args) -> None:
     subprocess.run(cmd, check=False)
 
 
+def build_detector(work: Path, auto_gain: bool, *extra) -> Path:
+    """Steps 3 and 4: colours from work/masked and work/masks, then a detector without a camera
+    (`extra`: more `detector new` options); returns its path."""
+    colors, det = work / "colors.yaml", work / "ours.yaml"
+    villa("calibrate-colors", work / "masked", work / "masks", "--out", colors)
+    gain = ["--auto-gain"] if auto_gain else []
+    villa(
+        "detector",
+        "new",
+        "ours",
+        "--colors",
+        colors,
+        "--camera",
+        "unknown",
+        "--out",
+        det,
+        "--force",
+        *extra,
+        *gain,
+    )
+    return det
+
+
 def score(work: Path, det: Path, *extra) -> None:
     """Step 6: every method on work/frames against work/labels.jsonl."""
     labels = work / "labels.jsonl"
@@ -100,23 +123,7 @@ def main() -> None:
         work = a.keep or Path(tmp)
         masked = {int(i) for i in a.masked.split(",")}
         prepare(a.data, work, a.scale, a.jpeg, masked, a.sidecars)
-        colors, det = work / "colors.yaml", work / "ours.yaml"
-        villa("calibrate-colors", work / "masked", work / "masks", "--out", colors)
-        villa(
-            "detector",
-            "new",
-            "ours",
-            "--colors",
-            colors,
-            "--ball-diameter",
-            0.086,
-            "--camera",
-            "unknown",
-            "--out",
-            det,
-            "--force",
-            *(["--auto-gain"] if a.auto_gain else []),
-        )
+        det = build_detector(work, a.auto_gain, "--ball-diameter", 0.086)
         score(work, det, "--full-only", "--explain-misses")
 
 

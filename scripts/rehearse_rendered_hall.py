@@ -26,7 +26,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from rehearse_new_robot import score, villa  # noqa: E402
+from rehearse_new_robot import build_detector, score  # noqa: E402
 
 from engine.config import load_tree  # noqa: E402
 from engine.config.scene import (  # noqa: E402
@@ -159,21 +159,7 @@ def main() -> None:
             f"({counts['partial']} cut by the border); {MASKED} more masked",
             flush=True,
         )
-        colors, det = work / "colors.yaml", work / "ours.yaml"
-        villa("calibrate-colors", work / "masked", work / "masks", "--out", colors)
-        gain = ["--auto-gain"] if a.auto_gain else []
-        villa(
-            "detector",
-            "new",
-            "ours",
-            "--colors",
-            colors,
-            "--camera",
-            "unknown",
-            "--out",
-            det,
-            *gain,
-        )
+        det = build_detector(work, a.auto_gain)
         score(work, det, "--full-only")
         score(work, det)
 
