@@ -91,6 +91,8 @@ def test_the_report_shows_how_much_of_the_unlabelled_pixels_a_class_takes():
     )
     _, fits = fit_colors([(yuv, mask)], ["green"])
     assert fits[0].takes["unlabelled"] == pytest.approx(0.5, abs=0.03)
+    colors, fits = fit_colors([], ["green"])  # no images: no classes, no share, no error
+    assert colors == {} and fits[0].takes == {}
 
 
 def test_cutouts_become_an_index_mask():

@@ -145,7 +145,13 @@ def fit_colors(
                 *cover,
             )
         )
-    rest = np.concatenate([yuv[mask == 0][::UNLABELLED_STEP] for yuv, mask in pairs])
+    rest = np.concatenate(
+        [np.zeros((0, 3), np.uint8)]
+        + [  # every UNLABELLED_STEP-th unlabelled pixel, picked before any is copied
+            yuv.reshape(-1, 3)[np.flatnonzero(mask.ravel() == 0)[::UNLABELLED_STEP]]
+            for yuv, mask in pairs
+        ]
+    )
     for f in fits:
         if f.name not in models:
             continue
