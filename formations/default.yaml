@@ -4,6 +4,7 @@ description: UT Austin Villa 2013 roles, field areas and desperation rule
 kick_strategy: default
 decision_rate: 6          # role decisions per second
 kick_planning_range: 0.6  # the chaser chooses its kick on the final approach
+team_ball_window: 0.5     # s: of sightings this fresh, the team's ball is the one seen from nearest
 assignment: dominant_axis # roles sorted by target x matched to robots sorted by x
 area_hysteresis: 0.3      # m the ball must leave an area by before it changes (assumed)
 role_hysteresis: 0.5      # m of total walk a new assignment must save (assumed)

@@ -99,6 +99,34 @@ def test_goal_between_the_posts_and_out_of_bounds_rules(baseline, shipped):
     assert g.physics.ball_xy() == pytest.approx((0.0, 3.0 - 0.3))  # 1 m back, 0.3 m inside
 
 
+@pytest.mark.parametrize("home_is_shipped", [True, False])
+def test_a_kickoff_places_every_robot_of_both_teams_on_the_field(
+    baseline, shipped, home_is_shipped
+):
+    """Both teams' set-state decisions see where the kickoff placed them: the baseline has
+    fewer roles than robots, and its spare robot stays where its team believes it stands
+    (before, the second team decided on poses read before its placement and left a robot
+    100 m off the field for the first half)."""
+    home, away = (shipped, baseline) if home_is_shipped else (baseline, shipped)
+    for kicking in ("home", "away"):
+        g = Game(home, away, seed=2, minutes=0.25)
+        g.teams["home"].side, g.teams["away"].side = 1.0, -1.0
+        referee.kickoff(g, kicking)
+        hl, hw = g.field.length / 2, g.field.width / 2
+        for name, team in g.teams.items():
+            for n in team.robots:
+                x, y, _ = g.physics.pose((name, n))
+                assert abs(x) <= hl and abs(y) <= hw, (kicking, name, n, x, y)
+                assert x * team.side <= 0.0  # in the own half
+        # and the set decisions were taken on those placements: each robot's target is where
+        # it stands (the simulator places robots on their set-state targets)
+        for name, team in g.teams.items():
+            for n, r in team.robots.items():
+                tx, ty = team.to_world(*r.decision.target[:2])
+                x, y, _ = g.physics.pose((name, n))
+                assert math.hypot(tx - x, ty - y) < 0.2, (kicking, name, n)
+
+
 def test_game_state_feeds_score_and_time_to_the_strategy(baseline, shipped):
     g = short_game(shipped, baseline)
     g.half, g.t = 2, 2 * g.half_seconds - 20.0

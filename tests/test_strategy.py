@@ -222,6 +222,29 @@ def test_desperation_rule_switches_the_kick_strategy(shipped):
     assert level.rules == [] == early.rules and level.kick_strategy == "default"
 
 
+def test_the_team_ball_is_the_fresh_sighting_seen_from_nearest(shipped):
+    """The keeper's view of a ball 4.5 m away (an error several times the chaser's) must not
+    override the chaser's at its feet when both are equally fresh; an older near sighting
+    beyond the window gives way to the freshest."""
+    from engine.strategy.decide import team_ball
+
+    window = shipped.formations["default"].team_ball_window
+    keeper = robot(1, -4.2, 0.0, ball=(0.35, 0.25), ball_age=0.0)
+    chaser = robot(2, 0.1, -0.1, ball=(0.3, 0.0), ball_age=0.0)
+    assert team_ball([keeper, chaser], window) == (0.3, 0.0)
+    older = robot(2, 0.1, -0.1, ball=(0.3, 0.0), ball_age=window + 0.2)
+    assert team_ball([keeper, older], window) == (0.35, 0.25)
+    within = robot(2, 0.1, -0.1, ball=(0.3, 0.0), ball_age=window - 0.2)
+    assert team_ball([keeper, within], window) == (0.3, 0.0)
+    penalised = robot(2, 0.1, -0.1, ball=(0.3, 0.0), penalised=True)
+    assert team_ball([keeper, penalised], window) == (0.35, 0.25)
+    assert team_ball([robot(3, 0.0, 0.0)], window) is None
+    # a decision on a world without a team ball takes the near sighting: the chaser's kick is
+    # planned from (0.3, 0.0), so it aims from there
+    d = decide(shipped, world([keeper, chaser], None))
+    assert d.robot(2).role == "chaser" and d.robot(2).target[:2] == (0.3, 0.0)
+
+
 def kick_for(shipped, ball, opponents, strategy="default", kicker=None):
     table = KickTable.build(shipped.kick_strategies[strategy], shipped.kick_profiles)
     kicker = kicker or (ball[0] - 0.15, ball[1], 0.0)  # behind the ball, facing the goal

@@ -209,6 +209,14 @@ class FormationConfig(ConfigModel):
         default=0.6,
         ge=0,
     )
+    team_ball_window: Duration = described(
+        "The team's ball: of the sightings at most this much older than the freshest, the one "
+        "seen from nearest (its error grows with distance; assumed, a team ball model's choice). "
+        "0: the freshest, ties to the nearest observer",
+        "s",
+        default=0.5,
+        ge=0,
+    )
     assignment: Literal["dominant_axis", "min_max_walk"] = Field(
         default="dominant_axis",
         description="dominant_axis: roles sorted by target x matched to robots sorted by x "

@@ -25,6 +25,7 @@ from ..config import TeamConfig
 from ..config.sim import SimConfig
 from ..config.tree import config_hash
 from ..strategy import RobotState, WorldSnapshot
+from ..strategy.decide import team_ball
 from ..strategy.world import Decision
 from . import faults, perception, referee, walking
 from .physics import Physics
@@ -67,7 +68,7 @@ class Game:
         self.profiles = {"home": home.sim.robot, "away": away.sim.robot}
         self.physics = Physics(self.field, self.sim, g.players, self.profiles)
         self.t = 0.0  # game time, s
-        self._poses_t = -1.0
+        self._poses_t, self._poses_placed = -1.0, -1
         self._poses_cache: dict[tuple[str, int], tuple[float, float, float]] = {}
         if perception not in ("abstract", "vision"):
             raise ValueError("perception must be 'abstract' or 'vision'")
@@ -253,8 +254,7 @@ class Game:
         self._exchange(team, messages)
         robots = self._heard(team)
         seen = perception.sightings(self, live)
-        balls = [s for s in robots if s.ball is not None and not s.penalised]
-        ball = min(balls, key=lambda s: s.ball_age).ball if balls else None
+        ball = team_ball(robots, team.formation.team_ball_window)
         world = WorldSnapshot(robots=robots, opponents=seen, ball=ball, game=game)
         team.last_world = world
         d = team.strategy.decide(world, team.previous, seed)
@@ -348,9 +348,11 @@ class Game:
             team.waiting_refill.clear()
 
     def poses(self) -> dict:
-        """Every robot's pose, read once per physics step."""
-        if self._poses_t != self.t:
-            self._poses_cache, self._poses_t = self.physics.poses(), self.t
+        """Every robot's pose, read once per physics step and again after a robot is placed by
+        hand (a kickoff's placement must be seen by the set-state decisions that follow it)."""
+        ph = self.physics
+        if self._poses_t != self.t or self._poses_placed != ph.placements:
+            self._poses_cache, self._poses_t, self._poses_placed = ph.poses(), self.t, ph.placements
         return self._poses_cache
 
     # -- result -----------------------------------------------------------------------------

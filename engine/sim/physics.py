@@ -54,6 +54,7 @@ class Physics:
         self.last_touch: tuple[str, int] | None = None
         self.touches = 0
         self.touches_at_kickoff = 0  # touches when the last kickoff was taken
+        self.placements = 0  # robots placed by hand (kickoffs, penalties): older poses are stale
         owner = {id(b): k for k, b in self.robots.items()}
 
         def pair(arb):
@@ -199,6 +200,7 @@ class Physics:
         b = self.robots[key]
         b.position, b.angle, b.velocity = (x, y), theta, (0.0, 0.0)
         self.space.reindex_shapes_for_body(b)
+        self.placements += 1
 
     def remove_robot(self, key) -> None:
         """Take a robot off the field (penalised or failed): park it far away."""

@@ -99,7 +99,7 @@ class Strategy:
         )
         notes: list[str] = []
         plan = apply_rules(f, world.game)
-        ball = world.ball or _freshest_ball(world)
+        ball = world.ball or team_ball(world.robots, f.team_ball_window)
         if ball is None:
             notes.append("ball unknown: roles placed for a ball at the centre")
         b = ball or (0.0, 0.0)
@@ -383,11 +383,19 @@ def _keep_roles(
     return before if walk(before) <= walk(new) + margin else new
 
 
-def _freshest_ball(world: WorldSnapshot) -> tuple[float, float] | None:
-    seen = [r for r in world.robots if r.ball is not None and not r.penalised]
+def team_ball(robots: list[RobotState], window: float) -> tuple[float, float] | None:
+    """The team's ball (m): of the robots' sightings at most `window` s older than the freshest,
+    the one seen from nearest (a sighting's error grows with its distance: the keeper's view
+    of a ball in midfield is several times noisier than the chaser's at its feet)."""
+    seen = [r for r in robots if r.ball is not None and not r.penalised]
     if not seen:
         return None
-    return min(seen, key=lambda r: r.ball_age).ball
+    fresh = min(r.ball_age for r in seen) + window
+    best = min(
+        (r for r in seen if r.ball_age <= fresh),
+        key=lambda r: (r.ball[0] - r.pose[0]) ** 2 + (r.ball[1] - r.pose[1]) ** 2,  # type: ignore[index]
+    )
+    return best.ball
 
 
 _CACHE: dict[tuple[int, str | None], tuple[TeamConfig, Strategy]] = {}
