@@ -24,7 +24,9 @@ strategies:
     clearance_overrides: {super: 0.5}
     ignore_behind: 60deg
     landing_block_radius: 0.65
-    path_block_width: 0.3
+    # where an opponent's body meets the ball: footprint radius 0.12 + ball radius 0.0325 m (0.3,
+    # assumed before, let the keeper alone block 87% of the shots whose landing points all score)
+    path_block_width: 0.15
     # villa's reading of "preferred passing to teammates" (paper V-A): an unblocked shot first,
     # then a pass to an open teammate ahead, then the first valid kick
     order: [shot, pass, kick]

@@ -6,16 +6,20 @@ kicker's attacking goal until the next touch (m), and the opponents within 1 m o
 contact; per team, the duel at the ball (the chaser's seconds within 0.35 m of the ball per
 kick, the share of them with an opponent within 0.6 m of the ball, and how often a second its
 plan there turns it by more than 10 deg); per team, the seconds a game its chaser spends at the
-ball with a shot planned and the shots it kicks; then the shipped team's chaser changes a minute
-by cause.
+ball with a shot planned and the shots it kicks; the shipped team's kick choices within
+NEAR_GOAL m of the opponent goal line: the share with a valid shot (all four landing points
+score), free of every opponent's path, and free when only the keeper (the opponent nearest the
+goal centre) or only the others count; then the shipped team's chaser changes a minute by cause.
+`--path-block-width W` plays both teams with that kick path width (m) instead of their own.
 
-    .venv/bin/python scripts/games_diagnostics.py [--games 6] [--minutes 5]
+    .venv/bin/python scripts/games_diagnostics.py [--games 6] [--minutes 5] [--path-block-width W]
 """
 
 from __future__ import annotations
 
 import argparse
 import collections
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -25,10 +29,34 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from engine.config import load_tree  # noqa: E402
-from engine.geometry import wrap  # noqa: E402
+from engine.geometry import path_distance, wrap  # noqa: E402
 from engine.sim.game import Game  # noqa: E402
+from engine.strategy.kicking import _DS, _options  # noqa: E402
 
 AT_BALL, CONTESTED, TURN = 0.35, 0.6, np.radians(10)  # m, m, rad
+NEAR_GOAL = 2.5  # m from the opponent goal line
+
+
+def shot_chances(strategy, world, kicker, kick_strategy: str) -> tuple[bool, ...]:
+    """(valid shot, free, free but for the keeper, free of the keeper alone) for a kick
+    choice of `strategy` from `world` (team frame) by the chaser at pose `kicker`."""
+    table = strategy.kick_tables[kick_strategy]
+    opp = np.array(world.opponents, dtype=float).reshape(-1, 2)
+    o = _options(table, strategy.field, world.ball, opp, kicker, [])
+    shot = (o.valid & o.goal)[:, :_DS]
+    if not shot.any():
+        return False, False, False, False
+    half_l = strategy.field.length / 2
+
+    def free(points: np.ndarray) -> bool:
+        if not len(points):
+            return True
+        path = path_distance(world.ball, o.nx[:, :_DS], o.ny[:, :_DS], points)
+        return bool((shot & ~(path < table.strategy.path_block_width).any(-1)).any())
+
+    keeper = int(np.argmin(np.hypot(opp[:, 0] - half_l, opp[:, 1]))) if len(opp) else 0
+    others = np.delete(opp, keeper, 0) if len(opp) else opp
+    return True, free(opp), free(opp[keeper : keeper + 1]), free(others)
 
 
 class Watched(Game):
@@ -40,6 +68,7 @@ class Watched(Game):
         self.kicks: list[tuple] = []
         self.changes: collections.Counter = collections.Counter()
         self.last_kick = -99.0
+        self.shots: collections.Counter = collections.Counter()
         super().__init__(*a, **kw)
 
     def event(self, kind: str, **data) -> None:
@@ -91,6 +120,7 @@ class Watched(Game):
         d = team.previous
         if team.name != "home" or state != "playing" or prev is None or d is None:
             return
+        self.record_shot_chances(team, d)
         if d.chaser == prev.chaser or None in (prev.chaser, d.chaser):
             return
         robots = {r.number: r for r in (team.last_world.robots if team.last_world else [])}
@@ -103,20 +133,41 @@ class Watched(Game):
         cause = "within 3 s of a kick" if after_kick else "in open play"
         self.changes[cause + (", old chaser's obstacle penalty" if obstacle else "")] += 1
 
+    def record_shot_chances(self, team, d) -> None:
+        """The shot chances of the home chaser's kick choice within NEAR_GOAL of the goal."""
+        w, half_l = team.last_world, self.field.length / 2
+        kicker = next((r.pose for r in w.robots if r.number == d.chaser), None) if w else None
+        if w is None or w.ball is None or kicker is None or w.ball[0] <= half_l - NEAR_GOAL:
+            return
+        if (
+            np.hypot(w.ball[0] - kicker[0], w.ball[1] - kicker[1])
+            > team.formation.kick_planning_range
+        ):
+            return
+        chances = shot_chances(team.strategy, w, kicker, d.kick_strategy)
+        self.shots["choices"] += 1
+        for name, c in zip(("valid", "free", "keeper only", "all but keeper"), chances):
+            self.shots[name] += c
+
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--games", type=int, default=6)
     ap.add_argument("--minutes", type=float, default=5.0)
+    ap.add_argument("--path-block-width", type=float, default=None)
     a = ap.parse_args()
     us, them = load_tree(REPO), load_tree(REPO / "baselines" / "simple")
+    if a.path_block_width is not None:
+        us, them = (with_path_width(cfg, a.path_block_width) for cfg in (us, them))
     gains: dict[tuple, list] = collections.defaultdict(list)
     changes: collections.Counter = collections.Counter()
     duel: collections.Counter = collections.Counter()
+    shots: collections.Counter = collections.Counter()
     for seed in range(a.games):
         g = Watched(us, them, seed=seed, minutes=a.minutes, log=False)
         g.run()
         changes.update(g.changes)
+        shots.update(g.shots)
         duel.update(g.duel)
         duel.update((k[1], "kicks") for k in g.kicks)
         for k0, k1 in zip(g.kicks, g.kicks[1:]):
@@ -145,11 +196,26 @@ def main() -> None:
             f"{team:<6}{duel[team, 'shot s'] / a.games:>42.1f}"
             f"{duel[team, 'shots'] / a.games:>21.2f}"
         )
+    n, v = shots["choices"], max(1, shots["valid"])
+    print(
+        f"\nshipped team's kick choices within {NEAR_GOAL:g} m of the goal line: {n}; with a valid "
+        f"shot {shots['valid'] / max(1, n):.0%}; of those free {shots['free'] / v:.0%}, free of "
+        f"the keeper alone {shots['keeper only'] / v:.0%}, free of all but the keeper "
+        f"{shots['all but keeper'] / v:.0%}"
+    )
     print(
         f"\nshipped team's chaser changes a minute ({sum(changes.values()) / minutes:.1f} in all):"
     )
     for cause, n in changes.most_common():
         print(f"  {n / minutes:5.1f}  {cause}")
+
+
+def with_path_width(cfg, width: float):
+    """The tree with every kick strategy's path block width set to `width` (m)."""
+    ks = {
+        n: k.model_copy(update={"path_block_width": width}) for n, k in cfg.kick_strategies.items()
+    }
+    return dataclasses.replace(cfg, kick_strategies=ks)
 
 
 if __name__ == "__main__":

@@ -137,7 +137,7 @@ def test_direction_search_never_kicks_backwards_from_in_front_of_the_goal(config
 def test_shots_aim_past_the_keeper(config):
     table = KickTable.build(config.kick_strategies["default"], config.kick_profiles)
     ball = (3.3, 0.0)  # the keeper a little off centre: it blocks the centre
-    plan, _ = choose_kick(table, config.field, ball, np.array([[4.2, -0.25]]), (3.15, 0.0, 0.0))
+    plan, _ = choose_kick(table, config.field, ball, np.array([[4.2, -0.1]]), (3.15, 0.0, 0.0))
     post = config.field.goal_width / 2 - config.kick_strategies["default"].margins.goal_post
     assert plan.goal and not plan.blocked
     # aimed at a point across the goal mouth, not at its centre where the keeper stands

@@ -116,7 +116,11 @@ class KickStrategy(ConfigModel):
         ge=0,
     )
     path_block_width: Length = described(
-        "An opponent within this distance of the kick's path blocks it", "m", default=0.3, ge=0
+        "An opponent within this distance of the kick's path blocks it: where its body meets "
+        "the ball (a Nao's footprint radius, 0.12 m, and the ball's radius, 0.0325 m)",
+        "m",
+        default=0.15,
+        ge=0,
     )
     order: list[Literal["shot", "pass", "kick"]] = Field(
         default_factory=lambda: cast(list[Literal["shot", "pass", "kick"]], ["kick"]),

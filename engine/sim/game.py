@@ -316,6 +316,9 @@ class Game:
             s = team.inbox[n]
             heard = self.t - team.heard_at.get(n, self.t)
             penalised = team.robots[n].out_until > self.t and team.robots[n].out_kind == "penalty"
+            if heard == 0.0 and penalised == s.penalised and s.last_heard == 0.0:
+                robots.append(s)  # just arrived: the message as sent
+                continue
             robots.append(
                 RobotState(
                     number=n,

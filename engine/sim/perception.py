@@ -92,10 +92,14 @@ def _see(game: Game, robots: list[Robot], poses: dict, ball, me, side, est) -> N
     opponent = np.array([r.team == "home" for r in robots])[:, None] != np.array(
         [k[0] == "home" for k in okeys]
     )
-    sd_o = p.robot_noise + p.robot_noise_per_m * od
-    ox = (side[:, None] * (opos[None, :, 0] + rng.normal(0.0, 1.0, od.shape) * sd_o)).tolist()
-    oy = (side[:, None] * (opos[None, :, 1] + rng.normal(0.0, 1.0, od.shape) * sd_o)).tolist()
+    # every pair draws its noise (the draws do not depend on who sees whom); only the pairs
+    # that see an opponent use it
+    zx, zy = rng.normal(0.0, 1.0, od.shape), rng.normal(0.0, 1.0, od.shape)
     seen_i, seen_j = np.nonzero(visible & opponent)
+    sd_o = p.robot_noise + p.robot_noise_per_m * od[seen_i, seen_j]
+    sg_o = side[seen_i]
+    ox = (sg_o * (opos[seen_j, 0] + zx[seen_i, seen_j] * sd_o)).tolist()
+    oy = (sg_o * (opos[seen_j, 1] + zy[seen_i, seen_j] * sd_o)).tolist()
     est_l, side_l = est.tolist(), side.tolist()
     for i, r in enumerate(robots):
         ex, ey, eth = est_l[i]
@@ -106,8 +110,8 @@ def _see(game: Game, robots: list[Robot], poses: dict, ball, me, side, est) -> N
             r.ball_seen_at = t
         if near[i]:
             r.obstacle_seen_at = t
-    for i, j in zip(seen_i.tolist(), seen_j.tolist()):
-        robots[i].seen_opponents[okeys[j]] = (t, (ox[i][j], oy[i][j]))
+    for i, j, x, y in zip(seen_i.tolist(), seen_j.tolist(), ox, oy):
+        robots[i].seen_opponents[okeys[j]] = (t, (x, y))
     for r in robots:
         r.forget_sightings(t, p.opponent_memory)
 

@@ -65,7 +65,7 @@ class Team:
     def __init__(self, name: str, config: TeamConfig, formation: str | None, players: int):
         self.name = name
         self.config = config
-        self.strategy = Strategy(config, formation)
+        self.strategy = Strategy(config, formation, explain=False)
         self.formation = self.strategy.formation
         self.robots = {n: Robot(name, n) for n in range(1, players + 1)}
         self.side = 1.0  # +1: attacks +x in the world frame

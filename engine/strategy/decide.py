@@ -73,13 +73,16 @@ class SetPlayChoice:
 class Strategy:
     """A formation compiled for fast decisions. Immutable after construction."""
 
-    def __init__(self, config: TeamConfig, formation: str | None = None):
+    def __init__(self, config: TeamConfig, formation: str | None = None, explain: bool = True):
+        """`explain` False: decisions leave out the kick choice's reasons (a simulator's
+        decisions, which nobody reads; the same decisions otherwise)."""
         name = formation or config.team.formation
         if name not in config.formations:
             raise KeyError(
                 f"unknown formation '{name}'; known: {', '.join(sorted(config.formations))}"
             )
         self.config = config
+        self.explain = explain
         self.name = name
         self.formation = config.formations[name]
         self.field = config.field
@@ -111,7 +114,7 @@ class Strategy:
         support = plan_support(f, plan, world, b, chaser, prev, self.field)
         kick = plan_kick(self, plan, world, b, chaser, support, prev)
         notes += kick.notes
-        play = plan_set_play(self, world, b, chaser, support, prev, random.Random(seed))
+        play = plan_set_play(self, world, b, chaser, support, prev, seed)
         notes += play.notes
         if play.kick is not None:
             kick = play.kick
@@ -220,7 +223,7 @@ def plan_kick(
     ]
     opponents = np.array(world.opponents, dtype=float).reshape(-1, 2)
     kp, notes = choose_kick(
-        s.kick_tables[plan.kick_strategy], s.field, ball, opponents, kicker, keep, mates
+        s.kick_tables[plan.kick_strategy], s.field, ball, opponents, kicker, keep, mates, s.explain
     )
     intent = None if kp.receiver is None else PassIntention(chaser, kp.receiver, kp.landing)
     return KickChoice(kp, None, intent, notes)
@@ -233,9 +236,10 @@ def plan_set_play(
     chaser: int | None,
     support: Support,
     prev: PreviousDecision | None,
-    rng: random.Random,
+    seed: int,
 ) -> SetPlayChoice:
-    """At a set piece, the best valid play of the formation and the kick it starts with."""
+    """At a set piece, the best valid play of the formation and the kick it starts with (its
+    random preference drawn from `seed`)."""
     trigger = current_trigger(world.game)
     if trigger is None or chaser is None:
         return SetPlayChoice(None, {}, None, {}, [])
@@ -249,7 +253,7 @@ def plan_set_play(
         chaser,
         s.config.kick_profiles,
         prev.set_play if prev else None,
-        rng,
+        random.Random(seed),
     )
     if play is None:
         return SetPlayChoice(None, scores, None, {}, notes)

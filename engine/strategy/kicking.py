@@ -53,6 +53,7 @@ class KickTable:
     passes: np.ndarray  # (K,) bool: the kick may be used for a pass
     twin: np.ndarray  # (K,) index of the other kick that sends the ball alike, or -1
     land_dist: np.ndarray  # (K, 1, 4) m
+    reach: float  # m, the farthest landing point from the ball
     spread_cos: np.ndarray  # (K, 1, 4) cos/sin of the heading spread of the four points
     spread_sin: np.ndarray
     strategy: KickStrategy
@@ -90,6 +91,7 @@ class KickTable:
             np.array(passes),
             np.array(twin),
             dist[:, None, None] * dd,
+            float((dist[:, None, None] * dd).max()) * (1 + 1e-9) + 1e-9,  # rounding
             np.cos(dh),
             np.sin(dh),
             strategy,
@@ -157,15 +159,19 @@ def _options(
     ux = dcos[None, :, None] * table.spread_cos - dsin[None, :, None] * table.spread_sin
     uy = dsin[None, :, None] * table.spread_cos + dcos[None, :, None] * table.spread_sin
     px, py = bx + table.land_dist * ux, by + table.land_dist * uy
-    # through the goal: beyond the goal line, crossing it (y = by + (L/2 - bx) uy/ux) between
-    # the posts less the margin; written without the division, for ux > 0
-    goal = (px >= half_l) & (np.abs(by * ux + (half_l - bx) * uy) < post * ux)
-    in_field = (
-        (np.abs(py) <= half_w - m.sideline)
-        & (px < half_l)
-        & (px > -half_l)
-        & ((px + half_l) ** 2 + py**2 >= m.own_goal**2)
-    )
+    in_field = np.abs(py) <= half_w - m.sideline
+    # the tests below that cannot fail from where the ball lies are left out (the same result:
+    # every landing point lies within the longest kick's reach of the ball)
+    reach = table.reach
+    if bx + reach >= half_l:
+        # through the goal: beyond the goal line, crossing it (y = by + (L/2 - bx) uy/ux)
+        # between the posts less the margin; written without the division, for ux > 0
+        goal = (px >= half_l) & (np.abs(by * ux + (half_l - bx) * uy) < post * ux)
+        in_field &= px < half_l
+    else:
+        goal = np.zeros(px.shape, bool)
+    if bx - reach <= -half_l + m.own_goal:
+        in_field &= (px > -half_l) & ((px + half_l) ** 2 + py**2 >= m.own_goal**2)
     valid = (goal | in_field).all(-1)  # (K, D)
     nx = bx + table.distance[:, None] * dcos[None, :]  # nominal landing (K, D)
     ny = by + table.distance[:, None] * dsin[None, :]
@@ -231,10 +237,11 @@ def choose_kick(
     kicker: tuple[float, float, float],
     keep: KickPlan | None = None,
     teammates: list[tuple[int, float, float]] | None = None,
+    explain: bool = True,
 ) -> tuple[KickPlan, list[str]]:
     """The kick for the chaser at pose `kicker` (x, y, theta), ranked by the strategy's `order`
     (module docstring), passes aimed at `teammates` (number, x, y). Returns the plan and the
-    reasons each rejected kick was passed over.
+    reasons each rejected kick was passed over (`explain` False: no reasons, the same plan).
 
     `keep` is the chaser's kick from the previous decision: while that kick in that direction is
     still usable and unblocked, and nothing of a better rank (shot before pass before kick) is,
@@ -266,7 +273,7 @@ def choose_kick(
     upto = best[1][0] if best is not None else len(table.names)
     notes = [
         f"kick {name}: " + _why(o.valid[i, :_D0].tolist(), bool((o.valid[i] & ~o.usable[i]).any()))
-        for i, name in enumerate(table.names[:upto])
+        for i, name in enumerate(table.names[:upto] if explain else ())
         if not kinds["kick"][i].any()
     ]
     if best is not None:
