@@ -25,7 +25,7 @@ strategies:
     ignore_behind: 60deg
     landing_block_radius: 0.65
     # where an opponent's body meets the ball: footprint radius 0.12 + ball radius 0.0325 m (0.3,
-    # assumed before, let the keeper alone block 87% of the shots whose landing points all score)
+    # assumed before, let the keeper alone block 81% of the shots whose landing points all score)
     path_block_width: 0.15
     # villa's reading of "preferred passing to teammates" (paper V-A): an unblocked shot first,
     # then a pass to an open teammate ahead, then the first valid kick

@@ -1,7 +1,8 @@
 """The games evidence table of the README: the shipped config against baselines/simple, with and
 without wireless (both teams), with passing off, with the published kick search, without
-obstacle avoidance, with a drifting localisation error (both teams); means with 95% confidence
-intervals on the same seeds.
+obstacle avoidance, with a drifting localisation error (both teams), and the baseline against
+itself (how often goals fall without the 2013 strategy); means with 95% confidence intervals on
+the same seeds.
 
     .venv/bin/python scripts/games_evidence.py [--games 24] [--minutes 5] [--seed 1] [--jobs 2]
 """
@@ -51,6 +52,7 @@ def main() -> None:
         ),
         ("no obstacle avoidance", sim(us, "robot", avoid_distance=0.0)),
         ("drifting localisation error 0.3 m (both teams)", sim(us, "perception", pose_bias=0.3)),
+        ("the baseline against itself", them),
     ]
     print(f"{a.games} games of 2 x {a.minutes:g} min against baselines/simple, seed {a.seed}\n")
     print(

@@ -149,7 +149,9 @@ def _client(cluster: str | None, workers: int):
         threads_per_worker=1,
         processes=True,
         dashboard_address=None,
-        silence_logs=logging.ERROR,
+        # a worker whose heartbeat outlives the scheduler at shutdown logs a traceback at ERROR;
+        # a game's own failure reaches the client as its future's exception all the same
+        silence_logs=logging.CRITICAL,
     )
     return Client(local), local
 
