@@ -253,6 +253,40 @@ def kick_for(shipped, ball, opponents, strategy="default", kicker=None):
     )
 
 
+@pytest.mark.parametrize(
+    "ball", [(1.0, 0.0), (4.0, 0.3), (-4.0, -1.0), (-3.0, 2.6), (0.0, -2.8), (4.3, -2.5)]
+)
+def test_the_kick_choice_without_reasons_is_the_same_choice(shipped, ball):
+    """The simulator's strategies skip the reasons (and test only the regions a kick can reach
+    from where the ball lies): the plan must not change, near the goals and sidelines too."""
+    table = KickTable.build(shipped.kick_strategies["default"], shipped.kick_profiles)
+    opponents = np.array([[ball[0] + 0.5, ball[1] + 0.1], [ball[0] - 0.3, ball[1] - 0.6]])
+    kicker = (ball[0] - 0.15, ball[1], 0.0)
+    plan, notes = choose_kick(table, shipped.field, ball, opponents, kicker)
+    quiet, none = choose_kick(table, shipped.field, ball, opponents, kicker, explain=False)
+    assert quiet == plan and none == []
+    if ball == (4.0, 0.3):  # 0.5 m in front of the goal, beside a keeper on the line: a shot
+        assert plan.goal
+    # the plan's validity, by hand: its four landing points in the field or in the goal
+    p = shipped.kick_profiles[plan.kick]
+    if plan.fallback == "none":
+        half_l, half_w = shipped.field.length / 2, shipped.field.width / 2
+        m = shipped.kick_strategies["default"].margins
+        for dh in (-p.heading_sd, p.heading_sd):
+            for dd in (1 - p.distance_sd, 1 + p.distance_sd):
+                h = plan.heading + dh
+                x = ball[0] + p.distance * dd * math.cos(h)
+                y = ball[1] + p.distance * dd * math.sin(h)
+                in_field = (
+                    abs(y) <= half_w - m.sideline
+                    and -half_l < x < half_l
+                    and math.hypot(x + half_l, y) >= m.own_goal
+                )
+                cross_y = ball[1] + (half_l - ball[0]) * math.tan(h)
+                goal = x >= half_l and abs(cross_y) < shipped.field.goal_width / 2 - m.goal_post
+                assert in_field or goal, (plan, x, y)
+
+
 def test_slow_kick_refused_with_an_opponent_in_front_allowed_behind(shipped):
     ball = (1.0, 0.0)
     clear, _ = kick_for(shipped, ball, [])

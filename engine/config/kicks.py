@@ -117,7 +117,8 @@ class KickStrategy(ConfigModel):
     )
     path_block_width: Length = described(
         "An opponent within this distance of the kick's path blocks it: where its body meets "
-        "the ball (a Nao's footprint radius, 0.12 m, and the ball's radius, 0.0325 m)",
+        "the ball (the simulator's Nao footprint radius, 0.12 m, assumed, and the ball's radius, "
+        "0.0325 m)",
         "m",
         default=0.15,
         ge=0,
