@@ -1,8 +1,11 @@
 """Work spread over processes with results in input order, so `--jobs` never changes results.
 
 Workers ignore Ctrl-C (a terminal sends it to the whole group): the parent alone decides, and on
-Ctrl-C or SIGTERM it terminates the workers (SIGTERM kills a worker silently: no tracebacks, no
-process left behind) and re-raises as KeyboardInterrupt."""
+Ctrl-C or SIGTERM it kills the workers (no tracebacks, no process left behind) and re-raises as
+KeyboardInterrupt. The processes are a `concurrent.futures.ProcessPoolExecutor`'s: a worker that
+dies abruptly (a SIGTERM to the whole group, the out-of-memory killer) marks it broken instead of
+leaving a queue lock held, on which `multiprocessing.Pool.terminate` waited for ever (one
+interrupted batch in about 25 hung so)."""
 
 from __future__ import annotations
 
@@ -32,18 +35,31 @@ def ordered_map(
         yield from map(work, items)
         return
     import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
 
     ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
-    pool = ctx.Pool(min(jobs, len(items)), initializer=_worker_init, initargs=(init, initargs))
+    pool = ProcessPoolExecutor(
+        min(jobs, len(items)), mp_context=ctx, initializer=_worker_init, initargs=(init, initargs)
+    )
     previous = signal.signal(signal.SIGTERM, _terminate)
     try:
-        yield from pool.imap(work, items, chunksize=chunksize)
-        pool.close()
+        # submitted here, not by `pool.map`: its iterator cancels what is left when it is
+        # interrupted, and on 3.11 a broken pool's manager then fails on the cancelled futures
+        # (a traceback from its thread)
+        chunks = [
+            pool.submit(_run_chunk, work, items[i : i + chunksize])
+            for i in range(0, len(items), chunksize)
+        ]
+        for chunk in chunks:
+            yield from chunk.result()
     except BaseException:
-        # not SIGKILL first: a worker killed while it holds the pool's queue lock would make
-        # `terminate` wait for ever; `terminate` lets idle workers drop the lock, then ends all
-        pool.terminate()
+        for proc in list((getattr(pool, "_processes", None) or {}).values()):
+            proc.kill()  # the workers, at once
         raise
     finally:
-        pool.join()
+        pool.shutdown(wait=True)
         signal.signal(signal.SIGTERM, previous)
+
+
+def _run_chunk(work: Callable, chunk: list) -> list:
+    return [work(item) for item in chunk]
