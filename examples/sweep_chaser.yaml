@@ -13,3 +13,6 @@ cells:
   - name: "incumbent_downfield: true"
     overrides:
       formations/default.yaml: {chaser: {incumbent_downfield: true}}
+  - name: "incumbent_obstacle: true"
+    overrides:
+      formations/default.yaml: {chaser: {incumbent_obstacle: true}}

@@ -27,6 +27,10 @@ chaser:
   # 45% of chaser changes handed the ball to a teammate behind it mid-manoeuvre (assumed; true
   # is the published rule)
   incumbent_downfield: false
+  # a chaser whose sonar sees the opponent it duels with keeps its bid: the obstacle penalty
+  # handed the ball to a teammate who walked into the same duel, a third of all chaser changes
+  # (assumed; true is the published rule)
+  incumbent_obstacle: false
   # a chaser in a duel at the ball keeps it: the obstacle penalty would hand the ball to a
   # teammate who walks into the same duel (assumed; off in the published rule)
   keep_at_ball: 0.5

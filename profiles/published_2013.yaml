@@ -10,6 +10,7 @@ overrides:
     role_hysteresis: 0      # roles by target x matched to robots by x, every decision afresh
     chaser:
       incumbent_downfield: true  # the downfield cost for every robot, the chaser too
+      incumbent_obstacle: true   # the obstacle penalty for every robot, the chaser too
       keep_at_ball: 0            # a chaser at the ball keeps it only by the 0.15 m hysteresis
       min_tenure: 0s
   kicks/default.yaml:

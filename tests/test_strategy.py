@@ -101,6 +101,13 @@ def test_best_bid_chases_and_bids_follow_the_2013_formula(shipped):
     assert d.chaser == 2
 
 
+def with_chaser(cfg, **rules):
+    """The tree with the default formation's chaser rules changed."""
+    chaser = cfg.formation.chaser.model_copy(update=rules)
+    formation = cfg.formation.model_copy(update={"chaser": chaser})
+    return dataclasses.replace(cfg, formations={"default": formation})
+
+
 def test_robots_that_may_not_chase_bid_6000mm(shipped):
     ball = (0.0, 0.0)
     robots = [
@@ -142,15 +149,31 @@ def test_a_chaser_lining_up_downfield_of_the_ball_is_not_charged_for_it(shipped)
     kept = decide(shipped, world(circling, ball, **later), d1)
     assert kept.chaser == 2 and kept.bids[2] == pytest.approx(math.hypot(0.6, 0.36))
     assert kept.bids[3] == pytest.approx(1.0)
-    published = shipped.formation.model_copy(
-        update={"chaser": shipped.formation.chaser.model_copy(update={"incumbent_downfield": True})}
-    )
-    cfg = dataclasses.replace(shipped, formations={"default": published})
+    cfg = with_chaser(shipped, incumbent_downfield=True)
     handed = decide(cfg, world(circling, ball, **later), d1)  # 0.70 + 0.6 against 1.0
     assert handed.chaser == 3 and handed.bids[2] == pytest.approx(math.hypot(0.6, 0.36) + 0.6)
     # a robot that is not the chaser pays the downfield cost as the 2013 rule says
     fresh = decide(shipped, world(circling, ball, **later))
     assert fresh.chaser == 3 and fresh.bids[2] == pytest.approx(math.hypot(0.6, 0.36) + 0.6)
+
+
+def test_a_chaser_whose_sonar_sees_its_duel_opponent_keeps_its_bid(shipped):
+    # the chaser, 0.7 m from the ball (beyond keep_at_ball) and facing it, has an opponent in
+    # sonar range; a teammate 0.9 m from the ball sees nothing
+    assert not shipped.formation.chaser.incumbent_obstacle
+    ball = (0.0, 0.0)
+    d1 = decide(shipped, world([robot(2, -0.5, 0, ball=ball), robot(3, -1.5, 0, ball=ball)], ball))
+    assert d1.chaser == 2
+    later = {"seconds_remaining": 590.0}  # past the chaser's min_tenure
+    duel = [robot(2, -0.7, 0, ball=ball, obstacle_age=0.1), robot(3, -0.9, 0, ball=ball)]
+    kept = decide(shipped, world(duel, ball, **later), d1)
+    assert kept.chaser == 2 and kept.bids[2] == pytest.approx(0.7)
+    cfg = with_chaser(shipped, incumbent_obstacle=True)
+    handed = decide(cfg, world(duel, ball, **later), d1)  # 0.7 + 0.5 against 0.9
+    assert handed.chaser == 3 and handed.bids[2] == pytest.approx(1.2)
+    # a robot that is not the chaser pays the obstacle penalty as the 2013 rule says
+    fresh = decide(shipped, world(duel, ball, **later))
+    assert fresh.chaser == 3 and fresh.bids[2] == pytest.approx(1.2)
 
 
 def test_hysteresis_keeps_the_chaser_unless_beaten_by_the_margin(shipped):
@@ -186,28 +209,27 @@ def test_a_new_chaser_keeps_the_job_for_its_min_tenure(shipped):
 
 
 def test_a_chaser_at_the_ball_keeps_the_job_through_an_obstacle_penalty(shipped):
-    # the duel at the ball: an opponent on the sonar costs the chaser obstacle_penalty (0.5 m),
-    # which would hand the ball to a teammate 0.3 m further away (the published rule does)
+    # the duel at the ball: an opponent on the sonar costs the chaser obstacle_penalty (0.5 m)
+    # where the chaser pays it (incumbent_obstacle, as published), which would hand the ball to
+    # a teammate 0.3 m further away (the published rule does)
     keep = shipped.formation.chaser.keep_at_ball
     assert keep >= 0.3
+    charged = with_chaser(shipped, incumbent_obstacle=True)
     ball = (0.0, 0.0)
     first = [robot(2, -0.2, 0, ball=ball), robot(3, -0.9, 0, ball=ball)]
-    d1 = decide(shipped, world(first, ball))
+    d1 = decide(charged, world(first, ball))
     assert d1.chaser == 2
     later = {"seconds_remaining": 590.0}  # past the chaser's min_tenure
     duel = [robot(2, -0.25, 0, ball=ball, obstacle_age=0.1), robot(3, -0.5, 0, ball=ball)]
-    kept = decide(shipped, world(duel, ball, **later), d1)
+    kept = decide(charged, world(duel, ball, **later), d1)
     assert kept.chaser == 2 and any("keep_at_ball" in n for n in kept.notes)
-    published = shipped.formation.model_copy(
-        update={"chaser": shipped.formation.chaser.model_copy(update={"keep_at_ball": 0.0})}
-    )
-    cfg = dataclasses.replace(shipped, formations={"default": published})
-    assert decide(cfg, world(duel, ball, **later), d1).chaser == 3
+    published = with_chaser(shipped, incumbent_obstacle=True, keep_at_ball=0.0)
+    assert decide(published, world(duel, ball, **later), d1).chaser == 3
     # a fallen chaser, or one that has left the ball, gives the job up as before
     fallen = [robot(2, -0.25, 0, ball=ball, fallen=True), robot(3, -0.5, 0, ball=ball)]
-    assert decide(shipped, world(fallen, ball, **later), d1).chaser == 3
+    assert decide(charged, world(fallen, ball, **later), d1).chaser == 3
     away = [robot(2, -(keep + 0.3), 0, ball=ball, obstacle_age=0.1), robot(3, -0.5, 0, ball=ball)]
-    assert decide(shipped, world(away, ball, **later), d1).chaser == 3
+    assert decide(charged, world(away, ball, **later), d1).chaser == 3
 
 
 def test_desperation_rule_switches_the_kick_strategy(shipped):

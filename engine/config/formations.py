@@ -124,6 +124,12 @@ class ChaserBid(ConfigModel):
         "false: a chaser that circles the ball to line up its kick is not charged for "
         "standing downfield of it",
     )
+    incumbent_obstacle: bool = Field(
+        default=True,
+        description="The current chaser pays the obstacle penalty too (the published rule); "
+        "false: a chaser whose sonar sees the opponent it is duelling with keeps its bid, so "
+        "the ball is not handed to a teammate who walks into the same duel",
+    )
     obstacle_penalty: Length = described(
         "Cost when an obstacle was seen recently", "m", default=0.5, ge=0
     )

@@ -35,7 +35,11 @@ def chaser_bid(robot: RobotState, bid: ChaserBid, keeper: Keeper, incumbent: boo
         + bid.bearing_weight * max(0.0, bearing - bid.bearing_dead_zone)
         + (downfield if bid.incumbent_downfield or not incumbent else 0.0)
     )
-    if robot.obstacle_age is not None and robot.obstacle_age <= bid.obstacle_memory:
+    if (
+        robot.obstacle_age is not None
+        and robot.obstacle_age <= bid.obstacle_memory
+        and (bid.incumbent_obstacle or not incumbent)
+    ):
         cost += bid.obstacle_penalty
     if robot.number == keeper.number:
         cost *= bid.keeper_multiplier
