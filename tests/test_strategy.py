@@ -135,45 +135,46 @@ def test_obstacle_and_keeper_multiplier(shipped):
     assert d.bids[2] == pytest.approx(1.0 + 0.8 + 0.5)  # downfield clamp 0.8, obstacle 0.5
 
 
-def test_a_chaser_lining_up_downfield_of_the_ball_is_not_charged_for_it(shipped):
+BALL = (0.0, 0.0)
+INCUMBENT_CHARGES = [
     # the chaser circles the ball to line up its kick, 0.6 m downfield of it and 0.7 m away
-    # (beyond keep_at_ball); a teammate 1.0 m behind the ball faces it
-    assert not shipped.formation.chaser.incumbent_downfield
-    ball = (0.0, 0.0)
-    d1 = decide(shipped, world([robot(2, -0.3, 0, ball=ball), robot(3, -1.5, 0, ball=ball)], ball))
-    assert d1.chaser == 2
-    later = {"seconds_remaining": 590.0}  # past the chaser's min_tenure
-    circling = [robot(2, 0.6, 0.36, -2.6, ball=ball), robot(3, -1.0, 0, ball=ball)]
-    bearing = abs(math.atan2(-0.36, -0.6) - -2.6)  # 0.001 rad: within the dead zone
-    assert bearing < math.radians(30)
-    kept = decide(shipped, world(circling, ball, **later), d1)
-    assert kept.chaser == 2 and kept.bids[2] == pytest.approx(math.hypot(0.6, 0.36))
-    assert kept.bids[3] == pytest.approx(1.0)
-    cfg = with_chaser(shipped, incumbent_downfield=True)
-    handed = decide(cfg, world(circling, ball, **later), d1)  # 0.70 + 0.6 against 1.0
-    assert handed.chaser == 3 and handed.bids[2] == pytest.approx(math.hypot(0.6, 0.36) + 0.6)
-    # a robot that is not the chaser pays the downfield cost as the 2013 rule says
-    fresh = decide(shipped, world(circling, ball, **later))
-    assert fresh.chaser == 3 and fresh.bids[2] == pytest.approx(math.hypot(0.6, 0.36) + 0.6)
+    # (beyond keep_at_ball), facing it within the bearing dead zone; a teammate 1.0 m behind the
+    # ball faces it: the downfield cost (0.6 m) would hand the ball over
+    pytest.param(
+        "incumbent_downfield",
+        [robot(2, -0.3, 0, ball=BALL), robot(3, -1.5, 0, ball=BALL)],
+        [robot(2, 0.6, 0.36, -2.6, ball=BALL), robot(3, -1.0, 0, ball=BALL)],
+        (math.hypot(0.6, 0.36), 1.0, 0.6),
+        id="downfield",
+    ),
+    # the chaser, 0.7 m from the ball and facing it, has the opponent it duels with on its sonar;
+    # a teammate 0.9 m from the ball sees nothing: the obstacle penalty (0.5 m) would hand it over
+    pytest.param(
+        "incumbent_obstacle",
+        [robot(2, -0.5, 0, ball=BALL), robot(3, -1.5, 0, ball=BALL)],
+        [robot(2, -0.7, 0, ball=BALL, obstacle_age=0.1), robot(3, -0.9, 0, ball=BALL)],
+        (0.7, 0.9, 0.5),
+        id="obstacle",
+    ),
+]
 
 
-def test_a_chaser_whose_sonar_sees_its_duel_opponent_keeps_its_bid(shipped):
-    # the chaser, 0.7 m from the ball (beyond keep_at_ball) and facing it, has an opponent in
-    # sonar range; a teammate 0.9 m from the ball sees nothing
-    assert not shipped.formation.chaser.incumbent_obstacle
-    ball = (0.0, 0.0)
-    d1 = decide(shipped, world([robot(2, -0.5, 0, ball=ball), robot(3, -1.5, 0, ball=ball)], ball))
+@pytest.mark.parametrize("rule, first, later, bids", INCUMBENT_CHARGES)
+def test_the_current_chaser_is_not_charged_for_its_own_approach(shipped, rule, first, later, bids):
+    chaser_bid, teammate_bid, charge = bids
+    assert not getattr(shipped.formation.chaser, rule)
+    d1 = decide(shipped, world(first, BALL))
     assert d1.chaser == 2
-    later = {"seconds_remaining": 590.0}  # past the chaser's min_tenure
-    duel = [robot(2, -0.7, 0, ball=ball, obstacle_age=0.1), robot(3, -0.9, 0, ball=ball)]
-    kept = decide(shipped, world(duel, ball, **later), d1)
-    assert kept.chaser == 2 and kept.bids[2] == pytest.approx(0.7)
-    cfg = with_chaser(shipped, incumbent_obstacle=True)
-    handed = decide(cfg, world(duel, ball, **later), d1)  # 0.7 + 0.5 against 0.9
-    assert handed.chaser == 3 and handed.bids[2] == pytest.approx(1.2)
-    # a robot that is not the chaser pays the obstacle penalty as the 2013 rule says
-    fresh = decide(shipped, world(duel, ball, **later))
-    assert fresh.chaser == 3 and fresh.bids[2] == pytest.approx(1.2)
+    clock = {"seconds_remaining": 590.0}  # past the chaser's min_tenure
+    kept = decide(shipped, world(later, BALL, **clock), d1)
+    assert kept.chaser == 2 and kept.bids[2] == pytest.approx(chaser_bid)
+    assert kept.bids[3] == pytest.approx(teammate_bid)
+    published = with_chaser(shipped, **{rule: True})
+    handed = decide(published, world(later, BALL, **clock), d1)
+    assert handed.chaser == 3 and handed.bids[2] == pytest.approx(chaser_bid + charge)
+    # a robot that is not the chaser is charged as the 2013 rule says
+    fresh = decide(shipped, world(later, BALL, **clock))
+    assert fresh.chaser == 3 and fresh.bids[2] == pytest.approx(chaser_bid + charge)
 
 
 def test_hysteresis_keeps_the_chaser_unless_beaten_by_the_margin(shipped):
