@@ -81,7 +81,9 @@ def gc_set_play(world: WorldSnapshot, gc: GameState, team_number: int) -> str | 
 
 
 def apply_gc(world: WorldSnapshot, gc: GameState, team_number: int) -> WorldSnapshot:
-    """The world with the GameController's state, half, time, score, kickoff and penalties."""
+    """The world with the GameController's state, half, time, score, kickoff and penalties (in
+    playing, the world's own word that the opponent's kickoff has not yet put the ball in play,
+    which the GameController does not say)."""
     us, them = gc.team(team_number), gc.opponent(team_number)
     kickoff = None
     if gc.state in ("ready", "set"):
@@ -92,6 +94,8 @@ def apply_gc(world: WorldSnapshot, gc: GameState, team_number: int) -> WorldSnap
             if gc.kicking_team == team_number
             else "opponent"
         )
+    elif gc.state == "playing" and world.game.kickoff == "opponent":
+        kickoff = "opponent"  # the world's own: the opponent's kickoff ball not yet in play
     state = gc.state if gc.state != "standby" else "initial"
     game = GameInfo(
         state=cast(Any, state),  # the GameController's names are GameInfo's own

@@ -78,6 +78,10 @@ def test_gamecontroller_set_play_reaches_the_strategy():
     assert apply_gc(world, corner, 7).game.set_play == "corner_kick"  # ours
     assert apply_gc(world, corner, 9).game.set_play is None  # the opponent's
     assert apply_gc(world, gc, 7).game.set_play is None  # none in force
+    # the world's word that the opponent's kickoff has not yet put the ball in play stays
+    pending = dc.replace(world, game=dc.replace(world.game, kickoff="opponent"))
+    assert apply_gc(pending, gc, 9).game.kickoff == "opponent"
+    assert apply_gc(world, gc, 9).game.kickoff is None
     # the world file's own set play gives way to the GameController's
     kicking = dc.replace(world, game=dc.replace(world.game, set_play="goal_kick"))
     assert apply_gc(kicking, gc, 7).game.set_play is None

@@ -13,6 +13,7 @@ from engine.sim import perception, referee
 from engine.sim.batch import mean_ci, play_batch, summarize
 from engine.sim.game import Game
 from engine.sim.physics import Physics
+from engine.sim.walking import outside_circle
 from villa_cli.main import cli
 
 
@@ -125,6 +126,46 @@ def test_a_kickoff_places_every_robot_of_both_teams_on_the_field(
                 tx, ty = team.to_world(*r.decision.target[:2])
                 x, y, _ = g.physics.pose((name, n))
                 assert math.hypot(tx - x, ty - y) < 0.2, (kicking, name, n)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 3])
+def test_the_defending_team_keeps_out_of_the_centre_circle_until_the_ball_is_in_play(
+    baseline, shipped, seed
+):
+    """SPL rules: after a kickoff the defending team stays outside the centre circle until the
+    ball is touched (a kick counts) or 10 s have passed, so the kicking team touches it first.
+    Before, the defenders walked in at once, and a kickoff's kick did not count as a touch."""
+    radius = shipped.field.center_circle_diameter / 2  # 0.75 m (spl-facts 4)
+    g = Game(shipped, baseline, seed=seed, minutes=1.0)
+    kickoffs, closest, first = 0, math.inf, []
+    pending_before = False
+    for _ in g.play():
+        pending = referee.kickoff_pending(g)
+        kicking = next(n for n, t in g.teams.items() if t.kickoff == "own")
+        if pending and not pending_before:
+            kickoffs += 1
+        if pending:
+            for (team, _n), (x, y, _) in g.poses().items():
+                if team != kicking and abs(y) < 10:  # robots on the field
+                    closest = min(closest, math.hypot(x, y))
+        elif pending_before:
+            assert g.physics.last_touch is not None
+            first.append((kicking, g.physics.last_touch[0]))
+        pending_before = pending
+    assert kickoffs >= 2  # one for each half
+    # a robot's centre may be pushed a few cm in by a contact; its body (0.12 m) stays outside
+    assert closest > radius - shipped.sim.robot.radius / 2
+    assert first and all(kicker == toucher for kicker, toucher in first), first
+
+
+def test_a_waiting_robot_walks_around_the_centre_circle():
+    r = 0.75
+    # at the edge, walking in: only the part along the circle is left
+    assert outside_circle(r, 0.0, -0.2, 0.1, r) == pytest.approx((0.0, 0.1))
+    assert outside_circle(0.0, -r, 0.05, 0.2, r) == pytest.approx((0.05, 0.0))
+    # walking outwards, or away from the edge: unchanged
+    assert outside_circle(r, 0.0, 0.2, 0.1, r) == (0.2, 0.1)
+    assert outside_circle(2.0, 0.0, -0.2, 0.0, r) == (-0.2, 0.0)
 
 
 def test_game_state_feeds_score_and_time_to_the_strategy(baseline, shipped):

@@ -70,7 +70,14 @@ def _targets_apart(d):
 
 
 @pytest.mark.parametrize(
-    "state,kickoff", [("playing", None), ("set", "own"), ("set", "opponent"), ("ready", "own")]
+    "state,kickoff",
+    [
+        ("playing", None),
+        ("set", "own"),
+        ("set", "opponent"),
+        ("ready", "own"),
+        ("playing", "opponent"),
+    ],
 )
 def test_no_two_targets_closer_than_a_robot_width(config, state, kickoff):
     rng = np.random.default_rng(3)
@@ -84,6 +91,28 @@ def test_no_two_targets_closer_than_a_robot_width(config, state, kickoff):
                 d = decide(config, world(robots, ball, state=state, kickoff=kickoff))
                 worst = min(worst, _targets_apart(d))
     assert worst >= 0.3
+
+
+def test_while_the_opponents_kickoff_is_pending_nobody_enters_the_circle_or_their_half(config):
+    """In playing, `kickoff: opponent` (the opponent's kickoff has not yet put the ball in
+    play): every target outside the centre circle and in our half, the chaser's too; without it
+    the chaser goes to the ball."""
+    circle = config.field.center_circle_diameter / 2  # 0.75 m
+    ball = (0.0, 0.0)
+    robots = [
+        robot(1, -4.2, 0.0, ball=ball),
+        robot(2, -0.9, 0.0, ball=ball),
+        robot(3, -0.9, 1.0, ball=ball),
+        robot(4, -1.5, -1.0, ball=ball),
+        robot(5, -2.5, 0.5, ball=ball),
+    ]
+    waiting = decide(config, world(robots, ball, state="playing", kickoff="opponent"))
+    assert waiting.chaser == 2
+    for r in waiting.robots:
+        x, y = r.target[:2]
+        assert math.hypot(x, y) >= circle and x < 0.0, (r.number, r.role, x, y)
+    free = decide(config, world(robots, ball, state="playing"))
+    assert free.robot(2).role == "chaser" and free.robot(2).target[:2] == pytest.approx(ball)
 
 
 def test_deep_ball_cautious_defender_does_not_stand_on_the_chasers_spot(config):

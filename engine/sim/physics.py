@@ -80,8 +80,7 @@ class Physics:
             robot_shape = arb.shapes[1] if arb.shapes[0].collision_type == BALL else arb.shapes[0]
             who = owner.get(id(robot_shape.body))
             if who is not None:
-                self.last_touch = who
-                self.touches += 1
+                self.touch(who)
 
         space.on_collision(ROBOT, ROBOT, begin=robots_begin, separate=robots_separate)
         space.on_collision(BALL, ROBOT, begin=ball_touch)
@@ -177,6 +176,11 @@ class Physics:
     def place_ball(self, x: float, y: float) -> None:
         self.ball.position = (x, y)
         self.ball.velocity = (0.0, 0.0)
+
+    def touch(self, who: tuple[str, int]) -> None:
+        """Robot `who` (team, number) touched the ball: by its body, or by kicking it."""
+        self.last_touch = who
+        self.touches += 1
 
     def ball_xy(self) -> tuple[float, float]:
         p = self.ball.position

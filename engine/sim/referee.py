@@ -102,21 +102,32 @@ def referee(game: Game) -> None:
     game.physics.place_ball(nx, ny)
 
 
+def kickoff_pending(game: Game) -> bool:
+    """The last kickoff has not yet put the ball in play: nobody has touched it and its
+    `kickoff_set_play_time` (10 s) has not passed. Until then the defending team keeps out of
+    the centre circle and in its half (SPL rules)."""
+    return (
+        game.physics.touches == game.physics.touches_at_kickoff
+        and game.t - game.kickoff_at <= game.sim.game.kickoff_set_play_time
+    )
+
+
 def game_info(game: Game, team: Team, state: str) -> GameInfo:
     other = game.teams["away" if team.name == "home" else "home"]
     remaining = max(0.0, game.half * game.half_seconds - game.t)
     set_play = team.set_play
-    if set_play == "own_kickoff" and (
-        game.physics.touches > game.physics.touches_at_kickoff
-        or game.t - game.kickoff_at > game.sim.game.kickoff_set_play_time
-    ):
+    pending = kickoff_pending(game)
+    if set_play == "own_kickoff" and not pending:
         set_play = team.set_play = None
+    kickoff = team.kickoff if state != "playing" else None
+    if state == "playing" and team.kickoff == "opponent" and pending:
+        kickoff = "opponent"
     return GameInfo(
         state=cast(Any, state),  # the simulator's states and names are GameInfo's own
         half=cast(Any, game.half),
         seconds_remaining=remaining,
         score=(team.stats.goals, other.stats.goals),
-        kickoff=cast(Any, team.kickoff if state != "playing" else None),
+        kickoff=cast(Any, kickoff),
         set_play=cast(Any, set_play),
     )
 

@@ -10,10 +10,13 @@ from typing import TYPE_CHECKING
 
 from ..geometry import wrap
 from ..strategy.world import RobotDecision
+from . import referee
 from .teams import Robot, Team
 
 if TYPE_CHECKING:
     from .game import Game
+
+CIRCLE_MARGIN = 0.05  # m: a waiting robot this near the centre circle walks along it (assumed)
 
 
 def control(game: Game, cdt: float) -> None:
@@ -47,7 +50,9 @@ def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) ->
     tth = tth if sg > 0 else wrap(tth + math.pi)
     reach = prof.radius + game.field.ball_diameter / 2 + prof.ball_margin
     dist_ball = math.hypot(ball[0] - x, ball[1] - y)
-    if d.role == "chaser":
+    # the opponent's kickoff: everyone (the chaser too) walks to its target outside the circle
+    waiting = team.kickoff == "opponent" and referee.kickoff_pending(game)
+    if d.role == "chaser" and not waiting:
         bx, by = ball  # the robot walks to what it sees: the ball
         ex, ey = team.to_world(*(r.ball_estimate or d.target[:2]))
         if math.hypot(ex - bx, ey - by) > prof.servo_error:
@@ -96,8 +101,20 @@ def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) ->
     lim = prof.acceleration * cdt
     if dv > lim:
         wx, wy = ox + (wx - ox) * lim / dv, oy + (wy - oy) * lim / dv
+    if waiting:
+        wx, wy = outside_circle(x, y, wx, wy, game.field.center_circle_diameter / 2)
     r.velocity = (wx, wy)
     game.physics.drive(key, wx, wy, nth)
+
+
+def outside_circle(x: float, y: float, vx: float, vy: float, radius: float) -> tuple[float, float]:
+    """The walk velocity (m/s) of a robot at (x, y) with its inward part taken off at the centre
+    circle's edge (radius, m), so it walks around the circle rather than through it."""
+    d = math.hypot(x, y)
+    inward = -(x * vx + y * vy) / d if d > 1e-9 else 0.0
+    if d > radius + CIRCLE_MARGIN or inward <= 0.0:
+        return vx, vy
+    return vx + inward * x / d, vy + inward * y / d
 
 
 def steer_around(
@@ -169,7 +186,7 @@ def continue_kick(game: Game, team: Team, r: Robot, key, pose, ball) -> None:
     heading = th + prof.heading + game.rng.normal(0, prof.heading_sd)
     v0 = game.physics.kick_speed(dist, 1.0 / game.sim.game.control_rate)
     game.physics.ball.velocity = (v0 * math.cos(heading), v0 * math.sin(heading))
-    game.physics.last_touch = (team.name, r.number)
+    game.physics.touch((team.name, r.number))  # the ball is in play: a kickoff is taken
     st = team.stats
     st.kicks += 1
     st.shots += kick["goal"]

@@ -288,8 +288,13 @@ def place_robots(
     """Every robot's role and target (x, y, theta) for the game state: the chaser at the ball,
     a pass receiver at the landing point, robots waiting for a kickoff in legal places; no two
     targets closer than the formation's `min_separation`, in order of importance."""
-    hold = world.game.state in ("ready", "set")
-    own = world.game.kickoff == "own"
+    game = world.game
+    # waiting for a kickoff: in ready and set, and in playing while the opponent's kickoff has
+    # not yet put the ball in play (no one of ours in the centre circle: SPL rules)
+    hold = game.state in ("ready", "set") or (
+        game.state == "playing" and game.kickoff == "opponent"
+    )
+    own = game.kickoff == "own"
     facing = kick.plan.robot_heading if kick.plan is not None else kick.approach
     if kick.pass_intention is not None:
         moves = {**moves, kick.pass_intention.receiver: kick.pass_intention.target}

@@ -65,7 +65,11 @@ class GameInfo:
     ] = (0, 0)
     kickoff: Annotated[
         Literal["own", "opponent", "drop_ball"] | None,
-        Field(description="Who kicks off (for the ready/set states)"),
+        Field(
+            description="Who kicks off (for the ready/set states); in playing, 'opponent' while "
+            "the opponent's kickoff has not yet put the ball in play (touched, or 10 s gone): "
+            "our robots keep out of the centre circle and in our half until then"
+        ),
     ] = None
     set_play: Annotated[
         Trigger | None,
