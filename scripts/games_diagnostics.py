@@ -9,7 +9,9 @@ plan there turns it by more than 10 deg); per team, the seconds a game its chase
 ball with a shot planned and the shots it kicks; the shipped team's kick choices within
 NEAR_GOAL m of the opponent goal line: the share with a valid shot (all four landing points
 score), free of every opponent's path, and free when only the keeper (the opponent nearest the
-goal centre) or only the others count; then the shipped team's chaser changes a minute by cause.
+goal centre) or only the others count; the shipped team's passes that ended (completed or lost)
+and, at the kick of a lost one, the nearest opponent's distances to the ball and to the kicked
+path; then the shipped team's chaser changes a minute by cause.
 `--path-block-width W` plays both teams with that kick path width (m) instead of their own.
 
     .venv/bin/python scripts/games_diagnostics.py [--games 6] [--minutes 5] [--path-block-width W]
@@ -69,6 +71,8 @@ class Watched(Game):
         self.changes: collections.Counter = collections.Counter()
         self.last_kick = -99.0
         self.shots: collections.Counter = collections.Counter()
+        self.pass_kicks: list[tuple[float, float]] = []  # the home team's passes in flight
+        self.passes: list[tuple[bool, float, float]] = []  # completed, opponent to ball, path
         super().__init__(*a, **kw)
 
     def event(self, kind: str, **data) -> None:
@@ -84,8 +88,25 @@ class Watched(Game):
             )
             if data["team"] == "home":
                 self.last_kick = self.t
+                if data.get("pass_"):
+                    self.pass_kicks = [self.pass_opponents(bx, by, data)]
             self.duel[data["team"], "shots"] += bool(data.get("shot"))
+        if kind == "pass_end" and data["team"] == "home" and self.pass_kicks:
+            self.passes.append((data["completed"], *self.pass_kicks.pop()))
         super().event(kind, **data)
+
+    def pass_opponents(self, bx: float, by: float, kick: dict) -> tuple[float, float]:
+        """At a pass's kick: the nearest opponent's distance to the ball and the least distance
+        of an opponent to the kicked path (m)."""
+        opp = np.array(
+            [p[:2] for k, p in self.poses().items() if k[0] == "away" and abs(p[1]) < 10]
+        )
+        if not len(opp):
+            return np.inf, np.inf
+        h, dist = kick["heading"], kick["distance"]
+        ex, ey = np.array(bx + dist * np.cos(h)), np.array(by + dist * np.sin(h))
+        path = path_distance((bx, by), ex, ey, opp)
+        return float(np.hypot(opp[:, 0] - bx, opp[:, 1] - by).min()), float(path.min())
 
     def _control(self, cdt: float, tick: int, look_every: int) -> None:
         self.at_ball(cdt)
@@ -163,12 +184,14 @@ def main() -> None:
     changes: collections.Counter = collections.Counter()
     duel: collections.Counter = collections.Counter()
     shots: collections.Counter = collections.Counter()
+    passes: list = []
     for seed in range(a.games):
         g = Watched(us, them, seed=seed, minutes=a.minutes, log=False)
         g.run()
         changes.update(g.changes)
         shots.update(g.shots)
         duel.update(g.duel)
+        passes += g.passes
         duel.update((k[1], "kicks") for k in g.kicks)
         for k0, k1 in zip(g.kicks, g.kicks[1:]):
             if k1[0] - k0[0] > 30:
@@ -202,6 +225,13 @@ def main() -> None:
         f"shot {shots['valid'] / max(1, n):.0%}; of those free {shots['free'] / v:.0%}, free of "
         f"the keeper alone {shots['keeper only'] / v:.0%}, free of all but the keeper "
         f"{shots['all but keeper'] / v:.0%}"
+    )
+    lost = np.array([p[1:] for p in passes if not p[0]]).reshape(-1, 2)
+    print(
+        f"\nshipped team's passes that ended: {len(passes)}, completed "
+        f"{sum(p[0] for p in passes)}; at the kick of a lost one, the nearest opponent "
+        f"{np.median(lost[:, 0]) if len(lost) else np.nan:.2f} m from the ball and "
+        f"{np.median(lost[:, 1]) if len(lost) else np.nan:.2f} m from the kick's path (medians)"
     )
     print(
         f"\nshipped team's chaser changes a minute ({sum(changes.values()) / minutes:.1f} in all):"
