@@ -71,7 +71,7 @@ class Watched(Game):
         self.changes: collections.Counter = collections.Counter()
         self.last_kick = -99.0
         self.shots: collections.Counter = collections.Counter()
-        self.pass_kicks: list[tuple[float, float]] = []  # the home team's passes in flight
+        self.pass_kick: tuple[float, float] | None = None  # the home team's pass in flight
         self.passes: list[tuple[bool, float, float]] = []  # completed, opponent to ball, path
         super().__init__(*a, **kw)
 
@@ -89,10 +89,11 @@ class Watched(Game):
             if data["team"] == "home":
                 self.last_kick = self.t
                 if data.get("pass_"):
-                    self.pass_kicks = [self.pass_opponents(bx, by, data)]
+                    self.pass_kick = self.pass_opponents(bx, by, data)
             self.duel[data["team"], "shots"] += bool(data.get("shot"))
-        if kind == "pass_end" and data["team"] == "home" and self.pass_kicks:
-            self.passes.append((data["completed"], *self.pass_kicks.pop()))
+        if kind == "pass_end" and data["team"] == "home" and self.pass_kick is not None:
+            self.passes.append((data["completed"], *self.pass_kick))
+            self.pass_kick = None
         super().event(kind, **data)
 
     def pass_opponents(self, bx: float, by: float, kick: dict) -> tuple[float, float]:
