@@ -11,7 +11,9 @@ NEAR_GOAL m of the opponent goal line: the share with a valid shot (all four lan
 score), free of every opponent's path, and free when only the keeper (the opponent nearest the
 goal centre) or only the others count; the shipped team's passes that ended (completed or lost)
 and, at the kick of a lost one, the nearest opponent's distances to the ball and to the kicked
-path; then the shipped team's chaser changes a minute by cause.
+path; the shipped team's chaser changes a minute by cause; and how often a support role's
+target jumps to the other side of the field (the `ball_side` rule follows the sign of the ball's
+y, and a team ball near the centre line changes sign with its noise).
 `--path-block-width W` plays both teams with that kick path width (m) instead of their own.
 
     .venv/bin/python scripts/games_diagnostics.py [--games 6] [--minutes 5] [--path-block-width W]
@@ -37,6 +39,7 @@ from engine.strategy.kicking import _DS, _options  # noqa: E402
 
 AT_BALL, CONTESTED, TURN = 0.35, 0.6, np.radians(10)  # m, m, rad
 NEAR_GOAL = 2.5  # m from the opponent goal line
+SIDE_JUMP = 0.5  # m: a role target crossing y = 0 by more than this, the role unchanged
 
 
 def shot_chances(strategy, world, kicker, kick_strategy: str) -> tuple[bool, ...]:
@@ -72,6 +75,7 @@ class Watched(Game):
         self.last_kick = -99.0
         self.shots: collections.Counter = collections.Counter()
         self.pass_kick: tuple[float, float] | None = None  # the home team's pass in flight
+        self.side_jumps = 0  # home support targets that jump across the field's centre line
         self.passes: list[tuple[bool, float, float]] = []  # completed, opponent to ball, path
         super().__init__(*a, **kw)
 
@@ -143,6 +147,16 @@ class Watched(Game):
         if team.name != "home" or state != "playing" or prev is None or d is None:
             return
         self.record_shot_chances(team, d)
+        before = {r.number: r for r in prev.robots}
+        self.side_jumps += sum(
+            1
+            for r in d.robots
+            if r.role not in ("chaser", "keeper", "unavailable")
+            and (b := before.get(r.number)) is not None
+            and b.role == r.role
+            and b.target[1] * r.target[1] < 0
+            and abs(b.target[1] - r.target[1]) > SIDE_JUMP
+        )
         if d.chaser == prev.chaser or None in (prev.chaser, d.chaser):
             return
         robots = {r.number: r for r in (team.last_world.robots if team.last_world else [])}
@@ -186,6 +200,7 @@ def main() -> None:
     duel: collections.Counter = collections.Counter()
     shots: collections.Counter = collections.Counter()
     passes: list = []
+    side_jumps = 0
     for seed in range(a.games):
         g = Watched(us, them, seed=seed, minutes=a.minutes, log=False)
         g.run()
@@ -193,6 +208,7 @@ def main() -> None:
         shots.update(g.shots)
         duel.update(g.duel)
         passes += g.passes
+        side_jumps += g.side_jumps
         duel.update((k[1], "kicks") for k in g.kicks)
         for k0, k1 in zip(g.kicks, g.kicks[1:]):
             if k1[0] - k0[0] > 30:
@@ -239,6 +255,11 @@ def main() -> None:
     )
     for cause, n in changes.most_common():
         print(f"  {n / minutes:5.1f}  {cause}")
+    print(
+        f"\nshipped team's support targets jumping to the other side of the field (more than "
+        f"{SIDE_JUMP:g} m across y = 0, the same robot in the same role): "
+        f"{side_jumps / minutes:.1f} a minute"
+    )
 
 
 def with_path_width(cfg, width: float):
