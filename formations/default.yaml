@@ -7,6 +7,7 @@ kick_planning_range: 0.6  # the chaser chooses its kick on the final approach
 team_ball_window: 0.5     # s: of sightings this fresh, the team's ball is the one seen from nearest
 assignment: dominant_axis # roles sorted by target x matched to robots sorted by x
 area_hysteresis: 0.3      # m the ball must leave an area by before it changes (assumed)
+side_hysteresis: 0.3      # m beyond y = 0 before ball_side roles change sides (assumed)
 role_hysteresis: 0.5      # m of total walk a new assignment must save (assumed)
 min_separation: 0.5       # m between any two robots' targets (a Nao is about 0.3 m wide)
 kickoff: {own_half_margin: 0.25, behind_ball: 0.15, circle_margin: 0.1}

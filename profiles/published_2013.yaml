@@ -7,6 +7,7 @@ description: the 2013 team's published strategy rules, without villa's assumed a
 overrides:
   formations/default.yaml:
     area_hysteresis: 0      # the ball's x picks the area, nothing kept
+    side_hysteresis: 0      # the ball's y picks the side, nothing kept
     role_hysteresis: 0      # roles by target x matched to robots by x, every decision afresh
     chaser:
       incumbent_downfield: true  # the downfield cost for every robot, the chaser too

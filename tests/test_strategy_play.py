@@ -115,6 +115,38 @@ def test_while_the_opponents_kickoff_is_pending_nobody_enters_the_circle_or_thei
     assert free.robot(2).role == "chaser" and free.robot(2).target[:2] == pytest.approx(ball)
 
 
+def test_ball_side_roles_keep_their_side_until_the_ball_is_clearly_across(config):
+    """A team ball near y = 0 changes sign with its noise; the ball_side roles (the defender's
+    y offset 1.5 m) stay on the previous decision's side until the ball lies side_hysteresis
+    beyond the centre line. Without a previous decision, and as published, the ball's sign."""
+    band = config.formation.side_hysteresis
+    assert band > 0
+    robots = [robot(2, -1.0, 0.5), robot(3, -2.5, 1.0), robot(4, 0.5, -0.5)]
+
+    def defender_y(ball_y, previous=None, cfg=config):
+        ball = (-0.5, ball_y)
+        team = [dataclasses.replace(r, ball=ball) for r in robots]
+        d = decide(cfg, world(team, ball), previous)
+        return d, next(r.target[1] for r in d.robots if r.role == "defender")
+
+    left, y = defender_y(0.05)
+    assert y == pytest.approx(1.5) and left.side == 1
+    _, y = defender_y(-0.05, left)  # noise across the line: still left
+    assert y == pytest.approx(1.5)
+    right, y = defender_y(-(band + 0.05), left)  # clearly across
+    assert y == pytest.approx(-1.5) and right.side == -1
+    _, y = defender_y(0.05, right)
+    assert y == pytest.approx(-1.5)
+    _, y = defender_y(-0.05)  # no previous decision: the ball's side
+    assert y == pytest.approx(-1.5)
+    published = dataclasses.replace(
+        config,
+        formations={"default": config.formation.model_copy(update={"side_hysteresis": 0.0})},
+    )
+    _, y = defender_y(-0.05, left, published)
+    assert y == pytest.approx(-1.5)
+
+
 def test_deep_ball_cautious_defender_does_not_stand_on_the_chasers_spot(config):
     ball = (-3.8, 0.3)
     robots = [

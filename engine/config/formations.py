@@ -242,6 +242,14 @@ class FormationConfig(ConfigModel):
         default=0.0,
         ge=0,
     )
+    side_hysteresis: Length = described(
+        "The team ball's y must lie this far beyond the centre line y = 0 before the ball_side "
+        "and opposite_side roles change to the other side of the field (0: the side of the "
+        "ball's y, as the 2013 team's did)",
+        "m",
+        default=0.0,
+        ge=0,
+    )
     min_separation: Length = described(
         "No two robots' targets of one decision lie closer than this; later roles in order of "
         "importance step aside (a Nao is about 0.3 m wide)",

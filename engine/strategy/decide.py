@@ -22,7 +22,15 @@ from ..geometry import wrap
 from .bids import elect_chaser
 from .kicking import KickTable, choose_kick
 from .placement import kickoff_position, separate
-from .roles import Plan, apply_rules, assign, keeper_target, pick_area, role_target
+from .roles import (
+    Plan,
+    apply_rules,
+    assign,
+    ball_side,
+    keeper_target,
+    pick_area,
+    role_target,
+)
 from .set_plays import choose_set_play, current_trigger
 from .world import (
     Decision,
@@ -45,6 +53,7 @@ class Support:
     role_of: dict[int, str]
     target_of: dict[str, tuple[float, float]]
     priority: list[str]  # the roles in order of importance
+    side: int = 1  # the side ball_side roles take: 1 left, -1 right
 
 
 @dataclass(frozen=True)
@@ -131,6 +140,7 @@ class Strategy:
             pass_intention=kick.pass_intention,
             notes=notes,
             chaser_since=_chaser_since(chaser, prev, held, world.game.seconds_remaining),
+            side=support.side,
         )
 
 
@@ -178,15 +188,19 @@ def plan_support(
         area_name, role_list, offsets = area.name, list(area.roles), dict(area.offsets)
     spare = [r for r in plan.roles if r not in role_list]
     wanted = (role_list + spare)[: len(support)]
+    side = ball_side(ball[1], prev.side if prev else None, f.side_hysteresis)
     targets = [
-        (name, *role_target(plan.roles[name], ball, field, offsets.get(name))) for name in wanted
+        (name, *role_target(plan.roles[name], ball, field, offsets.get(name), side))
+        for name in wanted
     ]
     players = [(r.number, r.pose[0], r.pose[1]) for r in support[: len(targets)]]
     role_of = assign(players, targets, f.assignment)
     target_of = {name: (x, y) for name, x, y in targets}
     if f.role_hysteresis > 0 and prev is not None:
         role_of = _keep_roles(role_of, prev, players, target_of, f.role_hysteresis)
-    return Support(area_name, live, keeper.number if keeper else None, role_of, target_of, wanted)
+    return Support(
+        area_name, live, keeper.number if keeper else None, role_of, target_of, wanted, side
+    )
 
 
 def plan_kick(

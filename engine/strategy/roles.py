@@ -94,16 +94,18 @@ def role_target(
     ball: tuple[float, float],
     field: FieldConfig,
     offset: tuple[float, float] | None = None,
+    side: int | None = None,
 ) -> tuple[float, float]:
     """Where a role stands for a ball position (field frame, m); `offset` replaces the role's
-    own offset (an area's)."""
+    own offset (an area's); `side` (1 left, -1 right; default the ball's) is the side a
+    ball_side role takes."""
     bx, by = ball
     ox, oy = offset or role.offset
     x = bx + ox
     if role.max_upfield is not None:
         x = min(x, bx + role.max_upfield)
     x = role.x_clamp.clamp(x)
-    side = 1.0 if by >= 0 else -1.0
+    side = side or (1 if by >= 0 else -1)
     y = {
         "ball_side": side * abs(oy),
         "opposite_side": -side * abs(oy),
@@ -115,6 +117,14 @@ def role_target(
     y = role.y_clamp.clamp(y)
     half_l, half_w = field.length / 2, field.width / 2
     return min(max(x, -half_l), half_l), min(max(y, -half_w), half_w)
+
+
+def ball_side(by: float, previous: int | None, hysteresis: float) -> int:
+    """The side of the field (1 left, -1 right) for a ball at y = `by` (m): the previous side
+    until the ball lies `hysteresis` m beyond the centre line on the other."""
+    if previous is not None and by * previous > -hysteresis:
+        return previous
+    return 1 if by >= 0 else -1
 
 
 def shadow_y(x: float, ball: tuple[float, float], field: FieldConfig) -> float:

@@ -112,6 +112,10 @@ class PreviousDecision:
     )
     set_play: Annotated[str | None, Field(description="Set play being run")] = None
     area: Annotated[str | None, Field(description="Field area of the decision")] = None
+    side: Annotated[
+        Literal[-1, 1] | None,
+        Field(description="The side ball_side roles took: 1 left (y > 0), -1 right"),
+    ] = None
     kick: Annotated[KickPlan | None, Field(description="The chaser's kick")] = None
     chaser_since: Annotated[
         Duration | None,
@@ -189,6 +193,7 @@ class Decision:
     pass_intention: PassIntention | None
     notes: list[str]
     chaser_since: float | None = None  # s left in the half when the chaser took the job
+    side: int = 1  # the side ball_side roles took: 1 left (y > 0), -1 right
 
     def robot(self, number: int) -> RobotDecision:
         for r in self.robots:
@@ -210,6 +215,7 @@ class Decision:
             roles={r.number: r.role for r in self.robots},
             set_play=self.set_play,
             area=self.area,
+            side=self.side,  # type: ignore[arg-type]
             kick=kick,
             chaser_since=self.chaser_since,
         )
