@@ -24,6 +24,9 @@ def control(game: Game, cdt: float) -> None:
     poses, ball = game.poses(), game.physics.ball_xy()
     for name, team in game.teams.items():
         prof = game.profiles[name]
+        # the opponent's kickoff: everyone (the chaser too) walks to its target outside the
+        # circle (a waiting robot cannot kick, so this holds for the whole tick)
+        waiting = team.kickoff == "opponent" and referee.kickoff_pending(game)
         for r in team.robots.values():
             key = (name, r.number)
             if r.out_until > game.t:
@@ -37,11 +40,14 @@ def control(game: Game, cdt: float) -> None:
                 continue
             if game.vision is not None and r.ball_false and r.decision.role == "chaser":
                 game.vision.stats[name].chasing_not_ball += cdt
-            walk(game, team, r, key, prof, cdt, poses[key], ball)
+            walk(game, team, r, key, prof, cdt, poses[key], ball, waiting)
 
 
-def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) -> None:
-    """Walk towards the decision's target; the chaser lines up behind the ball and kicks."""
+def walk(
+    game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball, waiting: bool = False
+) -> None:
+    """Walk towards the decision's target; the chaser lines up behind the ball and kicks
+    (`waiting` for the opponent's kickoff: it too walks to its target, around the circle)."""
     x, y, th = pose
     d = r.decision
     assert d is not None  # `control` walks only robots with a decision
@@ -50,8 +56,6 @@ def walk(game: Game, team: Team, r: Robot, key, prof, cdt: float, pose, ball) ->
     tth = tth if sg > 0 else wrap(tth + math.pi)
     reach = prof.radius + game.field.ball_diameter / 2 + prof.ball_margin
     dist_ball = math.hypot(ball[0] - x, ball[1] - y)
-    # the opponent's kickoff: everyone (the chaser too) walks to its target outside the circle
-    waiting = team.kickoff == "opponent" and referee.kickoff_pending(game)
     if d.role == "chaser" and not waiting:
         bx, by = ball  # the robot walks to what it sees: the ball
         ex, ey = team.to_world(*(r.ball_estimate or d.target[:2]))

@@ -39,6 +39,7 @@ from .world import (
     PreviousDecision,
     RobotDecision,
     RobotState,
+    Side,
     WorldSnapshot,
 )
 
@@ -53,7 +54,7 @@ class Support:
     role_of: dict[int, str]
     target_of: dict[str, tuple[float, float]]
     priority: list[str]  # the roles in order of importance
-    side: int = 1  # the side ball_side roles take: 1 left, -1 right
+    side: Side = 1  # the side ball_side roles take
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,7 @@ from typing import Any
 
 from ..config.field import FieldConfig
 from ..config.formations import Area, FormationConfig, Keeper, Role, RuleCondition
-from .world import GameInfo
+from .world import GameInfo, Side
 
 
 @dataclass(frozen=True)
@@ -94,7 +94,7 @@ def role_target(
     ball: tuple[float, float],
     field: FieldConfig,
     offset: tuple[float, float] | None = None,
-    side: int | None = None,
+    side: Side | None = None,
 ) -> tuple[float, float]:
     """Where a role stands for a ball position (field frame, m); `offset` replaces the role's
     own offset (an area's); `side` (1 left, -1 right; default the ball's) is the side a
@@ -119,7 +119,7 @@ def role_target(
     return min(max(x, -half_l), half_l), min(max(y, -half_w), half_w)
 
 
-def ball_side(by: float, previous: int | None, hysteresis: float) -> int:
+def ball_side(by: float, previous: Side | None, hysteresis: float) -> Side:
     """The side of the field (1 left, -1 right) for a ball at y = `by` (m): the previous side
     until the ball lies `hysteresis` m beyond the centre line on the other."""
     if previous is not None and by * previous > -hysteresis:

@@ -21,6 +21,7 @@ from ..config.set_plays import Trigger
 Point = tuple[Length, Length]
 Pose = tuple[Length, Length, Angle]
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
+Side = Literal[-1, 1]  # a side of the field: 1 left (y > 0), -1 right
 MAX_ROBOTS = 20  # a team's player numbers (GameController v18: 20 players a team)
 
 
@@ -113,8 +114,7 @@ class PreviousDecision:
     set_play: Annotated[str | None, Field(description="Set play being run")] = None
     area: Annotated[str | None, Field(description="Field area of the decision")] = None
     side: Annotated[
-        Literal[-1, 1] | None,
-        Field(description="The side ball_side roles took: 1 left (y > 0), -1 right"),
+        Side | None, Field(description="The side ball_side roles took: 1 left (y > 0), -1 right")
     ] = None
     kick: Annotated[KickPlan | None, Field(description="The chaser's kick")] = None
     chaser_since: Annotated[
@@ -193,7 +193,7 @@ class Decision:
     pass_intention: PassIntention | None
     notes: list[str]
     chaser_since: float | None = None  # s left in the half when the chaser took the job
-    side: int = 1  # the side ball_side roles took: 1 left (y > 0), -1 right
+    side: Side = 1  # the side ball_side roles took
 
     def robot(self, number: int) -> RobotDecision:
         for r in self.robots:
@@ -215,7 +215,7 @@ class Decision:
             roles={r.number: r.role for r in self.robots},
             set_play=self.set_play,
             area=self.area,
-            side=self.side,  # type: ignore[arg-type]
+            side=self.side,
             kick=kick,
             chaser_since=self.chaser_since,
         )
