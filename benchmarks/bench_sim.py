@@ -55,6 +55,7 @@ def raw_pymunk(cfg, seed: int = 0) -> float:
                 a, d = math.atan2(sy - y, sx - x), math.hypot(sx - x, sy - y)
                 v = min(speed, d)
                 phys.drive(key, v * math.cos(a), v * math.sin(a), a)
+            phys.apply_drives()
         phys.step(dt)
     return time.process_time() - t0
 

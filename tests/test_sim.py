@@ -65,14 +65,20 @@ def test_ball_bounces_off_a_goal_post(shipped):
 
 
 def test_fast_step_and_batched_poses_match_pymunks_own(shipped):
-    """The direct chipmunk step and the batched pose read are pymunk's public step and
-    per-body accessors, bit for bit: robots walking into each other and the ball for 3 s."""
+    """The direct chipmunk step, the batched pose read and the batched walk commands are
+    pymunk's public step, per-body accessors and setters, bit for bit: robots walking into each
+    other and the ball for 3 s."""
     spaces = [Physics(shipped.field, shipped.sim, 2) for _ in range(2)]
     spaces[1]._step_c = None  # the public `Space.step`
-    for ph in spaces:
+    for k, ph in enumerate(spaces):
         for i, key in enumerate(ph.robots):
             ph.place_robot(key, 0.5 * i - 1.0, 0.1 * (i % 2), 0.3 * i)
-            ph.drive(key, 0.25 if i % 2 else -0.25, 0.05 * i, 0.3 * i)
+            v = (0.25 if i % 2 else -0.25, 0.05 * i)
+            if k == 0:
+                ph.drive(key, *v, 0.3 * i)
+            else:
+                ph.robots[key].velocity, ph.robots[key].angle = v, 0.3 * i
+        ph.apply_drives()
         ph.place_ball(-0.2, 0.05)
         ph.step(0.01, 300)
     fast, public = spaces

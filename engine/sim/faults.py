@@ -13,15 +13,17 @@ if TYPE_CHECKING:
 
 
 def faults(game: Game, cdt: float) -> None:
-    fl = game.sim.faults
-    draws = iter(game.rng.random(sum(len(t.robots) for t in game.teams.values())).tolist())
+    fl, t = game.sim.faults, game.t
+    draws = iter(game.rng.random(sum(len(tm.robots) for tm in game.teams.values())).tolist())
+    penalty = fl.penalty_rate / 60.0 * cdt  # chance of a penalty this tick
+    out = (fl.penalty_rate + fl.failure_rate) / 60.0 * cdt  # of a penalty or a failure
     for name, team in game.teams.items():
         for r in team.robots.values():
             u = next(draws)
-            key = (name, r.number)
-            if r.out_until > game.t:
+            if r.out_until > t:
                 continue
             if r.out_kind is not None:  # back in the game
+                key = (name, r.number)
                 r.out_kind = None
                 x, y = -game.field.length / 4, game.field.width / 2
                 wx, wy = team.to_world(x, y if r.number % 2 else -y)
@@ -33,9 +35,11 @@ def faults(game: Game, cdt: float) -> None:
                 )
                 game.event("returns", team=name, robot=r.number)
                 continue
-            if u < fl.penalty_rate / 60.0 * cdt:
+            if u >= out:
+                continue
+            if u < penalty:
                 take_out(game, team, r, "penalty", fl.penalty_time)
-            elif u < (fl.penalty_rate + fl.failure_rate) / 60.0 * cdt:
+            else:
                 take_out(game, team, r, "failure", fl.failure_time)
     for a, b in list(game.physics.touching):
         for key in (a, b):

@@ -143,6 +143,8 @@ class Game:
         self.record({"t": round(self.t, 3), "type": kind, **data})
 
     def log_state(self) -> None:
+        if not self.log_enabled:  # a state is never kept unlogged (`record`)
+            return
         bx, by = self.physics.ball_xy()
         out = {"t": round(self.t, 2), "type": "state", "ball": [round(bx, 3), round(by, 3)]}
         for name, team in self.teams.items():

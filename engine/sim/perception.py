@@ -71,35 +71,36 @@ def _see(game: Game, robots: list[Robot], poses: dict, ball, me, side, est) -> N
     p, rng, t = game.sim.perception, game.rng, game.t
     n = len(robots)
     half_fov = p.field_of_view / 2
-    dx, dy = ball[0] - me[:, 0], ball[1] - me[:, 1]
-    d = np.hypot(dx, dy)
-    bearing = (np.arctan2(dy, dx) - me[:, 2] + math.pi) % (2 * math.pi) - math.pi
+    teams = game.teams
+    okeys = [k for k in poses if teams[k[0]].robots[k[1]].out_until <= t]
+    # what can be seen: the ball (column 0) and every robot on the field, one geometry for all
+    obj = np.array([ball, *(poses[k][:2] for k in okeys)])
+    rx, ry = obj[None, :, 0] - me[:, None, 0], obj[None, :, 1] - me[:, None, 1]
+    dist = np.hypot(rx, ry)
+    off = np.abs((np.arctan2(ry, rx) - me[:, None, 2] + math.pi) % (2 * math.pi) - math.pi)
+    d = dist[:, 0]
     seen_ball = (
-        (d <= p.ball_range) & (np.abs(bearing) <= half_fov) & (rng.random(n) >= p.miss_rate)
+        (d <= p.ball_range) & (off[:, 0] <= half_fov) & (rng.random(n) >= p.miss_rate)
     ).tolist()
     sd = p.ball_noise + p.ball_noise_per_m * d
     z = rng.normal(0.0, 1.0, (n, 2))
     if p.ball_filter_time > 0:
         z = _filtered(robots, z, t, p.ball_filter_time)
-    bxy = (side[:, None] * (np.array(ball) + z * sd[:, None])).tolist()
-    okeys = [k for k in poses if game.teams[k[0]].robots[k[1]].out_until <= t]
-    opos = np.array([poses[k][:2] for k in okeys]).reshape(-1, 2)
-    rx, ry = opos[None, :, 0] - me[:, None, 0], opos[None, :, 1] - me[:, None, 1]
-    od = np.hypot(rx, ry)
-    ob = np.abs((np.arctan2(ry, rx) - me[:, None, 2] + math.pi) % (2 * math.pi) - math.pi)
+    bxy = (side[:, None] * (obj[0] + z * sd[:, None])).tolist()
+    od, ob, opos = dist[:, 1:], off[:, 1:], obj[1:]
     visible = (od <= p.robot_range) & (ob <= half_fov) & (od > 1e-6)
     near = (visible & (od < p.obstacle_range) & (ob < p.obstacle_angle)).any(axis=1).tolist()
-    opponent = np.array([r.team == "home" for r in robots])[:, None] != np.array(
-        [k[0] == "home" for k in okeys]
-    )
+    oside = np.array([teams[k[0]].side for k in okeys])
+    opponent = side[:, None] != oside[None, :]
     # every pair draws its noise (the draws do not depend on who sees whom); only the pairs
     # that see an opponent use it
-    zx, zy = rng.normal(0.0, 1.0, od.shape), rng.normal(0.0, 1.0, od.shape)
-    seen_i, seen_j = np.nonzero(visible & opponent)
-    sd_o = p.robot_noise + p.robot_noise_per_m * od[seen_i, seen_j]
-    sg_o = side[seen_i]
-    ox = (sg_o * (opos[seen_j, 0] + zx[seen_i, seen_j] * sd_o)).tolist()
-    oy = (sg_o * (opos[seen_j, 1] + zy[seen_i, seen_j] * sd_o)).tolist()
+    zx, zy = rng.normal(0.0, 1.0, (2, *od.shape))
+    seen = visible & opponent
+    seen_i, seen_j = np.nonzero(seen)
+    sd_o = p.robot_noise + p.robot_noise_per_m * od  # (n, M), as every pair's draws
+    sg = side[:, None]
+    ox = (sg * (opos[:, 0] + zx * sd_o))[seen].tolist()
+    oy = (sg * (opos[:, 1] + zy * sd_o))[seen].tolist()
     est_l, side_l = est.tolist(), side.tolist()
     for i, r in enumerate(robots):
         ex, ey, eth = est_l[i]

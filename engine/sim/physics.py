@@ -46,10 +46,6 @@ class Physics:
             for team in ("home", "away")
             for n in range(1, players + 1)
         }
-        # the properties' setters, called directly: pymunk's __setattr__ wrapper doubles the cost
-        # of the two writes per robot and control tick
-        props = vars(pymunk.Body)
-        self._set_velocity, self._set_angle = props["velocity"].fset, props["angle"].fset
         self.touching: dict[tuple, int] = {}  # robot pairs in contact
         self.last_touch: tuple[str, int] | None = None
         self.touches = 0
@@ -101,11 +97,14 @@ class Physics:
 
         self._batch, self._buffer = batch, batch.Buffer()
         self._pose_fields = batch.BodyFields.ANGLE | batch.BodyFields.POSITION
+        self._drive_fields = batch.BodyFields.ANGLE | batch.BodyFields.VELOCITY
+        self._drives: dict = {}  # robot key -> (theta, vx, vy), written at `apply_drives`
         batch.get_space_bodies(self.space, batch.BodyFields.BODY_ID, self._buffer)
         ids = memoryview(self._buffer.int_buf()).cast("Q").tolist()
         row = {b: i for i, b in enumerate(ids)}
         # the bodies' order is fixed: none is added or removed after this
         self._pose_rows = [(k, 3 * row[b.id]) for k, b in self.robots.items()]
+        self._rows = dict(self._pose_rows)  # both batches hold three floats a body
 
     def _robot(self, rp: RobotProfile):
         """A robot's body (off the field) with its footprint, added to the space."""
@@ -212,6 +211,22 @@ class Physics:
         self.place_robot(key, x, OFF_FIELD[1], 0.0)
 
     def drive(self, key, vx: float, vy: float, theta: float) -> None:
-        b = self.robots[key]
-        self._set_velocity(b, (vx, vy))
-        self._set_angle(b, theta)
+        """Command a robot's walk: velocity (m/s, world frame) and heading (rad). The bodies take
+        it at `apply_drives`, one batched write for every robot of a control tick."""
+        self._drives[key] = (theta, vx, vy)
+
+    def apply_drives(self) -> None:
+        """Write the commanded walks into the bodies: every body's angle and velocity read in one
+        batch, the driven robots' replaced, all written back (the others' unchanged)."""
+        if not self._drives:
+            return
+        buf = self._buffer
+        buf.clear()
+        self._batch.get_space_bodies(self.space, self._drive_fields, buf)
+        v = memoryview(buf.float_buf()).cast("d")  # per body: angle, vx, vy
+        rows = self._rows
+        for key, (th, vx, vy) in self._drives.items():
+            i = rows[key]
+            v[i], v[i + 1], v[i + 2] = th, vx, vy
+        self._batch.set_space_bodies(self.space, self._drive_fields, buf)
+        self._drives.clear()

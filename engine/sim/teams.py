@@ -36,13 +36,17 @@ class Robot:
     ball_false: bool = False  # the ball estimate came from a false detection (vision)
     last_selection: tuple[float, float] | None = None  # world frame, vision velocity
     last_look: float | None = None
+    oldest_sighting: float = -math.inf  # s, at most the time of the oldest opponent sighting
 
     def forget_sightings(self, t: float, memory: float) -> None:
         """Drop opponent sightings older than `memory` seconds."""
-        if self.seen_opponents:
-            self.seen_opponents = {
-                k: v for k, v in self.seen_opponents.items() if t - v[0] <= memory
-            }
+        seen = self.seen_opponents
+        # sightings are only added or refreshed, so the oldest time at the last clean-up is a
+        # lower bound of every time held now: nothing can be stale while it is recent enough
+        if not seen or t - self.oldest_sighting <= memory:
+            return
+        self.seen_opponents = seen = {k: v for k, v in seen.items() if t - v[0] <= memory}
+        self.oldest_sighting = min((v[0] for v in seen.values()), default=-math.inf)
 
 
 @dataclass

@@ -41,6 +41,7 @@ def control(game: Game, cdt: float) -> None:
             if game.vision is not None and r.ball_false and r.decision.role == "chaser":
                 game.vision.stats[name].chasing_not_ball += cdt
             walk(game, team, r, key, prof, cdt, poses[key], ball, waiting)
+    game.physics.apply_drives()
 
 
 def walk(
@@ -138,12 +139,13 @@ def steer_around(
     beyond, width = corridor
     ux, uy = dx / dist, dy / dist
     sx = sy = 0.0
+    horizon = (avoid if avoid < dist else dist) + beyond
     for k, (ox, oy, _) in game.poses().items():
         if k == key:
             continue
         rx, ry = ox - x, oy - y
         ahead = rx * ux + ry * uy
-        if ahead <= 0 or ahead > min(avoid, dist) + beyond:
+        if ahead <= 0 or ahead > horizon:
             continue
         side = -rx * uy + ry * ux  # > 0: the robot is to the left of the path
         if abs(side) > width:

@@ -26,7 +26,7 @@ import numpy as np
 
 from ..config.field import FieldConfig
 from ..config.kicks import KickProfile, KickStrategy
-from ..geometry import path_distance, wrap
+from ..geometry import wrap
 from .world import KickPlan
 
 # Candidate ball directions relative to the direction of the opponent goal centre, in order of
@@ -178,9 +178,7 @@ def _options(
     blocked = np.zeros(valid.shape, bool)
     refused = np.zeros((len(table.names), 1), bool)
     if len(opponents) and valid.any():
-        path = path_distance(ball, nx, ny, opponents)  # (K, D, M)
-        land = np.hypot(nx[..., None] - opponents[:, 0], ny[..., None] - opponents[:, 1])
-        blocked = ((path < st.path_block_width) | (land < st.landing_block_radius)).any(-1)
+        blocked = _blocked(table, ball, dcos, dsin, opponents)
         refused = _refused(table, ball, opponents, kicker)
     reaches = np.zeros(valid.shape, bool)
     if aims:
@@ -190,15 +188,45 @@ def _options(
     )
 
 
+def _blocked(
+    table: KickTable,
+    ball: tuple[float, float],
+    dcos: np.ndarray,
+    dsin: np.ndarray,
+    opponents: np.ndarray,
+) -> np.ndarray:
+    """(K, D): an opponent ahead on the kick's path (nearer to it than the path block width)
+    or near its nominal landing point. Every kick in a direction runs along the same ray, so
+    each opponent's distance along and across the ray is taken once per direction (D, M); the
+    kicks differ only in how far along it they land."""
+    st = table.strategy
+    w, r = st.path_block_width, st.landing_block_radius
+    ox, oy = opponents[:, 0] - ball[0], opponents[:, 1] - ball[1]
+    along = dcos[:, None] * ox + dsin[:, None] * oy  # (D, M) m
+    across2 = (dsin[:, None] * ox - dcos[:, None] * oy) ** 2
+    beside = (along > 0.0) & (across2 < w * w)  # ahead of the ball, within the path's width
+    beyond = along[None] - table.distance[:, None, None]  # (K, D, M): past the landing point
+    land2 = beyond * beyond + across2[None]  # squared distance to the landing point
+    hit = (beside[None] & (beyond <= 0.0)) | (land2 < r * r)
+    if w > r:  # past the landing point the path ends in a disc of its width
+        hit |= (along > 0.0)[None] & (land2 < w * w)
+    out: np.ndarray = hit.any(-1)
+    return out
+
+
 def _refused(
     table: KickTable, ball: tuple[float, float], opponents: np.ndarray, kicker: tuple
 ) -> np.ndarray:
     """(K, 1): slow kicks refused for an opponent near the ball, except those in the ignored
     angle behind the kicker as it stands now (they cannot walk into the kick in time)."""
     st = table.strategy
-    near = np.hypot(opponents[:, 0] - ball[0], opponents[:, 1] - ball[1])
-    if st.slow_kicks_always or near.min() >= table.clearance_max:
+    bx, by = ball
+    # most often nobody is near: plain floats answer that without the arrays
+    if st.slow_kicks_always or all(
+        math.hypot(x - bx, y - by) >= table.clearance_max for x, y in opponents.tolist()
+    ):
         return np.zeros((len(table.names), 1), bool)
+    near = np.hypot(opponents[:, 0] - bx, opponents[:, 1] - by)
     kx, ky, kth = kicker
     to_opp = np.arctan2(opponents[:, 1] - ky, opponents[:, 0] - kx) - kth
     behind = np.cos(to_opp) < -math.cos(st.ignore_behind / 2)
@@ -313,14 +341,17 @@ def _kept(
     if keep is None or keep.kick not in table.names or keep.fallback != "none":
         return None
     i = table.names.index(keep.kick)
-    rows = np.flatnonzero(o.receiver == (keep.receiver or 0))
-    if not len(rows):
+    # the direction of the same receiver (0: none) nearest the kept heading (plain floats: a
+    # few dozen directions)
+    want, j, least = keep.receiver or 0, -1, math.inf
+    for col, (h, n) in enumerate(zip(o.heading.tolist(), o.receiver.tolist())):
+        turn = abs((h - keep.heading + math.pi) % (2 * math.pi) - math.pi)
+        if n == want and turn < least:
+            j, least = col, turn
+    if j < 0:
         return None
-    turn = (o.heading[rows] - keep.heading + math.pi) % (2 * math.pi) - math.pi
-    j = int(rows[np.argmin(np.abs(turn))])
-    column = np.arange(free.shape[1])[None, :]
-    kept = {**kinds, "kick": free & (column < _DS)}
-    kind = next((k for k in table.strategy.order if kept[k][i, j]), None)
+    now = {"shot": kinds["shot"][i, j], "pass": kinds["pass"][i, j], "kick": free[i, j] and j < _DS}
+    kind = next((k for k in table.strategy.order if now[k]), None)
     if kind is not None and (best is None or _RANK[kind] <= _RANK[best]):
         return i, j
     return None
