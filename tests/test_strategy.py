@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 from engine.strategy import GameInfo, RobotState, Strategy, WorldSnapshot, decide
 from engine.strategy.kicking import KickTable, choose_kick
 from engine.strategy.roles import assign
+from engine.strategy.world import PreviousDecision
 from villa_cli.main import cli
 
 # spl-facts section 6, field areas by ball x, roles in order of importance
@@ -515,6 +516,50 @@ def test_role_hysteresis_keeps_roles_through_small_changes(shipped):
     far = [robots[0], robot(3, -1.6, 1.4, ball=ball), robot(4, -3.4, 0.0, ball=ball), robots[3]]
     d = decide(sticky_cfg, world(far, ball), d0)
     assert d.role_of(4) == "cautious_defender" and d.role_of(3) == "defender"
+
+
+def test_a_chaser_change_hands_the_new_chasers_role_to_the_old_chaser(shipped):
+    # the forward (2) takes over from the fallen chaser (3) at the ball (1, 0), in midfield_up
+    ball = (1.0, 0.0)
+    prev = PreviousDecision(
+        chaser=3,
+        roles={1: "keeper", 2: "forward", 3: "chaser", 4: "defender", 5: "cautious_defender"},
+        area="midfield_up",
+        side=1,
+    )
+
+    def team(x4):
+        return [
+            robot(1, -4.2, 0.0, ball=ball),
+            robot(2, 0.8, -0.1, ball=ball),
+            robot(3, 1.0, 0.25, ball=ball, fallen=True),
+            robot(4, x4, 0.25, ball=ball),
+            robot(5, -3.0, 0.3, ball=ball),
+        ]
+
+    # the defender (4) stands just ahead of the old chaser: sorted by x afresh, 4 would take the
+    # forward's place (3.5, 0.7) and 3 the defender's (-0.8, 1.5); the handover walks 0.36 m
+    # more (by hand: 2.54 + 2.36 against 2.19 + 2.34), within the 0.5 m role hysteresis
+    d = decide(shipped, world(team(1.2), ball), prev)
+    assert d.chaser == 2
+    assert {n: d.role_of(n) for n in (3, 4, 5)} == {
+        3: "forward",
+        4: "defender",
+        5: "cautious_defender",
+    }
+    fresh = dataclasses.replace(
+        shipped,
+        formations={"default": shipped.formation.model_copy(update={"role_hysteresis": 0.0})},
+    )
+    d = decide(fresh, world(team(1.2), ball), prev)
+    assert (d.role_of(3), d.role_of(4)) == ("defender", "forward")
+    # far ahead (x 2.4) the handover would walk 2.6 m more: the roles are matched afresh
+    d = decide(shipped, world(team(2.4), ball), prev)
+    assert (d.role_of(3), d.role_of(4), d.role_of(5)) == (
+        "defender",
+        "forward",
+        "cautious_defender",
+    )
 
 
 def test_strategy_rejects_unknown_formation(shipped):

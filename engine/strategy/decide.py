@@ -198,7 +198,7 @@ def plan_support(
     role_of = assign(players, targets, f.assignment)
     target_of = {name: (x, y) for name, x, y in targets}
     if f.role_hysteresis > 0 and prev is not None:
-        role_of = _keep_roles(role_of, prev, players, target_of, f.role_hysteresis)
+        role_of = _keep_roles(role_of, prev, players, target_of, f.role_hysteresis, f.assignment)
     return Support(
         area_name, live, keeper.number if keeper else None, role_of, target_of, wanted, side
     )
@@ -389,13 +389,24 @@ def _goals(
 
 
 def _keep_roles(
-    new: dict[int, str], prev: PreviousDecision, players: list, target_of: dict, margin: float
+    new: dict[int, str],
+    prev: PreviousDecision,
+    players: list,
+    target_of: dict,
+    margin: float,
+    method: str,
 ) -> dict[int, str]:
-    """The previous assignment when it covers the same robots and roles and its total walk is
-    within `margin` of the new one's (role hysteresis)."""
-    before = {n: r for n, r in prev.roles.items() if n in new}
-    if sorted(before) != sorted(new) or sorted(before.values()) != sorted(new.values()):
-        return new
+    """The previous assignment as far as it still holds, when its total walk is within `margin`
+    of the new one's (role hysteresis): each robot keeps its previous role while that role is
+    still wanted; robots without one (the old chaser, one back in the game) take the roles left
+    free (the new chaser's, a new area's), matched by the formation's `assignment`. So a chaser
+    change is a handover - the old chaser takes the new chaser's place - not a re-shuffle."""
+    wanted = set(new.values())
+    kept = {n: r for n, r in prev.roles.items() if n in new and r in wanted}
+    taken = set(kept.values())
+    rest = [p for p in players if p[0] not in kept]
+    free = [(r, *target_of[r]) for r in new.values() if r not in taken]
+    candidate = {**kept, **assign(rest, free, method)} if rest else kept
     pos = {n: (x, y) for n, x, y in players}
 
     def walk(mapping: dict[int, str]) -> float:
@@ -404,7 +415,7 @@ def _keep_roles(
             for n, r in mapping.items()
         )
 
-    return before if walk(before) <= walk(new) + margin else new
+    return candidate if walk(candidate) <= walk(new) + margin else new
 
 
 def team_ball(robots: list[RobotState], window: float) -> tuple[float, float] | None:
