@@ -42,7 +42,9 @@ _RANK = {"shot": 0, "pass": 1, "kick": 2}
 @dataclass(frozen=True)
 class KickTable:
     """A kick strategy compiled to arrays: one row per kick in the strategy's order, four landing
-    points each (distance x (1 -+ sd), heading -+ sd)."""
+    points each (distance x (1 -+ sd), heading -+ sd). The four points are the leading axis: a
+    reduction over it is one pass over the (K, D) planes, over a trailing axis of four it costs
+    several times more."""
 
     names: tuple[str, ...]
     distance: np.ndarray  # (K,) m
@@ -52,9 +54,9 @@ class KickTable:
     clearance_max: float  # m, the largest of them
     passes: np.ndarray  # (K,) bool: the kick may be used for a pass
     twin: np.ndarray  # (K,) index of the other kick that sends the ball alike, or -1
-    land_dist: np.ndarray  # (K, 1, 4) m
+    land_dist: np.ndarray  # (4, K, 1) m
     reach: float  # m, the farthest landing point from the ball
-    spread_cos: np.ndarray  # (K, 1, 4) cos/sin of the heading spread of the four points
+    spread_cos: np.ndarray  # (4, K, 1) cos/sin of the heading spread of the four points
     spread_sin: np.ndarray
     strategy: KickStrategy
     default: KickProfile
@@ -65,8 +67,8 @@ class KickTable:
         dist = np.array([k.distance for k in ks])
         dsd = np.array([k.distance_sd for k in ks])
         hsd = np.array([k.heading_sd for k in ks])
-        dh = np.stack([-hsd, -hsd, hsd, hsd], -1)[:, None, :]  # (K, 1, 4)
-        dd = np.stack([1 - dsd, 1 + dsd, 1 - dsd, 1 + dsd], -1)[:, None, :]
+        dh = np.stack([-hsd, -hsd, hsd, hsd])[:, :, None]  # (4, K, 1)
+        dd = np.stack([1 - dsd, 1 + dsd, 1 - dsd, 1 + dsd])[:, :, None]
         clear = [
             strategy.clearance_overrides.get(n, strategy.slow_kick_clearance)
             for n in strategy.kicks
@@ -90,8 +92,8 @@ class KickTable:
             max(clear),
             np.array(passes),
             np.array(twin),
-            dist[:, None, None] * dd,
-            float((dist[:, None, None] * dd).max()) * (1 + 1e-9) + 1e-9,  # rounding
+            dist[None, :, None] * dd,
+            float((dist[None, :, None] * dd).max()) * (1 + 1e-9) + 1e-9,  # rounding
             np.cos(dh),
             np.sin(dh),
             strategy,
@@ -155,9 +157,9 @@ def _options(
         receiver[_DS:] = [x[1] for x in aims]
     dcos, dsin = np.cos(heading), np.sin(heading)
 
-    # the four landing points of every kick in every direction: (K, D, 4)
-    ux = dcos[None, :, None] * table.spread_cos - dsin[None, :, None] * table.spread_sin
-    uy = dsin[None, :, None] * table.spread_cos + dcos[None, :, None] * table.spread_sin
+    # the four landing points of every kick in every direction: (4, K, D)
+    ux = dcos * table.spread_cos - dsin * table.spread_sin
+    uy = dsin * table.spread_cos + dcos * table.spread_sin
     px, py = bx + table.land_dist * ux, by + table.land_dist * uy
     in_field = np.abs(py) <= half_w - m.sideline
     # the tests below that cannot fail from where the ball lies are left out (the same result:
@@ -172,20 +174,19 @@ def _options(
         goal = np.zeros(px.shape, bool)
     if bx - reach <= -half_l + m.own_goal:
         in_field &= (px > -half_l) & ((px + half_l) ** 2 + py**2 >= m.own_goal**2)
-    valid = (goal | in_field).all(-1)  # (K, D)
-    nx = bx + table.distance[:, None] * dcos[None, :]  # nominal landing (K, D)
-    ny = by + table.distance[:, None] * dsin[None, :]
-    blocked = np.zeros(valid.shape, bool)
-    refused = np.zeros((len(table.names), 1), bool)
-    if len(opponents) and valid.any():
+    valid = (goal | in_field).all(0)  # (K, D)
+    nx = bx + table.distance[:, None] * dcos  # nominal landing (K, D)
+    ny = by + table.distance[:, None] * dsin
+    blocked, usable = np.zeros(valid.shape, bool), valid
+    if len(opponents) and np.count_nonzero(valid):
         blocked = _blocked(table, ball, dcos, dsin, opponents)
         refused = _refused(table, ball, opponents, kicker)
+        if refused is not None:
+            usable = valid & ~refused
     reaches = np.zeros(valid.shape, bool)
     if aims:
         reaches[:, _DS:] = _reaches(table, ball, aims, nx, ny, opponents)
-    return _Options(
-        heading, receiver, nx, ny, valid, goal.all(-1), blocked, valid & ~refused, reaches
-    )
+    return _Options(heading, receiver, nx, ny, valid, goal.all(0), blocked, usable, reaches)
 
 
 def _blocked(
@@ -197,35 +198,36 @@ def _blocked(
 ) -> np.ndarray:
     """(K, D): an opponent ahead on the kick's path (nearer to it than the path block width)
     or near its nominal landing point. Every kick in a direction runs along the same ray, so
-    each opponent's distance along and across the ray is taken once per direction (D, M); the
-    kicks differ only in how far along it they land."""
+    each opponent's distance along and across the ray is taken once per direction (M, 1, D);
+    the kicks differ only in how far along it they land."""
     st = table.strategy
     w, r = st.path_block_width, st.landing_block_radius
-    ox, oy = opponents[:, 0] - ball[0], opponents[:, 1] - ball[1]
-    along = dcos[:, None] * ox + dsin[:, None] * oy  # (D, M) m
-    across2 = (dsin[:, None] * ox - dcos[:, None] * oy) ** 2
+    ox, oy = opponents[:, 0, None, None] - ball[0], opponents[:, 1, None, None] - ball[1]
+    along = dcos * ox + dsin * oy  # (M, 1, D) m
+    across2 = (dsin * ox - dcos * oy) ** 2
     beside = (along > 0.0) & (across2 < w * w)  # ahead of the ball, within the path's width
-    beyond = along[None] - table.distance[:, None, None]  # (K, D, M): past the landing point
-    land2 = beyond * beyond + across2[None]  # squared distance to the landing point
-    hit = (beside[None] & (beyond <= 0.0)) | (land2 < r * r)
+    beyond = along - table.distance[:, None]  # (M, K, D): past the landing point
+    land2 = beyond * beyond + across2  # squared distance to the landing point
+    hit = (beside & (beyond <= 0.0)) | (land2 < r * r)
     if w > r:  # past the landing point the path ends in a disc of its width
-        hit |= (along > 0.0)[None] & (land2 < w * w)
-    out: np.ndarray = hit.any(-1)
+        hit |= (along > 0.0) & (land2 < w * w)
+    out: np.ndarray = hit.any(0)
     return out
 
 
 def _refused(
     table: KickTable, ball: tuple[float, float], opponents: np.ndarray, kicker: tuple
-) -> np.ndarray:
+) -> np.ndarray | None:
     """(K, 1): slow kicks refused for an opponent near the ball, except those in the ignored
-    angle behind the kicker as it stands now (they cannot walk into the kick in time)."""
+    angle behind the kicker as it stands now (they cannot walk into the kick in time); None
+    when none is."""
     st = table.strategy
     bx, by = ball
     # most often nobody is near: plain floats answer that without the arrays
     if st.slow_kicks_always or all(
         math.hypot(x - bx, y - by) >= table.clearance_max for x, y in opponents.tolist()
     ):
-        return np.zeros((len(table.names), 1), bool)
+        return None
     near = np.hypot(opponents[:, 0] - bx, opponents[:, 1] - by)
     kx, ky, kth = kicker
     to_opp = np.arctan2(opponents[:, 1] - ky, opponents[:, 0] - kx) - kth
@@ -251,7 +253,8 @@ def _reaches(
     lx, ly = nx[:, _DS:], ny[:, _DS:]
     reach = np.hypot(lx - ax, ly - ay) <= p.receive_radius
     if len(opponents):
-        opp = np.hypot(lx[..., None] - opponents[:, 0], ly[..., None] - opponents[:, 1]).min(-1)
+        ox, oy = opponents[:, 0, None, None], opponents[:, 1, None, None]
+        opp = np.hypot(lx - ox, ly - oy).min(0)  # (M, K, P): the nearest opponent to each
         reach &= opp - np.hypot(lx - ax, ly - ay) >= p.open_margin
     out: np.ndarray = reach & table.passes[:, None]
     return out
@@ -278,17 +281,15 @@ def choose_kick(
     o = _options(table, field, ball, opponents, kicker, teammates or [])
     st = table.strategy
     free = o.usable & ~o.blocked
-    column = np.arange(free.shape[1])[None, :]
-    kinds = {
-        "shot": free & o.goal & (column < _DS),
-        "pass": free & o.reaches,
-        "kick": free & (column < _D0),
-    }
+    shot, kick = free & o.goal, free.copy()
+    shot[:, _DS:] = False  # a pass that would score is still a pass
+    kick[:, _D0:] = False  # plain kicks go in the goal-relative directions
+    kinds = {"shot": shot, "pass": free & o.reaches, "kick": kick}
 
     best = None
     for kind in st.order:
         mask = kinds[kind]
-        if mask.any():
+        if np.count_nonzero(mask):  # cheaper than .any() on small arrays
             i, j = _pick(mask, o.nx) if kind == "pass" else _first(mask, st.search)
             if st.twins == "turn":
                 i = _less_turn(table, o, mask, i, j, kicker[2])
