@@ -11,7 +11,8 @@ NEAR_GOAL m of the opponent goal line: the share with a valid shot (all four lan
 score), free of every opponent's path, and free when only the keeper (the opponent nearest the
 goal centre) or only the others count; the shipped team's passes that ended (completed or lost)
 and, at the kick of a lost one, the nearest opponent's distances to the ball and to the kicked
-path; the shipped team's chaser changes a minute by cause; and how often a support role's
+path; the shipped team's chaser changes a minute by cause (and whether the new chaser truly
+stood nearer the ball); and how often a support role's
 target jumps to the other side of the field (the `ball_side` rule follows the sign of the ball's
 y, and a team ball near the centre line changes sign with its noise).
 `--path-block-width W` plays both teams with that kick path width (m) instead of their own.
@@ -72,6 +73,7 @@ class Watched(Game):
         self.plans: dict = {}  # (team, robot) -> the last robot heading planned at the ball
         self.kicks: list[tuple] = []
         self.changes: collections.Counter = collections.Counter()
+        self.nearer: list[float] = []  # changes the old chaser could have stayed for: true gap, m
         self.last_kick = -99.0
         self.shots: collections.Counter = collections.Counter()
         self.pass_kick: tuple[float, float] | None = None  # the home team's pass in flight
@@ -165,6 +167,9 @@ class Watched(Game):
             self.changes["the old chaser fell, left or lost the ball"] += 1
             return
         obstacle = old.obstacle_age is not None and old.obstacle_age <= 0.25
+        poses, (bx, by) = self.poses(), self.physics.ball_xy()
+        true = {n: np.hypot(bx - poses["home", n][0], by - poses["home", n][1]) for n in robots}
+        self.nearer.append(float(true[prev.chaser] - true[d.chaser]))
         after_kick = self.t - self.last_kick < 3.0
         cause = "within 3 s of a kick" if after_kick else "in open play"
         self.changes[cause + (", old chaser's obstacle penalty" if obstacle else "")] += 1
@@ -200,6 +205,7 @@ def main() -> None:
     duel: collections.Counter = collections.Counter()
     shots: collections.Counter = collections.Counter()
     passes: list = []
+    nearer: list = []
     side_jumps = 0
     for seed in range(a.games):
         g = Watched(us, them, seed=seed, minutes=a.minutes, log=False)
@@ -208,6 +214,7 @@ def main() -> None:
         shots.update(g.shots)
         duel.update(g.duel)
         passes += g.passes
+        nearer += g.nearer
         side_jumps += g.side_jumps
         duel.update((k[1], "kicks") for k in g.kicks)
         for k0, k1 in zip(g.kicks, g.kicks[1:]):
@@ -255,6 +262,12 @@ def main() -> None:
     )
     for cause, n in changes.most_common():
         print(f"  {n / minutes:5.1f}  {cause}")
+    gap, hyst = np.array(nearer), us.formation.chaser.hysteresis
+    print(
+        f"  of the {len(gap)} changes the old chaser could have stayed for, the new chaser "
+        f"stood nearer the ball (true positions) in {np.mean(gap > 0):.0%}, by more than the "
+        f"{hyst:g} m hysteresis in {np.mean(gap > hyst):.0%} (median {np.median(gap):.2f} m)"
+    )
     print(
         f"\nshipped team's support targets jumping to the other side of the field (more than "
         f"{SIDE_JUMP:g} m across y = 0, the same robot in the same role): "

@@ -229,8 +229,9 @@ class FormationConfig(ConfigModel):
         "(paper); min_max_walk: minimise the longest walk, then the next longest",
     )
     role_hysteresis: Length = described(
-        "Keep the previous decision's role assignment unless the new one shortens the robots' "
-        "total walk by more than this (0: re-assign every decision, as the 2013 team did)",
+        "Keep the previous decision's roles as far as they still hold (robots without one, such "
+        "as the old chaser, take the roles left free) unless a fresh assignment shortens the "
+        "robots' total walk by more than this (0: re-assign every decision, as the 2013 team did)",
         "m",
         default=0.0,
         ge=0,
