@@ -35,6 +35,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/bench_config.py
 	$(PY) benchmarks/bench_kinematics.py
 	$(PY) benchmarks/bench_strategy.py
+	$(PY) benchmarks/bench_kick_choice.py
 	$(PY) benchmarks/bench_vision.py
 	$(PY) benchmarks/bench_ball_scenes.py
 	$(PY) benchmarks/bench_sim.py
