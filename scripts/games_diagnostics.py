@@ -13,8 +13,8 @@ goal centre) or only the others count; the shipped team's passes that ended (com
 and, at the kick of a lost one, the nearest opponent's distances to the ball and to the kicked
 path; the shipped team's chaser changes a minute by cause (and whether the new chaser truly
 stood nearer the ball); and how often a support role's
-target jumps to the other side of the field (the `ball_side` rule follows the sign of the ball's
-y, and a team ball near the centre line changes sign with its noise).
+target jumps to the other side of the field, by cause (a pass's receiver walks to the landing
+point; the `ball_side` rule's side changes once the ball lies beyond its hysteresis band).
 `--path-block-width W` plays both teams with that kick path width (m) instead of their own.
 
     .venv/bin/python scripts/games_diagnostics.py [--games 6] [--minutes 5] [--path-block-width W]
@@ -77,7 +77,8 @@ class Watched(Game):
         self.last_kick = -99.0
         self.shots: collections.Counter = collections.Counter()
         self.pass_kick: tuple[float, float] | None = None  # the home team's pass in flight
-        self.side_jumps = 0  # home support targets that jump across the field's centre line
+        self.side_jumps: collections.Counter = collections.Counter()  # home support targets
+        # that jump across the field's centre line, by cause
         self.passes: list[tuple[bool, float, float]] = []  # completed, opponent to ball, path
         super().__init__(*a, **kw)
 
@@ -150,15 +151,25 @@ class Watched(Game):
             return
         self.record_shot_chances(team, d)
         before = {r.number: r for r in prev.robots}
-        self.side_jumps += sum(
-            1
-            for r in d.robots
-            if r.role not in ("chaser", "keeper", "unavailable")
-            and (b := before.get(r.number)) is not None
-            and b.role == r.role
-            and b.target[1] * r.target[1] < 0
-            and abs(b.target[1] - r.target[1]) > SIDE_JUMP
-        )
+        receivers = {x.pass_intention.receiver for x in (prev, d) if x.pass_intention}
+        for r in d.robots:
+            b = before.get(r.number)
+            if (
+                r.role in ("chaser", "keeper", "unavailable")
+                or b is None
+                or b.role != r.role
+                or b.target[1] * r.target[1] >= 0
+                or abs(b.target[1] - r.target[1]) <= SIDE_JUMP
+            ):
+                continue
+            why = (
+                "a pass's receiver walking to or from its landing point"
+                if r.number in receivers
+                else "the ball crossed the side hysteresis band"
+                if d.side != prev.side
+                else "other"
+            )
+            self.side_jumps[why] += 1
         if d.chaser == prev.chaser or None in (prev.chaser, d.chaser):
             return
         robots = {r.number: r for r in (team.last_world.robots if team.last_world else [])}
@@ -206,7 +217,7 @@ def main() -> None:
     shots: collections.Counter = collections.Counter()
     passes: list = []
     nearer: list = []
-    side_jumps = 0
+    side_jumps: collections.Counter = collections.Counter()
     for seed in range(a.games):
         g = Watched(us, them, seed=seed, minutes=a.minutes, log=False)
         g.run()
@@ -215,7 +226,7 @@ def main() -> None:
         duel.update(g.duel)
         passes += g.passes
         nearer += g.nearer
-        side_jumps += g.side_jumps
+        side_jumps.update(g.side_jumps)
         duel.update((k[1], "kicks") for k in g.kicks)
         for k0, k1 in zip(g.kicks, g.kicks[1:]):
             if k1[0] - k0[0] > 30:
@@ -271,8 +282,10 @@ def main() -> None:
     print(
         f"\nshipped team's support targets jumping to the other side of the field (more than "
         f"{SIDE_JUMP:g} m across y = 0, the same robot in the same role): "
-        f"{side_jumps / minutes:.1f} a minute"
+        f"{sum(side_jumps.values()) / minutes:.1f} a minute"
     )
+    for cause, n in side_jumps.most_common():
+        print(f"  {n / minutes:5.1f}  {cause}")
 
 
 def with_path_width(cfg, width: float):

@@ -105,7 +105,7 @@ def role_target(
     if role.max_upfield is not None:
         x = min(x, bx + role.max_upfield)
     x = role.x_clamp.clamp(x)
-    side = side or (1 if by >= 0 else -1)
+    side = side or ball_side(by, None, 0.0)
     y = {
         "ball_side": side * abs(oy),
         "opposite_side": -side * abs(oy),
