@@ -13,6 +13,7 @@ from engine.sim import perception, referee
 from engine.sim.batch import mean_ci, play_batch, summarize
 from engine.sim.game import Game
 from engine.sim.physics import Physics
+from engine.sim.teams import Robot
 from engine.sim.walking import outside_circle
 from villa_cli.main import cli
 
@@ -86,6 +87,23 @@ def test_fast_step_and_batched_poses_match_pymunks_own(shipped):
     assert fast.poses() == public.poses() == accessors
     assert fast.ball_xy() == public.ball_xy() and fast.touches == public.touches > 0
     assert len({p[:2] for p in accessors.values()}) == 4  # they moved apart, none parked
+
+
+def test_opponent_sightings_are_forgotten_after_the_memory_and_kept_while_refreshed():
+    r = Robot("home", 2)
+    r.seen_opponents = {"a": (0.0, (1.0, 0.0)), "b": (0.5, (2.0, 0.0)), "d": (1.1, (4.0, 0.0))}
+    r.forget_sightings(0.9, 1.0)  # all within 1 s
+    assert set(r.seen_opponents) == {"a", "b", "d"}
+    r.forget_sightings(1.2, 1.0)  # a is 1.2 s old
+    assert set(r.seen_opponents) == {"b", "d"}
+    r.forget_sightings(1.55, 1.0)  # b is 1.05 s old, d 0.45 s
+    assert set(r.seen_opponents) == {"d"}
+    r.seen_opponents["c"] = (1.6, (3.0, 0.0))
+    r.seen_opponents["d"] = (1.9, (4.1, 0.0))  # seen again: refreshed
+    r.forget_sightings(2.65, 1.0)  # c is 1.05 s old, d 0.75 s
+    assert r.seen_opponents == {"d": (1.9, (4.1, 0.0))}
+    r.forget_sightings(3.0, 1.0)
+    assert r.seen_opponents == {}
 
 
 def test_goal_between_the_posts_and_out_of_bounds_rules(baseline, shipped):
