@@ -11,7 +11,8 @@ NEAR_GOAL m of the opponent goal line: the share with a valid shot (all four lan
 score), free of every opponent's path, and free when only the keeper (the opponent nearest the
 goal centre) or only the others count; the shipped team's passes that ended (completed or lost)
 and, at the kick of a lost one, the nearest opponent's distances to the ball and to the kicked
-path; the shipped team's chaser changes a minute by cause (and whether the new chaser truly
+path; the shipped team's pass intentions (how many, how long each stood, what ended it); the
+shipped team's chaser changes a minute by cause (and whether the new chaser truly
 stood nearer the ball); and how often a support role's
 target jumps to the other side of the field, by cause (a pass's receiver walks to the landing
 point; the `ball_side` rule's side changes once the ball lies beyond its hysteresis band).
@@ -74,6 +75,9 @@ class Watched(Game):
         self.kicks: list[tuple] = []
         self.changes: collections.Counter = collections.Counter()
         self.nearer: list[float] = []  # changes the old chaser could have stayed for: true gap, m
+        self.intentions: list[float] = []  # how long each home pass intention was published, s
+        self.dropped: collections.Counter = collections.Counter()  # what ended one
+        self.intended_at: float | None = None
         self.last_kick = -99.0
         self.shots: collections.Counter = collections.Counter()
         self.pass_kick: tuple[float, float] | None = None  # the home team's pass in flight
@@ -170,6 +174,7 @@ class Watched(Game):
                 else "other"
             )
             self.side_jumps[why] += 1
+        self.record_intention(prev, d)
         if d.chaser == prev.chaser or None in (prev.chaser, d.chaser):
             return
         robots = {r.number: r for r in (team.last_world.robots if team.last_world else [])}
@@ -184,6 +189,28 @@ class Watched(Game):
         after_kick = self.t - self.last_kick < 3.0
         cause = "within 3 s of a kick" if after_kick else "in open play"
         self.changes[cause + (", old chaser's obstacle penalty" if obstacle else "")] += 1
+
+    def record_intention(self, prev, d) -> None:
+        """When a published pass intention ends: how long it stood and what replaced it."""
+        if d.pass_intention is not None:
+            if prev.pass_intention is None or self.intended_at is None:
+                self.intended_at = self.t
+            return
+        if prev.pass_intention is None or self.intended_at is None:
+            return
+        self.intentions.append(self.t - self.intended_at)
+        self.intended_at = None
+        chaser = self.teams["home"].robots.get(prev.pass_intention.passer)
+        plan = d.robot(d.chaser).kick if d.chaser is not None else None
+        self.dropped[
+            "the pass is kicked"
+            if chaser is not None and chaser.kick is not None
+            else "another chaser"
+            if d.chaser != prev.chaser
+            else "no kick planned (the chaser beyond the planning range)"
+            if plan is None
+            else "another kick planned"
+        ] += 1
 
     def record_shot_chances(self, team, d) -> None:
         """The shot chances of the home chaser's kick choice within NEAR_GOAL of the goal."""
@@ -217,6 +244,8 @@ def main() -> None:
     shots: collections.Counter = collections.Counter()
     passes: list = []
     nearer: list = []
+    intentions: list = []
+    dropped: collections.Counter = collections.Counter()
     side_jumps: collections.Counter = collections.Counter()
     for seed in range(a.games):
         g = Watched(us, them, seed=seed, minutes=a.minutes, log=False)
@@ -226,6 +255,8 @@ def main() -> None:
         duel.update(g.duel)
         passes += g.passes
         nearer += g.nearer
+        intentions += g.intentions
+        dropped.update(g.dropped)
         side_jumps.update(g.side_jumps)
         duel.update((k[1], "kicks") for k in g.kicks)
         for k0, k1 in zip(g.kicks, g.kicks[1:]):
@@ -268,6 +299,12 @@ def main() -> None:
         f"{np.median(lost[:, 0]) if len(lost) else np.nan:.2f} m from the ball and "
         f"{np.median(lost[:, 1]) if len(lost) else np.nan:.2f} m from the kick's path (medians)"
     )
+    print(
+        f"\nshipped team's pass intentions published: {len(intentions) / minutes:.1f} a minute, "
+        f"{np.median(intentions) if intentions else np.nan:.2f} s each (median); ended by:"
+    )
+    for cause, n in dropped.most_common():
+        print(f"  {n / minutes:5.1f}  {cause}")
     print(
         f"\nshipped team's chaser changes a minute ({sum(changes.values()) / minutes:.1f} in all):"
     )
