@@ -25,6 +25,11 @@ def chaser_bid(robot: RobotState, bid: ChaserBid, keeper: Keeper, incumbent: boo
     current chaser (see `incumbent_downfield`)."""
     if not may_chase(robot, bid, keeper):
         return bid.no_bid
+    return _cost(robot, bid, keeper, incumbent)
+
+
+def _cost(robot: RobotState, bid: ChaserBid, keeper: Keeper, incumbent: bool) -> float:
+    """The bid (m) of a robot that may chase."""
     x, y, theta = robot.pose
     bx, by = robot.ball  # type: ignore[misc]
     dx, dy = bx - x, by - y
@@ -56,7 +61,7 @@ def elect_chaser(
     """The chaser (or None), every bid, and a note when hysteresis kept the previous chaser,
     which has held the job for `held` seconds (None: unknown)."""
     live = {
-        r.number: chaser_bid(r, bid, keeper, r.number == previous_chaser)
+        r.number: _cost(r, bid, keeper, r.number == previous_chaser)
         for r in world.robots
         if may_chase(r, bid, keeper)
     }
