@@ -1,6 +1,8 @@
-"""What several test modules share that is not a fixture: the repository's paths and a writer of
-small files (conftest.py holds the fixtures; pytest advises against importing it)."""
+"""What several test modules share that is not a fixture: the repository's paths, a writer of
+small files and a tree with its formation changed (conftest.py holds the fixtures; pytest advises
+against importing it)."""
 
+import dataclasses
 import textwrap
 from pathlib import Path
 
@@ -13,3 +15,11 @@ def write(path: Path, text: str) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(textwrap.dedent(text).lstrip("\n"))
     return path
+
+
+def with_formation(cfg, **fields):
+    """The tree `cfg` with these fields of its default formation changed (its other formations
+    kept)."""
+    formations = dict(cfg.formations)
+    formations["default"] = formations["default"].model_copy(update=fields)
+    return dataclasses.replace(cfg, formations=formations)

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from helpers import REPO
+from helpers import REPO, with_formation
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
@@ -104,9 +104,7 @@ def test_best_bid_chases_and_bids_follow_the_2013_formula(shipped):
 
 def with_chaser(cfg, **rules):
     """The tree with the default formation's chaser rules changed."""
-    chaser = cfg.formation.chaser.model_copy(update=rules)
-    formation = cfg.formation.model_copy(update={"chaser": chaser})
-    return dataclasses.replace(cfg, formations={"default": formation})
+    return with_formation(cfg, chaser=cfg.formation.chaser.model_copy(update=rules))
 
 
 def test_robots_that_may_not_chase_bid_6000mm(shipped):
@@ -496,20 +494,14 @@ def test_role_hysteresis_keeps_roles_through_small_changes(shipped):
         robot(4, -1.58, 0.4, ball=ball),
         robot(5, 1.0, 0.5, ball=ball),
     ]
-    plain_cfg = dataclasses.replace(
-        shipped,
-        formations={"default": shipped.formation.model_copy(update={"role_hysteresis": 0.0})},
-    )
+    plain_cfg = with_formation(shipped, role_hysteresis=0.0)
     d0 = decide(plain_cfg, world(robots, ball))
     # robots 3 and 4 trade places along x by a few centimetres: sorted by x, their roles swap,
     # though the new assignment saves only 0.28 m of walking (by hand: 3.14 m against 2.86 m)
     moved = [robots[0], robot(3, -1.57, 0.6, ball=ball), robot(4, -1.61, 0.4, ball=ball), robots[3]]
     plain = decide(plain_cfg, world(moved, ball), d0)
     assert plain.role_of(3) == d0.role_of(4) and plain.role_of(4) == d0.role_of(3)
-    sticky_cfg = dataclasses.replace(
-        shipped,
-        formations={"default": shipped.formation.model_copy(update={"role_hysteresis": 0.5})},
-    )
+    sticky_cfg = with_formation(shipped, role_hysteresis=0.5)
     sticky = decide(sticky_cfg, world(moved, ball), d0)
     assert sticky.role_of(3) == d0.role_of(3) and sticky.role_of(4) == d0.role_of(4)
     # a clearly better assignment still wins: robot 4 now stands at the cautious defender's spot
@@ -528,7 +520,7 @@ def test_a_chaser_change_hands_the_new_chasers_role_to_the_old_chaser(shipped):
         side=1,
     )
 
-    def team(x4):
+    def robots_with(x4):
         return [
             robot(1, -4.2, 0.0, ball=ball),
             robot(2, 0.8, -0.1, ball=ball),
@@ -540,21 +532,18 @@ def test_a_chaser_change_hands_the_new_chasers_role_to_the_old_chaser(shipped):
     # the defender (4) stands just ahead of the old chaser: sorted by x afresh, 4 would take the
     # forward's place (3.5, 0.7) and 3 the defender's (-0.8, 1.5); the handover walks 0.36 m
     # more (by hand: 2.54 + 2.36 against 2.19 + 2.34), within the 0.5 m role hysteresis
-    d = decide(shipped, world(team(1.2), ball), prev)
+    d = decide(shipped, world(robots_with(1.2), ball), prev)
     assert d.chaser == 2
     assert {n: d.role_of(n) for n in (3, 4, 5)} == {
         3: "forward",
         4: "defender",
         5: "cautious_defender",
     }
-    fresh = dataclasses.replace(
-        shipped,
-        formations={"default": shipped.formation.model_copy(update={"role_hysteresis": 0.0})},
-    )
-    d = decide(fresh, world(team(1.2), ball), prev)
+    fresh = with_formation(shipped, role_hysteresis=0.0)
+    d = decide(fresh, world(robots_with(1.2), ball), prev)
     assert (d.role_of(3), d.role_of(4)) == ("defender", "forward")
     # far ahead (x 2.4) the handover would walk 2.6 m more: the roles are matched afresh
-    d = decide(shipped, world(team(2.4), ball), prev)
+    d = decide(shipped, world(robots_with(2.4), ball), prev)
     assert (d.role_of(3), d.role_of(4), d.role_of(5)) == (
         "defender",
         "forward",

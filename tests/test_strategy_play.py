@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from helpers import REPO
+from helpers import REPO, with_formation
 
 from engine.config import load_tree
 from engine.geometry import path_distance
@@ -40,12 +40,6 @@ def with_strategy(config, **update):
     ks = dict(config.kick_strategies)
     ks["default"] = ks["default"].model_copy(update=update)
     return dataclasses.replace(config, kick_strategies=ks)
-
-
-def with_formation(config, **update):
-    fs = dict(config.formations)
-    fs["default"] = fs["default"].model_copy(update=update)
-    return dataclasses.replace(config, formations=fs)
 
 
 def test_a_lone_keeper_chases_a_ball_resting_in_midfield(config):
@@ -139,10 +133,7 @@ def test_ball_side_roles_keep_their_side_until_the_ball_is_clearly_across(config
     assert y == pytest.approx(-1.5)
     _, y = defender_y(-0.05)  # no previous decision: the ball's side
     assert y == pytest.approx(-1.5)
-    published = dataclasses.replace(
-        config,
-        formations={"default": config.formation.model_copy(update={"side_hysteresis": 0.0})},
-    )
+    published = with_formation(config, side_hysteresis=0.0)
     _, y = defender_y(-0.05, left, published)
     assert y == pytest.approx(-1.5)
 
