@@ -184,8 +184,11 @@ class Watched(Game):
             return
         obstacle = old.obstacle_age is not None and old.obstacle_age <= 0.25
         poses, (bx, by) = self.poses(), self.physics.ball_xy()
-        true = {n: np.hypot(bx - poses["home", n][0], by - poses["home", n][1]) for n in robots}
-        self.nearer.append(float(true[prev.chaser] - true[d.chaser]))
+        old_d, new_d = (
+            np.hypot(bx - poses["home", n][0], by - poses["home", n][1])
+            for n in (prev.chaser, d.chaser)
+        )
+        self.nearer.append(float(old_d - new_d))
         after_kick = self.t - self.last_kick < 3.0
         cause = "within 3 s of a kick" if after_kick else "in open play"
         self.changes[cause + (", old chaser's obstacle penalty" if obstacle else "")] += 1

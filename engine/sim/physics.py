@@ -103,8 +103,8 @@ class Physics:
         ids = memoryview(self._buffer.int_buf()).cast("Q").tolist()
         row = {b: i for i, b in enumerate(ids)}
         # the bodies' order is fixed: none is added or removed after this
-        self._pose_rows = [(k, 3 * row[b.id]) for k, b in self.robots.items()]
-        self._rows = dict(self._pose_rows)  # both batches hold three floats a body
+        # where each robot's three floats start in either batch (angle, x, y or angle, vx, vy)
+        self._rows = {k: 3 * row[b.id] for k, b in self.robots.items()}
 
     def _robot(self, rp: RobotProfile):
         """A robot's body (off the field) with its footprint, added to the space."""
@@ -197,7 +197,7 @@ class Physics:
         buf.clear()
         self._batch.get_space_bodies(self.space, self._pose_fields, buf)
         v = memoryview(buf.float_buf()).cast("d").tolist()  # per body: angle, x, y
-        return {k: (v[i + 1], v[i + 2], v[i]) for k, i in self._pose_rows}
+        return {k: (v[i + 1], v[i + 2], v[i]) for k, i in self._rows.items()}
 
     def place_robot(self, key, x: float, y: float, theta: float) -> None:
         b = self.robots[key]

@@ -251,11 +251,12 @@ def _reaches(
     ax = np.array([a[2] for a in aims])
     ay = np.array([a[3] for a in aims])
     lx, ly = nx[:, _DS:], ny[:, _DS:]
-    reach = np.hypot(lx - ax, ly - ay) <= p.receive_radius
+    off = np.hypot(lx - ax, ly - ay)  # landing to aim point
+    reach = off <= p.receive_radius
     if len(opponents):
         ox, oy = opponents[:, 0, None, None], opponents[:, 1, None, None]
         opp = np.hypot(lx - ox, ly - oy).min(0)  # (M, K, P): the nearest opponent to each
-        reach &= opp - np.hypot(lx - ax, ly - ay) >= p.open_margin
+        reach &= opp - off >= p.open_margin
     out: np.ndarray = reach & table.passes[:, None]
     return out
 
