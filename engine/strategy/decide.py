@@ -228,7 +228,9 @@ def plan_kick(
             [
                 f"chaser {chaser} is {dist:.2f} m from the ball: kick chosen within "
                 f"{f.kick_planning_range:.2f} m"
-            ],
+            ]
+            if s.explain
+            else [],
         )
     keep = prev.kick if prev is not None and prev.chaser == chaser else None
     mates = [

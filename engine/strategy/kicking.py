@@ -343,14 +343,11 @@ def _kept(
     if keep is None or keep.kick not in table.names or keep.fallback != "none":
         return None
     i = table.names.index(keep.kick)
-    # the direction of the same receiver (0: none) nearest the kept heading (plain floats: a
-    # few dozen directions)
-    want, j, least = keep.receiver or 0, -1, math.inf
-    for col, (h, n) in enumerate(zip(o.heading.tolist(), o.receiver.tolist())):
-        turn = abs((h - keep.heading + math.pi) % (2 * math.pi) - math.pi)
-        if n == want and turn < least:
-            j, least = col, turn
-    if j < 0:
+    # the direction of the same receiver (0: none) nearest the kept heading
+    turn = np.abs((o.heading - keep.heading + math.pi) % (2 * math.pi) - math.pi)
+    turn[o.receiver != (keep.receiver or 0)] = math.inf
+    j = int(turn.argmin())
+    if turn[j] == math.inf:
         return None
     now = {"shot": kinds["shot"][i, j], "pass": kinds["pass"][i, j], "kick": free[i, j] and j < _DS}
     kind = next((k for k in table.strategy.order if now[k]), None)
@@ -378,11 +375,14 @@ def _default_kick(table: KickTable, field: FieldConfig, ball: tuple[float, float
 def _first(mask: np.ndarray, search: str) -> tuple[int, int]:
     """Where mask holds: the first kick in order, then its first direction in order (search
     'kick'); or the first direction in order, then its first kick (search 'direction')."""
+    # the first True in row-major order is the first kick's first direction; in column-major
+    # order the first direction's first kick
+    k, d = mask.shape
     if search == "direction":
-        j = int(np.flatnonzero(mask.any(0))[0])
-        return int(np.flatnonzero(mask[:, j])[0]), j
-    i = int(np.flatnonzero(mask.any(1))[0])
-    return i, int(np.flatnonzero(mask[i])[0])
+        j, i = divmod(int(mask.T.argmax()), k)
+        return i, j
+    i, j = divmod(int(mask.argmax()), d)
+    return i, j
 
 
 def _less_turn(table: KickTable, o: _Options, mask: np.ndarray, i: int, j: int, th: float) -> int:
