@@ -6,7 +6,9 @@ decision_rate: 6          # role decisions per second
 kick_planning_range: 0.6  # the chaser chooses its kick on the final approach
 team_ball_window: 0.5     # s: of sightings this fresh, the team's ball is the one seen from nearest
 assignment: dominant_axis # roles sorted by target x matched to robots sorted by x
-area_hysteresis: 0.3      # m the ball must leave an area by before it changes (assumed)
+# m the ball must leave an area by before it changes (assumed): an area change that changes the
+# roles switches one robot's role, 2.3 a minute of the 13.3 with 0.3 m
+area_hysteresis: 0.6
 side_hysteresis: 0.3      # m beyond y = 0 before ball_side roles change sides (assumed)
 role_hysteresis: 0.5      # m of total walk a new assignment must save (assumed)
 min_separation: 0.5       # m between any two robots' targets (a Nao is about 0.3 m wide)
@@ -23,7 +25,10 @@ chaser:
   no_bid: 6.0
   ball_lost_after: 3s
   not_heard_after: 5s
-  hysteresis: 0.15
+  # a chaser keeps the job unless another bids this much better; 0.15 m is the published
+  # value, doubled (assumed): each chaser change switches two roles, 10.4 a minute of the 13.3
+  # with 0.15 m; with area_hysteresis 0.6, 11.7 (24 games, seed 1), the goals unchanged
+  hysteresis: 0.3
   # a chaser circling the ball to line up its kick is not charged for standing downfield of it:
   # 45% of chaser changes handed the ball to a teammate behind it mid-manoeuvre (assumed; true
   # is the published rule)

@@ -10,6 +10,7 @@ overrides:
     side_hysteresis: 0      # the ball's y picks the side, nothing kept
     role_hysteresis: 0      # roles by target x matched to robots by x, every decision afresh
     chaser:
+      hysteresis: 0.15           # m another robot's bid must beat the chaser's by
       incumbent_downfield: true  # the downfield cost for every robot, the chaser too
       incumbent_obstacle: true   # the obstacle penalty for every robot, the chaser too
       keep_at_ball: 0            # a chaser at the ball keeps it only by the 0.15 m hysteresis

@@ -26,13 +26,13 @@ def test_validate_broken_tree_lists_every_problem_and_exits_one(tree):
     f.write_text(
         f.read_text()
         .replace("kick_strategy: default", "kick_strategy: defualt")
-        .replace("hysteresis: 0.15", "hysteresis: -0.15")
+        .replace("\n  hysteresis: 0.3", "\n  hysteresis: -0.3")
     )
     r = run("--root", str(tree), "validate")
     assert r.exit_code == 1
     lines = [ln for ln in r.stdout.splitlines() if ln]
     assert len(lines) == 1 and "chaser.hysteresis" in lines[0]  # schema errors first
-    f.write_text(f.read_text().replace("hysteresis: -0.15", "hysteresis: 0.15"))
+    f.write_text(f.read_text().replace("\n  hysteresis: -0.3", "\n  hysteresis: 0.3"))
     r = run("--root", str(tree), "validate")
     assert r.exit_code == 1
     assert "default.yaml:4:16: kick_strategy: unknown kick strategy 'defualt'" in r.stdout

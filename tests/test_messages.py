@@ -147,7 +147,7 @@ def _readme_block_after(marker: str) -> list[str]:
 def test_the_readme_validate_examples_are_what_validate_prints(tree):
     f, d = tree / "formations" / "default.yaml", tree / "detectors" / "default.yaml"
     formation, detector = f.read_text(), d.read_text()
-    f.write_text(formation.replace("  hysteresis: 0.15", "  hysteresis: -0.15", 1))
+    f.write_text(formation.replace("  hysteresis: 0.3", "  hysteresis: -0.3", 1))
     assert "  color: orange" in detector
     d.write_text(detector.replace("  color: orange", "  color: orang", 1))
     r = run(tree, "validate")

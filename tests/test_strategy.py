@@ -137,22 +137,22 @@ def test_obstacle_and_keeper_multiplier(shipped):
 BALL = (0.0, 0.0)
 INCUMBENT_CHARGES = [
     # the chaser circles the ball to line up its kick, 0.6 m downfield of it and 0.7 m away
-    # (beyond keep_at_ball), facing it within the bearing dead zone; a teammate 1.0 m behind the
+    # (beyond keep_at_ball), facing it within the bearing dead zone; a teammate 0.9 m behind the
     # ball faces it: the downfield cost (0.6 m) would hand the ball over
     pytest.param(
         "incumbent_downfield",
         [robot(2, -0.3, 0, ball=BALL), robot(3, -1.5, 0, ball=BALL)],
-        [robot(2, 0.6, 0.36, -2.6, ball=BALL), robot(3, -1.0, 0, ball=BALL)],
-        (math.hypot(0.6, 0.36), 1.0, 0.6),
+        [robot(2, 0.6, 0.36, -2.6, ball=BALL), robot(3, -0.9, 0, ball=BALL)],
+        (math.hypot(0.6, 0.36), 0.9, 0.6),
         id="downfield",
     ),
     # the chaser, 0.7 m from the ball and facing it, has the opponent it duels with on its sonar;
-    # a teammate 0.9 m from the ball sees nothing: the obstacle penalty (0.5 m) would hand it over
+    # a teammate 0.85 m from the ball sees nothing: the obstacle penalty (0.5 m) would hand it over
     pytest.param(
         "incumbent_obstacle",
         [robot(2, -0.5, 0, ball=BALL), robot(3, -1.5, 0, ball=BALL)],
-        [robot(2, -0.7, 0, ball=BALL, obstacle_age=0.1), robot(3, -0.9, 0, ball=BALL)],
-        (0.7, 0.9, 0.5),
+        [robot(2, -0.7, 0, ball=BALL, obstacle_age=0.1), robot(3, -0.85, 0, ball=BALL)],
+        (0.7, 0.85, 0.5),
         id="obstacle",
     ),
 ]
@@ -182,10 +182,12 @@ def test_hysteresis_keeps_the_chaser_unless_beaten_by_the_margin(shipped):
     d1 = decide(shipped, world(a, ball))
     assert d1.chaser == 2
     later = {"seconds_remaining": 590.0}  # past the chaser's min_tenure
-    b = [robot(2, -1.0, 0, ball=ball), robot(3, -0.9, 0, ball=ball)]  # 3 better by 0.1 < 0.15
-    assert decide(shipped, world(b, ball, **later), d1).chaser == 2
-    c = [robot(2, -1.0, 0, ball=ball), robot(3, -0.8, 0, ball=ball)]  # better by 0.2
-    assert decide(shipped, world(c, ball, **later), d1).chaser == 3
+    margin = shipped.formation.chaser.hysteresis
+    # both face the ball (no bearing cost), behind it (no downfield cost): bids are distances
+    b = [robot(2, -1.0, 0, ball=ball), robot(3, -1.0 + margin - 0.05, 0, ball=ball)]
+    assert decide(shipped, world(b, ball, **later), d1).chaser == 2  # 3 better by margin - 0.05
+    c = [robot(2, -1.0, 0, ball=ball), robot(3, -1.0 + margin + 0.05, 0, ball=ball)]
+    assert decide(shipped, world(c, ball, **later), d1).chaser == 3  # better by margin + 0.05
 
 
 def test_a_new_chaser_keeps_the_job_for_its_min_tenure(shipped):
@@ -211,7 +213,7 @@ def test_a_new_chaser_keeps_the_job_for_its_min_tenure(shipped):
 def test_a_chaser_at_the_ball_keeps_the_job_through_an_obstacle_penalty(shipped):
     # the duel at the ball: an opponent on the sonar costs the chaser obstacle_penalty (0.5 m)
     # where the chaser pays it (incumbent_obstacle, as published), which would hand the ball to
-    # a teammate 0.3 m further away (the published rule does)
+    # a teammate 0.15 m further away (the published rule does)
     keep = shipped.formation.chaser.keep_at_ball
     assert keep >= 0.3
     charged = with_chaser(shipped, incumbent_obstacle=True)
@@ -220,13 +222,13 @@ def test_a_chaser_at_the_ball_keeps_the_job_through_an_obstacle_penalty(shipped)
     d1 = decide(charged, world(first, ball))
     assert d1.chaser == 2
     later = {"seconds_remaining": 590.0}  # past the chaser's min_tenure
-    duel = [robot(2, -0.25, 0, ball=ball, obstacle_age=0.1), robot(3, -0.5, 0, ball=ball)]
+    duel = [robot(2, -0.25, 0, ball=ball, obstacle_age=0.1), robot(3, -0.4, 0, ball=ball)]
     kept = decide(charged, world(duel, ball, **later), d1)
     assert kept.chaser == 2 and any("keep_at_ball" in n for n in kept.notes)
     published = with_chaser(shipped, incumbent_obstacle=True, keep_at_ball=0.0)
     assert decide(published, world(duel, ball, **later), d1).chaser == 3
     # a fallen chaser, or one that has left the ball, gives the job up as before
-    fallen = [robot(2, -0.25, 0, ball=ball, fallen=True), robot(3, -0.5, 0, ball=ball)]
+    fallen = [robot(2, -0.25, 0, ball=ball, fallen=True), robot(3, -0.4, 0, ball=ball)]
     assert decide(charged, world(fallen, ball, **later), d1).chaser == 3
     away = [robot(2, -(keep + 0.3), 0, ball=ball, obstacle_age=0.1), robot(3, -0.5, 0, ball=ball)]
     assert decide(charged, world(away, ball, **later), d1).chaser == 3
