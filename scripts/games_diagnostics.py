@@ -12,10 +12,11 @@ score), free of every opponent's path, and free when only the keeper (the oppone
 goal centre) or only the others count; the shipped team's passes that ended (completed or lost)
 and, at the kick of a lost one, the nearest opponent's distances to the ball and to the kicked
 path; the shipped team's pass intentions (how many, how long each stood, what ended it); the
-shipped team's chaser changes a minute by cause (and whether the new chaser truly
-stood nearer the ball); and how often a support role's
-target jumps to the other side of the field, by cause (a pass's receiver walks to the landing
-point; the `ball_side` rule's side changes once the ball lies beyond its hysteresis band).
+shipped team's role switches a minute by cause (a chaser change, the area's roles, a robot
+leaving or returning, a re-match); its chaser changes a minute by cause (and whether the new
+chaser truly stood nearer the ball); and how often a support role's target jumps to the other
+side of the field, by cause (a pass's receiver walks to the landing point; the `ball_side` rule's
+side changes once the ball lies beyond its hysteresis band).
 `--path-block-width W` plays both teams with that kick path width (m) instead of their own.
 
     .venv/bin/python scripts/games_diagnostics.py [--games 6] [--minutes 5] [--path-block-width W]
@@ -84,6 +85,7 @@ class Watched(Game):
         self.side_jumps: collections.Counter = collections.Counter()  # home support targets
         # that jump across the field's centre line, by cause
         self.passes: list[tuple[bool, float, float]] = []  # completed, opponent to ball, path
+        self.switches: collections.Counter = collections.Counter()  # home role switches by cause
         super().__init__(*a, **kw)
 
     def event(self, kind: str, **data) -> None:
@@ -154,6 +156,7 @@ class Watched(Game):
         if team.name != "home" or state != "playing" or prev is None or d is None:
             return
         self.record_shot_chances(team, d)
+        self.record_switches(prev, d)
         before = {r.number: r for r in prev.robots}
         receivers = {x.pass_intention.receiver for x in (prev, d) if x.pass_intention}
         for r in d.robots:
@@ -192,6 +195,27 @@ class Watched(Game):
         after_kick = self.t - self.last_kick < 3.0
         cause = "within 3 s of a kick" if after_kick else "in open play"
         self.changes[cause + (", old chaser's obstacle penalty" if obstacle else "")] += 1
+
+    def record_switches(self, prev, d) -> None:
+        """Each role switch the game counts (a robot's role changed, neither of them
+        `unavailable`), by cause: the chaser changed (it is one of the two roles), the area's
+        list of roles changed, a robot left or came back, or the supporters were re-matched."""
+        before = {r.number: r.role for r in prev.robots}
+        gone = {r.number for r in d.robots if "unavailable" in (r.role, before.get(r.number))}
+        wanted = {r.role for r in d.robots} != set(before.values())
+        for r in d.robots:
+            b = before.get(r.number)
+            if b is None or b == r.role or "unavailable" in (b, r.role):
+                continue
+            self.switches[
+                "a chaser change (two roles each)"
+                if "chaser" in (b, r.role)
+                else "a robot left or came back"
+                if gone - {r.number}
+                else "the area's roles changed"
+                if wanted
+                else "the supporters re-matched"
+            ] += 1
 
     def record_intention(self, prev, d) -> None:
         """When a published pass intention ends: how long it stood and what replaced it."""
@@ -250,6 +274,7 @@ def main() -> None:
     intentions: list = []
     dropped: collections.Counter = collections.Counter()
     side_jumps: collections.Counter = collections.Counter()
+    switches: collections.Counter = collections.Counter()
     for seed in range(a.games):
         g = Watched(us, them, seed=seed, minutes=a.minutes, log=False)
         g.run()
@@ -261,6 +286,7 @@ def main() -> None:
         intentions += g.intentions
         dropped.update(g.dropped)
         side_jumps.update(g.side_jumps)
+        switches.update(g.switches)
         duel.update((k[1], "kicks") for k in g.kicks)
         for k0, k1 in zip(g.kicks, g.kicks[1:]):
             if k1[0] - k0[0] > 30:
@@ -308,12 +334,22 @@ def main() -> None:
     )
     for cause, n in dropped.most_common():
         print(f"  {n / minutes:5.1f}  {cause}")
+    print_roles(minutes, us.formation.chaser.hysteresis, changes, nearer, side_jumps, switches)
+
+
+def print_roles(minutes: float, hyst: float, changes, nearer, side_jumps, switches) -> None:
+    """The shipped team's role switches, chaser changes and support targets' side jumps."""
+    print(
+        f"\nshipped team's role switches a minute ({sum(switches.values()) / minutes:.1f} in all):"
+    )
+    for cause, n in switches.most_common():
+        print(f"  {n / minutes:5.1f}  {cause}")
     print(
         f"\nshipped team's chaser changes a minute ({sum(changes.values()) / minutes:.1f} in all):"
     )
     for cause, n in changes.most_common():
         print(f"  {n / minutes:5.1f}  {cause}")
-    gap, hyst = np.array(nearer), us.formation.chaser.hysteresis
+    gap = np.array(nearer)
     print(
         f"  of the {len(gap)} changes the old chaser could have stayed for, the new chaser "
         f"stood nearer the ball (true positions) in {np.mean(gap > 0):.0%}, by more than the "
