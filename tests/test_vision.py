@@ -9,7 +9,7 @@ from PIL import Image, ImageDraw
 
 from engine.config.detectors import Feature
 from engine.kinematics import CameraModel, Intrinsics
-from engine.vision.blobs import find_blobs
+from engine.vision.blobs import Blob, drop_fragments, find_blobs
 from engine.vision.colors import compile_colors
 from engine.vision.detect import measure_frame, select
 from engine.vision.features import fit_circle
@@ -186,6 +186,42 @@ def test_blobs_are_the_whole_image_components_of_their_class():
             for b in find_blobs(cm, 1, max_blobs=4800)
         )
         assert got == expected
+
+
+def test_fragments_inside_a_bigger_blobs_box_are_dropped_and_order_is_kept():
+    def blob(x0, y0, w, h, count):
+        return Blob(
+            (x0, y0, x0 + w, y0 + h), count, (x0 + w / 2, y0 + h / 2), np.ones((h, w), bool)
+        )
+
+    ball = blob(40, 30, 41, 41, 1300)  # a ball's disc: 1300 of its 1681 box pixels
+    corner = blob(76, 66, 5, 5, 25)  # wholly inside the ball's box, beside its disc
+    edge = blob(78, 50, 6, 4, 24)  # 3 of its 6 columns inside the box: half its area
+    beside = blob(79, 40, 6, 4, 24)  # 2 of 6 columns inside: a third, kept
+    other = blob(150, 40, 12, 12, 110)  # a second ball elsewhere
+    got = drop_fragments([corner, other, ball, edge, beside])
+    assert got == [other, ball, beside]
+    # of two blobs with the same box, the first is kept
+    assert drop_fragments([other, blob(150, 40, 12, 12, 110)]) == [other]
+
+
+def test_a_ball_with_a_fragment_in_its_box_is_one_candidate(det, shipped):
+    """A compressed frame's chroma leaves ball-coloured specks at the ball's edge, inside its
+    box: without a camera pose nothing says how big a ball should be there, and they are not
+    measured as far balls of their own."""
+    cam = camera()
+    rgb, [(u, v, rp), (u2, v2, rp2)] = scene_image(
+        [((1.2, 0.1, R), R), ((1.5, -0.4, R), R)], cam=cam
+    )
+    rgb = rgb.copy()
+    x, y = int(u + rp - 1), int(v + rp - 1)  # in the box's corner, 2 px off the disc
+    rgb[y - 1 : y + 2, x - 1 : x + 2] = ORANGE
+    m = measure_frame(frame_of(rgb, None), det, shipped.field, ("ball",))  # no camera pose
+    centres = sorted(
+        ((c.bbox[0] + c.bbox[2]) / 2, (c.bbox[1] + c.bbox[3]) / 2) for c in m.candidates["ball"]
+    )
+    assert len(centres) == 2
+    assert sorted([(u, v), (u2, v2)]) == [pytest.approx(c, abs=1.5) for c in centres]
 
 
 # -- features on a ball drawn where the camera model says it is -----------------------------

@@ -142,6 +142,30 @@ def merge_blobs(a: Blob, b: Blob) -> Blob:
     )
 
 
+def drop_fragments(blobs: list[Blob], share: float = 0.5) -> list[Blob]:
+    """The blobs, in their order, less those lying mostly (`share` of their box's area or more)
+    within the box of a blob with more pixels: one object is not seen inside another, and such
+    a blob is a fragment of the bigger one (a compressed image's chroma at the ball's edge, its
+    shadow, a highlight) that would be scored as a small, far ball of its own."""
+    out = []
+    for i, b in enumerate(blobs):
+        area = b.width * b.height
+        inside = any(
+            (o.count, -j) > (b.count, -i) and _overlap(b.bbox, o.bbox) >= share * area
+            for j, o in enumerate(blobs)
+        )
+        if not inside:
+            out.append(b)
+    return out
+
+
+def _overlap(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> int:
+    """The area (pixels) two boxes share."""
+    w = min(a[2], b[2]) - max(a[0], b[0])
+    h = min(a[3], b[3]) - max(a[1], b[1])
+    return w * h if w > 0 and h > 0 else 0
+
+
 def coarse_blobs(mask: np.ndarray, min_size: int, max_blobs: int = 16) -> list[Blob]:
     """Regions of a bool mask found at half resolution (a quarter of the components' cost),
     pixels up to 4 apart joined (a dim object's noisy pixels are scattered), largest first, at

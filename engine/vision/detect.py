@@ -17,7 +17,7 @@ import numpy as np
 
 from ..config.detectors import DetectorConfig, ObjectDetector, VelocityGate
 from ..config.field import FieldConfig
-from .blobs import Blob, coarse_blobs, find_blobs, grow_blob, merge_blobs
+from .blobs import Blob, coarse_blobs, drop_fragments, find_blobs, grow_blob, merge_blobs
 from .colors import estimate_gain, lit_table
 from .features import (
     Measured,
@@ -127,7 +127,7 @@ def ball_blobs(scene: Scene, od: ObjectDetector, radius: float) -> list[Blob]:
     """The ball's blobs to measure: those of its colour past the prefilter, grown over the
     ball's darker pixels; where the table has the colour's shade, each joined by the shaded
     pixels it touches (a ball half in shadow), and blobs seen only in the shade that are no
-    specks and lie in a shadow (a ball in shadow)."""
+    specks and lie in a shadow (a ball in shadow); less the fragments inside a bigger one."""
     pre, colors = od.prefilter, scene.colors
     cid = colors.id(od.color)
 
@@ -153,7 +153,7 @@ def ball_blobs(scene: Scene, od: ObjectDetector, radius: float) -> list[Blob]:
     shade = colors.shade_id(od.color)
     shaded = None if shade is None else scene.class_map == shade
     if shaded is None or np.count_nonzero(shaded) < 4 * pre.min_width:
-        return [grown(b) for b in lit]
+        return drop_fragments([grown(b) for b in lit])
     in_shadow = []
     for blob in coarse_blobs(shaded, 2 * pre.min_width, max_blobs=16):
         near = next((i for i, b in enumerate(lit) if _touch(blob.bbox, b.bbox)), None)
@@ -164,7 +164,7 @@ def ball_blobs(scene: Scene, od: ObjectDetector, radius: float) -> list[Blob]:
             blob = grown(blob)
             if colored(blob):
                 in_shadow.append(blob)
-    return [grown(b) for b in lit] + in_shadow
+    return drop_fragments([grown(b) for b in lit] + in_shadow)
 
 
 def _touch(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> bool:
