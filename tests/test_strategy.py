@@ -225,7 +225,7 @@ def test_a_chaser_at_the_ball_keeps_the_job_through_an_obstacle_penalty(shipped)
     duel = [robot(2, -0.25, 0, ball=ball, obstacle_age=0.1), robot(3, -0.4, 0, ball=ball)]
     kept = decide(charged, world(duel, ball, **later), d1)
     assert kept.chaser == 2 and any("keep_at_ball" in n for n in kept.notes)
-    published = with_chaser(shipped, incumbent_obstacle=True, keep_at_ball=0.0)
+    published = with_chaser(shipped, incumbent_obstacle=True, keep_at_ball=0.0, hysteresis=0.15)
     assert decide(published, world(duel, ball, **later), d1).chaser == 3
     # a fallen chaser, or one that has left the ball, gives the job up as before
     fallen = [robot(2, -0.25, 0, ball=ball, fallen=True), robot(3, -0.4, 0, ball=ball)]
