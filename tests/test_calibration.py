@@ -11,6 +11,7 @@ from pydantic import TypeAdapter
 from engine.config.detectors import ColorClass
 from engine.vision.calibrate import fit_colors
 from engine.vision.colors import compile_colors
+from engine.vision.images import yuv_to_rgb
 from engine.vision.masks import cutout_mask
 from villa_cli.main import cli
 
@@ -208,6 +209,29 @@ def test_mask_values_beyond_the_classes_are_named(tmp_path):
     assert "a.png: mask values [7] name no class (--classes names 1-2)" in r.stderr
     row = next(ln.split() for ln in r.stdout.splitlines() if ln.startswith("green"))
     assert row[2] == str(30 * 40)
+
+
+def test_the_report_notes_a_class_whose_masks_hold_no_far_object(tmp_path):
+    # 80 px wide: a tenth is 8 px; a near ball of 20 px, a far one of 5, a carpet of 80
+    near = (1, (150, 90, 180), slice(0, 20), slice(0, 20))
+    far = (1, (140, 92, 178), slice(50, 55), slice(60, 65))
+    carpet = (2, (90, 120, 90), slice(30, 45), slice(0, 80))
+    _, fits = fit_colors([image([near, carpet])], ["orange", "green"])
+    assert [f.across for f in fits] == [(20, 20), (80, 80)]
+    assert [f.only_near for f in fits] == [True, False]  # a carpet is a region, not an object
+    _, fits = fit_colors([image([near, far, carpet])], ["orange", "green"])
+    assert fits[0].across == (5, 20) and not fits[0].only_near
+    imgs, masks = tmp_path / "img", tmp_path / "mask"
+    imgs.mkdir()
+    masks.mkdir()
+    yuv, mask = image([near, carpet])
+    Image.fromarray(yuv_to_rgb(yuv)).save(imgs / "a.png")
+    Image.fromarray(mask).save(masks / "a.png")
+    args = ["calibrate-colors", imgs, masks, "--classes", "orange,green", "--out", tmp_path / "c"]
+    r = CliRunner().invoke(cli, [str(a) for a in args])
+    assert r.exit_code == 0, r.output
+    assert "every orange object in the masks is 20 px across or more (25% of the image" in r.stderr
+    assert "green object" not in r.stderr
 
 
 @pytest.mark.parametrize(

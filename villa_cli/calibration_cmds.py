@@ -118,6 +118,14 @@ def _coverage_table(fits) -> None:
             f"{f.name:<10}{f.objects:>8}{f.pixels:>10}  {f.model:<14}{f.coverage:>7.0%}"
             f"{f.worst:>7.0%}  {takes}"
         )
+    for f in fits:
+        if f.only_near and f.across is not None:
+            click.echo(
+                f"villa: note: every {f.name} object in the masks is {f.across[0]} px across or "
+                f"more ({f.across[0] / f.image_width:.0%} of the image width): a far one, smaller "
+                "and blurred, may fall outside the class; mask a frame with a far one too",
+                err=True,
+            )
 
 
 def _index_pairs(frames: list, masks: Path, names: list[str], max_pixels: int) -> list:

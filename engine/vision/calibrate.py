@@ -31,12 +31,28 @@ class ClassFit:
     coverage: float | None  # mean over objects of the share of its pixels inside the class
     worst: float | None  # the least covered object's share
     takes: dict[str, float] = field(default_factory=dict)  # other class -> share taken
+    # px: the smallest and largest object's extent (its box's longer side; pooled specks left
+    # out), and the widest image's width
+    across: tuple[int, int] | None = None
+    image_width: int = 0
+
+    @property
+    def only_near(self) -> bool:
+        """The class labels objects (none spans half the image width, as a carpet would), and
+        every one spans FAR_OBJECT of the image width or more: the masks hold no far (small)
+        one, whose blurred, less saturated colour the class may then not cover."""
+        if self.across is None:
+            return False
+        w = self.image_width
+        return self.across[0] >= FAR_OBJECT * w and self.across[1] < 0.5 * w
 
 
 # the unlabelled pixels (walls, floor, people, unmasked field) a class takes, every 7th of them:
 # a carpet class that takes the walls leaves the field boundary nothing to find
 UNLABELLED, UNLABELLED_STEP = "unlabelled", 7
 MIN_OBJECT = 20  # px: smaller regions (specks of a painted or thresholded mask) are pooled
+# assumed: an object spanning under a tenth of the image width is a far one (a ball 2-3 m away)
+FAR_OBJECT = 0.1
 
 
 def _objects(mask: np.ndarray, k: int) -> list[np.ndarray]:
@@ -51,6 +67,18 @@ def _objects(mask: np.ndarray, k: int) -> list[np.ndarray]:
     if specks.any():
         out.append(specks)
     return out
+
+
+def _extents(mask: np.ndarray, k: int) -> list[int]:
+    """Each region labelled k of MIN_OBJECT pixels or more: its box's longer side (px)."""
+    import cv2
+
+    n, _, stats, _ = components((mask == k).astype(np.uint8))
+    return [
+        int(max(stats[i, cv2.CC_STAT_WIDTH], stats[i, cv2.CC_STAT_HEIGHT]))
+        for i in range(1, n)
+        if stats[i, cv2.CC_STAT_AREA] >= MIN_OBJECT
+    ]
 
 
 def _weighted_gaussian(px: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -163,6 +191,11 @@ def fit_colors(
             f.takes[UNLABELLED] = float(
                 _inside(rest.astype(float), models[f.name], max_mahalanobis).mean()
             )
+    width = max((m.shape[1] for _, m in pairs), default=0)
+    for f in fits:
+        k = classes.index(f.name) + 1
+        ext = [e for _, m in pairs for e in _extents(m, k)]
+        f.across, f.image_width = ((min(ext), max(ext)) if ext else None), width
     return colors, fits
 
 
