@@ -53,11 +53,16 @@ MATCH_IOU = 0.3
 Box = tuple[int, int, int, int]  # pixels (x0, y0, x1, y1), x1 and y1 exclusive
 
 
-def iou(a, b) -> float:
-    """Intersection over union of two pixel boxes."""
+def box_overlap(a, b) -> int:
+    """The area (pixels) two pixel boxes share."""
     ix = max(0, min(a[2], b[2]) - max(a[0], b[0]))
     iy = max(0, min(a[3], b[3]) - max(a[1], b[1]))
-    inter = ix * iy
+    return ix * iy
+
+
+def iou(a, b) -> float:
+    """Intersection over union of two pixel boxes."""
+    inter = box_overlap(a, b)
     union = (a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter
     return inter / union if union > 0 else 0.0
 

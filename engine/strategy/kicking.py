@@ -69,6 +69,7 @@ class KickTable:
         hsd = np.array([k.heading_sd for k in ks])
         dh = np.stack([-hsd, -hsd, hsd, hsd])[:, :, None]  # (4, K, 1)
         dd = np.stack([1 - dsd, 1 + dsd, 1 - dsd, 1 + dsd])[:, :, None]
+        land = dist[None, :, None] * dd  # (4, K, 1) m
         clear = [
             strategy.clearance_overrides.get(n, strategy.slow_kick_clearance)
             for n in strategy.kicks
@@ -92,8 +93,8 @@ class KickTable:
             max(clear),
             np.array(passes),
             np.array(twin),
-            dist[None, :, None] * dd,
-            float((dist[None, :, None] * dd).max()) * (1 + 1e-9) + 1e-9,  # rounding
+            land,
+            float(land.max()) * (1 + 1e-9) + 1e-9,  # rounding
             np.cos(dh),
             np.sin(dh),
             strategy,

@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..geometry import box_overlap
+
 _ONE_THREAD: list[bool] = []
 
 
@@ -151,19 +153,12 @@ def drop_fragments(blobs: list[Blob], share: float = 0.5) -> list[Blob]:
     for i, b in enumerate(blobs):
         area = b.width * b.height
         inside = any(
-            (o.count, -j) > (b.count, -i) and _overlap(b.bbox, o.bbox) >= share * area
+            (o.count, -j) > (b.count, -i) and box_overlap(b.bbox, o.bbox) >= share * area
             for j, o in enumerate(blobs)
         )
         if not inside:
             out.append(b)
     return out
-
-
-def _overlap(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> int:
-    """The area (pixels) two boxes share."""
-    w = min(a[2], b[2]) - max(a[0], b[0])
-    h = min(a[3], b[3]) - max(a[1], b[1])
-    return w * h if w > 0 and h > 0 else 0
 
 
 def coarse_blobs(mask: np.ndarray, min_size: int, max_blobs: int = 16) -> list[Blob]:

@@ -55,9 +55,10 @@ MIN_OBJECT = 20  # px: smaller regions (specks of a painted or thresholded mask)
 FAR_OBJECT = 0.1
 
 
-def _objects(mask: np.ndarray, k: int) -> list[np.ndarray]:
-    """The pixel masks of each connected region labelled k (8-connected); regions under
-    MIN_OBJECT pixels are pooled into one."""
+def _objects(mask: np.ndarray, k: int) -> tuple[list[np.ndarray], list[int]]:
+    """The pixel masks of each connected region labelled k (8-connected), regions under
+    MIN_OBJECT pixels pooled into one; and each unpooled region's extent (its box's longer
+    side, px)."""
     import cv2
 
     n, labels, stats, _ = components((mask == k).astype(np.uint8))
@@ -66,19 +67,8 @@ def _objects(mask: np.ndarray, k: int) -> list[np.ndarray]:
     specks = (labels > 0) & ~np.isin(labels, big)
     if specks.any():
         out.append(specks)
-    return out
-
-
-def _extents(mask: np.ndarray, k: int) -> list[int]:
-    """Each region labelled k of MIN_OBJECT pixels or more: its box's longer side (px)."""
-    import cv2
-
-    n, _, stats, _ = components((mask == k).astype(np.uint8))
-    return [
-        int(max(stats[i, cv2.CC_STAT_WIDTH], stats[i, cv2.CC_STAT_HEIGHT]))
-        for i in range(1, n)
-        if stats[i, cv2.CC_STAT_AREA] >= MIN_OBJECT
-    ]
+    extents = [int(max(stats[i, cv2.CC_STAT_WIDTH], stats[i, cv2.CC_STAT_HEIGHT])) for i in big]
+    return out, extents
 
 
 def _weighted_gaussian(px: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -140,6 +130,7 @@ def fit_colors(
     samples: dict[str, list[np.ndarray]] = {c: [] for c in classes}
     weights: dict[str, list[np.ndarray]] = {c: [] for c in classes}
     owners: dict[str, list[np.ndarray]] = {c: [] for c in classes}
+    extents: dict[str, list[int]] = {c: [] for c in classes}
     count = 0
     for yuv, mask in pairs:
         if mask.shape != yuv.shape[:2]:
@@ -147,7 +138,9 @@ def fit_colors(
                 f"mask size {mask.shape[::-1]} differs from image size {yuv.shape[1::-1]}"
             )
         for k, name in enumerate(classes, start=1):
-            for obj in _objects(mask, k):
+            regions, ext = _objects(mask, k)
+            extents[name] += ext
+            for obj in regions:
                 px = yuv[obj].reshape(-1, 3).astype(float)
                 samples[name].append(px)
                 weights[name].append(np.full(len(px), 1.0 / len(px)))
@@ -193,8 +186,7 @@ def fit_colors(
             )
     width = max((m.shape[1] for _, m in pairs), default=0)
     for f in fits:
-        k = classes.index(f.name) + 1
-        ext = [e for _, m in pairs for e in _extents(m, k)]
+        ext = extents[f.name]
         f.across, f.image_width = ((min(ext), max(ext)) if ext else None), width
     return colors, fits
 
