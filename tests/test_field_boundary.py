@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 from PIL import Image, ImageDraw
+from test_vision import R, draw_ball
 
 from engine.config.detectors import Feature
 from engine.kinematics import CameraModel, Intrinsics
@@ -132,3 +133,28 @@ def test_fitting_keeps_the_template_sd_of_the_boundary_feature():
     fitted = {e["name"]: e for e in fit_features(samples, template)}
     assert fitted["circle_deviation"]["sd"] == pytest.approx(0.1)  # rms from the bound
     assert fitted["above_field_boundary"]["sd"] == 0.3  # true balls all at 0 say nothing
+
+
+def test_a_blob_the_field_pose_cannot_place_is_judged_by_the_boundary(det, shipped):
+    """With the robot's field pose, an orange chair cut by the image's top edge above the
+    horizon has no point on the ground (its width says nothing, its centre's ray meets no
+    floor), so no distance outside the carpet judges it: the image's field boundary does (the
+    chair lies wholly above it), while the ball on the carpet is still judged by the pose."""
+    pose = np.eye(4)
+    pose[2, 3] = 0.5  # level camera: the horizon is the image's middle row
+    cam = CameraModel(K, pose)
+    img = Image.new("RGB", (640, 480), GREEN)
+    d = ImageDraw.Draw(img)
+    d.rectangle([0, 0, 639, 149], fill=WALL)
+    d.rectangle([420, 0, 500, 80], fill=ORANGE)  # cut by the top edge
+    draw_ball(d, cam, (1.5, 0.4, R))
+    f = Frame("x.png", rgb_to_yuv(np.asarray(img)), K, cam, "test", robot_pose=(0.0, 0.0, 0.0))
+    cands = measure_frame(f, det, shipped.field, ("ball",)).candidates["ball"]
+    chair = next(c for c in cands if c.bbox[0] >= 400)
+    ball = next(c for c in cands if c.bbox[0] < 400)
+    assert chair.measured.partial and chair.measured.values["field_distance"] is None
+    assert chair.measured.values["above_field_boundary"] == 1.0
+    assert ball.measured.values["above_field_boundary"] is None
+    assert ball.measured.values["field_distance"] is not None
+    assert select([chair], det.ball, "gaussian") is None
+    assert select(cands, det.ball, "gaussian") is ball

@@ -111,6 +111,76 @@ def test_a_gaussian_class_takes_the_cells_within_its_mahalanobis_cut_off():
     assert (near == (dist_uv <= 2.0))[clear].all() and near.sum() > 100
 
 
+def _stretched_class(mean, sd_along: float, sd_across: float, y_sd: float = 20.0):
+    """A Gaussian colour class whose chroma spreads sd_along along its direction from grey
+    (its saturation) and sd_across across it, with the cut-off 3."""
+    from engine.config.detectors import GaussianColor
+
+    off = np.array(mean[1:], float) - 128.0
+    e = off / np.linalg.norm(off)
+    n = np.array([-e[1], e[0]])
+    cov_uv = sd_along**2 * np.outer(e, e) + sd_across**2 * np.outer(n, n)
+    cov = np.zeros((3, 3))
+    cov[0, 0], cov[1:, 1:] = y_sd**2, cov_uv
+    colour = GaussianColor(
+        model="gaussian",
+        mean=tuple(float(v) for v in mean),
+        covariance=tuple(tuple(float(v) for v in row) for row in cov),
+        max_mahalanobis=3.0,
+    )
+    return colour, e
+
+
+def _uv_plane(y: int):
+    u, v = (a.ravel() for a in np.meshgrid(np.arange(256), np.arange(256), indexing="ij"))
+    return u, v, np.stack([np.full(u.shape, y), u, v], -1).astype(np.uint8)[None]
+
+
+def test_a_chromatic_class_takes_no_colour_beyond_grey():
+    """An orange class stretched along its saturation so far that its cut-off reaches past
+    grey (its mean 2.1 of its sds from grey): the cells and chroma on the far side of grey -
+    dark green-grey, the colour of a shadow on the carpet - are not orange, however near the
+    Gaussian puts them; those on its side are, as the Mahalanobis distance says (worked out
+    here with np.linalg.solve, cells within 1e-9 of the cut-off left out)."""
+    from engine.vision.calibrate import _inside
+
+    colour, e = _stretched_class((80.0, 100.0, 160.0), sd_along=20.0, sd_across=4.0)
+    table = compile_colors({"orange": colour})
+    u, v, yuv = _uv_plane(250)  # brighter than the class: the chroma test alone
+    duv = np.stack([u - 100.0, v - 160.0], -1)
+    cov_uv = np.array(colour.covariance)[1:, 1:]
+    dist = np.sqrt((duv * np.linalg.solve(cov_uv, duv.T).T).sum(1))
+    beyond = (u - 128.0) * e[0] + (v - 128.0) * e[1] <= 0
+    clear = np.abs(dist - 3.0) > 1e-9
+    assert (clear & (dist <= 3.0) & beyond).sum() > 50  # the Gaussian alone takes them
+    near = table.chroma_near(yuv, 1, 3.0)[0]
+    assert (near == ((dist <= 3.0) & ~beyond))[clear].all() and near.sum() > 500
+    yuv = _uv_plane(80)[2]  # the class's own brightness
+    taken = table.classify(yuv)[0] == 1
+    centres = (yuv[0] >> 2) * 4.0 + 1.5  # the table decides per cell of 4 code values
+    # calibrate-colors' coverage report counts a pixel in the class as the table does
+    parts = [(np.array(colour.mean), np.array(colour.covariance))]
+    assert (taken == _inside(centres, parts, 3.0)).all()
+    cell_beyond = ((centres[:, 1:] - 128.0) @ e) <= 0
+    assert taken.any() and not (taken & cell_beyond).any()
+    grey_green = rgb_to_yuv(np.array([[(40, 60, 45)]], np.uint8))  # a shadow on the carpet
+    assert table.classify(grey_green)[0, 0] == 0
+
+
+def test_a_class_near_grey_keeps_both_sides_of_grey():
+    """A white class whose chroma mean lies one of its sds from grey (a camera's white
+    balance): its direction from grey says nothing, so it keeps every chroma its cut-off
+    takes, on both sides of grey."""
+    colour, e = _stretched_class((170.0, 124.0, 131.0), sd_along=5.0, sd_across=5.0)
+    table = compile_colors({"white": colour})
+    u, v, yuv = _uv_plane(250)
+    d2 = ((u - 124.0) ** 2 + (v - 131.0) ** 2) / 25.0
+    beyond = (u - 128.0) * e[0] + (v - 128.0) * e[1] <= 0
+    near = table.chroma_near(yuv, 1, 3.0)[0]
+    clear = np.abs(d2 - 9.0) > 1e-9
+    assert (near == (d2 <= 9.0))[clear].all() and (near & beyond).sum() > 50
+
+
 def test_the_gain_estimates_median_by_counting_is_numpys_median():
     from engine.vision.colors import median_of_scaled
 
@@ -203,6 +273,14 @@ def test_fragments_inside_a_bigger_blobs_box_are_dropped_and_order_is_kept():
     assert got == [other, ball, beside]
     # of two blobs with the same box, the first is kept
     assert drop_fragments([other, blob(150, 40, 12, 12, 110)]) == [other]
+    # a wide blob (a floor of the ball's hue) whose pixels fill only its box's top 40 rows:
+    # a ball 40 px below them lies in its box but is no fragment; a speck 2 px below is
+    top = np.zeros((100, 300), bool)
+    top[:40] = True
+    floor = Blob((0, 0, 300, 100), int(top.sum()), (150.0, 20.0), top)
+    far_ball = blob(140, 80, 12, 12, 110)
+    speck = blob(200, 42, 4, 4, 16)
+    assert drop_fragments([floor, far_ball, speck]) == [floor, far_ball]
 
 
 def test_a_ball_with_a_fragment_in_its_box_is_one_candidate(det, shipped):

@@ -146,19 +146,32 @@ def merge_blobs(a: Blob, b: Blob) -> Blob:
 
 def drop_fragments(blobs: list[Blob], share: float = 0.5) -> list[Blob]:
     """The blobs, in their order, less those lying mostly (`share` of their box's area or more)
-    within the box of a blob with more pixels: one object is not seen inside another, and such
-    a blob is a fragment of the bigger one (a compressed image's chroma at the ball's edge, its
-    shadow, a highlight) that would be scored as a small, far ball of its own."""
+    within the box of a blob with more pixels and within their own size (larger side, px) of
+    its pixels: one object is not seen inside another, and such a blob is a fragment of the
+    bigger one (a compressed image's chroma at the ball's edge, its shadow, a highlight) that
+    would be scored as a small, far ball of its own. A blob merely inside a wide blob's box
+    (a ball on the carpet below a floor of the ball's hue) is no fragment."""
     out = []
     for i, b in enumerate(blobs):
-        area = b.width * b.height
+        area, reach = b.width * b.height, max(b.width, b.height)
         inside = any(
-            (o.count, -j) > (b.count, -i) and box_overlap(b.bbox, o.bbox) >= share * area
+            (o.count, -j) > (b.count, -i)
+            and box_overlap(b.bbox, o.bbox) >= share * area
+            and _pixels_near(o, b.bbox, reach)
             for j, o in enumerate(blobs)
         )
         if not inside:
             out.append(b)
     return out
+
+
+def _pixels_near(blob: Blob, box: tuple[int, int, int, int], reach: int) -> bool:
+    """Whether any of the blob's pixels lie within `reach` px of the box (either axis)."""
+    x0, y0, x1, y1 = box
+    bx0, by0 = blob.bbox[:2]
+    a, c = max(x0 - reach - bx0, 0), min(x1 + reach - bx0, blob.width)
+    b, d = max(y0 - reach - by0, 0), min(y1 + reach - by0, blob.height)
+    return c > a and d > b and bool(blob.mask[b:d, a:c].any())
 
 
 def coarse_blobs(mask: np.ndarray, min_size: int, max_blobs: int = 16) -> list[Blob]:

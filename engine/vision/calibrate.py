@@ -15,6 +15,7 @@ import numpy as np
 
 from ..config.detectors import Feature
 from .blobs import components
+from .colors import beyond_grey
 
 MIN_PIXELS = 20
 TRIM_D2 = 11.34  # chi-square, 3 degrees of freedom, 99%: pixels beyond are seams and highlights
@@ -88,10 +89,13 @@ def _weighted_gaussian(px: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.nd
 
 
 def _inside(px: np.ndarray, parts: list, limit: float) -> np.ndarray:
+    """Which of the (N, 3) YUV pixels the class's Gaussians take, as its colour table does."""
     out = np.zeros(len(px), bool)
     for mean, cov in parts:
         d = px - mean
-        out |= np.einsum("ni,ij,nj->n", d, np.linalg.inv(cov), d) <= limit * limit
+        inside = np.einsum("ni,ij,nj->n", d, np.linalg.inv(cov), d) <= limit * limit
+        far = beyond_grey(mean[1:], cov[1:, 1:], px[:, 1:].T)
+        out |= inside if far is None else inside & ~far
     return out
 
 

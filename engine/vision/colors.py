@@ -2,6 +2,7 @@
 
 Class ids are 1..n in the config's order; 0 is unclassified. Where classes overlap, a cell goes to
 the class it is most central in (Mahalanobis distance over the cut-off, or the box half-widths).
+A chromatic class never takes a colour on the far side of grey from its own (see `beyond_grey`).
 A table compiled with a `shade` has one more class, n + 1: that class under less light, in the
 cells no class claims. Chroma tests (`chroma_near`) accept a class's chroma at any brightness
 and its colour under less light.
@@ -22,6 +23,9 @@ from ..config.detectors import BoxColor, GaussianColor, MixtureColor
 
 BITS = 6  # bits per channel in the table
 MIN_SHADE = 0.25  # assumed: a shadow down to a quarter of the light; darker, chroma is noise
+# a class counts as chromatic when its chroma mean lies this many of its sds (along the mean's
+# direction) from grey: at most 2.3% of its own Gaussian lies beyond grey (assumed)
+CHROMATIC_SD = 2.0
 SHIFT = 8 - BITS
 
 
@@ -103,7 +107,12 @@ def _scores(model, pts: np.ndarray) -> np.ndarray:
         inv = np.linalg.inv(np.asarray(model.covariance, dtype=float))
         d = pts - np.asarray(model.mean, dtype=float)[:, None]
         # (d inv) . d point by point: BLAS, 3x einsum's speed
-        return np.sqrt(((inv.T @ d) * d).sum(0)) / model.max_mahalanobis
+        out = np.sqrt(((inv.T @ d) * d).sum(0)) / model.max_mahalanobis
+        cov = np.asarray(model.covariance, dtype=float)[1:, 1:]
+        far = beyond_grey(np.asarray(model.mean[1:], dtype=float), cov, pts[1:])
+        if far is not None:
+            out[far] = np.inf
+        return out
     lo = np.array([model.y[0], model.u[0], model.v[0]], dtype=float)
     hi = np.array([model.y[1], model.u[1], model.v[1]], dtype=float)
     half = np.maximum((hi - lo) / 2, 1e-9)
@@ -244,11 +253,33 @@ def _chroma_inside(chroma: tuple, uv: np.ndarray, limit: float | np.ndarray) -> 
         return np.any([_chroma_inside(part, uv, limit) for part in a], axis=0)
     if kind == "gaussian":
         # (U, V) rows rather than (N, 2) columns: 6x einsum's speed, the same tables
-        d = np.ascontiguousarray(uv.T) - np.asarray(a)[:, None]
+        rows = np.ascontiguousarray(uv.T)
+        d = rows - np.asarray(a)[:, None]
         out: np.ndarray = ((b.T @ d) * d).sum(0) <= limit * limit
+        far = beyond_grey(np.asarray(a, dtype=float), np.linalg.inv(b), rows)
+        if far is not None:
+            out &= ~far
         return out
     half = (b - a) / 2 * (1 + np.asarray(limit, float)[..., None] / 3)
     return (np.abs(uv - (a + b) / 2) <= half).all(-1)
+
+
+def beyond_grey(mean_uv: np.ndarray, cov_uv: np.ndarray, uv: np.ndarray) -> np.ndarray | None:
+    """(N,) bool: which of the (2, N) chroma rows (U, V) lie on the far side of grey (128, 128)
+    from a chromatic class of this chroma mean and covariance; None for a class near grey
+    (white, a grey carpet), whose direction from grey says nothing. Less light scales a
+    surface's chroma offsets towards grey but never past it, so a colour beyond grey is not the
+    class in any light - only the tail of a Gaussian stretched along the class's saturation (a
+    ball's lit and dark side, JPEG's chroma blur), which reaches dark, grey-green shadows."""
+    off = mean_uv - 128.0
+    norm = float(np.hypot(*off))
+    if norm == 0.0:
+        return None
+    e = off / norm
+    if norm < CHROMATIC_SD * math.sqrt(float(e @ cov_uv @ e)):
+        return None
+    out: np.ndarray = e @ (uv - 128.0) <= 0.0
+    return out
 
 
 def _brightness(chroma: tuple) -> float:
