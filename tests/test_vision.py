@@ -136,15 +136,17 @@ def _uv_plane(y: int):
     return u, v, np.stack([np.full(u.shape, y), u, v], -1).astype(np.uint8)[None]
 
 
-def test_a_chromatic_class_takes_no_colour_beyond_grey():
-    """An orange class stretched along its saturation so far that its cut-off reaches past
-    grey (its mean 2.1 of its sds from grey): the cells and chroma on the far side of grey -
-    dark green-grey, the colour of a shadow on the carpet - are not orange, however near the
-    Gaussian puts them; those on its side are, as the Mahalanobis distance says (worked out
-    here with np.linalg.solve, cells within 1e-9 of the cut-off left out)."""
+@pytest.mark.parametrize("sd_along", [20.0, 30.0])
+def test_a_chromatic_class_takes_no_colour_beyond_grey(sd_along):
+    """An orange class (its chroma mean 42.5 code values from grey) stretched along its
+    saturation so far that its cut-off reaches past grey (the mean 2.1 or 1.4 of its sds from
+    grey): the cells and chroma on the far side of grey - dark green-grey, the colour of a
+    shadow on the carpet - are not orange, however near the Gaussian puts them; those on its
+    side are, as the Mahalanobis distance says (worked out here with np.linalg.solve, cells
+    within 1e-9 of the cut-off left out)."""
     from engine.vision.calibrate import _inside
 
-    colour, e = _stretched_class((80.0, 100.0, 160.0), sd_along=20.0, sd_across=4.0)
+    colour, e = _stretched_class((80.0, 100.0, 160.0), sd_along=sd_along, sd_across=4.0)
     table = compile_colors({"orange": colour})
     u, v, yuv = _uv_plane(250)  # brighter than the class: the chroma test alone
     duv = np.stack([u - 100.0, v - 160.0], -1)
@@ -168,7 +170,7 @@ def test_a_chromatic_class_takes_no_colour_beyond_grey():
 
 
 def test_a_class_near_grey_keeps_both_sides_of_grey():
-    """A white class whose chroma mean lies one of its sds from grey (a camera's white
+    """A white class whose chroma mean lies 5 code values from grey (a camera's white
     balance): its direction from grey says nothing, so it keeps every chroma its cut-off
     takes, on both sides of grey."""
     colour, e = _stretched_class((170.0, 124.0, 131.0), sd_along=5.0, sd_across=5.0)

@@ -94,7 +94,7 @@ def _inside(px: np.ndarray, parts: list, limit: float) -> np.ndarray:
     for mean, cov in parts:
         d = px - mean
         inside = np.einsum("ni,ij,nj->n", d, np.linalg.inv(cov), d) <= limit * limit
-        far = beyond_grey(mean[1:], cov[1:, 1:], px[:, 1:].T)
+        far = beyond_grey(mean[1:], px[:, 1:].T)
         out |= inside if far is None else inside & ~far
     return out
 

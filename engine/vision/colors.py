@@ -23,9 +23,9 @@ from ..config.detectors import BoxColor, GaussianColor, MixtureColor
 
 BITS = 6  # bits per channel in the table
 MIN_SHADE = 0.25  # assumed: a shadow down to a quarter of the light; darker, chroma is noise
-# a class counts as chromatic when its chroma mean lies this many of its sds (along the mean's
-# direction) from grey: at most 2.3% of its own Gaussian lies beyond grey (assumed)
-CHROMATIC_SD = 2.0
+# a class whose chroma mean lies this far (code values) from grey has a hue; a camera's tint of
+# white or grey stays under it (the 2009 camera's white 9, a cream-white line 15) (assumed)
+CHROMATIC_OFFSET = 25.0
 SHIFT = 8 - BITS
 
 
@@ -108,8 +108,7 @@ def _scores(model, pts: np.ndarray) -> np.ndarray:
         d = pts - np.asarray(model.mean, dtype=float)[:, None]
         # (d inv) . d point by point: BLAS, 3x einsum's speed
         out = np.sqrt(((inv.T @ d) * d).sum(0)) / model.max_mahalanobis
-        cov = np.asarray(model.covariance, dtype=float)[1:, 1:]
-        far = beyond_grey(np.asarray(model.mean[1:], dtype=float), cov, pts[1:])
+        far = beyond_grey(np.asarray(model.mean[1:], dtype=float), pts[1:])
         if far is not None:
             out[far] = np.inf
         return out
@@ -256,7 +255,7 @@ def _chroma_inside(chroma: tuple, uv: np.ndarray, limit: float | np.ndarray) -> 
         rows = np.ascontiguousarray(uv.T)
         d = rows - np.asarray(a)[:, None]
         out: np.ndarray = ((b.T @ d) * d).sum(0) <= limit * limit
-        far = beyond_grey(np.asarray(a, dtype=float), np.linalg.inv(b), rows)
+        far = beyond_grey(np.asarray(a, dtype=float), rows)
         if far is not None:
             out &= ~far
         return out
@@ -264,21 +263,19 @@ def _chroma_inside(chroma: tuple, uv: np.ndarray, limit: float | np.ndarray) -> 
     return (np.abs(uv - (a + b) / 2) <= half).all(-1)
 
 
-def beyond_grey(mean_uv: np.ndarray, cov_uv: np.ndarray, uv: np.ndarray) -> np.ndarray | None:
+def beyond_grey(mean_uv: np.ndarray, uv: np.ndarray) -> np.ndarray | None:
     """(N,) bool: which of the (2, N) chroma rows (U, V) lie on the far side of grey (128, 128)
-    from a chromatic class of this chroma mean and covariance; None for a class near grey
-    (white, a grey carpet), whose direction from grey says nothing. Less light scales a
-    surface's chroma offsets towards grey but never past it, so a colour beyond grey is not the
-    class in any light - only the tail of a Gaussian stretched along the class's saturation (a
-    ball's lit and dark side, JPEG's chroma blur), which reaches dark, grey-green shadows."""
+    from a chromatic class of this chroma mean (at least CHROMATIC_OFFSET from grey); None for
+    a class near grey (white, a grey carpet), whose direction from grey says nothing. Less light
+    scales a surface's chroma offsets towards grey but never past it, so a colour beyond grey is
+    not the class in any light - only the tail of a Gaussian stretched along the class's
+    saturation (a ball's lit and dark side, its edge blurred into the carpet by JPEG's shared
+    chroma), which reaches the carpet and dark grey-green shadows."""
     off = mean_uv - 128.0
     norm = float(np.hypot(*off))
-    if norm == 0.0:
+    if norm < CHROMATIC_OFFSET:
         return None
-    e = off / norm
-    if norm < CHROMATIC_SD * math.sqrt(float(e @ cov_uv @ e)):
-        return None
-    out: np.ndarray = e @ (uv - 128.0) <= 0.0
+    out: np.ndarray = (off / norm) @ (uv - 128.0) <= 0.0
     return out
 
 
