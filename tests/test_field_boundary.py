@@ -113,15 +113,21 @@ def test_without_a_pose_clutter_beyond_the_carpet_loses_to_a_ball_and_alone_is_n
     assert others > det.ball.threshold
 
 
-def test_with_the_robots_field_pose_the_distance_outside_the_carpet_judges_instead(det, shipped):
+def test_with_the_robots_field_pose_the_boundary_and_the_distance_outside_judge_together(
+    det, shipped
+):
+    """The field pose adds the distance outside the carpet; the image's boundary still judges
+    (a blob of the floor beyond the carpet whose ray meets the ground at the carpet's edge)."""
     pose = np.eye(4)
     pose[2, 3] = 0.5
     cam = CameraModel(K, pose)
     frame = hall()
-    for robot_pose, expected in ((None, {0.0, 1.0}), ((0.0, 0.0, 0.0), {None})):
+    for robot_pose in (None, (0.0, 0.0, 0.0)):
         f = Frame("x.png", frame.yuv, K, cam, "test", robot_pose=robot_pose)
         cands = measure_frame(f, det, shipped.field, ("ball",)).candidates["ball"]
-        assert {c.measured.values["above_field_boundary"] for c in cands} == expected
+        assert {c.measured.values["above_field_boundary"] for c in cands} == {0.0, 1.0}
+        placed = [c.measured.values["field_distance"] is not None for c in cands]
+        assert placed == [robot_pose is not None] * len(cands)
 
 
 def test_fitting_keeps_the_template_sd_of_the_boundary_feature():
@@ -139,7 +145,7 @@ def test_a_blob_the_field_pose_cannot_place_is_judged_by_the_boundary(det, shipp
     """With the robot's field pose, an orange chair cut by the image's top edge above the
     horizon has no point on the ground (its width says nothing, its centre's ray meets no
     floor), so no distance outside the carpet judges it: the image's field boundary does (the
-    chair lies wholly above it), while the ball on the carpet is still judged by the pose."""
+    chair lies wholly above it); the ball on the carpet is judged by both."""
     pose = np.eye(4)
     pose[2, 3] = 0.5  # level camera: the horizon is the image's middle row
     cam = CameraModel(K, pose)
@@ -154,7 +160,7 @@ def test_a_blob_the_field_pose_cannot_place_is_judged_by_the_boundary(det, shipp
     ball = next(c for c in cands if c.bbox[0] < 400)
     assert chair.measured.partial and chair.measured.values["field_distance"] is None
     assert chair.measured.values["above_field_boundary"] == 1.0
-    assert ball.measured.values["above_field_boundary"] is None
-    assert ball.measured.values["field_distance"] is not None
+    assert ball.measured.values["above_field_boundary"] == 0.0
+    assert ball.measured.values["field_distance"] == 0.0
     assert select([chair], det.ball, "gaussian") is None
     assert select(cands, det.ball, "gaussian") is ball

@@ -244,13 +244,13 @@ def ball_features(
     """Orange fraction, green/white below (the band 2 radii tall under the ball, stopping at the
     robot's own feet; unavailable when under a quarter of it is in the image or, without a pose,
     when the image's bottom edge cuts it), circle deviation, the share of the ball's height
-    above the field boundary (only where the field pose places no ball on the field: the
-    distance outside the carpet says more; unavailable when no boundary is in view), world
-    height, distance discrepancy, distance outside the field. Velocity (m/s) needs the previous
-    frame and is filled in at selection. A ball cut by the image border is partial: its width
-    cannot be trusted, so the width-based features are unavailable and its distance comes from
-    the camera ray to the ground. A grown blob's own pixels give the orange fraction (its dark
-    side is not in the colour class)."""
+    above the field boundary (unavailable when no boundary is in view; with the robot's field
+    pose the distance outside the carpet judges as well), world height, distance discrepancy,
+    distance outside the field. Velocity (m/s) needs the previous frame and is filled in at
+    selection. A ball cut by the image border is partial: its width cannot be trusted, so the
+    width-based features are unavailable and its distance comes from the camera ray to the
+    ground. A grown blob's own pixels give the orange fraction (its dark side is not in the
+    colour class)."""
     size = scene.size
     bx0, by0, bx1, by1 = blob.bbox
     partial = bx0 <= 0 or by0 <= 0 or bx1 >= size[0] or by1 >= size[1]
@@ -284,15 +284,10 @@ def ball_features(
             shade=True,
         ),
         "circle_deviation": dev,
-        "above_field_boundary": None,
+        "above_field_boundary": share_above(scene.boundary, cx, cy, r),
         "velocity": None,
     }
-    measured = _ball_geometry(v, scene, (cx, cy, r), radius, partial)
-    # where the field pose places the ball, field_distance says where the carpet ends; where
-    # nothing does (no pose, or a blob cut by the border above the horizon), the image's boundary
-    if v["field_distance"] is None:
-        v["above_field_boundary"] = share_above(scene.boundary, cx, cy, r)
-    return measured
+    return _ball_geometry(v, scene, (cx, cy, r), radius, partial)
 
 
 def _ball_geometry(v: dict, scene: Scene, circle, radius: float, partial: bool) -> Measured:
