@@ -46,6 +46,25 @@ def test_each_labelled_object_weighs_the_same():
     assert fits[0].objects == 2 and fits[0].coverage > 0.95
 
 
+def test_a_blend_beyond_grey_does_not_stretch_a_colour_class():
+    """Three masked balls and a far one whose chroma the image shares with the carpet (on the
+    green side of grey): the orange class is fitted to the three alone - its mean is theirs,
+    weighed per object, as worked out here, its covariance as without the far ball's mask -
+    and the report shows the far ball uncovered."""
+    balls = [(150, 90, 180), (120, 100, 165), (135, 95, 172)]
+    blend = (100, 122, 112)  # V under grey: no orange in any light
+    parts = [(1, c, slice(0, 12), slice(16 * i, 16 * i + 12)) for i, c in enumerate(balls)]
+    yuv, mask = image([*parts, (1, blend, slice(40, 44), slice(60, 64))])
+    colors, fits = fit_colors([(yuv, mask)], ["orange"], max_components=1)
+    own = [yuv[p[2], p[3]].reshape(-1, 3).astype(float).mean(0) for p in parts]
+    assert colors["orange"]["mean"] == pytest.approx(list(np.mean(own, 0)), abs=0.01)
+    assert fits[0].objects == 4 and fits[0].worst == 0.0
+    unmasked = mask.copy()
+    unmasked[40:44, 60:64] = 0
+    without, _ = fit_colors([(yuv, unmasked)], ["orange"], max_components=1)
+    assert colors["orange"]["covariance"] == without["orange"]["covariance"]
+
+
 def test_outliers_are_trimmed_and_two_shades_get_two_gaussians():
     # carpet: lit and shaded halves far apart in brightness, plus a few highlight pixels
     yuv, mask = image(

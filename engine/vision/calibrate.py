@@ -197,12 +197,14 @@ def fit_colors(
 
 def _class_model(px, w, own, max_mahalanobis: float, max_components: int):
     """One Gaussian, or two where one does not fit: one covers clearly less, or as much only
-    by being far wider than two (a bimodal class: lit and shaded). Returns the parts and their
-    coverage of the class's objects."""
-    parts = [_weighted_gaussian(px, w)]
+    by being far wider than two (a bimodal class: lit and shaded). A chromatic class is fitted
+    to its pixels on its own side of grey (`own_side`). Returns the parts and their coverage of
+    the class's objects (all their pixels)."""
+    fit = own_side(px, w)
+    parts = [_weighted_gaussian(px[fit], w[fit])]
     cover = _coverage(px, own, parts, max_mahalanobis)
     if max_components > 1:
-        two = _two_gaussians(px, w)
+        two = _two_gaussians(px[fit], w[fit])
         if len(two) == 2:
             cover2 = _coverage(px, own, two, max_mahalanobis)
             if cover2[0] > cover[0] + 0.05 or (
@@ -210,6 +212,19 @@ def _class_model(px, w, own, max_mahalanobis: float, max_components: int):
             ):
                 return two, cover2
     return parts, cover
+
+
+def own_side(px: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """(N,) bool: the (N, 3) YUV pixels to fit a class on - for a chromatic class (its weighted
+    chroma mean far from grey, `beyond_grey`) those on its own side of grey, for others all. A
+    labelled pixel beyond grey is not the class in any light but a blend with what surrounds it
+    (a far ball's chroma, which JPEG shares with the carpet): left in, such pixels stretch the
+    class towards the carpet's colour."""
+    mean = (px * w[:, None]).sum(0) / w.sum()
+    far = beyond_grey(mean[1:], px[:, 1:].T)
+    if far is None or int((~far).sum()) < MIN_PIXELS:
+        return np.ones(len(px), bool)
+    return ~far
 
 
 def _volume(parts: list) -> float:
