@@ -141,8 +141,9 @@ def test_a_chromatic_class_takes_no_colour_beyond_grey(sd_along):
     """An orange class (its chroma mean 42.5 code values from grey) stretched along its
     saturation so far that its cut-off reaches past grey (the mean 2.1 or 1.4 of its sds from
     grey): the cells and chroma on the far side of grey - dark green-grey, the colour of a
-    shadow on the carpet - are not orange, however near the Gaussian puts them; those on its
-    side are, as the Mahalanobis distance says (worked out here with np.linalg.solve, cells
+    shadow on the carpet - are not orange, however near the Gaussian puts them, nor is a
+    chroma within 12 of grey at any brightness (a white line); those on its side are, as the
+    Mahalanobis distance says (worked out here with np.linalg.solve, cells
     within 1e-9 of the cut-off left out)."""
     from engine.vision.calibrate import _inside
 
@@ -155,8 +156,11 @@ def test_a_chromatic_class_takes_no_colour_beyond_grey(sd_along):
     beyond = (u - 128.0) * e[0] + (v - 128.0) * e[1] <= 0
     clear = np.abs(dist - 3.0) > 1e-9
     assert (clear & (dist <= 3.0) & beyond).sum() > 50  # the Gaussian alone takes them
+    # its own chroma at any brightness: nor within 12 of grey, where no hue can be told
+    hueless = np.hypot(u - 128.0, v - 128.0) < 12.0
+    assert (clear & (dist <= 3.0) & ~beyond & hueless).sum() > 20
     near = table.chroma_near(yuv, 1, 3.0)[0]
-    assert (near == ((dist <= 3.0) & ~beyond))[clear].all() and near.sum() > 500
+    assert (near == ((dist <= 3.0) & ~beyond & ~hueless))[clear].all() and near.sum() > 500
     yuv = _uv_plane(80)[2]  # the class's own brightness
     taken = table.classify(yuv)[0] == 1
     centres = (yuv[0] >> 2) * 4.0 + 1.5  # the table decides per cell of 4 code values

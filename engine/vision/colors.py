@@ -26,6 +26,9 @@ MIN_SHADE = 0.25  # assumed: a shadow down to a quarter of the light; darker, ch
 # a class whose chroma mean lies this far (code values) from grey has a hue; a camera's tint of
 # white or grey stays under it (the 2009 camera's white 9, a cream-white line 15) (assumed)
 CHROMATIC_OFFSET = 25.0
+# a pixel's own chroma within this of grey shows no hue at any brightness (a white line's JPEG
+# chroma beside a ball, 6 from grey, passed as the ball's): not a chromatic class's (assumed)
+GREY_CHROMA = 12.0
 SHIFT = 8 - BITS
 
 
@@ -200,7 +203,7 @@ def _chroma_table(chroma: tuple, limit: float) -> np.ndarray:
     def build() -> np.ndarray:
         c = np.arange(256, dtype=float)
         uv = np.stack(np.meshgrid(c, c, indexing="ij"), -1).reshape(-1, 2)
-        return _chroma_inside(chroma, uv, limit)
+        return _chroma_inside(chroma, uv, limit, GREY_CHROMA)
 
     return _cached("uv", (chroma,), limit, build)
 
@@ -246,16 +249,20 @@ def _shade_table(chroma: tuple, limit: float) -> np.ndarray:
     return _cached("shade", (chroma,), limit, build)
 
 
-def _chroma_inside(chroma: tuple, uv: np.ndarray, limit: float | np.ndarray) -> np.ndarray:
+def _chroma_inside(
+    chroma: tuple, uv: np.ndarray, limit: float | np.ndarray, grey: float = 0.0
+) -> np.ndarray:
+    """(N,) bool: the (N, 2) chroma within `limit` of the class (`beyond_grey` and, for its own
+    chroma at any brightness, within `grey` of grey left out of a chromatic class)."""
     kind, a, b, _ = chroma
     if kind == "mixture":
-        return np.any([_chroma_inside(part, uv, limit) for part in a], axis=0)
+        return np.any([_chroma_inside(part, uv, limit, grey) for part in a], axis=0)
     if kind == "gaussian":
         # (U, V) rows rather than (N, 2) columns: 6x einsum's speed, the same tables
         rows = np.ascontiguousarray(uv.T)
         d = rows - np.asarray(a)[:, None]
         out: np.ndarray = ((b.T @ d) * d).sum(0) <= limit * limit
-        far = beyond_grey(np.asarray(a, dtype=float), rows)
+        far = beyond_grey(np.asarray(a, dtype=float), rows, grey)
         if far is not None:
             out &= ~far
         return out
@@ -263,19 +270,23 @@ def _chroma_inside(chroma: tuple, uv: np.ndarray, limit: float | np.ndarray) -> 
     return (np.abs(uv - (a + b) / 2) <= half).all(-1)
 
 
-def beyond_grey(mean_uv: np.ndarray, uv: np.ndarray) -> np.ndarray | None:
+def beyond_grey(mean_uv: np.ndarray, uv: np.ndarray, grey: float = 0.0) -> np.ndarray | None:
     """(N,) bool: which of the (2, N) chroma rows (U, V) lie on the far side of grey (128, 128)
     from a chromatic class of this chroma mean (at least CHROMATIC_OFFSET from grey); None for
     a class near grey (white, a grey carpet), whose direction from grey says nothing. Less light
     scales a surface's chroma offsets towards grey but never past it, so a colour beyond grey is
     not the class in any light - only the tail of a Gaussian stretched along the class's
     saturation (a ball's lit and dark side, its edge blurred into the carpet by JPEG's shared
-    chroma), which reaches the carpet and dark grey-green shadows."""
+    chroma), which reaches the carpet and dark grey-green shadows. With `grey` (code values)
+    the chroma within that distance of grey too, where no hue can be told."""
     off = mean_uv - 128.0
     norm = float(np.hypot(*off))
     if norm < CHROMATIC_OFFSET:
         return None
-    out: np.ndarray = (off / norm) @ (uv - 128.0) <= 0.0
+    rel = uv - 128.0
+    out: np.ndarray = (off / norm) @ rel <= 0.0
+    if grey > 0.0:
+        out |= np.hypot(rel[0], rel[1]) < grey
     return out
 
 
