@@ -13,6 +13,7 @@ The fit itself is `villa calibrate-colors`; this script only writes its masks an
 
 from __future__ import annotations
 
+import argparse
 import json
 import subprocess
 import sys
@@ -49,8 +50,12 @@ def heuristic_mask(rgb: np.ndarray, bbox, partial: bool) -> np.ndarray:
 
 
 def main() -> None:
-    data = Path(sys.argv[1]) if len(sys.argv) > 1 else REPO.parent / "shared" / "data" / "nao2009"
-    out = Path(sys.argv[2]) if len(sys.argv) > 2 else Path("nao2009_colors.yaml")
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    shared = REPO.parent / "shared" / "data" / "nao2009"
+    ap.add_argument("data", nargs="?", type=Path, default=shared)
+    ap.add_argument("out", nargs="?", type=Path, default=Path("nao2009_colors.yaml"))
+    a = ap.parse_args()
+    data, out = a.data, a.out
     labels = {
         json.loads(line)["image"]: json.loads(line)
         for line in (data / "labels.jsonl").read_text().splitlines()

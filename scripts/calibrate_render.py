@@ -10,6 +10,7 @@ For a real hall, fit your own classes the same way from hand-made masks.
 
 from __future__ import annotations
 
+import argparse
 import subprocess
 import sys
 import tempfile
@@ -56,7 +57,9 @@ def scenes() -> list[SceneConfig]:
 
 
 def main() -> None:
-    out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("render_colors.yaml")
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("out", nargs="?", type=Path, default=Path("render_colors.yaml"))
+    out = ap.parse_args().out
     field = load_tree(REPO).field
     with tempfile.TemporaryDirectory() as tmp:
         imgs, masks = Path(tmp) / "images", Path(tmp) / "masks"

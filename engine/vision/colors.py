@@ -2,7 +2,8 @@
 
 Class ids are 1..n in the config's order; 0 is unclassified. Where classes overlap, a cell goes to
 the class it is most central in (Mahalanobis distance over the cut-off, or the box half-widths).
-A chromatic class never takes a colour on the far side of grey from its own (see `beyond_grey`).
+A chromatic class never takes a colour on the far side of grey from its own, nor, as its own
+chroma at any brightness, one near grey (see `beyond_grey`).
 A table compiled with a `shade` has one more class, n + 1: that class under less light, in the
 cells no class claims. Chroma tests (`chroma_near`) accept a class's chroma at any brightness
 and its colour under less light.
