@@ -109,10 +109,11 @@ def _scores(model, pts: np.ndarray) -> np.ndarray:
         return np.min([_scores(c, pts) for c in model.components], axis=0)
     if isinstance(model, GaussianColor):
         inv = np.linalg.inv(np.asarray(model.covariance, dtype=float))
-        d = pts - np.asarray(model.mean, dtype=float)[:, None]
+        mean = np.asarray(model.mean, dtype=float)
+        d = pts - mean[:, None]
         # (d inv) . d point by point: BLAS, 3x einsum's speed
         out = np.sqrt(((inv.T @ d) * d).sum(0)) / model.max_mahalanobis
-        far = beyond_grey(np.asarray(model.mean[1:], dtype=float), pts[1:])
+        far = beyond_grey(mean[1:], pts[1:])
         if far is not None:
             out[far] = np.inf
         return out
@@ -260,10 +261,10 @@ def _chroma_inside(
         return np.any([_chroma_inside(part, uv, limit, grey) for part in a], axis=0)
     if kind == "gaussian":
         # (U, V) rows rather than (N, 2) columns: 6x einsum's speed, the same tables
-        rows = np.ascontiguousarray(uv.T)
-        d = rows - np.asarray(a)[:, None]
+        rows, mean = np.ascontiguousarray(uv.T), np.asarray(a, dtype=float)
+        d = rows - mean[:, None]
         out: np.ndarray = ((b.T @ d) * d).sum(0) <= limit * limit
-        far = beyond_grey(np.asarray(a, dtype=float), rows, grey)
+        far = beyond_grey(mean, rows, grey)
         if far is not None:
             out &= ~far
         return out
