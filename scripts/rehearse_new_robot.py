@@ -4,7 +4,11 @@ resized and saved as JPEG, masks (`calibrate_nao2009.heuristic_mask`) for 5 fram
 (`--masked`), and the detector scored on the other frames with villa commands alone.
 
     .venv/bin/python scripts/rehearse_new_robot.py [--scale 2] [--jpeg] [--data DIR] [--keep DIR]
-        [--sidecars] [--masked 0,16,32] [--auto-gain]
+        [--sidecars] [--masked 0,16,32] [--auto-gain] [--sets N]
+
+`--sets N` (the README's "at most 10 masked frames"): N masks spread evenly over the log (every
+80 / N-th frame), at each of the 80 / N offsets (--sets 10: frames 0, 8, ..., 72, then 1, 9, ...,
+73, ...), one line per set with the Gaussian and naive precision, recall and F1.
 """
 
 from __future__ import annotations
@@ -60,17 +64,22 @@ def prepare(
     (work / "labels.jsonl").write_text("\n".join(lines) + "\n")
 
 
-def villa(*args) -> None:
+def villa(*args, quiet: bool = False) -> str:
+    """Run a villa command; print it and its output (`quiet`: neither) and return the output."""
     cmd = [str(Path(sys.executable).with_name("villa")), *map(str, args)]
-    print("$ villa " + " ".join(map(str, args)), flush=True)
-    subprocess.run(cmd, check=False)
+    if not quiet:
+        print("$ villa " + " ".join(map(str, args)), flush=True)
+    out = subprocess.run(cmd, check=False, capture_output=True, text=True)
+    if not quiet:
+        print(out.stdout + out.stderr, end="", flush=True)
+    return out.stdout
 
 
-def build_detector(work: Path, auto_gain: bool, *extra) -> Path:
+def build_detector(work: Path, auto_gain: bool, *extra, quiet: bool = False) -> Path:
     """Steps 3 and 4: colours from work/masked and work/masks, then a detector without a camera
     (`extra`: more `detector new` options); returns its path."""
     colors, det = work / "colors.yaml", work / "ours.yaml"
-    villa("calibrate-colors", work / "masked", work / "masks", "--out", colors)
+    villa("calibrate-colors", work / "masked", work / "masks", "--out", colors, quiet=quiet)
     gain = ["--auto-gain"] if auto_gain else []
     villa(
         "detector",
@@ -85,14 +94,15 @@ def build_detector(work: Path, auto_gain: bool, *extra) -> Path:
         "--force",
         *extra,
         *gain,
+        quiet=quiet,
     )
     return det
 
 
-def score(work: Path, det: Path, *extra) -> None:
-    """Step 6: every method on work/frames against work/labels.jsonl."""
+def score(work: Path, det: Path, *extra, quiet: bool = False) -> str:
+    """Step 6: every method on work/frames against work/labels.jsonl; returns the report."""
     labels = work / "labels.jsonl"
-    villa(
+    return villa(
         "score-detections",
         work / "frames",
         "--detector",
@@ -102,7 +112,34 @@ def score(work: Path, det: Path, *extra) -> None:
         "--method",
         "all",
         *extra,
+        quiet=quiet,
     )
+
+
+def scores(report: str) -> dict[str, list[str]]:
+    """method -> [precision, recall, F1] from a score-detections table."""
+    rows = (line.split() for line in report.splitlines())
+    return {r[1]: r[-3:] for r in rows if len(r) == 12 and r[0] == "ball"}
+
+
+def rehearse_sets(a, count: int) -> None:
+    """The rehearsal with `count` masked frames spread over the log, at every offset."""
+    n = sum(1 for line in (a.data / "labels.jsonl").read_text().splitlines() if line)
+    step = max(1, n // count)
+    print(f"{count} masked frames, every {step}th; Gaussian and naive precision / recall / F1")
+    ahead = 0
+    for off in range(step):
+        masked = {off + step * k for k in range(count) if off + step * k < n}
+        with tempfile.TemporaryDirectory() as tmp:
+            work = Path(tmp)
+            prepare(a.data, work, a.scale, a.jpeg, masked, a.sidecars)
+            det = build_detector(work, a.auto_gain, "--ball-diameter", 0.086, quiet=True)
+            s = scores(score(work, det, "--full-only", quiet=True))
+        g, nv = s.get("gaussian", ["-"] * 3), s.get("naive", ["-"] * 3)
+        ahead += g[2] != "-" and nv[2] != "-" and float(g[2]) > float(nv[2])
+        first = ",".join(map(str, sorted(masked)[:3]))
+        print(f"masks {first},...  gaussian {' / '.join(g)}   naive {' / '.join(nv)}", flush=True)
+    print(f"Gaussian F1 above the naive method's on {ahead} of {step} sets")
 
 
 def main() -> None:
@@ -116,9 +153,13 @@ def main() -> None:
         "--masked", default=",".join(map(str, MASKED)), help="the frames to mask, e.g. 0,16,32"
     )
     ap.add_argument("--auto-gain", action="store_true", help="detector new --auto-gain")
+    ap.add_argument("--sets", type=int, help="N masks spread evenly, at every offset")
     a = ap.parse_args()
     if not (a.data / "labels.jsonl").is_file():
         sys.exit(f"{a.data}: no labels.jsonl here; give the 2009 frames' folder with --data")
+    if a.sets:
+        rehearse_sets(a, a.sets)
+        return
     with tempfile.TemporaryDirectory() as tmp:
         work = a.keep or Path(tmp)
         masked = {int(i) for i in a.masked.split(",")}
