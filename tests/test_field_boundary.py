@@ -64,6 +64,36 @@ def test_a_carpet_reaching_the_image_top_puts_the_boundary_out_of_view():
     assert b is not None and b.highest(0, 319) < -200
 
 
+def test_an_edge_above_the_image_lifts_no_column_beside_it():
+    """The carpet goes on above the image's top on the left (columns 0-99) and shows its far
+    edge at row 20 further right: clutter at the top on the right stands above that edge, and
+    a ball at the top on the left is below an edge it cannot see."""
+    h, w = 240, 320
+    rows, cols = np.mgrid[:h, :w]
+    green = (cols < 100) | (rows >= 20)
+    b = boundary_of(green, green)
+    assert b is not None
+    # the chord from the columns that see the carpet at the top to those that see the edge
+    # lies between rows 0 and 20, not far above the image
+    for c in range(120, 311, 20):
+        assert 0.0 <= b.highest(c, c) <= 20.0 + 1.0, c
+    assert share_above(b, 250, 8, 8) > 0.7  # rows 0-16, the edge at 20: above it
+    assert share_above(b, 40, 8, 8) == 0.0  # the carpet goes on above the image here
+    assert b.highest(30, 50) == -math.inf
+
+
+def test_columns_that_see_no_field_tell_nothing_of_the_edge():
+    """A middle stretch of columns (120-199) shows no field at all (something dark in front of
+    the camera): a candidate there has no boundary to be judged by, its neighbours do."""
+    h, w = 240, 320
+    rows, cols = np.mgrid[:h, :w]
+    green = (rows >= 60) & ((cols < 120) | (cols >= 200))
+    b = boundary_of(green, green)
+    assert b is not None
+    assert b.highest(150, 170) is None and share_above(b, 160, 40, 10) is None
+    assert b.highest(40, 60) == pytest.approx(60.0, abs=2.0)  # ROW_STEP
+
+
 def test_share_of_a_circle_above_the_boundary():
     flat = FieldBoundary(np.array([0.0, 320.0]), np.array([100.0, 100.0]), 5.0, 1.0)
     assert share_above(flat, 160, 80, 10) == 1.0  # rows 70-90: wholly above row 100

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
@@ -38,21 +38,34 @@ FIELD_SHARE = 0.5  # assumed: of their mean share of field colour (green or whit
 @dataclass(frozen=True)
 class FieldBoundary:
     """The boundary as hull vertices: columns xs (px, rising) and rows ys (px, image rows
-    growing downward; rows far above the image where the carpet reaches the image's top)."""
+    growing downward); the sampled columns that saw the field at all (`seen`, px; None: every
+    column between the ends), and those where the carpet goes on above the image's top
+    (`above`, px: its edge out of view there, in the hull at the top row, so that an edge the
+    image does not show lifts no column beside it)."""
 
     xs: np.ndarray
     ys: np.ndarray
     step: float  # px between sampled columns
     density: float  # the carpet class's mean share of the windows that show carpet
+    above: np.ndarray = field(default_factory=lambda: np.empty(0))
+    seen: np.ndarray | None = None
 
     def highest(self, x0: float, x1: float) -> float | None:
         """The boundary's highest row (px, smallest) over columns x0..x1: where a candidate
-        hides the edge behind it, the columns beside it tell. None when no sampled column that
-        saw the field lies within a column step of the range."""
+        hides the edge behind it, the columns beside it tell; -inf where a column within half
+        a step of the range sees the carpet go on above the image. None when no sampled column
+        that saw the field lies within a column step of the range (the edge is not known
+        there: a hull vertex beyond a gap of columns that saw no field tells nothing)."""
+        half = self.step / 2
+        if np.any((self.above >= x0 - half) & (self.above <= x1 + half)):
+            return -math.inf
         a, b = max(x0, self.xs[0]), min(x1, self.xs[-1])
-        if a > b:  # beyond the ends: the nearest end, within a step
-            if x0 > self.xs[-1] + self.step or x1 < self.xs[0] - self.step:
+        if self.seen is not None:
+            if not np.any((self.seen >= x0 - self.step) & (self.seen <= x1 + self.step)):
                 return None
+        elif x0 > self.xs[-1] + self.step or x1 < self.xs[0] - self.step:
+            return None
+        if a > b:  # beyond the ends: the nearest end
             return float(self.ys[-1] if x0 > self.xs[-1] else self.ys[0])
         inner = self.ys[(self.xs >= a) & (self.xs <= b)]
         ends = np.interp([a, b], self.xs, self.ys)
@@ -107,10 +120,11 @@ def field_boundary(pixels: np.ndarray, cols: np.ndarray, height: int) -> FieldBo
     ys = np.maximum((first + rows // 2 - 1) * ROW_STEP, 0).astype(float)
     # carpet in most of a band's top row: it goes on above the image, its edge out of view
     top = pixels[0, :, 0].reshape(-1, BAND).sum(1)[seen] * 2 > BAND
-    ys[(first == 0) & top] = -float(height)
+    above = (first == 0) & top
+    ys[above] = 0.0
     xs = centres[seen].astype(float)
     step = float(centres[1] - centres[0])
-    return FieldBoundary(*_upper_hull(xs, ys), step, green / (count * n))
+    return FieldBoundary(*_upper_hull(xs, ys), step, green / (count * n), xs[above], xs)
 
 
 def _upper_hull(xs: np.ndarray, ys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
