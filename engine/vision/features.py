@@ -105,7 +105,8 @@ class Scene:
             return found
         cells = None if self.cells is None else self.cells[rows, cols]
         tol = self.chroma_tolerance
-        pixels[self.colors.chroma_near(self.yuv[rows, cols], green, tol, cells)] = 1
+        near = self.colors.chroma_near(self.yuv[rows, cols], green, tol, cells)
+        pixels |= near.view(np.uint8)[..., None]  # carpet and field; half a masked write's time
         return field_boundary(pixels, cols, self.size[1])
 
     def ids(self, *names: str) -> tuple[int, ...]:
