@@ -65,14 +65,14 @@ def prepare(
 
 
 def villa(*args, quiet: bool = False) -> str:
-    """Run a villa command; print it and its output (`quiet`: neither) and return the output."""
+    """Run a villa command, printing it and streaming its output; `quiet`: neither, and its
+    standard output is returned instead ("" otherwise)."""
     cmd = [str(Path(sys.executable).with_name("villa")), *map(str, args)]
-    if not quiet:
-        print("$ villa " + " ".join(map(str, args)), flush=True)
-    out = subprocess.run(cmd, check=False, capture_output=True, text=True)
-    if not quiet:
-        print(out.stdout + out.stderr, end="", flush=True)
-    return out.stdout
+    if quiet:
+        return subprocess.run(cmd, check=False, capture_output=True, text=True).stdout
+    print("$ villa " + " ".join(map(str, args)), flush=True)
+    subprocess.run(cmd, check=False)
+    return ""
 
 
 def build_detector(work: Path, auto_gain: bool, *extra, quiet: bool = False) -> Path:
@@ -100,7 +100,8 @@ def build_detector(work: Path, auto_gain: bool, *extra, quiet: bool = False) -> 
 
 
 def score(work: Path, det: Path, *extra, quiet: bool = False) -> str:
-    """Step 6: every method on work/frames against work/labels.jsonl; returns the report."""
+    """Step 6: every method on work/frames against work/labels.jsonl; returns the report when
+    `quiet`."""
     labels = work / "labels.jsonl"
     return villa(
         "score-detections",

@@ -132,8 +132,12 @@ def measure_all(
 class DirectoryResult:
     selections: list[Selection] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)
-    images: int = 0
     names: set[str] = field(default_factory=set)  # every image file's name found, readable or not
+
+    @property
+    def images(self) -> int:
+        """How many image files the folder holds (one folder: their names are distinct)."""
+        return len(self.names)
 
     def poses(self) -> dict[str, int]:
         """How many images got their camera pose from where ('sidecar', 'joints', 'default',
@@ -163,7 +167,7 @@ def score_directory(
     """Score every image of a folder, in sequence order (`pose`: see `images.camera_for`)."""
     objects = tuple(o for o in objects if getattr(detector, o) is not None)
     paths = sequence_order(image_files(folder))
-    result = DirectoryResult(images=len(paths), names={p.name for p in paths})
+    result = DirectoryResult(names={p.name for p in paths})
     history: dict[tuple[str, str], SelectionHistory] = {}
     last: FrameMeasurement | None = None
     frames = measure_all(paths, detector, field_cfg, objects, size, jobs, pose, max_pixels)
