@@ -64,6 +64,7 @@ ball:
     - {name: above_field_boundary,       mean: 0.0, sd: 0.3,  one_sided: below}   # share of the ball's height (assumed sd)
     - {name: world_height,               mean: 0.0, sd: 0.26}                     # m
     - {name: distance_discrepancy,       mean: 0.0, sd: 0.4,  one_sided: below}
+    - {name: width_distance_excess,      mean: 0.0, sd: 0.4,  one_sided: below}   # no pose: beyond the distance its row allows (assumed sd: the discrepancy's)
     - {name: field_distance,             mean: 0.0, sd: 0.1,  sd_per_distance: 0.2, one_sided: below,
        enabled: false}
     - {name: velocity,                   mean: 0.0, sd: 3.0,  one_sided: below}  # m/s; position noise adds (velocity:)

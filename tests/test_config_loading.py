@@ -50,7 +50,7 @@ def test_shipped_config_is_valid():
     assert config.formation.keeper.home[0] == pytest.approx(-4.2)
     assert config.formation.roles["defender"].offset == (-1.8, 1.5)
     ball = {f.name: f for f in config.detector.ball.features}
-    assert len(ball) == 8 and ball["world_height"].sd == 0.26
+    assert len(ball) == 9 and ball["world_height"].sd == 0.26
     assert len([f for f in config.detector.robot.features if f.enabled]) == 8
     assert len(config.detector.penalty_cross.features) == 4
     assert set(config.set_plays) == {"diagonal_pass", "bury_deep"}

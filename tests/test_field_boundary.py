@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 from PIL import Image, ImageDraw
-from test_vision import R, draw_ball
+from test_vision import R, draw_ball, project
 
 from engine.config.detectors import Feature
 from engine.kinematics import CameraModel, Intrinsics
@@ -160,15 +160,16 @@ def test_with_the_robots_field_pose_the_boundary_and_the_distance_outside_judge_
         assert placed == [robot_pose is not None] * len(cands)
 
 
-def test_fitting_keeps_the_template_sd_of_the_boundary_feature():
+@pytest.mark.parametrize("name", ["above_field_boundary", "width_distance_excess"])
+def test_fitting_keeps_the_template_sd_of_the_boundary_features(name):
     template = [
         Feature(name="circle_deviation", mean=0.0, sd=0.3, one_sided="below"),
-        Feature(name="above_field_boundary", mean=0.0, sd=0.3, one_sided="below"),
+        Feature(name=name, mean=0.0, sd=0.3, one_sided="below"),
     ]
-    samples = {"circle_deviation": [0.1, 0.1, 0.1], "above_field_boundary": [0.0, 0.0, 0.0]}
+    samples = {"circle_deviation": [0.1, 0.1, 0.1], name: [0.0, 0.0, 0.0]}
     fitted = {e["name"]: e for e in fit_features(samples, template)}
     assert fitted["circle_deviation"]["sd"] == pytest.approx(0.1)  # rms from the bound
-    assert fitted["above_field_boundary"]["sd"] == 0.3  # true balls all at 0 say nothing
+    assert fitted[name]["sd"] == 0.3  # true balls all at 0 say nothing
 
 
 def test_a_blob_the_field_pose_cannot_place_is_judged_by_the_boundary(det, shipped):
@@ -194,3 +195,91 @@ def test_a_blob_the_field_pose_cannot_place_is_judged_by_the_boundary(det, shipp
     assert ball.measured.values["field_distance"] == 0.0
     assert select([chair], det.ball, "gaussian") is None
     assert select(cands, det.ball, "gaussian") is ball
+
+
+def pitched(pitch: float, height: float = 0.5) -> CameraModel:
+    """A camera `height` m up, pitched down by `pitch` rad (x forward, y left, z up)."""
+    c, s = math.cos(pitch), math.sin(pitch)
+    pose = np.eye(4)
+    pose[:3, :3] = [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]]
+    pose[2, 3] = height
+    return CameraModel(K, pose)
+
+
+def carpet_to(cam: CameraModel, far: float = 6.0) -> tuple[Image.Image, ImageDraw.ImageDraw]:
+    """Carpet up to `far` m ahead of the camera, a wall above its edge."""
+    img = Image.new("RGB", (640, 480), GREEN)
+    d = ImageDraw.Draw(img)
+    d.rectangle([0, 0, 639, int(project(cam, (far, 0.0, 0.0))[1])], fill=WALL)
+    return img, d
+
+
+@pytest.mark.parametrize("pitch", [0.1, 0.3, 0.5])
+def test_without_a_pose_a_ball_on_the_carpet_is_within_the_reach_its_row_allows(
+    det, shipped, pitch
+):
+    """A ball on the ground is never farther than its dip below the field boundary allows,
+    whatever the head's pitch (the boundary lies below the horizon): nothing to penalise."""
+    cam = pitched(pitch)
+    for dist in (0.6, 1.0, 2.0, 3.0):
+        img, d = carpet_to(cam)
+        u, v, _ = project(cam, (dist, 0.2, R))
+        if not 40 < v < 440:
+            continue
+        draw_ball(d, cam, (dist, 0.2, R))
+        frame = Frame("x.png", rgb_to_yuv(np.asarray(img)), K, None, "none")
+        [ball] = measure_frame(frame, det, shipped.field, ("ball",)).candidates["ball"]
+        assert ball.measured.values["width_distance_excess"] == 0.0, (pitch, dist)
+
+
+def test_without_a_pose_a_speck_too_small_for_its_row_is_no_ball(det, shipped):
+    """Low in the image the ground is near: a 65 mm ball there is big. A 6 px orange speck at
+    row 419 is about 5 m away by its width, where the ground at that row is within about 1 m
+    of a camera at most 0.523 m up; the excess rejects it where its colour and shape would let
+    it pass."""
+    cam = pitched(0.3)
+    img, d = carpet_to(cam)
+    d.ellipse([300, 416, 306, 422], fill=ORANGE)
+    frame = Frame("x.png", rgb_to_yuv(np.asarray(img)), K, None, "none")
+    [speck] = measure_frame(frame, det, shipped.field, ("ball",)).candidates["ball"]
+    # by hand: the centre's ray dips below the carpet edge's row by at least a; the ball's
+    # centre is R above the ground, the camera at most the detector's `height` up
+    edge = project(cam, (6.0, 0.0, 0.0))[1]
+    a = math.atan((419 - K.cy) / K.fy) - math.atan((edge - K.cy) / K.fy)
+    reach = (det.camera.height - R) / math.sin(a)
+    far = speck.measured.distance  # by its width
+    assert reach < 1.0 and far > 4.0
+    expected = (far - reach) / (far + reach)
+    assert speck.measured.values["width_distance_excess"] == pytest.approx(expected, abs=0.01)
+    assert select([speck], det.ball, "gaussian") is None
+    factor = {s.name: s.factor for s in speck.scores}
+    assert factor["width_distance_excess"] == pytest.approx(
+        math.exp(-0.5 * (expected / 0.4) ** 2), abs=0.02
+    )
+    del factor["width_distance_excess"]
+    assert math.prod(f for f in factor.values() if f is not None) > det.ball.threshold
+
+
+def test_a_speck_cut_by_the_image_bottom_may_be_a_near_balls_edge(det, shipped):
+    """A blob cut by the border may be the edge of a big ball: its width bounds nothing."""
+    img, d = carpet_to(pitched(0.3))
+    d.ellipse([300, 474, 308, 482], fill=ORANGE)
+    frame = Frame("x.png", rgb_to_yuv(np.asarray(img)), K, None, "none")
+    [cut] = measure_frame(frame, det, shipped.field, ("ball",)).candidates["ball"]
+    assert cut.measured.partial
+    assert cut.measured.values["width_distance_excess"] is None
+
+
+def test_a_white_wall_above_the_carpet_is_no_carpet_for_the_reach(det, shipped):
+    """A far ball just below the carpet's edge, a white wall above it and a green speck at the
+    image's top corner (which lifts the field boundary's hull to the top): the reach is taken
+    from the carpet's own colour above the ball, so the far ball is not called too small."""
+    cam = pitched(0.05)
+    img, d = carpet_to(cam, far=7.0)
+    d.rectangle([0, 0, 639, int(project(cam, (7.0, 0.0, 0.0))[1])], fill=WHITE)
+    d.rectangle([0, 0, 12, 12], fill=GREEN)
+    draw_ball(d, cam, (4.0, -0.3, R))
+    frame = Frame("x.png", rgb_to_yuv(np.asarray(img)), K, None, "none")
+    [ball] = measure_frame(frame, det, shipped.field, ("ball",)).candidates["ball"]
+    assert ball.measured.values["width_distance_excess"] == 0.0
+    assert select([ball], det.ball, "gaussian") is ball

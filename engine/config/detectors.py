@@ -22,6 +22,7 @@ FEATURES: dict[str, tuple[str, ...]] = {
         "distance_discrepancy",
         "field_distance",
         "velocity",
+        "width_distance_excess",
     ),
     "robot": (
         "width_over_height",

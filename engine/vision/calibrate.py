@@ -259,6 +259,7 @@ BOUNDED = {
     "circle_deviation": (0.0, "below"),
     "above_field_boundary": (0.0, "below"),
     "distance_discrepancy": (0.0, "below"),
+    "width_distance_excess": (0.0, "below"),
     "field_distance": (0.0, "below"),
     "velocity": (0.0, "below"),
     "width_over_height": (1.0, "above"),
@@ -271,9 +272,10 @@ BOUNDED = {
 }
 
 
-# features whose true value is its bound but for rare errors: true detections say nothing of
-# how far from it a ball may be, so the template's sd is kept
-NOT_FITTED = {"above_field_boundary"}
+# features whose true value is its bound but for the errors of what they rest on (the field
+# boundary, a blob's width): true detections say nothing of how far from it a decoy lies, so
+# the template's sd is kept
+NOT_FITTED = {"above_field_boundary", "width_distance_excess"}
 
 
 def fit_features(samples: dict[str, list[float]], template: list[Feature]) -> list[dict]:

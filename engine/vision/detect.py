@@ -92,6 +92,7 @@ def measure_frame(
         ball.chroma_tolerance if ball is not None else 0.0,
         detector.own_feet,
         cells,
+        detector.camera.height,
     )
     radius = (detector.ball_diameter or field_cfg.ball_diameter) / 2
     out: dict[str, list[Candidate]] = {}

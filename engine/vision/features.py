@@ -17,7 +17,13 @@ from ..config.field import FieldConfig
 from ..kinematics import CameraModel, Intrinsics
 from .blobs import Blob
 from .colors import ColorTable
-from .field_boundary import FieldBoundary, field_boundary, sample_grid, share_above
+from .field_boundary import (
+    FieldBoundary,
+    carpet_top,
+    field_boundary,
+    sample_grid,
+    share_above,
+)
 
 JERSEY_SIZE = 0.16  # m, the jersey band is 160 x 160 mm (spl-facts section 5)
 # assumed: a carpet class that takes less of the carpet it shows is lit unlike its masks
@@ -38,6 +44,7 @@ class Scene:
     chroma_tolerance: float = 0.0  # > 0: a pixel of a class's chroma counts for it (any brightness)
     own_feet: float = 0.0  # m ahead of the robot's origin where its own toes end
     cells: np.ndarray | None = None  # the colour table's cell of each pixel (`ColorTable.cells`)
+    camera_height: float = 0.0  # m, the camera's highest stand (no pose: bounds a ball's distance)
 
     def near(
         self, x0: int, y0: int, x1: int, y1: int, class_id: int | tuple[int, ...], limit: float
@@ -250,9 +257,10 @@ def ball_features(
     when the image's bottom edge cuts it), circle deviation, the share of the ball's height
     above the field boundary (unavailable when no boundary is in view; with the robot's field
     pose the distance outside the carpet judges as well), world height, distance discrepancy,
-    distance outside the field. Velocity (m/s) needs the previous frame and is filled in at
-    selection. A ball cut by the image border is partial: its width cannot be trusted, so the
-    width-based features are unavailable and its distance comes from the camera ray to the
+    distance outside the field; without a pose, how far its width puts it beyond the reach its
+    row allows (`width_distance_excess`). Velocity (m/s) needs the previous frame and is filled
+    in at selection. A ball cut by the image border is partial: its width cannot be trusted, so
+    the width-based features are unavailable and its distance comes from the camera ray to the
     ground. A grown blob's own pixels give the orange fraction (its dark side is not in the
     colour class)."""
     size = scene.size
@@ -303,7 +311,11 @@ def _ball_geometry(v: dict, scene: Scene, circle, radius: float, partial: bool) 
     cam = scene.camera
     if cam is None:
         v.update(world_height=None, distance_discrepancy=None, field_distance=None)
+        v["width_distance_excess"] = (
+            None if partial else width_distance_excess(scene, cx, cy, r, radius, d_width)
+        )
         return Measured(v, None if partial else d_width, None, partial=partial)
+    v["width_distance_excess"] = None
     # one ray for both distances (what pixel_to_ray and ground_point each compute)
     o, d = cam.position, cam.pixel_to_camera_ray(np.array([cx, cy])) @ cam.rotation.T
     by_width = o + d / np.linalg.norm(d) * d_width
@@ -332,6 +344,28 @@ def _ball_geometry(v: dict, scene: Scene, circle, radius: float, partial: bool) 
         per_px = {"world_height": k * max(o[2] - radius, 0.0), "distance_discrepancy": k / 2}
         spread = math.hypot(hit[0] - by_width[0], hit[1] - by_width[1])
     return Measured(v, math.hypot(*position), position, on_field, partial, per_px, spread)
+
+
+def width_distance_excess(
+    scene: Scene, cx: float, cy: float, r: float, radius: float, d_width: float
+) -> float | None:
+    """Without a camera pose: how far the ball's width-based distance d_width (m) exceeds the
+    farthest a ball on the ground can be at its image row, (d_width - d_max) / (d_width + d_max)
+    or 0. The carpet lies below the horizon, so the ray through the ball's centre (cx, cy, px)
+    dips below the horizon by at least its angle a below the carpet's top in its columns,
+    whatever the head's pitch; a centre `radius` m above the ground, seen from a camera at most
+    `scene.camera_height` m up, is then at most (height - radius) / sin(a) away. None where no
+    carpet is seen above the ball or no camera height is set."""
+    green = scene.ids("green")
+    if scene.camera_height <= radius or not green:
+        return None
+    edge = carpet_top(scene.class_map, _members(green), cx, cy - r, r)
+    fy, v0 = scene.intrinsics.fy, scene.intrinsics.cy
+    dip = math.atan((cy - v0) / fy) - math.atan((edge - v0) / fy) if edge is not None else 0.0
+    if dip <= 0.0:
+        return None
+    d_max = (scene.camera_height - radius) / math.sin(dip)
+    return max(0.0, d_width - d_max) / (d_width + d_max)
 
 
 def _mask_fraction(

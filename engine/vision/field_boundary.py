@@ -152,3 +152,25 @@ def share_above(boundary: FieldBoundary | None, cx: float, cy: float, r: float) 
     if row is None:
         return None
     return float(min(1.0, max(0.0, (row - (cy - r)) / (2 * r))))
+
+
+def carpet_top(
+    class_map: np.ndarray, carpet: np.ndarray, cx: float, top: float, r: float
+) -> float | None:
+    """The highest image row (px) up to which the carpet goes on above row `top` in the columns
+    of a circle (centre column cx, radius r; `carpet`: (256,) bool, which class ids are carpet):
+    rows are followed upwards while no more than two radii (at least 5% of the image's height)
+    lack the carpet, so that lines and a ball's own shadow are crossed, a white wall is not, and
+    whatever stands in between ends it lower. None without carpet just above the circle."""
+    h, w = class_map.shape
+    a, b = max(0, int(cx - r / 2)), min(w, int(cx + r / 2) + 1)
+    t = min(h, max(0, int(top)))
+    if t == 0 or b <= a:
+        return None
+    rows = np.flatnonzero(carpet.take(class_map[:t, a:b]).any(1))
+    if not len(rows):
+        return None
+    steps = np.diff(rows, append=t)[::-1]  # from the circle upwards: rows between carpet rows
+    cut = np.flatnonzero(steps > max(2.0 * r, 0.05 * h))
+    k = len(rows) - (int(cut[0]) if len(cut) else len(rows))
+    return float(rows[k]) if k < len(rows) else None
