@@ -175,7 +175,7 @@ def _options(
         goal = np.zeros(px.shape, bool)
     if bx - reach <= -half_l + m.own_goal:
         in_field &= (px > -half_l) & ((px + half_l) ** 2 + py**2 >= m.own_goal**2)
-    valid = (goal | in_field).all(0)  # (K, D)
+    valid = np.logical_and.reduce(goal | in_field, 0)  # (K, D); .all(0) costs a wrapper more
     nx = bx + table.distance[:, None] * dcos  # nominal landing (K, D)
     ny = by + table.distance[:, None] * dsin
     blocked, usable = np.zeros(valid.shape, bool), valid
@@ -187,7 +187,8 @@ def _options(
     reaches = np.zeros(valid.shape, bool)
     if aims:
         reaches[:, _DS:] = _reaches(table, ball, aims, nx, ny, opponents)
-    return _Options(heading, receiver, nx, ny, valid, goal.all(0), blocked, usable, reaches)
+    scores = np.logical_and.reduce(goal, 0)
+    return _Options(heading, receiver, nx, ny, valid, scores, blocked, usable, reaches)
 
 
 def _blocked(
@@ -212,7 +213,7 @@ def _blocked(
     hit = (beside & (beyond <= 0.0)) | (land2 < r * r)
     if w > r:  # past the landing point the path ends in a disc of its width
         hit |= (along > 0.0) & (land2 < w * w)
-    out: np.ndarray = hit.any(0)
+    out: np.ndarray = np.logical_or.reduce(hit, 0)
     return out
 
 
@@ -223,18 +224,24 @@ def _refused(
     angle behind the kicker as it stands now (they cannot walk into the kick in time); None
     when none is."""
     st = table.strategy
-    bx, by = ball
-    # most often nobody is near: plain floats answer that without the arrays
-    if st.slow_kicks_always or all(
-        math.hypot(x - bx, y - by) >= table.clearance_max for x, y in opponents.tolist()
-    ):
+    if st.slow_kicks_always:
         return None
-    near = np.hypot(opponents[:, 0] - bx, opponents[:, 1] - by)
+    bx, by = ball
     kx, ky, kth = kicker
-    to_opp = np.arctan2(opponents[:, 1] - ky, opponents[:, 0] - kx) - kth
-    behind = np.cos(to_opp) < -math.cos(st.ignore_behind / 2)
-    crowd = (near[None, :] < table.clearance[:, None]) & ~behind[None, :]  # (K, M)
-    refused: np.ndarray = (table.slow & crowd.any(-1))[:, None]
+    behind = -math.cos(st.ignore_behind / 2)
+    # plain floats: a handful of opponents, most often none near
+    nearest = min(
+        (
+            d
+            for x, y in opponents.tolist()
+            if (d := math.hypot(x - bx, y - by)) < table.clearance_max
+            and math.cos(math.atan2(y - ky, x - kx) - kth) >= behind
+        ),
+        default=math.inf,
+    )
+    if nearest == math.inf:
+        return None
+    refused: np.ndarray = (table.slow & (nearest < table.clearance))[:, None]
     return refused
 
 
