@@ -275,7 +275,11 @@ class CameraDefaults(ConfigModel):
         "Horizontal and vertical field of view", "rad", default=(1.0641, 0.8315)
     )
     height: Length = described(
-        "Camera height above the ground when standing", "m", default=0.523, gt=0
+        "Camera height above the ground when standing; without a pose also the highest it is "
+        "taken to stand, which bounds how far a ball at an image row can be",
+        "m",
+        default=0.523,
+        gt=0,
     )
     pitch: Angle = described("Camera pitch down from horizontal", "rad", default=0.0209)
     fps: Number = described(
