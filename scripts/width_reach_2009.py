@@ -47,7 +47,7 @@ def main() -> None:
 
     def recorded(scene, cx, cy, r, radius, d_width):
         edge = features.carpet_top(
-            scene.class_map, features._members(scene.ids("green")), cx, cy - r, r
+            scene.class_map, features.class_members(scene.ids("green")), cx, cy - r, r
         )
         hull = scene.boundary.highest(cx - r, cx + r) if scene.boundary is not None else None
         if edge is not None and hull is not None:

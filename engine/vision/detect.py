@@ -23,14 +23,13 @@ from .features import (
     Measured,
     Scene,
     ball_features,
-    cross_features,
     is_speck,
     lies_in_shadow,
-    robot_features,
     specks,
 )
 from .fitness import FeatureScore, passes_checks, passes_sequential, score_features
 from .images import Frame
+from .robot_cross_features import cross_features, robot_features
 
 OBJECTS = ("ball", "robot", "penalty_cross")
 METHODS = ("gaussian", "sequential", "naive")
