@@ -1,12 +1,13 @@
 """The pose-less reach bound (`width_distance_excess`) checked against the 2009 log's own poses:
 measures every frame of ../shared/data/nao2009 without its pose (as a robot villa knows nothing
-of), and prints (1) for the candidates on a labelled ball and for the others, how far their
-width puts them beyond the reach their row allows; (2) for every candidate with a carpet above
-it, how often the row that bound was taken from lies above the horizon the frame's logged camera
-pose puts it at (the bound holds only below it), for the carpet's own top in the candidate's
-columns (what the feature uses) and for the field boundary's hull there.
+of), and prints (1) for the candidates matching a labelled ball (as `score-detections` matches)
+and for the others, how far their width puts them beyond the reach their row allows; (2) for
+every candidate with a carpet above it, how often the row that bound was taken from lies above
+the horizon the frame's logged camera pose puts it at (the bound holds only below it), for the
+carpet's own top in the candidate's columns (what the feature uses) and for the field boundary's
+hull there.
 
-    .venv/bin/python scripts/width_reach_2009.py     # about 10 s
+    .venv/bin/python scripts/width_reach_2009.py     # about 2 s
 """
 
 from __future__ import annotations
@@ -24,12 +25,9 @@ import engine.vision.features as features  # noqa: E402
 from engine.config import load_tree  # noqa: E402
 from engine.vision.detect import measure_frame  # noqa: E402
 from engine.vision.images import load_frame  # noqa: E402
+from engine.vision.labels import read_labels  # noqa: E402
 
 TOLERANCE = 3.0  # px a row may lie above the horizon before it counts (the pose's own error)
-
-
-def overlaps(a, b) -> bool:
-    return not (a[2] <= b[0] or a[0] >= b[2] or a[3] <= b[1] or a[1] >= b[3])
 
 
 def main() -> None:
@@ -38,10 +36,7 @@ def main() -> None:
     args = ap.parse_args()
     tree = load_tree(REPO)
     det = tree.detectors["nao2009"]
-    labels = {}
-    for line in (args.data / "labels.jsonl").read_text().splitlines():
-        d = json.loads(line)
-        labels[d["image"]] = d.get("bbox")
+    labels = read_labels(args.data / "labels.jsonl")
     rows: list[tuple[float, float, float]] = []  # (carpet top, hull, horizon) of each candidate
     excess = features.width_distance_excess
 
@@ -66,7 +61,7 @@ def main() -> None:
         frame = load_frame(path, det.camera, pose="none")
         for c in measure_frame(frame, det, tree.field, ("ball",)).candidates["ball"]:
             value = c.measured.values.get("width_distance_excess")
-            true = labels.get(path.name) is not None and overlaps(c.bbox, labels[path.name])
+            true = path.name in labels and labels[path.name].matched_by(c.bbox)
             (ball if true else other).append(value)
     features.width_distance_excess = excess
     for name, vals in (("on a labelled ball", ball), ("others", other)):

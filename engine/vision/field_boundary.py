@@ -170,7 +170,8 @@ def carpet_top(
     rows = np.flatnonzero(carpet.take(class_map[:t, a:b]).any(1))
     if not len(rows):
         return None
-    steps = np.diff(rows, append=t)[::-1]  # from the circle upwards: rows between carpet rows
-    cut = np.flatnonzero(steps > max(2.0 * r, 0.05 * h))
-    k = len(rows) - (int(cut[0]) if len(cut) else len(rows))
+    # rows from each carpet row to the next one below it (the last: to the circle's top); the
+    # walk up from the circle ends at the lowest gap that is too wide
+    wide = np.flatnonzero(np.diff(rows, append=t) > max(2.0 * r, 0.05 * h))
+    k = int(wide[-1]) + 1 if len(wide) else 0
     return float(rows[k]) if k < len(rows) else None
