@@ -232,13 +232,17 @@ def test_without_a_pose_a_ball_on_the_carpet_is_within_the_reach_its_row_allows(
         assert ball.measured.values["width_distance_excess"] == 0.0, (pitch, dist)
 
 
-def test_without_a_pose_a_speck_too_small_for_its_row_is_no_ball(det, shipped):
+@pytest.mark.parametrize("arm", [False, True])
+def test_without_a_pose_a_speck_too_small_for_its_row_is_no_ball(det, shipped, arm):
     """Low in the image the ground is near: a 65 mm ball there is big. A 6 px orange speck at
     row 419 is about 5 m away by its width, where the ground at that row is within about 1 m
     of a camera at most 0.523 m up; the excess rejects it where its colour and shape would let
-    it pass."""
+    it pass. The same with the robot's own arm across the image just above it (rows 300-410):
+    the carpet goes on behind the arm, and its top is still the carpet's far edge."""
     cam = pitched(0.3)
     img, d = carpet_to(cam)
+    if arm:
+        d.rectangle([150, 300, 500, 410], fill=WALL)
     d.ellipse([300, 416, 306, 422], fill=ORANGE)
     frame = Frame("x.png", rgb_to_yuv(np.asarray(img)), K, None, "none")
     [speck] = measure_frame(frame, det, shipped.field, ("ball",)).candidates["ball"]
@@ -261,24 +265,60 @@ def test_without_a_pose_a_speck_too_small_for_its_row_is_no_ball(det, shipped):
 
 
 def test_a_speck_cut_by_the_image_bottom_may_be_a_near_balls_edge(det, shipped):
-    """A blob cut by the border may be the edge of a big ball: its width bounds nothing."""
+    """A blob cut by the border, less than half of it in view, may be the edge of a big ball:
+    its width bounds nothing."""
     img, d = carpet_to(pitched(0.3))
-    d.ellipse([300, 474, 308, 482], fill=ORANGE)
+    d.ellipse([300, 476, 308, 484], fill=ORANGE)
     frame = Frame("x.png", rgb_to_yuv(np.asarray(img)), K, None, "none")
     [cut] = measure_frame(frame, det, shipped.field, ("ball",)).candidates["ball"]
     assert cut.measured.partial
     assert cut.measured.values["width_distance_excess"] is None
 
 
+def test_a_speck_cut_by_the_image_bottom_with_its_centre_in_view_is_too_small(det, shipped):
+    """Most of an 8 px speck above the image's bottom edge (centre row 476): its outline's
+    circle gives its size, about 4.4 m away by it, where the ground at that row is within
+    1 m; the excess (by hand, from the drawn radius) rejects it."""
+    cam = pitched(0.3)
+    img, d = carpet_to(cam)
+    d.ellipse([300, 472, 308, 480], fill=ORANGE)
+    frame = Frame("x.png", rgb_to_yuv(np.asarray(img)), K, None, "none")
+    [cut] = measure_frame(frame, det, shipped.field, ("ball",)).candidates["ball"]
+    assert cut.measured.partial
+    edge = project(cam, (6.0, 0.0, 0.0))[1]
+    a = math.atan((476 - K.cy) / K.fy) - math.atan((edge - K.cy) / K.fy)
+    reach = (det.camera.height - R) / math.sin(a)
+    far = R / math.sin(math.atan(4.0 / K.fx))
+    expected = (far - reach) / (far + reach)
+    assert reach < 1.0 and far > 4.0
+    assert cut.measured.values["width_distance_excess"] == pytest.approx(expected, abs=0.05)
+    assert select([cut], det.ball, "gaussian") is None
+
+
 def test_a_white_wall_above_the_carpet_is_no_carpet_for_the_reach(det, shipped):
-    """A far ball just below the carpet's edge, a white wall above it and a green speck at the
-    image's top corner (which lifts the field boundary's hull to the top): the reach is taken
-    from the carpet's own colour above the ball, so the far ball is not called too small."""
+    """A far ball just below the carpet's edge, a white wall above it and a green banner 13 px
+    tall along the image's top (which lifts the field boundary's hull to the top): the reach
+    is taken from the carpet's own colour above the ball, and a green stretch that short
+    beyond a wall is not the carpet, so the far ball is not called too small."""
     cam = pitched(0.05)
     img, d = carpet_to(cam, far=7.0)
     d.rectangle([0, 0, 639, int(project(cam, (7.0, 0.0, 0.0))[1])], fill=WHITE)
-    d.rectangle([0, 0, 12, 12], fill=GREEN)
+    d.rectangle([0, 0, 639, 12], fill=GREEN)
     draw_ball(d, cam, (4.0, -0.3, R))
+    frame = Frame("x.png", rgb_to_yuv(np.asarray(img)), K, None, "none")
+    [ball] = measure_frame(frame, det, shipped.field, ("ball",)).candidates["ball"]
+    assert ball.measured.values["width_distance_excess"] == 0.0
+    assert select([ball], det.ball, "gaussian") is ball
+
+
+def test_a_ball_below_the_robots_own_arm_is_within_its_reach(det, shipped):
+    """A ball 1 m ahead seen just below the robot's own arm (across the image above it): the
+    carpet behind the arm is still carpet, below the horizon, so the ball keeps no excess."""
+    cam = pitched(0.3)
+    img, d = carpet_to(cam)
+    top = project(cam, (1.0, 0.2, 2 * R))[1]
+    d.rectangle([0, int(top) - 120, 639, int(top) - 8], fill=WALL)
+    draw_ball(d, cam, (1.0, 0.2, R))
     frame = Frame("x.png", rgb_to_yuv(np.asarray(img)), K, None, "none")
     [ball] = measure_frame(frame, det, shipped.field, ("ball",)).candidates["ball"]
     assert ball.measured.values["width_distance_excess"] == 0.0

@@ -27,6 +27,9 @@ from .field_boundary import (
 
 # assumed: a carpet class that takes less of the carpet it shows is lit unlike its masks
 DENSE_CARPET = 0.6
+# assumed: a cut ball's fitted centre this many radii inside the image (more than 240 deg of
+# its outline in view) gives its size
+CENTRE_IN_VIEW = 0.5
 
 
 @dataclass
@@ -298,12 +301,24 @@ def ball_features(
         "above_field_boundary": share_above(scene.boundary, cx, cy, r),
         "velocity": None,
     }
-    return _ball_geometry(v, scene, (cx, cy, r), radius, partial)
+    # a cut ball whose fitted centre is in view shows more than half its outline: its fit (on
+    # the real edge only) gives its size
+    sized = not partial or (fit is not None and centre_in_view(cx, cy, r, size))
+    return _ball_geometry(v, scene, (cx, cy, r), radius, partial, sized)
 
 
-def _ball_geometry(v: dict, scene: Scene, circle, radius: float, partial: bool) -> Measured:
+def centre_in_view(cx: float, cy: float, r: float, size: tuple[int, int]) -> bool:
+    """The circle's centre (px) lies at least CENTRE_IN_VIEW radii r inside the image."""
+    m = CENTRE_IN_VIEW * r
+    return m <= cx <= size[0] - m and m <= cy <= size[1] - m
+
+
+def _ball_geometry(
+    v: dict, scene: Scene, circle, radius: float, partial: bool, sized: bool
+) -> Measured:
     """World height, distance discrepancy and field distance of the ball circle (cx, cy, r, px)
-    added to `v`, with the ball's distance and position from the camera (m)."""
+    added to `v`, with the ball's distance and position from the camera (m); `sized`: r is
+    the ball's own radius in the image (not partial, or cut with its centre in view)."""
     cx, cy, r = circle
     f = (scene.intrinsics.fx + scene.intrinsics.fy) / 2
     d_width = radius / math.sin(math.atan(r / f))  # camera to ball centre, from size
@@ -311,7 +326,7 @@ def _ball_geometry(v: dict, scene: Scene, circle, radius: float, partial: bool) 
     if cam is None:
         v.update(world_height=None, distance_discrepancy=None, field_distance=None)
         v["width_distance_excess"] = (
-            None if partial else width_distance_excess(scene, cx, cy, r, radius, d_width)
+            width_distance_excess(scene, cx, cy, r, radius, d_width) if sized else None
         )
         return Measured(v, None if partial else d_width, None, partial=partial)
     v["width_distance_excess"] = None

@@ -33,6 +33,8 @@ WINDOW = 1 / 80  # assumed: of the image height, at least 3 rows, what a scan ca
 ANY_GREEN = 0.05  # assumed: a window with more green than this shows carpet
 GREEN_SHARE = 0.5  # assumed: of the carpet windows' mean green share
 FIELD_SHARE = 0.5  # assumed: of their mean share of field colour (green or white)
+CARPET_SHARE = 0.05  # assumed: of the image height, a gap in the carpet above a ball that ends
+# the carpet's top there, unless as many carpet rows go on above it (`carpet_top`)
 
 
 @dataclass(frozen=True)
@@ -159,9 +161,12 @@ def carpet_top(
 ) -> float | None:
     """The highest image row (px) up to which the carpet goes on above row `top` in the columns
     of a circle (centre column cx, radius r; `carpet`: (256,) bool, which class ids are carpet):
-    rows are followed upwards while no more than two radii (at least 5% of the image's height)
-    lack the carpet, so that lines and a ball's own shadow are crossed, a white wall is not, and
-    whatever stands in between ends it lower. None without carpet just above the circle."""
+    rows are followed upwards while no more than two radii (at least CARPET_SHARE of the
+    image's height) lack the carpet, so that lines and a ball's own shadow are crossed; a wider
+    gap only where carpet rows go on above it for CARPET_SHARE of the height, so that whatever
+    stands in front of the carpet (a robot, the robot's own arm) is crossed to the carpet behind
+    it, and a white wall at the carpet's far edge, or a green speck beyond it, is not. None
+    without carpet above the circle."""
     h, w = class_map.shape
     a, b = max(0, int(cx - r / 2)), min(w, int(cx + r / 2) + 1)
     t = min(h, max(0, int(top)))
@@ -171,7 +176,13 @@ def carpet_top(
     if not len(rows):
         return None
     # rows from each carpet row to the next one below it (the last: to the circle's top); the
-    # walk up from the circle ends at the lowest gap that is too wide
-    wide = np.flatnonzero(np.diff(rows, append=t) > max(2.0 * r, 0.05 * h))
-    k = int(wide[-1]) + 1 if len(wide) else 0
+    # walk up from the circle crosses a wide gap when the run of carpet rows above it (up to the
+    # next wide gap) is long enough, and ends at the first one it cannot cross
+    wide = np.flatnonzero(np.diff(rows, append=t) > max(2.0 * r, CARPET_SHARE * h)).tolist()
+    k = wide[-1] + 1 if wide else 0
+    for n in range(len(wide) - 1, -1, -1):
+        start = wide[n - 1] + 1 if n else 0
+        if wide[n] + 1 - start < CARPET_SHARE * h:
+            break
+        k = start
     return float(rows[k]) if k < len(rows) else None
