@@ -478,6 +478,19 @@ def test_detector_new_writes_a_valid_detector(tree, tmp_path):
     assert r.exit_code == 0
     blind = yaml.safe_load((tree / "detectors" / "blind.yaml").read_text())
     assert blind["camera"]["known"] is False and "auto_gain" not in blind
+    # the pose-less reach bound's camera height is said, and may be set without a pose
+    assert blind["camera"]["height"] == default["camera"]["height"]
+    assert f"at most {default['camera']['height']:.3f} m above the ground" in r.stdout
+    assert "--camera-height for a taller robot" in r.stdout
+    r = run(
+        "--root", tree, "detector", "new", "tall", "--colors", colours, "--camera", "unknown",
+        "--camera-height", "1.1", "--fov", "70,55",
+    )  # fmt: skip
+    assert r.exit_code == 0, r.output
+    tall = yaml.safe_load((tree / "detectors" / "tall.yaml").read_text())
+    assert tall["camera"]["known"] is False and tall["camera"]["height"] == 1.1
+    assert tall["camera"]["fov"] == pytest.approx([math.radians(70), math.radians(55)])
+    assert "at most 1.100 m above the ground" in r.stdout and "taller robot" not in r.stdout
     r = run("--root", tree, "detector", "new", "lit", "--colors", colours, "--auto-gain")
     assert r.exit_code == 0, r.output
     lit = yaml.safe_load((tree / "detectors" / "lit.yaml").read_text())

@@ -6,6 +6,7 @@ import math
 import re
 import tempfile
 from pathlib import Path
+from typing import Any
 
 import click
 
@@ -55,10 +56,16 @@ def _fov(value: str | None) -> tuple[float, float] | None:
     type=click.Choice(["top", "bottom", "unknown"]),
     default="top",
     show_default=True,
-    help="The camera the frames come from; unknown: frames need their poses in sidecars.",
+    help="The camera the frames come from; unknown: frames need their poses in sidecars "
+    "(--fov and --camera-height still apply to frames without one).",
 )
 @click.option("--fov", help="Field of view H,V in degrees (default: the template's).")
-@click.option("--camera-height", type=FiniteRange(0.05, 2.0), help="Standing camera height, m.")
+@click.option(
+    "--camera-height",
+    type=FiniteRange(0.05, 2.0),
+    help="Standing camera height, m; without a pose the highest the camera is taken to stand "
+    "(default: the template's).",
+)
 @click.option("--camera-pitch", type=FiniteRange(-90, 90), help="Camera pitch down, deg.")
 @click.option(
     "--out",
@@ -110,14 +117,9 @@ def new(
     colors = data.get("colors") if isinstance(data, dict) else None
     if not isinstance(colors, dict) or not colors:
         fail(f"{colors_file}: no colors: section; write one with `villa calibrate-colors`")
-    cam = None
+    cam: dict[str, Any] = {"fov": _fov(fov), "height": camera_height, "known": camera != "unknown"}
     if camera != "unknown":
-        cam = {
-            "name": camera,
-            "fov": _fov(fov),
-            "height": camera_height,
-            "pitch": None if camera_pitch is None else math.radians(camera_pitch),
-        }
+        cam.update(name=camera, pitch=None if camera_pitch is None else math.radians(camera_pitch))
     diameter = ball_diameter if ball_diameter is not None else tmpl.ball_diameter
     if auto_gain and "green" not in colors:
         fail(f"{colors_file}: --auto-gain follows the carpet class 'green', which it lacks")
@@ -147,6 +149,13 @@ def new(
     write_out(target, text)
     for o in missing:
         click.echo(f"left out {o}: its colour class is not in {colors_file}")
+    if camera == "unknown" and "ball" in data:
+        hint = "" if camera_height is not None else "; give --camera-height for a taller robot"
+        click.echo(
+            f"note: frames without a pose are taken from a camera at most "
+            f"{det.camera.height:.3f} m above the ground, which bounds how far a ball at an image "
+            f"row can be (width_distance_excess){hint}"
+        )
     if auto_gain:
         _note_grey_carpet(colors_file, det.colors["green"])
     click.echo(f"valid: {target}")

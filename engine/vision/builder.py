@@ -17,18 +17,17 @@ def new_detector(
 ) -> dict:
     """The new detector as plain data: `colors` (a colours file's `colors:`), the template's
     objects and statistics (only objects whose colour class the new colours define), the ball
-    diameter (m; None: the field's) and the camera (name, fov rad, height m, pitch rad; None:
-    unknown, so frames without a pose in their sidecar get no pose features) and, with
+    diameter (m; None: the field's) and the camera (name, fov rad, height m, pitch rad, each
+    None for the template's; `known` False, or camera None: the standing pose is unknown, so
+    frames without a pose in their sidecar get no pose features) and, with
     `auto_gain`, a lighting gain followed frame by frame from the carpet class `green`. The
     velocity gate is the default one, not the template's."""
     out: dict = {}
     if ball_diameter is not None:
         out["ball_diameter"] = ball_diameter
     cam = template.camera.model_dump()
-    if camera is None:
-        cam["known"] = False
-    else:
-        cam.update({k: v for k, v in camera.items() if v is not None}, known=True)
+    camera = {"known": False} if camera is None else {"known": True, **camera}
+    cam.update({k: v for k, v in camera.items() if v is not None})
     cam["fov"] = list(cam["fov"])
     out["camera"] = cam
     out["own_feet"] = template.own_feet
@@ -46,8 +45,10 @@ def new_detector(
 
 
 def describe_camera(camera: dict | None) -> str:
-    if camera is None:
-        return "camera unknown (frames need their poses in sidecars)"
+    if camera is None or not camera.get("known", True):
+        height = (camera or {}).get("height")
+        at_most = "" if height is None else f", at most {height:.3f} m up"
+        return f"camera unknown (frames need their poses in sidecars{at_most})"
     fov = camera.get("fov")
     parts = [f"{camera.get('name', 'top')} camera"]
     if fov:
