@@ -110,6 +110,43 @@ def test_share_of_a_circle_above_the_boundary():
     assert share_above(far, 120, 90, 10) == pytest.approx(expected)
 
 
+def test_a_cut_blobs_share_above_the_boundary_is_judged_beside_what_it_shows():
+    """A cut blob's fitted circle may be far wider than what it shows: the carpet going on
+    above the image's top 340 px to its left does not speak for a strip at the top right that
+    shows only columns 400-639 (its width either side: from column 161), above an edge at row
+    20 there."""
+    flat = np.array([0.0, 640.0]), np.array([20.0, 20.0])
+    edge = FieldBoundary(*flat, 20.0, 1.0, above=np.array([60.0]))
+    cx, cy, r = 520.0, -560.0, 600.0  # the circle through a strip 240 px wide, rows 0-20
+    assert share_above(edge, cx, cy, r) == 0.0  # its diameter either side reaches column 60
+    expected = (20.0 - (cy - r)) / (2 * r)
+    assert share_above(edge, cx, cy, r, (400.0, 639.0)) == pytest.approx(expected)
+    # a narrower visible extent never widens the circle's own reach
+    assert share_above(edge, 520, 30, 5, (0.0, 639.0)) == share_above(edge, 520, 30, 5)
+
+
+def test_without_a_pose_an_orange_strip_along_the_image_top_beyond_the_carpet_is_no_ball(
+    det, shipped
+):
+    """The hall's orange floor seen as a strip along the top right, above the carpet's edge
+    (a wall above it from column 100), while on the left the carpet goes on above the image:
+    no ball. A ball the image's top cuts on the carpet there keeps its share 0."""
+    img = Image.new("RGB", (640, 480), GREEN)
+    d = ImageDraw.Draw(img)
+    d.rectangle([100, 0, 639, 6], fill=WALL)
+    d.polygon([(400, 0), (639, 0), (639, 8), (400, 6)], fill=ORANGE)
+    d.ellipse([30, -12, 60, 18], fill=ORANGE)
+    frame = Frame("x.png", rgb_to_yuv(np.asarray(img)), K, None, "none")
+    cands = measure_frame(frame, det, shipped.field, ("ball",)).candidates["ball"]
+    strip = next(c for c in cands if c.bbox[0] >= 390)
+    ball = next(c for c in cands if c.bbox[0] < 100)
+    assert strip.measured.partial and ball.measured.partial
+    assert strip.measured.values["above_field_boundary"] > 0.9
+    assert ball.measured.values["above_field_boundary"] == 0.0
+    assert select([strip], det.ball, "gaussian") is None
+    assert select(cands, det.ball, "gaussian") is ball
+
+
 def hall(ball=True, chair=True):
     """A frame without a pose: a wall above the carpet (edge at row 150), an orange chair
     standing on the floor beyond it, and an orange ball on the carpet."""

@@ -298,7 +298,9 @@ def ball_features(
             shade=True,
         ),
         "circle_deviation": dev,
-        "above_field_boundary": share_above(scene.boundary, cx, cy, r),
+        "above_field_boundary": share_above(
+            scene.boundary, cx, cy, r, (bx0, bx1) if partial else None
+        ),
         "velocity": None,
     }
     # a cut ball whose fitted centre is in view shows more than half its outline: its fit (on

@@ -147,10 +147,23 @@ def _upper_hull(xs: np.ndarray, ys: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return np.array(hx), np.array(hy)
 
 
-def share_above(boundary: FieldBoundary | None, cx: float, cy: float, r: float) -> float | None:
+def share_above(
+    boundary: FieldBoundary | None,
+    cx: float,
+    cy: float,
+    r: float,
+    visible: tuple[float, float] | None = None,
+) -> float | None:
     """Share (0..1) of a circle's height (centre cx, cy and radius r, px) above the boundary's
-    highest row within a diameter either side of its centre; None where no boundary is seen."""
-    row = None if boundary is None or r <= 0 else boundary.highest(cx - 2 * r, cx + 2 * r)
+    highest row within a diameter either side of its centre, or (`visible`: the columns x0, x1
+    a cut blob shows) within its visible width either side of those columns where that is
+    narrower (a cut blob's circle may be far wider than anything it shows); None where no
+    boundary is seen."""
+    a, b = cx - 2 * r, cx + 2 * r
+    if visible is not None:
+        x0, x1 = visible
+        a, b = max(a, 2 * x0 - x1), min(b, 2 * x1 - x0)
+    row = None if boundary is None or r <= 0 else boundary.highest(a, b)
     if row is None:
         return None
     return float(min(1.0, max(0.0, (row - (cy - r)) / (2 * r))))
