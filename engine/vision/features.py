@@ -262,9 +262,9 @@ def ball_features(
     distance outside the field; without a pose, how far its width puts it beyond the reach its
     row allows (`width_distance_excess`). Velocity (m/s) needs the previous frame and is filled
     in at selection. A ball cut by the image border is partial: its width cannot be trusted, so
-    the width-based features are unavailable and its distance comes from the camera ray to the
-    ground. A grown blob's own pixels give the orange fraction (its dark side is not in the
-    colour class)."""
+    the width-based features are unavailable (but the reach bound, where the fitted centre is in
+    view) and its distance comes from the camera ray to the ground. A grown blob's own pixels
+    give the orange fraction (its dark side is not in the colour class)."""
     size = scene.size
     bx0, by0, bx1, by1 = blob.bbox
     partial = bx0 <= 0 or by0 <= 0 or bx1 >= size[0] or by1 >= size[1]
