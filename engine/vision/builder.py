@@ -12,21 +12,20 @@ def new_detector(
     colors: dict,
     template: DetectorConfig,
     ball_diameter: float | None,
-    camera: dict | None,
+    camera: dict,
     auto_gain: bool = False,
 ) -> dict:
     """The new detector as plain data: `colors` (a colours file's `colors:`), the template's
     objects and statistics (only objects whose colour class the new colours define), the ball
     diameter (m; None: the field's) and the camera (name, fov rad, height m, pitch rad, each
-    None for the template's; `known` False, or camera None: the standing pose is unknown, so
-    frames without a pose in their sidecar get no pose features) and, with
+    missing or None for the template's; `known` False: the standing pose is unknown, so frames
+    without a pose in their sidecar get no pose features) and, with
     `auto_gain`, a lighting gain followed frame by frame from the carpet class `green`. The
     velocity gate is the default one, not the template's."""
     out: dict = {}
     if ball_diameter is not None:
         out["ball_diameter"] = ball_diameter
     cam = template.camera.model_dump()
-    camera = {"known": False} if camera is None else {"known": True, **camera}
     cam.update({k: v for k, v in camera.items() if v is not None})
     cam["fov"] = list(cam["fov"])
     out["camera"] = cam
@@ -44,9 +43,9 @@ def new_detector(
     return out
 
 
-def describe_camera(camera: dict | None) -> str:
-    if camera is None or not camera.get("known", True):
-        height = (camera or {}).get("height")
+def describe_camera(camera: dict) -> str:
+    if not camera.get("known", True):
+        height = camera.get("height")
         at_most = "" if height is None else f", at most {height:.3f} m up"
         return f"camera unknown (frames need their poses in sidecars{at_most})"
     fov = camera.get("fov")
