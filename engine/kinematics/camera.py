@@ -147,7 +147,8 @@ class CameraModel:
         """Distance (m) from the camera of an object `size` m wide that appears `width_px` wide,
         from the pinhole relation width_px = fx * size / distance."""
         with np.errstate(divide="ignore"):
-            return self.intrinsics.fx * size / np.asarray(width_px, dtype=float)
+            out: np.ndarray = self.intrinsics.fx * size / np.asarray(width_px, dtype=float)
+        return out
 
     def sphere_radius_px(self, center: np.ndarray, radius: float) -> np.ndarray:
         """Apparent radius (px) of a sphere of `radius` m centred at a robot-frame point, from the

@@ -15,8 +15,8 @@ from .world import WorldSnapshot
 def load_world(path: Path | str, config: TeamConfig | None = None) -> WorldSnapshot:
     """A WorldSnapshot from a YAML file; raises ConfigInvalid with every problem."""
     names = config.field.names() if config is not None else {}
-    world: WorldSnapshot
-    world, doc = load_validated(path, WorldSnapshot, {"names": names})
+    loaded, doc = load_validated(path, WorldSnapshot, {"names": names})
+    world: WorldSnapshot = loaded
     dup = sorted(repeated(r.number for r in world.robots))
     if dup:
         raise ConfigInvalid([doc.error(("robots",), f"player number(s) {dup} listed twice")])

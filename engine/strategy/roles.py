@@ -188,7 +188,7 @@ def keep_roles(
     kept = {n: r for n, r in prev.roles.items() if n in new and r in wanted}
     taken = set(kept.values())
     rest = [p for p in players if p[0] not in kept]
-    free = [(r, *target_of[r]) for r in new.values() if r not in taken]
+    free = [(r, target_of[r][0], target_of[r][1]) for r in new.values() if r not in taken]
     candidate = {**kept, **assign(rest, free, method)} if rest else kept
     pos = {n: (x, y) for n, x, y in players}
 
