@@ -4,11 +4,12 @@ resized and saved as JPEG, masks (`calibrate_nao2009.heuristic_mask`) for 5 fram
 (`--masked`), and the detector scored on the other frames with villa commands alone.
 
     .venv/bin/python scripts/rehearse_new_robot.py [--scale 2] [--jpeg] [--data DIR] [--keep DIR]
-        [--sidecars] [--masked 0,16,32] [--auto-gain] [--sets N]
+        [--sidecars] [--masked 0,16,32] [--auto-gain] [--sets N] [--look LOOK]
 
 `--sets N` (the README's "at most 10 masked frames"): N masks spread evenly over the log (every
 80 / N-th frame), at each of the 80 / N offsets (--sets 10: frames 0, 8, ..., 72, then 1, 9, ...,
-73, ...), one line per set with the Gaussian and naive precision, recall and F1.
+73, ...), one line per set with the Gaussian and naive precision, recall and F1. `--look`: the
+frames as another camera would see them (`camera_look`), the masks the original frames'.
 """
 
 from __future__ import annotations
@@ -30,8 +31,51 @@ from calibrate_nao2009 import REPO, heuristic_mask  # noqa: E402
 MASKED = (4, 20, 36, 52, 68)  # spread over the log: near and far balls, lit and dim carpet
 
 
+LOOKS = ("cool", "warm", "dim", "blur", "washed", "vivid", "vignette")
+
+
+def camera_look(rgb: np.ndarray, look: str | None, seed: int) -> np.ndarray:
+    """The frame as another camera would see it (the masks stay the original frame's, as a
+    person marks the same pixels): `cool` / `warm` white balance, `dim` (0.6 gain, a gamma of
+    1.2, sensor noise sd 4, seeded by `seed`), `blur` (Gaussian, sd 1.2 px), `washed` / `vivid`
+    (60% / 180% saturation), `vignette` (the corners at 55%)."""
+    if look is None:
+        return rgb
+    x = rgb.astype(float)
+    if look == "cool":
+        x *= (0.8, 0.95, 1.2)
+    elif look == "warm":
+        x *= (1.2, 1.0, 0.8)
+    elif look == "dim":
+        x = 255 * (0.6 * x / 255) ** 1.2 + np.random.default_rng(seed).normal(0, 4, x.shape)
+    elif look == "blur":
+        from scipy.ndimage import gaussian_filter
+
+        x = gaussian_filter(x, (1.2, 1.2, 0))
+    elif look == "washed":
+        luma = x @ (0.299, 0.587, 0.114)
+        x = luma[..., None] + 0.6 * (x - luma[..., None])
+    elif look == "vivid":
+        luma = x @ (0.299, 0.587, 0.114)
+        x = luma[..., None] + 1.8 * (x - luma[..., None])
+    elif look == "vignette":
+        h, w = x.shape[:2]
+        yy, xx = np.mgrid[0:h, 0:w]
+        r2 = ((xx - w / 2) / (w / 2)) ** 2 + ((yy - h / 2) / (h / 2)) ** 2
+        x *= (1 - 0.45 * r2 / 2)[..., None]
+    else:
+        raise ValueError(f"unknown look {look!r}; one of {', '.join(LOOKS)}")
+    return np.clip(np.rint(x), 0, 255).astype(np.uint8)
+
+
 def prepare(
-    data: Path, work: Path, scale: float, jpeg: bool, masked=MASKED, sidecars: bool = False
+    data: Path,
+    work: Path,
+    scale: float,
+    jpeg: bool,
+    masked=MASKED,
+    sidecars: bool = False,
+    look: str | None = None,
 ) -> None:
     """frames/ (the frames not masked, no sidecars), masked/ and masks/, labels.jsonl."""
     for sub in ("frames", "masked", "masks"):
@@ -46,13 +90,15 @@ def prepare(
             )
         name = f"img{i:03d}" + (".jpg" if jpeg else ".png")
         bbox = None if lab["bbox"] is None else [round(v * scale) for v in lab["bbox"]]
+        seen = Image.fromarray(camera_look(np.asarray(im), look, i))
         if i in masked:
             im.save(work / "masked" / name, quality=80)
             rgb = np.asarray(Image.open(work / "masked" / name).convert("RGB"))
             mask = heuristic_mask(rgb, bbox, lab["partial"])
             Image.fromarray(mask, mode="L").save(work / "masks" / f"img{i:03d}.png")
+            seen.save(work / "masked" / name, quality=80)
         else:
-            im.save(work / "frames" / name, quality=80)
+            seen.save(work / "frames" / name, quality=80)
             side = data / (Path(lab["image"]).stem + ".json")
             if sidecars and side.exists():  # the log's own poses, frame numbers and times
                 meta = json.loads(side.read_text())
@@ -133,7 +179,7 @@ def rehearse_sets(a, count: int) -> None:
         masked = {off + step * k for k in range(count) if off + step * k < n}
         with tempfile.TemporaryDirectory() as tmp:
             work = Path(tmp)
-            prepare(a.data, work, a.scale, a.jpeg, masked, a.sidecars)
+            prepare(a.data, work, a.scale, a.jpeg, masked, a.sidecars, a.look)
             det = build_detector(work, a.auto_gain, "--ball-diameter", 0.086, quiet=True)
             s = scores(score(work, det, "--full-only", quiet=True))
         g, nv = s.get("gaussian", ["-"] * 3), s.get("naive", ["-"] * 3)
@@ -155,6 +201,7 @@ def main() -> None:
     )
     ap.add_argument("--auto-gain", action="store_true", help="detector new --auto-gain")
     ap.add_argument("--sets", type=int, help="N masks spread evenly, at every offset")
+    ap.add_argument("--look", choices=LOOKS, help="the frames as another camera sees them")
     a = ap.parse_args()
     if not (a.data / "labels.jsonl").is_file():
         sys.exit(f"{a.data}: no labels.jsonl here; give the 2009 frames' folder with --data")
@@ -164,7 +211,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         work = a.keep or Path(tmp)
         masked = {int(i) for i in a.masked.split(",")}
-        prepare(a.data, work, a.scale, a.jpeg, masked, a.sidecars)
+        prepare(a.data, work, a.scale, a.jpeg, masked, a.sidecars, a.look)
         det = build_detector(work, a.auto_gain, "--ball-diameter", 0.086)
         score(work, det, "--full-only", "--explain-misses")
 

@@ -558,6 +558,28 @@ def test_without_a_pose_a_band_cut_by_the_bottom_edge_measures_nothing(det, ship
     assert c.measured.values["below_green_white_fraction"] == pytest.approx(0.5, abs=0.05)
 
 
+def test_a_band_below_mostly_out_of_the_image_measures_nothing(det, shipped):
+    # a near ball at the image's bottom with a camera pose, the rows under it the ball's own rim
+    # blurred into the carpet (neither green nor white): under half of its band (two radii
+    # tall) in view, that band measures the rim and is left out; with most of it in view it
+    # counts, and its rim rows count against it
+    cam = camera()
+    for x, measured in ((0.47, False), (0.52, True)):
+        rgb, [(u, v, rp)] = scene_image([((x, 0.0, R), R)], cam=cam)
+        bottom = v + rp
+        in_view = (480 - bottom) / (2 * rp)  # by hand: the band's share inside the image
+        assert (in_view < 0.5) != measured
+        img = rgb.copy()
+        img[math.ceil(bottom) :, :] = (140, 120, 30)  # the rim's blend of orange and green
+        [c] = measure_frame(frame_of(img, cam), det, shipped.field, ("ball",)).candidates["ball"]
+        band = c.measured.values["below_green_white_fraction"]
+        if measured:
+            assert band is not None and band < 0.1
+        else:
+            assert band is None
+            assert select([c], det.ball, "gaussian") is c
+
+
 # -- images, sidecars, sequences -------------------------------------------------------------
 
 

@@ -30,6 +30,9 @@ DENSE_CARPET = 0.6
 # assumed: a cut ball's fitted centre this many radii inside the image (more than 240 deg of
 # its outline in view) gives its size
 CENTRE_IN_VIEW = 0.5
+# assumed: the band below a ball measures once this share of it is in the image; of less, the
+# first rows are mostly the ball's own rim, blurred into the carpet by motion and JPEG
+BAND_IN_VIEW = 0.5
 
 
 @dataclass
@@ -255,7 +258,7 @@ def ball_features(
     blob: Blob, scene: Scene, color: str, radius: float, grown: bool = False
 ) -> Measured:
     """Orange fraction, green/white below (the band 2 radii tall under the ball, stopping at the
-    robot's own feet; unavailable when under a quarter of it is in the image or, without a pose,
+    robot's own feet; unavailable when under half of it is in the image or, without a pose,
     when the image's bottom edge cuts it), circle deviation, the share of the ball's height
     above the field boundary (unavailable when no boundary is in view; with the robot's field
     pose the distance outside the carpet judges as well), world height, distance discrepancy,
@@ -293,7 +296,7 @@ def ball_features(
             cx + r,
             top + 2 * r,
             scene.ids("green", "white"),
-            0.25,
+            BAND_IN_VIEW,
             scene.own_feet_v,
             shade=True,
         ),
