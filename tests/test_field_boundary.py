@@ -360,3 +360,49 @@ def test_a_ball_below_the_robots_own_arm_is_within_its_reach(det, shipped):
     [ball] = measure_frame(frame, det, shipped.field, ("ball",)).candidates["ball"]
     assert ball.measured.values["width_distance_excess"] == 0.0
     assert select([ball], det.ball, "gaussian") is ball
+
+
+def test_a_dull_carpet_class_that_takes_grey_finds_the_carpet_by_the_frames_own_colour(
+    det, shipped
+):
+    """A dull carpet (the 2009 camera's: chroma 10 and 8 code values from grey) fitted with a
+    class wide enough to take grey: a grey wall above the carpet is carpet to the class, so by
+    the class alone the carpet would reach the image's top. The frame's own carpet colour tells
+    the wall from it, and the boundary lies at the wall's foot (row 80)."""
+    from engine.config.detectors import GaussianColor
+    from engine.vision.colors import compile_colors
+    from engine.vision.detect import frame_scene
+    from engine.vision.field_boundary import takes_grey
+    from engine.vision.images import yuv_to_rgb
+
+    dull = GaussianColor(
+        model="gaussian",
+        mean=(92.6, 120.6, 122.5),
+        covariance=((865.0, 0.0, 27.0), (0.0, 20.5, 12.1), (27.0, 12.1, 23.9)),
+    )
+    colors = {"orange": det.colors["orange"], "green": dull, "white": det.colors["white"]}
+    dull_det = det.model_copy(update={"colors": colors})
+    h, w, wall_foot = 240, 320, 80
+    rng = np.random.default_rng(5)
+    yuv = np.empty((h, w, 3))
+    yuv[:wall_foot] = (130.0, 126.0, 128.0)  # a grey wall, a little greenish
+    yuv[wall_foot:] = (85.0, 117.4, 119.1)  # the carpet
+    yuv += rng.normal(0.0, (6.0, 3.0, 3.0), yuv.shape)
+    yuv = np.clip(np.rint(yuv), 0, 255).astype(np.uint8)
+    rgb = yuv_to_rgb(yuv)
+    frame = Frame("x.png", rgb_to_yuv(rgb), Intrinsics.from_fov(1.0, 0.78, w, h), None, "none")
+    scene = frame_scene(frame, dull_det, shipped.field)
+    table, green = scene.colors, scene.colors.id("green")
+    assert takes_grey(table, green)
+    # by the class alone: most of the wall is carpet, and the carpet goes on above the image
+    on_wall = scene.class_map[:wall_foot] == green
+    assert on_wall.mean() > 0.5
+    alone = boundary_of(scene.class_map == green, scene.class_map > 0)
+    assert alone is not None and alone.highest(0, w - 1) <= 0.0
+    # by the frame's own carpet colour: the wall's foot, to within the scan's window and step
+    b = scene.boundary
+    assert b is not None
+    for c in range(20, 301, 40):
+        assert b.highest(c, c) == pytest.approx(wall_foot, abs=4.0), c
+    # a clearly green class (the shipped one) takes no grey: the frame's colour is not asked
+    assert not takes_grey(compile_colors(det.colors), compile_colors(det.colors).id("green"))

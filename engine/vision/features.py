@@ -21,8 +21,10 @@ from .field_boundary import (
     FieldBoundary,
     carpet_top,
     field_boundary,
+    frame_carpet,
     sample_grid,
     share_above,
+    takes_grey,
 )
 
 # assumed: a carpet class that takes less of the carpet it shows is lit unlike its masks
@@ -103,13 +105,16 @@ class Scene:
         """The field boundary in the image (`field_boundary`): the carpet by its class or,
         where that takes under DENSE_CARPET of the carpet it shows (a hall lit unlike its
         masks) and the detector has a chroma tolerance, also by its chroma at any brightness;
-        None without a green class or when too little carpet is in view."""
+        where the class takes grey, only its pixels of the frame's own carpet colour
+        (`frame_carpet`); None without a green class or when too little carpet is in view."""
         green = self.ids("green")
         if not green:
             return None
         cols, rows = sample_grid(*self.size)
         sub = self.class_map[rows, cols]
         pixels = _field_lookup(green, self.ids("white")).take(sub, axis=0)
+        if self.yuv is not None and takes_grey(self.colors, green[0]):
+            pixels[..., 0] &= frame_carpet(self.yuv[rows, cols], sub == green[0])
         found = field_boundary(pixels, cols, self.size[1])
         if (found is not None and found.density >= DENSE_CARPET) or (
             self.yuv is None or self.chroma_tolerance <= 0

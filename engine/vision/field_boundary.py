@@ -13,7 +13,8 @@ edge is convex: robots and balls standing in front of the edge make dips that th
 and the hull never lies lower than any column's own finding. A class that takes all the carpet
 gives its edge to within a pixel, one that takes a third of it to within 3 px
 (tests/test_field_boundary.py); the scene adds the carpet's chroma where the class takes little
-of it.
+of it, and where the class takes grey (a dull carpet) keeps only the colour the frame's own
+carpet shows (`frame_carpet`).
 """
 
 from __future__ import annotations
@@ -21,9 +22,13 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import cv2
 import numpy as np
+
+if TYPE_CHECKING:
+    from .colors import ColorTable
 
 COLUMNS = 32  # columns sampled across the image (assumed: every 10 px at 320, 20 px at 640)
 ROW_STEP = 2  # px between sampled rows: the edge to within 2 px is enough for a ball's share
@@ -35,6 +40,7 @@ GREEN_SHARE = 0.5  # assumed: of the carpet windows' mean green share
 FIELD_SHARE = 0.5  # assumed: of their mean share of field colour (green or white)
 CARPET_SHARE = 0.05  # assumed: of the image height, a gap in the carpet above a ball that ends
 # the carpet's top there, unless as many carpet rows go on above it (`carpet_top`)
+FRAME_CARPET = 3.0  # assumed: robust sds of a frame's own carpet colour (`frame_carpet`)
 
 
 @dataclass(frozen=True)
@@ -72,6 +78,44 @@ class FieldBoundary:
         inner = self.ys[(self.xs >= a) & (self.xs <= b)]
         ends = np.interp([a, b], self.xs, self.ys)
         return float(min(ends.min(), inner.min(initial=np.inf)))
+
+
+def takes_grey(colors: ColorTable, k: int) -> bool:
+    """Whether colour class k of a table (`colors.ColorTable`) takes grey at its own brightness:
+    a dull carpet, which a camera shows nearly grey, so that grey walls, stands and robots are
+    carpet to it too."""
+    y = min(255, max(0, round(colors.brightness(k))))
+    return bool(colors.classify(np.array([[[y, 128, 128]]], np.uint8))[0, 0] == k)
+
+
+def frame_carpet(yuv: np.ndarray, carpet: np.ndarray) -> np.ndarray:
+    """Of the pixels (uint8 yuv, any shape by 3) a carpet class takes (`carpet`), those of the
+    colour this frame's carpet shows: within FRAME_CARPET robust sds (1.4826 x the median
+    absolute deviation, at least one code value) of their median Y, U and V. Most of what the
+    class takes in a frame is carpet, so the median is the carpet's; a wall, a stand or a robot
+    it also takes is brighter, darker or greyer than the carpet beside it. By histograms and
+    per-channel tables: code values are bytes."""
+    n = int(np.count_nonzero(carpet))
+    if n < 16:
+        return carpet
+    at = np.flatnonzero(carpet)
+    px = yuv.reshape(-1, 3).take(at, axis=0)
+    codes = np.arange(256)
+    z2 = np.zeros(n, np.float32)  # each taken pixel's squared robust z, summed over channels
+    for c in range(3):
+        counts = np.bincount(px[:, c], minlength=256)
+        mid = _median_code(counts, n)
+        spread = _median_code(np.bincount(np.abs(codes - mid), counts, minlength=256), n)
+        table = (((codes - mid) / max(1.4826 * spread, 1.0)) ** 2).astype(np.float32)
+        z2 += table.take(px[:, c])
+    out = np.zeros(carpet.shape, bool)
+    out.flat[at[z2 <= FRAME_CARPET * FRAME_CARPET]] = True
+    return out
+
+
+def _median_code(counts: np.ndarray, n: int) -> int:
+    """The median of n code values from their counts per value (the lower middle for even n)."""
+    return int(np.searchsorted(np.cumsum(counts), (n + 1) // 2))
 
 
 @functools.cache
