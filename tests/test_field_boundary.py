@@ -406,3 +406,37 @@ def test_a_dull_carpet_class_that_takes_grey_finds_the_carpet_by_the_frames_own_
         assert b.highest(c, c) == pytest.approx(wall_foot, abs=4.0), c
     # a clearly green class (the shipped one) takes no grey: the frame's colour is not asked
     assert not takes_grey(compile_colors(det.colors), compile_colors(det.colors).id("green"))
+
+
+@pytest.mark.parametrize("body", [0.2, 0.45, 0.6])
+def test_a_grey_robot_filling_the_image_below_the_carpet_does_not_lower_the_boundary(
+    det, shipped, body
+):
+    """The frame's own carpet colour is the median of what a dull class takes: a grey robot's
+    body across the image's bottom (up to 60% of the rows, which the dull class takes too)
+    widens that colour's spread rather than replacing the carpet, so a ball on the carpet above
+    the body is never judged above the boundary."""
+    from engine.config.detectors import GaussianColor
+    from engine.vision.images import yuv_to_rgb
+
+    dull = GaussianColor(
+        model="gaussian",
+        mean=(92.6, 120.6, 122.5),
+        covariance=((865.0, 0.0, 27.0), (0.0, 20.5, 12.1), (27.0, 12.1, 23.9)),
+    )
+    colors = {"orange": det.colors["orange"], "green": dull, "white": det.colors["white"]}
+    dull_det = det.model_copy(update={"colors": colors})
+    h, w = 240, 320
+    yuv = np.empty((h, w, 3))
+    yuv[:40] = (130.0, 126.0, 128.0)  # a grey wall
+    yuv[40:] = (85.0, 117.4, 119.1)  # the carpet
+    yuv[round(h * (1 - body)) :] = (110.0, 125.0, 127.0)  # a grey robot's body
+    yuv += np.random.default_rng(5).normal(0.0, (6.0, 3.0, 3.0), yuv.shape)
+    img = Image.fromarray(yuv_to_rgb(np.clip(np.rint(yuv), 0, 255).astype(np.uint8)))
+    ImageDraw.Draw(img).ellipse([150, 70, 166, 86], fill=ORANGE)  # on the carpet, rows 70-86
+    frame = Frame(
+        "x.png", rgb_to_yuv(np.asarray(img)), Intrinsics.from_fov(1.0, 0.78, w, h), None, "none"
+    )
+    [c] = measure_frame(frame, dull_det, shipped.field, ("ball",)).candidates["ball"]
+    assert c.measured.values["above_field_boundary"] == 0.0
+    assert select([c], dull_det.ball, "gaussian") is c
