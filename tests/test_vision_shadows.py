@@ -115,3 +115,28 @@ def test_a_speck_cut_by_the_border_is_judged_by_the_chord_a_cut_ball_shows(det, 
         x0 = int(u) - width // 2
         blob = Blob((x0, 476, x0 + width, 480), 4 * width, (u, 478.0), np.ones((4, width), bool))
         assert is_speck(blob, scene, R, 0.2) is speck
+
+
+@pytest.mark.parametrize("rows, kept", [(1, False), (2, True)])
+def test_a_blob_seen_only_in_shadow_keeps_the_two_pixel_minimum(shipped, det, rows, kept):
+    """The 2013 hard reject (blobs under 2 px wide or tall) holds for blobs found in the ball's
+    shaded colour as for lit ones: a streak one pixel tall of dim orange in a shadow (a
+    trolley's edge beyond the carpet, measured as a far ball) is no candidate; two tall, it is
+    measured. Without a pose, so that nothing else sizes it."""
+    from engine.kinematics import Intrinsics
+    from engine.vision.images import Frame
+
+    o, g = np.array(det.colors["orange"].mean), np.array(det.colors["green"].mean)
+
+    def dim(c, k):  # a colour under k of the light: Y and the chroma offsets scale alike
+        return np.array([k * c[0], 128 + k * (c[1] - 128), 128 + k * (c[2] - 128)])
+
+    h, w = 120, 160
+    yuv = np.empty((h, w, 3))
+    yuv[:] = g
+    yuv[50:90, 40:120] = dim(g, 0.45)  # a shadow on the carpet
+    yuv[70 : 70 + rows, 78:86] = dim(o, 0.45)  # dim orange, 8 px wide
+    yuv = np.clip(np.rint(yuv), 0, 255).astype(np.uint8)
+    frame = Frame("x.png", yuv, Intrinsics.from_fov(1.06, 0.83, w, h), None, "none")
+    cands = measure_frame(frame, det, shipped.field, ("ball",)).candidates["ball"]
+    assert [c.bbox for c in cands] == ([(78, 70, 86, 70 + rows)] if kept else [])

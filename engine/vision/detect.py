@@ -168,8 +168,8 @@ def ball_blobs(scene: Scene, od: ObjectDetector, radius: float) -> list[Blob]:
             lit[near] = merge_blobs(lit[near], blob)
         elif not is_speck(blob, scene, radius, pre.min_size_ratio) and lies_in_shadow(blob, scene):
             # a dim ball's pixels are noisy: its colour fraction counts once it has grown
-            blob = grown(blob)
-            if colored(blob):
+            blob = grown(blob)  # and, as every blob, at least the prefilter's size
+            if colored(blob) and blob.width >= pre.min_width and blob.height >= pre.min_height:
                 in_shadow.append(blob)
     return drop_fragments([grown(b) for b in lit] + in_shadow)
 
