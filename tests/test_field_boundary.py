@@ -362,18 +362,10 @@ def test_a_ball_below_the_robots_own_arm_is_within_its_reach(det, shipped):
     assert select([ball], det.ball, "gaussian") is ball
 
 
-def test_a_dull_carpet_class_that_takes_grey_finds_the_carpet_by_the_frames_own_colour(
-    det, shipped
-):
-    """A dull carpet (the 2009 camera's: chroma 10 and 8 code values from grey) fitted with a
-    class wide enough to take grey: a grey wall above the carpet is carpet to the class, so by
-    the class alone the carpet would reach the image's top. The frame's own carpet colour tells
-    the wall from it, and the boundary lies at the wall's foot (row 80)."""
+def dull_carpet_detector(det):
+    """The shipped detector with about the 2009 log's carpet class (`detectors/nao2009.yaml`):
+    a dull carpet whose class takes grey."""
     from engine.config.detectors import GaussianColor
-    from engine.vision.colors import compile_colors
-    from engine.vision.detect import frame_scene
-    from engine.vision.field_boundary import takes_grey
-    from engine.vision.images import yuv_to_rgb
 
     dull = GaussianColor(
         model="gaussian",
@@ -381,7 +373,22 @@ def test_a_dull_carpet_class_that_takes_grey_finds_the_carpet_by_the_frames_own_
         covariance=((865.0, 0.0, 27.0), (0.0, 20.5, 12.1), (27.0, 12.1, 23.9)),
     )
     colors = {"orange": det.colors["orange"], "green": dull, "white": det.colors["white"]}
-    dull_det = det.model_copy(update={"colors": colors})
+    return det.model_copy(update={"colors": colors})
+
+
+def test_a_dull_carpet_class_that_takes_grey_finds_the_carpet_by_the_frames_own_colour(
+    det, shipped
+):
+    """A dull carpet (the 2009 camera's: chroma 10 and 8 code values from grey) fitted with a
+    class wide enough to take grey: a grey wall above the carpet is carpet to the class, so by
+    the class alone the carpet would reach the image's top. The frame's own carpet colour tells
+    the wall from it, and the boundary lies at the wall's foot (row 80)."""
+    from engine.vision.colors import compile_colors
+    from engine.vision.detect import frame_scene
+    from engine.vision.field_boundary import takes_grey
+    from engine.vision.images import yuv_to_rgb
+
+    dull_det = dull_carpet_detector(det)
     h, w, wall_foot = 240, 320, 80
     rng = np.random.default_rng(5)
     yuv = np.empty((h, w, 3))
@@ -416,16 +423,9 @@ def test_a_grey_robot_filling_the_image_below_the_carpet_does_not_lower_the_boun
     body across the image's bottom (up to 60% of the rows, which the dull class takes too)
     widens that colour's spread rather than replacing the carpet, so a ball on the carpet above
     the body is never judged above the boundary."""
-    from engine.config.detectors import GaussianColor
     from engine.vision.images import yuv_to_rgb
 
-    dull = GaussianColor(
-        model="gaussian",
-        mean=(92.6, 120.6, 122.5),
-        covariance=((865.0, 0.0, 27.0), (0.0, 20.5, 12.1), (27.0, 12.1, 23.9)),
-    )
-    colors = {"orange": det.colors["orange"], "green": dull, "white": det.colors["white"]}
-    dull_det = det.model_copy(update={"colors": colors})
+    dull_det = dull_carpet_detector(det)
     h, w = 240, 320
     yuv = np.empty((h, w, 3))
     yuv[:40] = (130.0, 126.0, 128.0)  # a grey wall
