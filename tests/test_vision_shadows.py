@@ -8,10 +8,11 @@ import pytest
 from test_vision import GREEN, ORANGE, R, camera, frame_of, project
 
 from engine.config.scene import BallObject, SceneCamera, SceneConfig, Shadow, Variation
+from engine.kinematics import Intrinsics
 from engine.scene.render import Renderer
 from engine.vision.colors import compile_colors
 from engine.vision.detect import measure_frame, select
-from engine.vision.images import rgb_to_yuv
+from engine.vision.images import Frame, rgb_to_yuv
 
 
 def rendered(shipped, shadows=(), contact=0.0, ball=(1.5, 0.0)):
@@ -123,9 +124,6 @@ def test_a_blob_seen_only_in_shadow_keeps_the_two_pixel_minimum(shipped, det, ro
     shaded colour as for lit ones: a streak one pixel tall of dim orange in a shadow (a
     trolley's edge beyond the carpet, measured as a far ball) is no candidate; two tall, it is
     measured. Without a pose, so that nothing else sizes it."""
-    from engine.kinematics import Intrinsics
-    from engine.vision.images import Frame
-
     o, g = np.array(det.colors["orange"].mean), np.array(det.colors["green"].mean)
 
     def dim(c, k):  # a colour under k of the light: Y and the chroma offsets scale alike

@@ -149,11 +149,16 @@ def ball_blobs(scene: Scene, od: ObjectDetector, radius: float) -> list[Blob]:
             max(2, max(blob.width, blob.height) // 2),
         )
 
-    def colored(blob: Blob) -> bool:
-        return blob.count / (blob.width * blob.height) >= pre.min_color_fraction
+    def prefiltered(blob: Blob) -> bool:
+        """The prefilter's size and colour fraction, for every blob however it was found."""
+        return (
+            blob.width >= pre.min_width
+            and blob.height >= pre.min_height
+            and blob.count / (blob.width * blob.height) >= pre.min_color_fraction
+        )
 
     blobs = [
-        b for b in find_blobs(scene.class_map, cid, pre.min_width, pre.min_height) if colored(b)
+        b for b in find_blobs(scene.class_map, cid, pre.min_width, pre.min_height) if prefiltered(b)
     ]
     flags = specks(blobs, scene, radius, pre.min_size_ratio)
     lit = [b for b, speck in zip(blobs, flags) if not speck]
@@ -167,9 +172,9 @@ def ball_blobs(scene: Scene, od: ObjectDetector, radius: float) -> list[Blob]:
         if near is not None:  # a lit ball's shaded part: one blob with it
             lit[near] = merge_blobs(lit[near], blob)
         elif not is_speck(blob, scene, radius, pre.min_size_ratio) and lies_in_shadow(blob, scene):
-            # a dim ball's pixels are noisy: its colour fraction counts once it has grown
-            blob = grown(blob)  # and, as every blob, at least the prefilter's size
-            if colored(blob) and blob.width >= pre.min_width and blob.height >= pre.min_height:
+            # a dim ball's pixels are noisy: its prefilter counts once it has grown
+            blob = grown(blob)
+            if prefiltered(blob):
                 in_shadow.append(blob)
     return drop_fragments([grown(b) for b in lit] + in_shadow)
 
