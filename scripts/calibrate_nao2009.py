@@ -54,6 +54,9 @@ def main() -> None:
     shared = REPO.parent / "shared" / "data" / "nao2009"
     ap.add_argument("data", nargs="?", type=Path, default=shared)
     ap.add_argument("out", nargs="?", type=Path, default=Path("nao2009_colors.yaml"))
+    # the masks take pixels by colour thresholds and a ball's inner 80%: no edge of a region
+    # blends with its surroundings (0: as detectors/nao2009.yaml was fitted)
+    ap.add_argument("--edge", default="0", help="calibrate-colors --edge (default 0)")
     a = ap.parse_args()
     data, out = a.data, a.out
     labels = {
@@ -81,6 +84,8 @@ def main() -> None:
                 str(masks),
                 "--classes",
                 "orange,green,white",
+                "--edge",
+                a.edge,
                 "--out",
                 str(out),
             ],

@@ -91,6 +91,8 @@ def main() -> None:
                 str(masks),
                 "--classes",
                 ",".join(CLASSES),
+                "--edge",  # exact masks: a rendered pixel shows one material, none blends
+                "0",
                 "--out",
                 str(out),
             ],

@@ -4,12 +4,13 @@ resized and saved as JPEG, masks (`calibrate_nao2009.heuristic_mask`) for 5 fram
 (`--masked`), and the detector scored on the other frames with villa commands alone.
 
     .venv/bin/python scripts/rehearse_new_robot.py [--scale 2] [--jpeg] [--data DIR] [--keep DIR]
-        [--sidecars] [--masked 0,16,32] [--auto-gain] [--sets N] [--look LOOK]
+        [--sidecars] [--masked 0,16,32] [--auto-gain] [--sets N] [--look LOOK] [--painter]
 
 `--sets N` (the README's "at most 10 masked frames"): N masks spread evenly over the log (every
 80 / N-th frame), at each of the 80 / N offsets (--sets 10: frames 0, 8, ..., 72, then 1, 9, ...,
 73, ...), one line per set with the Gaussian and naive precision, recall and F1. `--look`: the
 frames as another camera would see them (`camera_look`), the masks the original frames'.
+`--painter`: the masks as a person paints them with a brush (`painted`).
 """
 
 from __future__ import annotations
@@ -32,6 +33,29 @@ MASKED = (4, 20, 36, 52, 68)  # spread over the log: near and far balls, lit and
 
 
 LOOKS = ("cool", "warm", "dim", "blur", "washed", "vivid", "vignette")
+
+
+def painted(mask: np.ndarray, bbox, partial: bool) -> np.ndarray:
+    """The heuristic mask as a person paints it with a brush: the carpet filled over gaps of up
+    to 8 px (lines, feet, specks inside it taken along), the lines with a 3-px brush over it,
+    and a full ball as a disc over its whole box and a pixel beyond (its rim, shadow and the
+    carpet at its edge taken along)."""
+    import cv2
+
+    out = np.zeros_like(mask)
+    carpet = cv2.morphologyEx((mask == 2).astype(np.uint8), cv2.MORPH_CLOSE, np.ones((9, 9)))
+    out[carpet > 0] = 2
+    out[cv2.dilate((mask == 3).astype(np.uint8), np.ones((3, 3))) > 0] = 3
+    if bbox:
+        x0, y0, x1, y1 = bbox
+        if partial:
+            out[y0:y1, x0:x1] = 0
+        else:
+            h, w = mask.shape
+            cx, cy, r = (x0 + x1) / 2, (y0 + y1) / 2, max(x1 - x0, y1 - y0) / 2 + 1
+            yy, xx = np.mgrid[0:h, 0:w]
+            out[(xx + 0.5 - cx) ** 2 + (yy + 0.5 - cy) ** 2 < r * r] = 1
+    return out
 
 
 def camera_look(rgb: np.ndarray, look: str | None, seed: int) -> np.ndarray:
@@ -76,6 +100,7 @@ def prepare(
     masked=MASKED,
     sidecars: bool = False,
     look: str | None = None,
+    painter: bool = False,
 ) -> None:
     """frames/ (the frames not masked, no sidecars), masked/ and masks/, labels.jsonl."""
     for sub in ("frames", "masked", "masks"):
@@ -95,6 +120,8 @@ def prepare(
             im.save(work / "masked" / name, quality=80)
             rgb = np.asarray(Image.open(work / "masked" / name).convert("RGB"))
             mask = heuristic_mask(rgb, bbox, lab["partial"])
+            if painter:
+                mask = painted(mask, bbox, lab["partial"])
             Image.fromarray(mask, mode="L").save(work / "masks" / f"img{i:03d}.png")
             seen.save(work / "masked" / name, quality=80)
         else:
@@ -179,7 +206,7 @@ def rehearse_sets(a, count: int) -> None:
         masked = {off + step * k for k in range(count) if off + step * k < n}
         with tempfile.TemporaryDirectory() as tmp:
             work = Path(tmp)
-            prepare(a.data, work, a.scale, a.jpeg, masked, a.sidecars, a.look)
+            prepare(a.data, work, a.scale, a.jpeg, masked, a.sidecars, a.look, a.painter)
             det = build_detector(work, a.auto_gain, "--ball-diameter", 0.086, quiet=True)
             s = scores(score(work, det, "--full-only", quiet=True))
         g, nv = s.get("gaussian", ["-"] * 3), s.get("naive", ["-"] * 3)
@@ -202,6 +229,7 @@ def main() -> None:
     ap.add_argument("--auto-gain", action="store_true", help="detector new --auto-gain")
     ap.add_argument("--sets", type=int, help="N masks spread evenly, at every offset")
     ap.add_argument("--look", choices=LOOKS, help="the frames as another camera sees them")
+    ap.add_argument("--painter", action="store_true", help="masks as painted with a brush")
     a = ap.parse_args()
     if not (a.data / "labels.jsonl").is_file():
         sys.exit(f"{a.data}: no labels.jsonl here; give the 2009 frames' folder with --data")
@@ -211,7 +239,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         work = a.keep or Path(tmp)
         masked = {int(i) for i in a.masked.split(",")}
-        prepare(a.data, work, a.scale, a.jpeg, masked, a.sidecars, a.look)
+        prepare(a.data, work, a.scale, a.jpeg, masked, a.sidecars, a.look, a.painter)
         det = build_detector(work, a.auto_gain, "--ball-diameter", 0.086)
         score(work, det, "--full-only", "--explain-misses")
 

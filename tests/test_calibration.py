@@ -55,13 +55,13 @@ def test_a_blend_beyond_grey_does_not_stretch_a_colour_class():
     blend = (100, 122, 112)  # V under grey: no orange in any light
     parts = [(1, c, slice(0, 12), slice(16 * i, 16 * i + 12)) for i, c in enumerate(balls)]
     yuv, mask = image([*parts, (1, blend, slice(40, 44), slice(60, 64))])
-    colors, fits = fit_colors([(yuv, mask)], ["orange"], max_components=1)
+    colors, fits = fit_colors([(yuv, mask)], ["orange"], max_components=1, edge=0)
     own = [yuv[p[2], p[3]].reshape(-1, 3).astype(float).mean(0) for p in parts]
     assert colors["orange"]["mean"] == pytest.approx(list(np.mean(own, 0)), abs=0.01)
     assert fits[0].objects == 4 and fits[0].worst == 0.0
     unmasked = mask.copy()
     unmasked[40:44, 60:64] = 0
-    without, _ = fit_colors([(yuv, unmasked)], ["orange"], max_components=1)
+    without, _ = fit_colors([(yuv, unmasked)], ["orange"], max_components=1, edge=0)
     assert colors["orange"]["covariance"] == without["orange"]["covariance"]
 
 
@@ -152,6 +152,8 @@ def test_calibrate_colors_cli_with_cutouts_and_a_bad_mask(tmp_path):
             "--cutouts",
             "--classes",
             "orange,green",
+            "--edge",
+            "0",
             "--out",
             str(out),
         ],
@@ -183,7 +185,8 @@ def test_cutouts_named_unlike_their_frames_are_matched_by_their_pixels(tmp_path)
     Image.fromarray(other).save(cuts / "orange" / "stray.png")
     Image.fromarray(np.full_like(cut, 255)).save(cuts / "orange" / "blank.png")  # all white
     out = tmp_path / "c.yaml"
-    args = ["calibrate-colors", imgs, cuts, "--cutouts", "--classes", "orange", "--out", out]
+    args = ["calibrate-colors", imgs, cuts, "--cutouts", "--classes", "orange", "--edge", "0"]
+    args += ["--out", out]
     r = CliRunner().invoke(cli, [str(a) for a in args])
     assert r.exit_code == 0, r.output
     assert "1 cut-out matched to frames by their pixels" in r.stdout
@@ -222,7 +225,8 @@ def test_mask_values_beyond_the_classes_are_named(tmp_path):
     mask[:10] = 7  # no seventh class: a mask painted for another --classes list
     Image.fromarray(mask).save(masks / "a.png")
     out = tmp_path / "c.yaml"
-    args = ["calibrate-colors", imgs, masks, "--classes", "green,white", "--out", out]
+    args = ["calibrate-colors", imgs, masks, "--classes", "green,white", "--edge", "0"]
+    args += ["--out", out]
     r = CliRunner().invoke(cli, [str(a) for a in args])
     assert r.exit_code == 0, r.output
     assert "a.png: mask values [7] name no class (--classes names 1-2)" in r.stderr
@@ -266,3 +270,83 @@ def test_class_names_that_would_mislabel_masks_are_refused(tmp_path, classes, me
     r = CliRunner().invoke(cli, [*args, "--out", str(tmp_path / "c.yaml")])
     assert r.exit_code == 2 and message in r.output, r.output
     assert not (tmp_path / "c.yaml").exists()
+
+
+def painted_ball(ball=(150.0, 90.0, 180.0), carpet=(90.0, 120.0, 100.0), size=(120, 320)):
+    """A YUV frame of carpet with a ball of radius 13 px (half its light there) whose colour
+    blends into the carpet's from 11 to 15 px (a camera's soft edge), and an index mask painting
+    it to 16 px (a brush a pixel beyond the blend)."""
+    h, w = size
+    yy, xx = np.mgrid[0:h, 0:w]
+    r = np.hypot(xx + 0.5 - 60, yy + 0.5 - 60)
+    share = np.clip((15 - r) / 4, 0, 1)[..., None]  # ball's share of each pixel's light
+    rng = np.random.default_rng(2)
+    yuv = share * np.asarray(ball) + (1 - share) * np.asarray(carpet)
+    yuv = np.clip(yuv + rng.normal(0, 1.5, yuv.shape), 0, 255).astype(np.uint8)
+    return yuv, (r < 16).astype(np.uint8)
+
+
+def test_a_region_painted_beyond_its_soft_edge_is_fitted_on_its_core():
+    """By default (at most 4 px at 320 px wide) the blend at the edge is left out: the class
+    keeps the ball's own colour and leaves a half-and-half blend of ball and carpet out, which a
+    fit over every painted pixel takes."""
+    ball = (150.0, 90.0, 180.0)
+    yuv, mask = painted_ball(ball)
+    core, _ = fit_colors([(yuv, mask)], ["orange"], max_components=1)
+    every, _ = fit_colors([(yuv, mask)], ["orange"], max_components=1, edge=0)
+    assert core["orange"]["mean"] == pytest.approx(ball, abs=3)
+    v_core, v_every = core["orange"]["covariance"][2][2], every["orange"]["covariance"][2][2]
+    assert v_every > 4 * v_core
+    blend = np.array([[[120, 105, 140]]], np.uint8)  # halfway between ball and carpet
+    model = TypeAdapter(ColorClass).validate_python
+    assert compile_colors({"orange": model(core["orange"])}).classify(blend)[0, 0] == 0
+    assert compile_colors({"orange": model(every["orange"])}).classify(blend)[0, 0] == 1
+
+
+def test_only_a_blending_edge_is_left_out_and_never_the_image_border():
+    """A block with a sharp edge keeps every pixel; a soft-edged ball cut by the image's left
+    border loses rings inside the image but none along the border; a small soft ball keeps
+    MIN_OBJECT pixels at least."""
+    from engine.vision.calibrate import MIN_OBJECT, _core
+
+    yuv, mask = image([(1, (150, 90, 180), slice(10, 30), slice(10, 30))], size=(60, 320))
+    core, peeled = _core(yuv, mask == 1, (10, 10, 20, 20), 4)
+    assert peeled == 0 and (core == (mask == 1)).all()
+    yuv, mask = painted_ball()
+    cut = np.roll(yuv, -55, axis=1), np.roll(mask, -55, axis=1).astype(bool)  # centre at x = 5
+    cut[1][:, 200:] = False  # the part rolled round to the right
+    xs = np.flatnonzero(cut[1].any(0))
+    ys = np.flatnonzero(cut[1].any(1))
+    box = (0, int(ys[0]), int(xs[-1]) + 1, int(ys[-1] - ys[0]) + 1)
+    core, peeled = _core(*cut, box, 4)
+    assert peeled >= 1 and not (core & ~cut[1]).any()
+    # along the centre row the core reaches the border but ends `peeled` px inside the edge
+    row = np.flatnonzero(core[60])
+    assert row[0] == 0 and row[-1] == np.flatnonzero(cut[1][60])[-1] - peeled
+    yy, xx = np.mgrid[0:120, 0:320]
+    small = np.hypot(xx + 0.5 - 60, yy + 0.5 - 60) < 3.2  # 32 px
+    core, _ = _core(painted_ball()[0], small, (57, 57, 7, 7), 4)
+    assert small.sum() >= core.sum() >= MIN_OBJECT or (core == small).all()
+
+
+def test_calibrate_colors_reports_the_edge_it_left_out(tmp_path):
+    imgs, masks = tmp_path / "img", tmp_path / "mask"
+    imgs.mkdir()
+    masks.mkdir()
+    yuv, mask = painted_ball()
+    Image.fromarray(yuv_to_rgb(yuv)).save(imgs / "a.png")
+    Image.fromarray(mask).save(masks / "a.png")
+    rows = {}
+    for extra in ([], ["--edge", "0"]):
+        args = ["calibrate-colors", imgs, masks, "--classes", "orange", "--max-components", "1"]
+        args += extra
+        r = CliRunner().invoke(cli, [str(a) for a in [*args, "--out", tmp_path / "c.yaml"]])
+        assert r.exit_code == 0, r.output
+        rows[bool(extra)] = next(ln.split() for ln in r.stdout.splitlines() if ln[:6] == "orange")
+        last = r.stdout.splitlines()[-2]  # before "wrote ..."
+        assert last.startswith(
+            "edge: every labelled pixel kept (--edge 0)" if extra else "edge: px left out"
+        )
+    # the edge column: px peeled (median over objects), none with --edge 0
+    assert int(rows[False][6]) >= 1 and rows[True][6] == "0"
+    assert int(rows[False][2]) < int(rows[True][2]) == int(mask.sum())

@@ -68,6 +68,14 @@ def class_names(value: str) -> list[str]:
     show_default=True,
     help="Gaussians a class may take where one does not cover its objects (lit and shaded).",
 )
+@click.option(
+    "--edge",
+    type=click.IntRange(min=0),
+    default=None,
+    help="At most this many px are left out at a labelled region's edge where its colour blends "
+    "with what lies beyond it (default: 4 per 320 px of image width; 0 keeps every pixel, for "
+    "exact masks such as rendered ones).",
+)
 @MAX_PIXELS_OPTION
 def calibrate_colors(
     images: Path,
@@ -77,6 +85,7 @@ def calibrate_colors(
     out: Path,
     max_mahalanobis: float,
     max_components: int,
+    edge: int | None,
     max_pixels: int,
 ) -> None:
     """Fit colour classes from images and masks of the same names (a mask pixel's value names
@@ -84,7 +93,7 @@ def calibrate_colors(
     holding the colours and reports how each class covers its objects."""
     import yaml
 
-    from engine.vision.calibrate import fit_colors
+    from engine.vision.calibrate import edge_width, fit_colors
     from engine.vision.images import FrameError, image_files, load_pixels, no_images_hint
 
     if not image_files(images):
@@ -98,8 +107,16 @@ def calibrate_colors(
     pairs = (_cutout_pairs if cutouts else _index_pairs)(frames, masks, names, max_pixels)
     if not pairs:
         fail(f"no image in {images} has a mask in {masks}")
-    colors, fits = fit_colors(pairs, names, max_mahalanobis, max_components)
+    colors, fits = fit_colors(pairs, names, max_mahalanobis, max_components, edge)
     _coverage_table(fits)
+    most = [edge_width(m.shape[1]) if edge is None else edge for _, m in pairs]
+    span = f"{min(most)}" if min(most) == max(most) else f"{min(most)}-{max(most)}"
+    click.echo(
+        "edge: every labelled pixel kept (--edge 0)"
+        if edge == 0
+        else "edge: px left out at an object's edge (median), where its colour blends with what "
+        f"lies beyond it; at most {span} px (--edge)"
+    )
     if not colors:
         fail("no colour class had enough labelled pixels")
     text = (
@@ -113,7 +130,7 @@ def _coverage_table(fits) -> None:
     """Per class: objects, pixels, model, how much of its objects it covers, what it takes."""
     click.echo(
         f"{'class':<10}{'objects':>8}{'pixels':>10}  {'model':<14}{'covers':>7}{'worst':>7}"
-        "  takes of the other classes (and of the unlabelled pixels)"
+        f"{'edge':>5}  takes of the other classes (and of the unlabelled pixels)"
     )
     for f in fits:
         if f.coverage is None:
@@ -122,7 +139,7 @@ def _coverage_table(fits) -> None:
         takes = ", ".join(f"{o} {v:.0%}" for o, v in f.takes.items()) or "-"
         click.echo(
             f"{f.name:<10}{f.objects:>8}{f.pixels:>10}  {f.model:<14}{f.coverage:>7.0%}"
-            f"{f.worst:>7.0%}  {takes}"
+            f"{f.worst:>7.0%}{'-' if f.edge is None else f.edge:>5}  {takes}"
         )
     for f in fits:
         if f.only_near and f.across is not None:

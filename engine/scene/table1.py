@@ -121,7 +121,8 @@ def calibrate_for_renders(
         mask[f.material == MATERIALS["carpet"]] = 2
         mask[f.material == MATERIALS["line"]] = 3
         pairs.append((rgb_to_yuv(f.rgb), mask))
-    fitted, _ = fit_colors(pairs, ["orange", "green", "white"])
+    # exact masks: a rendered pixel shows one material, none blends at an edge
+    fitted, _ = fit_colors(pairs, ["orange", "green", "white"], edge=0)
     colors = dict(detector.colors)
     adapter = TypeAdapter(ColorClass)
     for name, c in fitted.items():

@@ -36,6 +36,7 @@ class ClassFit:
     # out), and the widest image's width
     across: tuple[int, int] | None = None
     image_width: int = 0
+    edge: int | None = None  # px peeled off an object's edge as a blend (median over objects)
 
     @property
     def only_near(self) -> bool:
@@ -54,22 +55,85 @@ UNLABELLED, UNLABELLED_STEP = "unlabelled", 7
 MIN_OBJECT = 20  # px: smaller regions (specks of a painted or thresholded mask) are pooled
 # assumed: an object spanning under a tenth of the image width is a far one (a ball 2-3 m away)
 FAR_OBJECT = 0.1
+# A labelled region's edge may blend with what lies beyond it (a soft or JPEG-shared chroma
+# edge, a mask painted past the object): across the 2009 frames' balls the chroma takes 4-8 px
+# from 90% to 10% of its step (V along six balls' centre rows, 320 px wide), half of it inside
+# the ball's box. Left in, a painted ball's blend stretched the orange class towards the carpet
+# (V variance x 10; precision 0.79-0.96 on the 2009 rehearsal). Rings are peeled from the
+# outside while their mean chroma lies more than BLEND_SHARE of the way from the rest of the
+# region's to its surroundings' (AROUND px beyond it), up to EDGE_PER_320 px per 320 px of
+# image width (half the widest edge measured).
+EDGE_PER_320 = 4
+BLEND_SHARE = 0.4  # assumed: a ring mostly beyond the object (README: 0.25 and 0.4 compared)
+MIN_CHROMA_STEP = 4.0  # code values: surroundings nearer in chroma show no blend (assumed)
+AROUND = 2
 
 
-def _objects(mask: np.ndarray, k: int) -> tuple[list[np.ndarray], list[int]]:
-    """The pixel masks of each connected region labelled k (8-connected), regions under
-    MIN_OBJECT pixels pooled into one; and each unpooled region's extent (its box's longer
-    side, px)."""
+def edge_width(image_width: int) -> int:
+    """The most px peeled off a labelled region's edge by default: EDGE_PER_320 per 320 px of
+    image width, at least 1."""
+    return max(1, round(EDGE_PER_320 * image_width / 320))
+
+
+def _core(yuv: np.ndarray, region: np.ndarray, box, edge: int) -> tuple[np.ndarray, int]:
+    """The region (bool image) less the rings of its edge that blend with its surroundings
+    (module constants), at most `edge` px and never below MIN_OBJECT px; and the px peeled.
+    The image's border is no edge: the object goes on beyond it."""
+    import cv2
+
+    x, y, w, h = box
+    pad = edge + AROUND
+    y0, y1, x0, x1 = max(y - pad, 0), y + h + pad, max(x - pad, 0), x + w + pad
+    cur: np.ndarray = region[y0:y1, x0:x1].astype(np.uint8)
+    uv = yuv[y0:y1, x0:x1, 1:].astype(float)
+    k = np.ones((3, 3), np.uint8)
+    around = (cv2.dilate(cur, k, iterations=AROUND) > 0) & (cur == 0)
+    if not around.any():
+        return region, 0
+    outside = uv[around].mean(0)
+    peeled = 0
+    while peeled < edge:
+        # erode's default border value counts outside the image as inside the region
+        inner = cv2.erode(cur, k)
+        if np.count_nonzero(inner) < MIN_OBJECT:
+            break
+        rest = uv[inner > 0].mean(0)
+        step = outside - rest
+        if step @ step < MIN_CHROMA_STEP**2:
+            break
+        ring = uv[(cur > 0) & (inner == 0)].mean(0)
+        if (ring - rest) @ step <= BLEND_SHARE * (step @ step):
+            break
+        cur, peeled = inner, peeled + 1
+    if not peeled:
+        return region, 0
+    out = np.zeros_like(region)
+    out[y0:y1, x0:x1] = cur > 0
+    return out, peeled
+
+
+def _objects(
+    mask: np.ndarray, k: int, yuv: np.ndarray, edge: int = 0
+) -> tuple[list[np.ndarray], list[int], list[int]]:
+    """The pixel masks of each connected region labelled k (8-connected), each less the blend
+    at its edge (`_core`, at most `edge` px), regions under MIN_OBJECT pixels pooled into one;
+    and each unpooled region's extent (its box's longer side, px) and px peeled."""
     import cv2
 
     n, labels, stats, _ = components((mask == k).astype(np.uint8))
     big = [i for i in range(1, n) if stats[i, cv2.CC_STAT_AREA] >= MIN_OBJECT]
-    out = [labels == i for i in big]
+    cores = [
+        _core(yuv, labels == i, tuple(int(v) for v in stats[i, :4]), edge)
+        if edge
+        else (labels == i, 0)
+        for i in big
+    ]
+    out = [c for c, _ in cores]
     specks = (labels > 0) & ~np.isin(labels, big)
     if specks.any():
         out.append(specks)
     extents = [int(max(stats[i, cv2.CC_STAT_WIDTH], stats[i, cv2.CC_STAT_HEIGHT])) for i in big]
-    return out, extents
+    return out, extents, [e for _, e in cores]
 
 
 def _weighted_gaussian(px: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -119,13 +183,15 @@ def _two_gaussians(px: np.ndarray, w: np.ndarray) -> list:
     return parts
 
 
-def _samples(pairs: list[tuple[np.ndarray, np.ndarray]], classes: list[str]):
-    """Per class: each labelled object's (N, 3) YUV pixels, their weights (1/N: each object
-    weighs the same), the object's index, and the objects' extents (px)."""
+def _samples(pairs: list[tuple[np.ndarray, np.ndarray]], classes: list[str], edge: int | None):
+    """Per class: each labelled object's (N, 3) YUV pixels less the blend at its edge (at most
+    `edge` px, None: `edge_width`), their weights (1/N: each object weighs the same), the
+    object's index, and the objects' extents and px peeled."""
     samples: dict[str, list[np.ndarray]] = {c: [] for c in classes}
     weights: dict[str, list[np.ndarray]] = {c: [] for c in classes}
     owners: dict[str, list[np.ndarray]] = {c: [] for c in classes}
     extents: dict[str, list[int]] = {c: [] for c in classes}
+    peeled: dict[str, list[int]] = {c: [] for c in classes}
     count = 0
     for yuv, mask in pairs:
         if mask.shape != yuv.shape[:2]:
@@ -133,15 +199,17 @@ def _samples(pairs: list[tuple[np.ndarray, np.ndarray]], classes: list[str]):
                 f"mask size {mask.shape[::-1]} differs from image size {yuv.shape[1::-1]}"
             )
         for k, name in enumerate(classes, start=1):
-            regions, ext = _objects(mask, k)
+            width = edge_width(mask.shape[1]) if edge is None else edge
+            regions, ext, off = _objects(mask, k, yuv, width)
             extents[name] += ext
+            peeled[name] += off
             for obj in regions:
                 px = yuv[obj].reshape(-1, 3).astype(float)
                 samples[name].append(px)
                 weights[name].append(np.full(len(px), 1.0 / len(px)))
                 owners[name].append(np.full(len(px), count))
                 count += 1
-    return samples, weights, owners, extents
+    return samples, weights, owners, extents, peeled
 
 
 def _note_takes(fits: list, models: dict, samples: dict, pairs: list, max_mahalanobis: float):
@@ -172,14 +240,17 @@ def fit_colors(
     classes: list[str],
     max_mahalanobis: float = 3.0,
     max_components: int = 2,
+    edge: int | None = None,
 ) -> tuple[dict[str, dict], list[ClassFit]]:
     """Colour classes from (yuv image, mask) pairs; mask value k (1-based) is classes[k-1], 0 is
     unlabelled. Each labelled region (object) weighs the same, however many pixels it has, so
-    far and small objects shape the class as much as near ones; outliers are trimmed; a class
+    far and small objects shape the class as much as near ones; the rings of its edge whose
+    colour blends with its surroundings are left out (`_core`: at most `edge` px, None:
+    `edge_width` of the image); outliers are trimmed; a class
     gets two Gaussians where one does not fit (two cover clearly more, or as much in under half
     the colour space). Returns the colour entries for a detector file and how each class covers
     its objects and takes the other classes' pixels and the unlabelled ones."""
-    samples, weights, owners, extents = _samples(pairs, classes)
+    samples, weights, owners, extents, peeled = _samples(pairs, classes, edge)
     colors, fits, models = {}, [], {}
     for name in classes:
         px = np.concatenate(samples[name]) if samples[name] else np.zeros((0, 3))
@@ -205,6 +276,7 @@ def fit_colors(
     for f in fits:
         ext = extents[f.name]
         f.across, f.image_width = ((min(ext), max(ext)) if ext else None), width
+        f.edge = int(np.median(peeled[f.name])) if peeled[f.name] else None
     return colors, fits
 
 
