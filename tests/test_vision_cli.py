@@ -168,10 +168,10 @@ def _matches(sel, truth) -> bool:
     return inside or ix * iy >= 0.3 * (area(sel) + area(truth) - ix * iy)
 
 
-@pytest.mark.slow
-def test_a_new_robot_by_the_readme_steps_on_pose_less_real_frames(shared_data, tmp_path):
-    # the 2009 frames without sidecars, colours from 5 masked frames, a detector with an unknown
-    # camera, scored on the other 75 (the README's step-by-step; scripts/rehearse_new_robot.py)
+def _readme_steps(data, tmp_path, **prepare_options) -> tuple[dict, str]:
+    """The README's step-by-step on the 2009 frames without sidecars (colours from the masked
+    frames, a detector with an unknown camera, every method scored on the others;
+    scripts/rehearse_new_robot.py): each method's (TP, FP, FN) on full balls, and the report."""
     import sys
 
     from helpers import REPO
@@ -179,7 +179,7 @@ def test_a_new_robot_by_the_readme_steps_on_pose_less_real_frames(shared_data, t
     sys.path.insert(0, str(REPO / "scripts"))
     from rehearse_new_robot import prepare
 
-    prepare(shared_data / "nao2009", tmp_path, 1.0, False)
+    prepare(data, tmp_path, 1.0, False, **prepare_options)
     steps = [
         ["calibrate-colors", tmp_path / "masked", tmp_path / "masks", "--out", tmp_path / "c.yaml"],
         [
@@ -209,13 +209,32 @@ def test_a_new_robot_by_the_readme_steps_on_pose_less_real_frames(shared_data, t
     for args in steps:
         r = CliRunner().invoke(cli, [str(a) for a in args])
         assert r.exit_code == 0, r.output
-    assert "75 of 75 images: no camera pose" in r.output
-    counts = _counts(tmp_path / "labels.jsonl", tmp_path / "sel.jsonl", full_only=True)
+    return _counts(tmp_path / "labels.jsonl", tmp_path / "sel.jsonl", full_only=True), r.output
+
+
+@pytest.mark.slow
+def test_a_new_robot_by_the_readme_steps_on_pose_less_real_frames(shared_data, tmp_path):
+    # colours from 5 masked frames, scored on the other 75
+    counts, report = _readme_steps(shared_data / "nao2009", tmp_path)
+    assert "75 of 75 images: no camera pose" in report
     tp, fp, fn = counts["gaussian"]
     assert tp + fn == 47  # the 75 frames' full balls
     assert tp / (tp + fp) >= 0.95 and tp / (tp + fn) >= 0.85  # the issue's goal, another robot
     f1 = {m: 2 * t / (2 * t + f + n) for m, (t, f, n) in counts.items()}
     assert f1["gaussian"] >= f1["naive"]
+
+
+@pytest.mark.slow
+def test_masks_painted_past_each_ball_keep_the_readme_steps_precise(shared_data, tmp_path):
+    # 10 frames masked as a person paints them (each ball a disc a pixel past its box): before
+    # region edges were left out of the colour fit, 0.786 / 0.767 on these frames
+    masked = set(range(0, 80, 8))
+    counts, _ = _readme_steps(shared_data / "nao2009", tmp_path, masked=masked, painter=True)
+    tp, fp, fn = counts["gaussian"]
+    assert tp + fn == 43  # the other 70 frames' full balls
+    assert tp / (tp + fp) >= 0.95 and tp / (tp + fn) >= 0.95
+    f1 = {m: 2 * t / (2 * t + f + n) for m, (t, f, n) in counts.items()}
+    assert f1["gaussian"] > f1["naive"]
 
 
 def _counts(labels_path, selections_path, full_only: bool) -> dict:
