@@ -350,3 +350,43 @@ def test_calibrate_colors_reports_the_edge_it_left_out(tmp_path):
     # the edge column: px peeled (median over objects), none with --edge 0
     assert int(rows[False][6]) >= 1 and rows[True][6] == "0"
     assert int(rows[False][2]) < int(rows[True][2]) == int(mask.sum())
+
+
+def test_lens_shading_is_measured_from_the_carpet_across_its_rows():
+    """A carpet whose light falls to 60% in the image corners (Y = Y0 exp(ln(0.6) r^2 / 2), r = 1
+    at the middle of each edge) and, independently, from 80 at the image's top row to 160 at its
+    bottom (its distance): the corners' share is 0.6; without shading 1.0."""
+    from engine.vision.lens import corner_light
+
+    h, w = 120, 160
+    yy, xx = np.mgrid[0:h, 0:w]
+    r2 = ((xx + 0.5 - w / 2) / (w / 2)) ** 2 + ((yy + 0.5 - h / 2) / (h / 2)) ** 2
+    rows = 80 + 80 * yy / (h - 1)
+    mask = np.full((h, w), 2, np.uint8)
+    mask[:30] = 0  # the wall above the carpet, not labelled
+    for corners, expect in ((0.6, 0.6), (1.0, 1.0)):
+        yuv = np.zeros((h, w, 3), np.uint8)
+        yuv[..., 0] = np.rint(rows * np.exp(np.log(corners) * r2 / 2))
+        yuv[..., 1:] = (110, 120)
+        assert corner_light([(yuv, mask)], 2) == pytest.approx(expect, abs=0.01)
+    assert corner_light([(yuv, np.zeros((h, w), np.uint8))], 2) is None  # no carpet
+
+
+def test_calibrate_colors_notes_dark_image_corners(tmp_path):
+    imgs, masks = tmp_path / "img", tmp_path / "mask"
+    imgs.mkdir()
+    masks.mkdir()
+    h, w = 120, 160
+    yy, xx = np.mgrid[0:h, 0:w]
+    r2 = ((xx + 0.5 - w / 2) / (w / 2)) ** 2 + ((yy + 0.5 - h / 2) / (h / 2)) ** 2
+    for corners in (0.4, 0.9):
+        yuv = np.zeros((h, w, 3), np.uint8)
+        yuv[..., 0] = np.rint(150 * np.exp(np.log(corners) * r2 / 2))
+        yuv[..., 1:] = (110, 120)
+        Image.fromarray(yuv_to_rgb(yuv)).save(imgs / "a.png")
+        Image.fromarray(np.ones((h, w), np.uint8)).save(masks / "a.png")
+        args = ["calibrate-colors", imgs, masks, "--classes", "green", "--out", tmp_path / "c"]
+        r = CliRunner().invoke(cli, [str(a) for a in args])
+        assert r.exit_code == 0, r.output
+        assert f"lens shading: the image corners keep {corners:.0%}" in r.stdout
+        assert ("mask a frame with a ball in a corner" in r.stderr) == (corners < 0.6)

@@ -117,6 +117,7 @@ def calibrate_colors(
         else "edge: px left out at an object's edge (median), where its colour blends with what "
         f"lies beyond it; at most {span} px (--edge)"
     )
+    _lens_note(pairs, names)
     if not colors:
         fail("no colour class had enough labelled pixels")
     text = (
@@ -124,6 +125,26 @@ def calibrate_colors(
         f"{len(pairs)} image(s) in {images}\n" + yaml.safe_dump({"colors": colors}, sort_keys=False)
     )
     write_out(out, text)
+
+
+def _lens_note(pairs: list, names: list[str]) -> None:
+    """How much light the image corners keep, from the carpet (`green`) masks; a note when so
+    little that a corner ball may fall outside the classes."""
+    from engine.vision.lens import DARK_CORNERS, corner_light
+
+    if "green" not in names:
+        return
+    share = corner_light(pairs, names.index("green") + 1)
+    if share is None:
+        return
+    click.echo(f"lens shading: the image corners keep {share:.0%} of the centre's light (green)")
+    if share < DARK_CORNERS:
+        click.echo(
+            f"villa: note: the image corners keep {share:.0%} of the centre's light: a ball in "
+            "a corner is darker than the masked ones and may fall outside the colour classes; "
+            "mask a frame with a ball in a corner",
+            err=True,
+        )
 
 
 def _coverage_table(fits) -> None:
