@@ -20,7 +20,7 @@ def corner_light(pairs: list[tuple[np.ndarray, np.ndarray]], k: int) -> float | 
     1 at the middle of each edge, so a corner lies at r^2 = 2) with one intercept per row of
     each frame (the carpet's light changes with its distance, which the row gives), so the
     slope comes from the light across each row; exp(2 x slope), None for too few pixels."""
-    bands, r2s, logs = [], [], []
+    row_ids, r2s, logs = [], [], []
     for i, (yuv, mask) in enumerate(pairs):
         h, w = mask.shape
         rows, cols = np.nonzero(mask == k)
@@ -28,13 +28,13 @@ def corner_light(pairs: list[tuple[np.ndarray, np.ndarray]], k: int) -> float | 
         if not len(rows):
             continue
         r2s.append(((cols + 0.5 - w / 2) / (w / 2)) ** 2 + ((rows + 0.5 - h / 2) / (h / 2)) ** 2)
-        bands.append(rows + h * i)
+        row_ids.append(rows + h * i)  # each frame's rows apart
         logs.append(np.log(np.maximum(yuv[rows, cols, 0].astype(float), 1.0)))
-    if sum(len(b) for b in bands) < MIN_PIXELS:
+    if sum(len(b) for b in row_ids) < MIN_PIXELS:
         return None
-    band, r2, y = np.concatenate(bands), np.concatenate(r2s), np.concatenate(logs)
+    row_id, r2, y = np.concatenate(row_ids), np.concatenate(r2s), np.concatenate(logs)
     # the slope within the rows: each row's mean taken out of r^2 and log Y alike
-    _, inv = np.unique(band, return_inverse=True)
+    _, inv = np.unique(row_id, return_inverse=True)
     counts = np.bincount(inv)
     dr = r2 - (np.bincount(inv, r2) / counts)[inv]
     dy = y - (np.bincount(inv, y) / counts)[inv]
