@@ -109,7 +109,7 @@ def calibrate_colors(
         fail(f"no image in {images} has a mask in {masks}")
     colors, fits = fit_colors(pairs, names, max_mahalanobis, max_components, edge)
     _coverage_table(fits)
-    most = [edge_width(m.shape[1]) if edge is None else edge for _, m in pairs]
+    most = [edge_width(m.shape[1], edge) for _, m in pairs]
     span = f"{min(most)}" if min(most) == max(most) else f"{min(most)}-{max(most)}"
     click.echo(
         "edge: every labelled pixel kept (--edge 0)"

@@ -69,10 +69,10 @@ MIN_CHROMA_STEP = 4.0  # code values: surroundings nearer in chroma show no blen
 AROUND = 2
 
 
-def edge_width(image_width: int) -> int:
-    """The most px peeled off a labelled region's edge by default: EDGE_PER_320 per 320 px of
-    image width, at least 1."""
-    return max(1, round(EDGE_PER_320 * image_width / 320))
+def edge_width(image_width: int, edge: int | None = None) -> int:
+    """The most px peeled off a labelled region's edge: `edge` if given, by default
+    EDGE_PER_320 per 320 px of image width, at least 1."""
+    return max(1, round(EDGE_PER_320 * image_width / 320)) if edge is None else edge
 
 
 def _core(yuv: np.ndarray, region: np.ndarray, box, edge: int) -> tuple[np.ndarray, int]:
@@ -199,8 +199,7 @@ def _samples(pairs: list[tuple[np.ndarray, np.ndarray]], classes: list[str], edg
                 f"mask size {mask.shape[::-1]} differs from image size {yuv.shape[1::-1]}"
             )
         for k, name in enumerate(classes, start=1):
-            width = edge_width(mask.shape[1]) if edge is None else edge
-            regions, ext, off = _objects(mask, k, yuv, width)
+            regions, ext, off = _objects(mask, k, yuv, edge_width(mask.shape[1], edge))
             extents[name] += ext
             peeled[name] += off
             for obj in regions:
