@@ -82,27 +82,36 @@ def main() -> None:
 def raw_yuyv(frames, det, config, k, cam) -> None:
     """Issue 12: from raw YUYV bytes, CPU time on one core, beside the limit measured in the same
     run: a bare colour-table lookup + connected components of the ball colour."""
+    from engine.config.detectors import LensShading
     from engine.vision.colors import compile_colors
     from engine.vision.images import decode_yuyv, encode_yuyv
 
     raws = [encode_yuyv(f.yuv) for f in frames]
     table = compile_colors(det.colors)
     orange = table.id(det.ball.color)
+    # the 2009 camera's own shading taken out, as `calibrate-colors` writes it for a new camera
+    flat = det.model_copy(update={"lens_shading": LensShading(corner_light=0.68)})
 
-    def pipeline() -> None:
+    def run(detector) -> None:
         for i, raw in enumerate(raws):
             f = Frame(f"f{i}", decode_yuyv(raw, 640, 480), k, cam, "sidecar")
-            m = measure_frame(f, det, config.field, ("ball",))
-            select(m.candidates["ball"], det.ball, "gaussian")
+            m = measure_frame(f, detector, config.field, ("ball",))
+            select(m.candidates["ball"], detector.ball, "gaussian")
+
+    def pipeline() -> None:
+        run(det)
+
+    def lens() -> None:
+        run(flat)
 
     def bare() -> None:
         for raw in raws:
             bare_detection(table, orange, decode_yuyv(raw, 640, 480))
 
-    for fn in (pipeline, bare):
+    for fn in (pipeline, bare, lens):
         fn()  # warm-up
     out = {}
-    for name, fn in (("pipeline", pipeline), ("bare", bare)):
+    for name, fn in (("pipeline", pipeline), ("bare", bare), ("lens", lens)):
         cpu = []
         for _ in range(3):
             t0 = time.process_time()
@@ -113,6 +122,10 @@ def raw_yuyv(frames, det, config, k, cam) -> None:
         f"ball pipeline from raw YUYV 640x480, CPU time: {out['pipeline']:,.0f} frames/s "
         f"(target >= 200); bare colour table + components, same run: {out['bare']:,.0f} "
         f"frames/s; ratio {out['bare'] / out['pipeline']:.2f} (target <= 1.5)"
+    )
+    print(
+        f"the same with the lens shading taken out (lens_shading, corners at 68%): "
+        f"{out['lens']:,.0f} frames/s; ratio to the bare pass {out['bare'] / out['lens']:.2f}"
     )
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)

@@ -57,6 +57,9 @@ def main() -> None:
     # the masks take pixels by colour thresholds and a ball's inner 80%: no edge of a region
     # blends with its surroundings (0: as detectors/nao2009.yaml was fitted)
     ap.add_argument("--edge", default="0", help="calibrate-colors --edge (default 0)")
+    # detectors/nao2009.yaml was fitted to the frames as the camera gave them, its corners at
+    # 68% of the centre's light (`auto` takes that out, as a new team's calibration does)
+    ap.add_argument("--lens-shading", default="off", help="calibrate-colors --lens-shading")
     a = ap.parse_args()
     data, out = a.data, a.out
     labels = {
@@ -86,6 +89,8 @@ def main() -> None:
                 "orange,green,white",
                 "--edge",
                 a.edge,
+                "--lens-shading",
+                a.lens_shading,
                 "--out",
                 str(out),
             ],

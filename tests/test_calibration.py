@@ -372,21 +372,116 @@ def test_lens_shading_is_measured_from_the_carpet_across_its_rows():
     assert corner_light([(yuv, np.zeros((h, w), np.uint8))], 2) is None  # no carpet
 
 
-def test_calibrate_colors_notes_dark_image_corners(tmp_path):
+def table(colors: dict):
+    """The colour table of a colours file's `colors:`."""
+    model = TypeAdapter(ColorClass).validate_python
+    return compile_colors({n: model(c) for n, c in colors.items()})
+
+
+def shaded(yuv: np.ndarray, corners: float) -> np.ndarray:
+    """The frame as a lens whose corners keep `corners` of the centre's light sees it: Y and
+    the chroma offsets scaled by corners^(r^2 / 2), r = 1 at the middle of each edge."""
+    h, w = yuv.shape[:2]
+    yy, xx = np.mgrid[0:h, 0:w]
+    r2 = ((xx + 0.5 - w / 2) / (w / 2)) ** 2 + ((yy + 0.5 - h / 2) / (h / 2)) ** 2
+    g = corners ** (r2 / 2)
+    out = yuv.astype(float) * g[..., None]
+    out[..., 1:] += (128 * (1 - g))[..., None]
+    return np.clip(np.rint(out), 0, 255).astype(np.uint8)
+
+
+def test_flatten_takes_out_the_lens_shading_it_models():
+    from engine.vision.lens import flatten
+
+    yuv = np.empty((48, 64, 3), np.uint8)
+    yuv[:] = (150, 90, 180)
+    yuv[:, :32] = (120, 110, 120)
+    for corners in (0.4, 0.7):
+        back = flatten(shaded(yuv, corners), corners)
+        # the shaded frame's rounding, brightened by up to 1 / 0.4
+        assert np.abs(back.astype(int) - yuv).max() <= 2
+    assert flatten(yuv, 1.0) is yuv
+
+
+def test_calibrate_colors_takes_dark_image_corners_out(tmp_path):
+    """A carpet and a ball masked in the image's middle under a lens whose corners keep 40% of
+    the light, and an unmasked ball near a corner: by default the shading is measured, taken
+    out before fitting and written with the colours, so the corner ball is orange in the frame
+    flattened by it; with --lens-shading off the corner ball (about half the light) is not,
+    and a note says so. Lighter shading (95%) is left in."""
+    import yaml
+
+    from engine.vision.lens import flatten
+
     imgs, masks = tmp_path / "img", tmp_path / "mask"
     imgs.mkdir()
     masks.mkdir()
     h, w = 120, 160
     yy, xx = np.mgrid[0:h, 0:w]
-    r2 = ((xx + 0.5 - w / 2) / (w / 2)) ** 2 + ((yy + 0.5 - h / 2) / (h / 2)) ** 2
-    for corners in (0.4, 0.9):
-        yuv = np.zeros((h, w, 3), np.uint8)
-        yuv[..., 0] = np.rint(150 * np.exp(np.log(corners) * r2 / 2))
-        yuv[..., 1:] = (110, 120)
-        Image.fromarray(yuv_to_rgb(yuv)).save(imgs / "a.png")
-        Image.fromarray(np.ones((h, w), np.uint8)).save(masks / "a.png")
-        args = ["calibrate-colors", imgs, masks, "--classes", "green", "--out", tmp_path / "c"]
-        r = CliRunner().invoke(cli, [str(a) for a in args])
+    middle = (xx - 80) ** 2 + (yy - 60) ** 2 < 10**2
+    corner = (xx - 20) ** 2 + (yy - 18) ** 2 < 10**2
+    rng = np.random.default_rng(2)
+    flat = rng.normal((120, 110, 118), 2.0, (h, w, 3))
+    for ball in (middle, corner):
+        flat[ball] = rng.normal((150, 90, 180), 2.0, (ball.sum(), 3))
+    flat = np.clip(flat, 0, 255).astype(np.uint8)
+    mask = np.where(middle, 1, 2).astype(np.uint8)
+    mask[corner] = 0
+    Image.fromarray(mask).save(masks / "a.png")
+
+    def calibrate(corners, *extra):
+        Image.fromarray(yuv_to_rgb(shaded(flat, corners))).save(imgs / "a.png")
+        out = tmp_path / "c.yaml"
+        args = ["calibrate-colors", imgs, masks, "--classes", "orange,green", "--out", out]
+        r = CliRunner().invoke(cli, [str(a) for a in [*args, *extra]])
         assert r.exit_code == 0, r.output
         assert f"lens shading: the image corners keep {corners:.0%}" in r.stdout
-        assert ("mask a frame with a ball in a corner" in r.stderr) == (corners < 0.6)
+        return r, yaml.safe_load(out.read_text())
+
+    r, fitted = calibrate(0.4)
+    assert fitted["lens_shading"]["corner_light"] == pytest.approx(0.4, abs=0.03)
+    assert "taken out of the frames before fitting" in r.stdout and "corner" not in r.stderr
+    frame = flatten(shaded(flat, 0.4), fitted["lens_shading"]["corner_light"])
+    orange = table(fitted["colors"]).classify(frame) == 1
+    assert orange[corner].mean() > 0.9 and orange[middle].mean() > 0.9
+    r, kept = calibrate(0.4, "--lens-shading", "off")
+    assert "lens_shading" not in kept and "mask a frame with a ball in a corner" in r.stderr
+    orange = table(kept["colors"]).classify(shaded(flat, 0.4)) == 1
+    assert orange[corner].mean() < 0.1 and orange[middle].mean() > 0.9
+    r, light = calibrate(0.95)
+    assert "lens_shading" not in light and "taken out" not in r.stdout
+    r, given = calibrate(0.4, "--lens-shading", "0.5")
+    assert given["lens_shading"] == {"corner_light": 0.5}
+    args = ["calibrate-colors", imgs, masks, "--out", tmp_path / "x", "--lens-shading", "dark"]
+    r = CliRunner().invoke(cli, [str(a) for a in args])
+    assert r.exit_code == 2 and "none of auto, off or a share" in r.output
+    assert not (tmp_path / "x").exists()
+
+
+def test_a_detector_with_lens_shading_classifies_the_flattened_frame(det, shipped):
+    """A ball near a frame's corner under a lens keeping 40% of the light, in a detector with
+    narrow classes (as calibrated from one camera's frames): orange once the detector's lens
+    shading takes it out, not before."""
+    from engine.config.detectors import LensShading
+    from engine.kinematics import Intrinsics
+    from engine.vision.detect import frame_scene
+    from engine.vision.images import Frame
+
+    h, w = 120, 160
+    yy, xx = np.mgrid[0:h, 0:w]
+    ball = (xx - 20) ** 2 + (yy - 18) ** 2 < 10**2
+    flat = np.empty((h, w, 3), np.uint8)
+    flat[:] = (120, 110, 118)
+    flat[ball] = (150, 90, 180)
+    frame = Frame("x.png", shaded(flat, 0.4), Intrinsics.from_fov(1.0, 0.78, w, h), None, "none")
+    model = TypeAdapter(ColorClass).validate_python
+    colors = {
+        name: model({"model": "gaussian", "mean": mean, "covariance": np.diag([25.0] * 3).tolist()})
+        for name, mean in (("orange", [150, 90, 180]), ("green", [120, 110, 118]),
+                           ("white", [220, 128, 128]))
+    }  # fmt: skip
+    for lens, share in ((None, 0.0), (LensShading(corner_light=0.4), 1.0)):
+        narrow = det.model_copy(update={"colors": colors, "lens_shading": lens})
+        scene = frame_scene(frame, narrow, shipped.field)
+        orange = scene.class_map[ball] == scene.colors.id("orange")
+        assert orange.mean() == pytest.approx(share, abs=0.05)

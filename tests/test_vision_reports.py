@@ -504,6 +504,20 @@ def test_detector_new_writes_a_valid_detector(tree, tmp_path):
     chromatic.write_text(yaml.safe_dump({"colors": default["colors"]}))
     r = run("--root", tree, "detector", "new", "lit2", "--colors", chromatic, "--auto-gain")
     assert r.exit_code == 0 and "from grey" not in r.stdout, r.output
+    # colours fitted to flattened frames keep their lens shading in the detector
+    flattened = tmp_path / "flattened.yaml"
+    flattened.write_text(
+        yaml.safe_dump({"colors": nao["colors"], "lens_shading": {"corner_light": 0.4}})
+    )
+    r = run("--root", tree, "detector", "new", "vig", "--colors", flattened)
+    assert r.exit_code == 0, r.output
+    vig = yaml.safe_load((tree / "detectors" / "vig.yaml").read_text())
+    assert vig["lens_shading"] == {"corner_light": 0.4} and "lens_shading" not in lit
+    flattened.write_text(
+        yaml.safe_dump({"colors": nao["colors"], "lens_shading": {"corner_light": 1.5}})
+    )
+    r = run("--root", tree, "detector", "new", "bad", "--colors", flattened)
+    assert r.exit_code == 1 and "lens_shading.corner_light" in r.output
     no_carpet = tmp_path / "no_carpet.yaml"
     no_carpet.write_text(yaml.safe_dump({"colors": {"orange": nao["colors"]["orange"]}}))
     r = run("--root", tree, "detector", "new", "y", "--colors", no_carpet, "--auto-gain")

@@ -3,6 +3,7 @@ labelled frames of a team's own robot and hall."""
 
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 
@@ -76,6 +77,16 @@ def class_names(value: str) -> list[str]:
     "with what lies beyond it (default: 4 per 320 px of image width; 0 keeps every pixel, for "
     "exact masks such as rendered ones).",
 )
+@click.option(
+    "--lens-shading",
+    "lens",
+    default="auto",
+    show_default=True,
+    callback=lambda ctx, param, value: lens_choice(value),
+    help="Take the lens shading out of the frames before fitting and write it with the colours: "
+    "auto (measured from the carpet masks, taken out when the corners keep under 90% of the "
+    "centre's light), off, or the share of the centre's light the corners keep, e.g. 0.6.",
+)
 @MAX_PIXELS_OPTION
 def calibrate_colors(
     images: Path,
@@ -86,6 +97,7 @@ def calibrate_colors(
     max_mahalanobis: float,
     max_components: int,
     edge: int | None,
+    lens: str | float,
     max_pixels: int,
 ) -> None:
     """Fit colour classes from images and masks of the same names (a mask pixel's value names
@@ -107,6 +119,11 @@ def calibrate_colors(
     pairs = (_cutout_pairs if cutouts else _index_pairs)(frames, masks, names, max_pixels)
     if not pairs:
         fail(f"no image in {images} has a mask in {masks}")
+    corner = _lens(pairs, names, lens)
+    if corner is not None:
+        from engine.vision.lens import flatten
+
+        pairs = [(flatten(yuv, corner), mask) for yuv, mask in pairs]
     colors, fits = fit_colors(pairs, names, max_mahalanobis, max_components, edge)
     _coverage_table(fits)
     most = [edge_width(m.shape[1], edge) for _, m in pairs]
@@ -117,34 +134,58 @@ def calibrate_colors(
         else "edge: px left out at an object's edge (median), where its colour blends with what "
         f"lies beyond it; at most {span} px (--edge)"
     )
-    _lens_note(pairs, names)
     if not colors:
         fail("no colour class had enough labelled pixels")
+    data: dict = {"colors": colors}
+    if corner is not None:
+        data["lens_shading"] = {"corner_light": round(corner, 3)}
     text = (
         "# Colour classes fitted by `villa calibrate-colors` from "
-        f"{len(pairs)} image(s) in {images}\n" + yaml.safe_dump({"colors": colors}, sort_keys=False)
+        f"{len(pairs)} image(s) in {images}\n" + yaml.safe_dump(data, sort_keys=False)
     )
     write_out(out, text)
 
 
-def _lens_note(pairs: list, names: list[str]) -> None:
-    """How much light the image corners keep, from the carpet (`green`) masks; a note when so
-    little that a corner ball may fall outside the classes."""
-    from engine.vision.lens import DARK_CORNERS, corner_light
+def lens_choice(value: str) -> str | float:
+    if value in ("auto", "off"):
+        return value
+    try:
+        share = float(value)
+    except ValueError:
+        share = math.nan
+    if not 0.05 < share <= 1:
+        raise click.BadParameter(
+            f"'{value}' is none of auto, off or a share of the centre's light over 0.05 and at "
+            "most 1 (e.g. 0.6)"
+        )
+    return share
 
-    if "green" not in names:
-        return
-    share = corner_light(pairs, names.index("green") + 1)
-    if share is None:
-        return
-    click.echo(f"lens shading: the image corners keep {share:.0%} of the centre's light (green)")
-    if share < DARK_CORNERS:
+
+def _lens(pairs: list, names: list[str], lens: str | float) -> float | None:
+    """The corner light to take out of the frames (None: none), after a line on how much
+    light the image corners keep, measured from the carpet (`green`) masks, and a note when
+    it is so little, and left in, that a corner ball may fall outside the classes."""
+    from engine.vision.lens import DARK_CORNERS, corner_light, to_correct
+
+    share = corner_light(pairs, names.index("green") + 1) if "green" in names else None
+    corner = to_correct(share, lens)
+    if share is not None:
+        click.echo(
+            f"lens shading: the image corners keep {share:.0%} of the centre's light (green)"
+        )
+    if corner is not None:
+        click.echo(
+            f"lens shading: taken out of the frames before fitting (corners at {corner:.0%}; "
+            "written as lens_shading with the colours)"
+        )
+    elif share is not None and share < DARK_CORNERS:
         click.echo(
             f"villa: note: the image corners keep {share:.0%} of the centre's light: a ball in "
             "a corner is darker than the masked ones and may fall outside the colour classes; "
-            "mask a frame with a ball in a corner",
+            "take the shading out (--lens-shading auto) or mask a frame with a ball in a corner",
             err=True,
         )
+    return corner
 
 
 def _coverage_table(fits) -> None:

@@ -108,14 +108,14 @@ def new(
         raise click.BadParameter("use letters, digits, '_', '-' and '.'", param_hint="NAME")
     config = load_config(ctx)
     _, tmpl = pick_detector(config, template)
-    colors = _read_colors(colors_file)
+    colors, lens = _read_colors(colors_file)
     cam: dict[str, Any] = {"fov": _fov(fov), "height": camera_height, "known": camera != "unknown"}
     if camera != "unknown":
         cam.update(name=camera, pitch=None if camera_pitch is None else math.radians(camera_pitch))
     diameter = ball_diameter if ball_diameter is not None else tmpl.ball_diameter
     if auto_gain and "green" not in colors:
         fail(f"{colors_file}: --auto-gain follows the carpet class 'green', which it lacks")
-    data = new_detector(colors, tmpl, diameter, cam, auto_gain)
+    data = new_detector(colors, tmpl, diameter, cam, auto_gain, lens)
     try:
         det = DetectorConfig.model_validate(data)
     except ValidationError as exc:
@@ -146,9 +146,10 @@ def new(
     click.echo(f"valid: {target}")
 
 
-def _read_colors(colors_file: Path) -> dict:
-    """The colours file's `colors:` section (through the loader every config file goes through:
-    size, alias and file-kind limits), or a one-line failure."""
+def _read_colors(colors_file: Path) -> tuple[dict, Any]:
+    """The colours file's `colors:` and `lens_shading:` sections (the colours were fitted to
+    frames flattened by it), through the loader every config file goes through (size, alias
+    and file-kind limits), or a one-line failure."""
     from engine.config.yaml_loader import YamlProblem, load_document
 
     try:
@@ -158,7 +159,7 @@ def _read_colors(colors_file: Path) -> dict:
     colors = data.get("colors") if isinstance(data, dict) else None
     if not isinstance(colors, dict) or not colors:
         fail(f"{colors_file}: no colors: section; write one with `villa calibrate-colors`")
-    return colors
+    return colors, data.get("lens_shading")
 
 
 def _write_validated(target: Path, text: str) -> None:

@@ -267,6 +267,21 @@ class AutoGain(ConfigModel):
     )
 
 
+class LensShading(ConfigModel):
+    """The camera's lens shading (vignetting), taken out of every frame before classifying:
+    light falls from the image centre as corner_light^(r^2 / 2), r the distance from the
+    centre (r^2 is 1 at the middle of each edge, 2 at a corner), so each pixel is brightened by
+    the inverse, Y and the chroma offsets U - 128, V - 128 alike. `villa calibrate-colors`
+    measures it from the carpet's masks and fits the colours to the flattened frames."""
+
+    corner_light: Number = described(
+        "Share of the image centre's light an image corner keeps (1: no shading)",
+        "share",
+        gt=0.05,
+        le=1,
+    )
+
+
 class CameraDefaults(ConfigModel):
     """Camera used for images without a sidecar."""
 
@@ -318,6 +333,11 @@ class DetectorConfig(ConfigModel):
     colors: dict[str, ColorClass] = Field(min_length=1, description="Colour classes by name")
     auto_gain: AutoGain | None = Field(
         default=None, description="Follow the hall's brightness per frame (null: off)"
+    )
+    lens_shading: LensShading | None = Field(
+        default=None,
+        description="The camera's lens shading, taken out of each frame (null: none); the "
+        "colours must be fitted to frames flattened the same way",
     )
     ball: ObjectDetector | None = Field(default=None, description="Ball detector")
     robot: ObjectDetector | None = Field(default=None, description="Robot (jersey) detector")

@@ -17,12 +17,19 @@ def components(mask: np.ndarray) -> tuple[int, np.ndarray, np.ndarray, np.ndarra
     centroids, as cv2.connectedComponentsWithStats. By Grana's block-based algorithm on one
     thread: the same labels as OpenCV's default, in a third of its CPU time on one thread, and
     OpenCV's worker threads only spin on images this small (villa parallelises by processes)."""
+    cv2 = cv2_one_thread()
+    return cv2.connectedComponentsWithStatsWithAlgorithm(mask, 8, cv2.CV_32S, cv2.CCL_GRANA)
+
+
+def cv2_one_thread():
+    """OpenCV, its worker threads off: they only spin on images this small (villa
+    parallelises by processes)."""
     import cv2
 
     if not _ONE_THREAD:
         cv2.setNumThreads(1)
         _ONE_THREAD.append(True)
-    return cv2.connectedComponentsWithStatsWithAlgorithm(mask, 8, cv2.CV_32S, cv2.CCL_GRANA)
+    return cv2
 
 
 @dataclass(frozen=True)

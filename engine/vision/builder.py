@@ -14,13 +14,15 @@ def new_detector(
     ball_diameter: float | None,
     camera: dict,
     auto_gain: bool = False,
+    lens_shading: dict | None = None,
 ) -> dict:
     """The new detector as plain data: `colors` (a colours file's `colors:`), the template's
     objects and statistics (only objects whose colour class the new colours define), the ball
     diameter (m; None: the field's) and the camera (name, fov rad, height m, pitch rad, each
     missing or None for the template's; `known` False: the standing pose is unknown, so frames
     without a pose in their sidecar get no pose features) and, with
-    `auto_gain`, a lighting gain followed frame by frame from the carpet class `green`. The
+    `auto_gain`, a lighting gain followed frame by frame from the carpet class `green`, and the
+    colours file's lens shading (its colours were fitted to frames flattened by it). The
     velocity gate is the default one, not the template's."""
     out: dict = {}
     if ball_diameter is not None:
@@ -33,6 +35,8 @@ def new_detector(
     out["colors"] = colors
     if auto_gain:
         out["auto_gain"] = {"reference": "green"}
+    if lens_shading is not None:
+        out["lens_shading"] = lens_shading
     for obj in ("ball", "robot", "penalty_cross"):
         od = template.__dict__.get(obj)
         if od is not None and od.color in colors:

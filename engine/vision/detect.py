@@ -29,6 +29,7 @@ from .features import (
 )
 from .fitness import FeatureScore, passes_checks, passes_sequential, score_features
 from .images import Frame
+from .lens import flatten
 from .robot_cross_features import cross_features, robot_features
 
 OBJECTS = ("ball", "robot", "penalty_cross")
@@ -61,12 +62,16 @@ class FrameMeasurement:
 
 
 def frame_scene(frame: Frame, detector: DetectorConfig, field_cfg: FieldConfig) -> Scene:
-    """The frame classified by the detector's colour table (lit by the frame's estimated gain
-    when the detector has `auto_gain`), with its camera and what the features need."""
+    """The frame classified by the detector's colour table (its lens shading taken out first,
+    lit by the frame's estimated gain when the detector has `auto_gain`), with its camera and
+    what the features need."""
+    yuv = frame.yuv
+    if detector.lens_shading is not None:
+        yuv = flatten(yuv, detector.lens_shading.corner_light)
     gain = 1.0
     if detector.auto_gain is not None and detector.auto_gain.reference in detector.colors:
         ref = detector.colors[detector.auto_gain.reference]
-        gain = estimate_gain(frame.yuv, ref, detector.auto_gain)
+        gain = estimate_gain(yuv, ref, detector.auto_gain)
     ball = detector.ball
     # a ball that grows over its dark side is also looked for in shadow (its colour's shade)
     shade = (
@@ -75,15 +80,15 @@ def frame_scene(frame: Frame, detector: DetectorConfig, field_cfg: FieldConfig) 
         else None
     )
     colors = lit_table(detector.colors, gain, shade)
-    cells = colors.cells(frame.yuv)
+    cells = colors.cells(yuv)
     return Scene(
-        colors.classify(frame.yuv, cells),
+        colors.classify(yuv, cells),
         colors,
         frame.intrinsics,
         frame.camera,
         field_cfg,
         frame.robot_pose,
-        frame.yuv,
+        yuv,
         ball.chroma_tolerance if ball is not None else 0.0,
         detector.own_feet,
         cells,
