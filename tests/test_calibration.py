@@ -485,3 +485,35 @@ def test_a_detector_with_lens_shading_classifies_the_flattened_frame(det, shippe
         scene = frame_scene(frame, narrow, shipped.field)
         orange = scene.class_map[ball] == scene.colors.id("orange")
         assert orange.mean() == pytest.approx(share, abs=0.05)
+
+
+def test_calibrate_colors_notes_a_class_of_few_objects(tmp_path):
+    """Two orange balls in the masks: too few for how the colour varies between balls, and
+    the report says so; five: no note. The carpet (one region) is not judged by its count."""
+    from engine.vision.calibrate import FEW_OBJECTS
+
+    assert FEW_OBJECTS == 5
+    imgs, masks = tmp_path / "img", tmp_path / "mask"
+    imgs.mkdir()
+    masks.mkdir()
+    for balls in (2, 5):
+        parts = [(2, (120, 110, 118), slice(0, 60), slice(0, 80))]
+        parts += [
+            (1, (150, 90, 180), slice(5, 15), slice(15 * i, 15 * i + 10)) for i in range(balls)
+        ]
+        yuv, mask = image(parts)
+        Image.fromarray(yuv_to_rgb(yuv)).save(imgs / "a.png")
+        Image.fromarray(mask).save(masks / "a.png")
+        args = [
+            "calibrate-colors",
+            imgs,
+            masks,
+            "--classes",
+            "orange,green",
+            "--out",
+            tmp_path / "c",
+        ]
+        r = CliRunner().invoke(cli, [str(a) for a in args])
+        assert r.exit_code == 0, r.output
+        noted = "orange is fitted from 2 objects" in r.stderr
+        assert noted == (balls == 2) and "green is fitted" not in r.stderr, r.stderr

@@ -190,6 +190,8 @@ def _lens(pairs: list, names: list[str], lens: str | float) -> float | None:
 
 def _coverage_table(fits) -> None:
     """Per class: objects, pixels, model, how much of its objects it covers, what it takes."""
+    from engine.vision.calibrate import FEW_OBJECTS
+
     click.echo(
         f"{'class':<10}{'objects':>8}{'pixels':>10}  {'model':<14}{'covers':>7}{'worst':>7}"
         f"{'edge':>5}  takes of the other classes (and of the unlabelled pixels)"
@@ -204,6 +206,14 @@ def _coverage_table(fits) -> None:
             f"{f.worst:>7.0%}{'-' if f.edge is None else f.edge:>5}  {takes}"
         )
     for f in fits:
+        if f.few:
+            click.echo(
+                f"villa: note: {f.name} is fitted from {plural(f.objects, 'object')}: how its "
+                "colour varies from one object to the next (light, distance, blur) rests on so "
+                "few that another's may fall outside the class; mask frames that hold "
+                f"{FEW_OBJECTS} or more",
+                err=True,
+            )
         if f.only_near and f.across is not None:
             click.echo(
                 f"villa: note: every {f.name} object in the masks is {f.across[0]} px across or "

@@ -39,6 +39,14 @@ class ClassFit:
     edge: int | None = None  # px peeled off an object's edge as a blend (median over objects)
 
     @property
+    def few(self) -> bool:
+        """Fitted from fewer than FEW_OBJECTS objects, none spanning half the image width (as a
+        carpet does, its light changing across it): how the colour varies from one object to
+        the next (light, distance, blur) rests on too few of them to cover another's."""
+        wide = self.across is not None and self.across[1] >= 0.5 * self.image_width
+        return self.coverage is not None and self.objects < FEW_OBJECTS and not wide
+
+    @property
     def only_near(self) -> bool:
         """The class labels objects (none spans half the image width, as a carpet would), and
         every one spans FAR_OBJECT of the image width or more: the masks hold no far (small)
@@ -55,6 +63,10 @@ UNLABELLED, UNLABELLED_STEP = "unlabelled", 7
 MIN_OBJECT = 20  # px: smaller regions (specks of a painted or thresholded mask) are pooled
 # assumed: an object spanning under a tenth of the image width is a far one (a ball 2-3 m away)
 FAR_OBJECT = 0.1
+# assumed: a class needs this many objects for its spread between objects; the 2009 rehearsal's
+# five masked frames hold three whole balls, whose orange class (V sd 2.5) leaves out two balls
+# of the log with V 6-11 above its mean, which ten masked frames (seven balls) cover
+FEW_OBJECTS = 5
 # A labelled region's edge may blend with what lies beyond it (a soft or JPEG-shared chroma
 # edge, a mask painted past the object): across the 2009 frames' balls the chroma takes 4-8 px
 # from 90% to 10% of its step (V along six balls' centre rows, 320 px wide), half of it inside
