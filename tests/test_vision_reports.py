@@ -513,6 +513,13 @@ def test_detector_new_writes_a_valid_detector(tree, tmp_path):
     assert r.exit_code == 0, r.output
     vig = yaml.safe_load((tree / "detectors" / "vig.yaml").read_text())
     assert vig["lens_shading"] == {"corner_light": 0.4} and "lens_shading" not in lit
+    frames = tmp_path / "frames"
+    frames.mkdir()
+    Image.new("RGB", (80, 60), (90, 140, 60)).save(frames / "a.png")
+    for name, said in (("vig", True), ("ours", False)):
+        r = run("--root", tree, "score-detections", frames, "--detector", name)
+        assert r.exit_code == 0, r.output
+        assert ("lens shading taken out of every frame (its corners at 40%" in r.stdout) == said
     flattened.write_text(
         yaml.safe_dump({"colors": nao["colors"], "lens_shading": {"corner_light": 1.5}})
     )

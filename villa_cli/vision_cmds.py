@@ -204,7 +204,7 @@ def score_detections(
         write_atomic(out, text(result.selections))
     if annotate_dir is not None:
         _annotate(folder, annotate_dir, result.selections, det, wh, label_all)
-    _summary(result, objects, methods, truth, det_name, full_only)
+    _summary(result, objects, methods, truth, det_name, full_only, det.lens_shading)
     if explain_misses:
         _explain(result, objects, methods, truth, full_only)
     if result.errors:
@@ -297,12 +297,17 @@ def _annotate(folder: Path, outdir: Path, selections, det, wh, label_all: bool) 
         write_atomic(outdir / f"{Path(image).stem}_{method}.png", buf.getvalue())
 
 
-def _summary(result, objects, methods, truth, det_name, full_only) -> None:
+def _summary(result, objects, methods, truth, det_name, full_only, lens) -> None:
     from engine.vision.labels import evaluate
 
     click.echo(
         f"detector {det_name}: {plural(result.images, 'image')}, {len(result.errors)} unreadable"
     )
+    if lens is not None:
+        click.echo(
+            f"lens shading taken out of every frame (its corners at {lens.corner_light:.0%} of "
+            "the centre's light)"
+        )
     poses = result.poses()
     measured = sum(poses.values())
     if poses.get("default"):
