@@ -147,6 +147,8 @@ def calibrate_colors(
 
 
 def lens_choice(value: str) -> str | float:
+    """--lens-shading: auto, off, or a share of the centre's light in the bounds of the
+    detector file's `lens_shading.corner_light`."""
     if value in ("auto", "off"):
         return value
     try:
