@@ -26,7 +26,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from rehearse_new_robot import build_detector, score  # noqa: E402
+from rehearse_new_robot import LOOKS, build_detector, camera_look, score  # noqa: E402
 
 from engine.config import load_tree  # noqa: E402
 from engine.config.scene import (  # noqa: E402
@@ -108,9 +108,11 @@ def prepare(
     sidecars: bool = False,
     size=(640, 480),
     jpeg: bool = False,
+    look: str | None = None,
 ) -> dict:
-    """frames/ (sidecars optional; PNG, or JPEG of quality 75) and labels.jsonl; masked/ and
-    masks/ (PNG) for the first frames whose ball is in view. Returns counts."""
+    """frames/ (sidecars optional; PNG, or JPEG of quality 75; through another camera's `look`)
+    and labels.jsonl; masked/ and masks/ (PNG) for the first frames whose ball is in view.
+    Returns counts."""
     for sub in ("frames", "masked", "masks"):
         (work / sub).mkdir(parents=True, exist_ok=True)
     field = load_tree(REPO).field
@@ -119,17 +121,18 @@ def prepare(
     for i in range(frames + MASKED):
         sc, _ = scene(rng, size)
         f = Renderer(sc, field).render(rng)
+        rgb = camera_look(f.rgb, look, seed * 1000 + i)
         ball = next(o for o in f.objects if o.get("kind") == "ball")
         box = ball.get("bbox")
         name = f"img{i:03d}" + (".jpg" if jpeg else ".png")
         if box is not None and masked < MASKED:
-            Image.fromarray(f.rgb).save(work / "masked" / name, quality=75)
+            Image.fromarray(rgb).save(work / "masked" / name, quality=75)
             Image.fromarray(mask_of(f), mode="L").save(work / "masks" / f"img{i:03d}.png")
             masked += 1
             continue
         w, h = sc.camera.size
         partial = box is not None and (box[0] <= 0 or box[1] <= 0 or box[2] >= w or box[3] >= h)
-        Image.fromarray(f.rgb).save(work / "frames" / name, quality=75)
+        Image.fromarray(rgb).save(work / "frames" / name, quality=75)
         if sidecars:  # stills 10 s apart: no velocity between them
             (work / "frames" / f"img{i:03d}.json").write_text(sidecar(sc, f, i, 10.0 * i))
         lines.append(json.dumps({"image": name, "bbox": box, "partial": partial}))
@@ -149,11 +152,12 @@ def main() -> None:
     ap.add_argument("--jpeg", action="store_true", help="frames as JPEG of quality 75")
     ap.add_argument("--keep", type=Path, help="work in this folder and keep it")
     ap.add_argument("--auto-gain", action="store_true", help="detector new --auto-gain")
+    ap.add_argument("--look", choices=LOOKS, help="the frames as another camera sees them")
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         work = a.keep or Path(tmp)
         w, h = (int(v) for v in a.size.split("x"))
-        counts = prepare(work, a.frames, a.seed, a.sidecars, (w, h), a.jpeg)
+        counts = prepare(work, a.frames, a.seed, a.sidecars, (w, h), a.jpeg, a.look)
         print(
             f"{counts['frames']} frames to score: {counts['balls']} with the ball in view "
             f"({counts['partial']} cut by the border); {MASKED} more masked",
