@@ -452,6 +452,9 @@ def test_calibrate_colors_takes_dark_image_corners_out(tmp_path):
     assert "lens_shading" not in light and "taken out" not in r.stdout
     r, given = calibrate(0.4, "--lens-shading", "0.5")
     assert given["lens_shading"] == {"corner_light": 0.5}
+    # corners at 15%: no lens does that; left in, with a note
+    r, dark = calibrate(0.15)
+    assert "lens_shading" not in dark and "lit unevenly" in r.stderr
     args = ["calibrate-colors", imgs, masks, "--out", tmp_path / "x", "--lens-shading", "dark"]
     r = CliRunner().invoke(cli, [str(a) for a in args])
     assert r.exit_code == 2 and "none of auto, off or a share" in r.output

@@ -167,7 +167,7 @@ def _lens(pairs: list, names: list[str], lens: str | float) -> float | None:
     """The corner light to take out of the frames (None: none), after a line on how much
     light the image corners keep, measured from the carpet (`green`) masks, and a note when
     it is so little, and left in, that a corner ball may fall outside the classes."""
-    from engine.vision.lens import DARK_CORNERS, corner_light, to_correct
+    from engine.vision.lens import DARK_CORNERS, LENS_IMPLAUSIBLE, corner_light, to_correct
 
     share = corner_light(pairs, names.index("green") + 1) if "green" in names else None
     corner = to_correct(share, lens)
@@ -179,6 +179,13 @@ def _lens(pairs: list, names: list[str], lens: str | float) -> float | None:
         click.echo(
             f"lens shading: taken out of the frames before fitting (corners at {corner:.0%}; "
             "written as lens_shading with the colours)"
+        )
+    elif lens == "auto" and share is not None and share < LENS_IMPLAUSIBLE:
+        click.echo(
+            f"villa: note: the image corners keep {share:.0%} of the centre's light by the "
+            "carpet masks, darker than a lens makes them: more likely the carpet is lit "
+            "unevenly; left in (give the share with --lens-shading S if it is the lens)",
+            err=True,
         )
     elif share is not None and share < DARK_CORNERS:
         click.echo(

@@ -17,16 +17,20 @@ DARK_CORNERS = 0.6
 # assumed: a camera whose corners keep less than this of the centre's light has its frames
 # brightened towards the corners (`flatten`); the shading of the 2009 camera, 68%, with it
 LENS_CORRECT = 0.9
+# assumed: darker corners than this are more likely the masks' carpet lit unevenly (a spotlight
+# on the middle of the field) than a lens; "auto" leaves them in and says so
+LENS_IMPLAUSIBLE = 0.25
 
 
 def to_correct(measured: float | None, requested: str | float) -> float | None:
     """The corner light to take out of the frames: `requested` itself when a share, none for
     "off", and for "auto" the measured share when the corners are dark enough to matter
-    (under LENS_CORRECT)."""
+    (under LENS_CORRECT) and not so dark that a lens is unlikely (LENS_IMPLAUSIBLE)."""
     if requested == "off":
         return None
     if requested == "auto":
-        return measured if measured is not None and measured < LENS_CORRECT else None
+        plausible = measured is not None and LENS_IMPLAUSIBLE <= measured < LENS_CORRECT
+        return measured if plausible else None
     return float(requested)
 
 
