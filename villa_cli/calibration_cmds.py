@@ -80,6 +80,7 @@ def class_names(value: str) -> list[str]:
 @click.option(
     "--lens-shading",
     "lens",
+    metavar="auto|off|SHARE",
     default="auto",
     show_default=True,
     callback=lambda ctx, param, value: lens_choice(value),
