@@ -3,7 +3,6 @@ labelled frames of a team's own robot and hall."""
 
 from __future__ import annotations
 
-import math
 import re
 from pathlib import Path
 
@@ -149,19 +148,20 @@ def calibrate_colors(
 
 def lens_choice(value: str) -> str | float:
     """--lens-shading: auto, off, or a share of the centre's light in the bounds of the
-    detector file's `lens_shading.corner_light`."""
+    detector file's `lens_shading.corner_light` (checked by its model)."""
     if value in ("auto", "off"):
         return value
+    from pydantic import ValidationError
+
+    from engine.config.detectors import LensShading
+
     try:
-        share = float(value)
-    except ValueError:
-        share = math.nan
-    if not 0.05 < share <= 1:
+        return float(LensShading(corner_light=float(value)).corner_light)
+    except (ValueError, ValidationError):
         raise click.BadParameter(
             f"'{value}' is none of auto, off or a share of the centre's light over 0.05 and at "
             "most 1 (e.g. 0.6)"
-        )
-    return share
+        ) from None
 
 
 def _lens(pairs: list, names: list[str], lens: str | float) -> float | None:
