@@ -48,6 +48,7 @@ perception:
   obstacle_range: 0.5         # (assumed: sonar range of interest)
   obstacle_angle: 45deg       # (assumed)
   fuse_radius: 0.4            # (assumed)
+  fuse_gate: 3                # sds of two sightings' difference (assumed: a 3-sd gate)
   opponent_memory: 1s         # (assumed)
 wireless:
   enabled: true

@@ -107,6 +107,67 @@ def test_opponent_sightings_are_forgotten_after_the_memory_and_kept_while_refres
     assert r.seen_opponents == {}
 
 
+def test_fused_sightings_keep_the_most_accurate_and_one_opponent_per_robot():
+    # sightings (x, y, sd), the most accurate first, as `perception.sightings` passes them
+    near = (1.0, 0.0, 0.06)
+    far = [(1.45, 0.1, 0.2), (0.6, -0.35, 0.2)]  # the same opponent, 0.46 and 0.53 m off
+    assert perception.fuse([near, *far], 0.4, 3.0) == [(1.0, 0.0)]
+    # by the radius alone each far sighting is a second (and third) opponent
+    assert len(perception.fuse([near, *far], 0.4, 0.0)) == 3
+    # two opponents 0.8 m apart, each seen well, stay two; the far sighting between them joins
+    # the first within its gate and makes no third
+    two = [(0.0, 0.0, 0.06), (0.8, 0.0, 0.07), (0.4, 0.3, 0.2)]
+    assert perception.fuse(two, 0.4, 3.0) == [(0.0, 0.0), (0.8, 0.0)]
+
+
+def test_the_team_places_an_opponent_at_the_chasers_feet_where_the_chaser_sees_it(
+    baseline, shipped
+):
+    """The keeper and a defender 3 m away see an opponent beside the chaser with three times
+    the chaser's error; the team's obstacle is the chaser's sighting (the error of a sighting
+    from 0.34 m), and far sightings of the same robot make no second opponent."""
+    g = short_game(shipped, baseline)
+    team = g.teams["home"]
+    team.side, g.teams["away"].side = 1.0, -1.0
+    p = g.sim.perception.model_copy(update={"miss_rate": 0.0})
+    g.sim = g.sim.model_copy(update={"perception": p})
+    poses = {k: (0.0, 90.0 + 5 * i, 0.0) for i, k in enumerate(g.physics.robots)}  # out of view
+    poses[("home", 1)] = (-4.2, 0.0, 0.0)
+    poses[("home", 2)] = (-1.6, 1.0, 0.0)
+    poses[("home", 3)] = (-3.5, -1.0, 0.0)
+    opponent = (-1.3, 1.15)
+    poses[("away", 2)] = (*opponent, math.pi)
+    robots = [team.robots[n] for n in (1, 2, 3)]
+    errors, counts = [], []
+    for i in range(500):
+        g.t = 0.1 * i
+        perception.look(g, robots, poses, (-1.45, 1.0))
+        seen = perception.sightings(g, robots)
+        counts.append(len(seen))
+        errors.append(min(math.dist(q, opponent) for q in seen))
+    d_chaser = math.dist(poses[("home", 2)][:2], opponent)
+    sd = p.robot_noise + p.robot_noise_per_m * d_chaser  # per axis
+    rms = math.sqrt(sum(e * e for e in errors) / len(errors))
+    assert rms == pytest.approx(sd * math.sqrt(2), rel=0.15)
+    assert sum(c > 1 for c in counts) <= 0.02 * len(counts)
+
+
+def test_an_old_near_sighting_gives_way_to_a_fresh_far_one(baseline, shipped):
+    # an opponent may have walked (at our walk's speed) since it was seen: a sighting's error is
+    # its noise plus that walk, so a near one 0.9 s old (0.06 + 0.9 x 0.25 m) loses to a fresh
+    # far one (0.2 m), and one 0.2 s old (0.11 m) wins
+    g = short_game(shipped, baseline)
+    g.t = 1.0
+    speed = max(p.forward_speed for p in g.profiles.values())
+    assert speed == 0.25  # sim/default.yaml and the built-in profile
+    far, near = Robot("home", 1), Robot("home", 2)
+    far.seen_opponents = {("away", 2): (1.0, (0.5, 0.5), 0.2)}
+    near.seen_opponents = {("away", 2): (0.1, (0.3, 0.4), 0.06)}
+    assert perception.sightings(g, [near, far]) == [(0.5, 0.5)]
+    near.seen_opponents = {("away", 2): (0.8, (0.3, 0.4), 0.06)}
+    assert perception.sightings(g, [far, near]) == [(0.3, 0.4)]
+
+
 def test_goal_between_the_posts_and_out_of_bounds_rules(baseline, shipped):
     g = short_game(shipped, baseline)
     g.teams["home"].side, g.teams["away"].side = 1.0, -1.0

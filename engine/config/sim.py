@@ -220,6 +220,14 @@ class Perception(ConfigModel):
     fuse_radius: Length = described(
         "Sightings of opponents closer than this are one opponent", "m", default=0.4, ge=0
     )
+    fuse_gate: Number = described(
+        "Sightings of opponents are also one opponent when closer than this many sds of their "
+        "difference (each sighting's sd: its noise, plus the faster team's forward walking speed "
+        "times its age; 0: fuse_radius alone)",
+        "sds",
+        default=3.0,
+        ge=0,
+    )
     opponent_memory: Duration = described(
         "Opponents seen this recently are in the world", "s", default=1.0, ge=0
     )

@@ -17,19 +17,22 @@ if TYPE_CHECKING:
     from .game import Game
 
 
-def fuse(points: list, radius: float = 0.4) -> list:
-    """One estimate per cluster of sightings (the first sighting of each cluster wins; pass the
-    newest first): several robots seeing the same opponent give one obstacle."""
-    out: list = []
-    r2 = radius * radius
-    for p in points:
-        px, py = p
-        for q in out:
-            if (px - q[0]) ** 2 + (py - q[1]) ** 2 <= r2:
+def fuse(points: list, radius: float = 0.4, gate: float = 0.0) -> list:
+    """One estimate (x, y) per cluster of sightings (x, y, sd), the most accurate first (pass
+    them so): several robots seeing the same opponent give one obstacle, the position of the
+    sighting with the smallest error. Two sightings are one opponent when closer than `radius`
+    (m) or than `gate` sds of their difference (the gate of a team's obstacle model, so that two
+    far, noisy sightings of one robot do not make a second)."""
+    kept: list = []
+    r2, g2 = radius * radius, gate * gate
+    for px, py, sd in points:
+        for qx, qy, qsd in kept:
+            d2 = (px - qx) ** 2 + (py - qy) ** 2
+            if d2 <= r2 or d2 <= g2 * (sd * sd + qsd * qsd):
                 break
         else:
-            out.append(p)
-    return out
+            kept.append((px, py, sd))
+    return [(x, y) for x, y, _ in kept]
 
 
 def look(
@@ -101,6 +104,7 @@ def _see(game: Game, robots: list[Robot], poses: dict, ball, me, side, est) -> N
     sg = side[:, None]
     ox = (sg * (opos[:, 0] + zx * sd_o))[seen].tolist()
     oy = (sg * (opos[:, 1] + zy * sd_o))[seen].tolist()
+    osd = sd_o[seen].tolist()
     est_l, side_l = est.tolist(), side.tolist()
     for i, r in enumerate(robots):
         ex, ey, eth = est_l[i]
@@ -111,8 +115,8 @@ def _see(game: Game, robots: list[Robot], poses: dict, ball, me, side, est) -> N
             r.ball_seen_at = t
         if near[i]:
             r.obstacle_seen_at = t
-    for i, j, x, y in zip(seen_i.tolist(), seen_j.tolist(), ox, oy):
-        robots[i].seen_opponents[okeys[j]] = (t, (x, y))
+    for i, j, x, y, e in zip(seen_i.tolist(), seen_j.tolist(), ox, oy, osd):
+        robots[i].seen_opponents[okeys[j]] = (t, (x, y), e)
     for r in robots:
         r.forget_sightings(t, p.opponent_memory)
 
@@ -154,8 +158,10 @@ def vision_looks(game: Game, tick: int, every: int) -> None:
                 r.ball_seen_at = game.t
                 r.ball_false = look.false
             for i, q in enumerate(look.opponents):
-                r.seen_opponents[("vision", i)] = (game.t, team.to_team(*q))
-                if math.hypot(q[0] - pose[0], q[1] - pose[1]) < obstacle_range:
+                dq = math.hypot(q[0] - pose[0], q[1] - pose[1])
+                sd = p.robot_noise + p.robot_noise_per_m * dq
+                r.seen_opponents[("vision", i)] = (game.t, team.to_team(*q), sd)
+                if dq < obstacle_range:
                     r.obstacle_seen_at = game.t
             r.forget_sightings(game.t, p.opponent_memory)
             if game.log_enabled:
@@ -179,9 +185,20 @@ def vision_looks(game: Game, tick: int, every: int) -> None:
 
 
 def sightings(game: Game, robots: list[Robot]) -> list:
-    """Opponent sightings of these robots, newest first, fused into one per cluster."""
-    pts = sorted((v for r in robots for v in r.seen_opponents.values()), key=lambda v: -v[0])
-    return fuse([q for _, q in pts], game.sim.perception.fuse_radius)
+    """Opponent sightings of these robots fused into one per cluster, the most accurate first."""
+    p = game.sim.perception
+    # an older sighting is off by as much as the opponent may have walked since (at the faster
+    # team's walking speed)
+    speed, t = max(x.forward_speed for x in game.profiles.values()), game.t
+    pts = sorted(
+        (
+            (q[0], q[1], sd + speed * (t - ts))
+            for r in robots
+            for ts, q, sd in r.seen_opponents.values()
+        ),
+        key=lambda v: (v[2], v[0], v[1]),
+    )
+    return fuse(pts, p.fuse_radius, p.fuse_gate)
 
 
 def robot_state(game: Game, team: Team, r: Robot) -> RobotState:

@@ -26,7 +26,7 @@ class Robot:
     ball_seen_at: float = -1e9
     ball_estimate: tuple[float, float] | None = None  # team frame
     obstacle_seen_at: float | None = None
-    seen_opponents: dict = field(default_factory=dict)  # robot key -> (time, (x, y)) team frame
+    seen_opponents: dict = field(default_factory=dict)  # key -> (time s, (x, y) team frame, sd m)
     pose_estimate: tuple[float, float, float] = (0.0, 0.0, 0.0)
     velocity: tuple[float, float] = (0.0, 0.0)  # commanded, world frame
     pose_bias: tuple[float, float] = (0.0, 0.0)  # drifting localisation error, m
