@@ -27,6 +27,11 @@ strategies:
     # where an opponent's body meets the ball: footprint radius 0.12 + ball radius 0.0325 m (0.3,
     # assumed before, let the keeper alone block 81% of the shots whose landing points all score)
     path_block_width: 0.15
+    # only slow kicks are blocked: the paper's reason for the rule is opponents walking into the
+    # path while a slow kick executes; a walk kick (0.25 s) at an opponent keeps the duel going,
+    # where turning to a free direction loses it (README, "Only slow kicks blocked"; the 2013
+    # code blocks every kick: `block: all`, the published_2013 profile)
+    block: slow
     # villa's reading of "preferred passing to teammates" (paper V-A): an unblocked shot first,
     # then a pass to an open teammate ahead, then the first valid kick
     order: [shot, pass, kick]

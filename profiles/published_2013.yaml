@@ -20,3 +20,4 @@ overrides:
       default:
         order: [kick]       # the first valid unblocked kick in the listed order (no passing)
         search: kick        # kicks first, each from the goal direction outwards
+        block: all          # an opponent on the path or near the landing blocks every kick

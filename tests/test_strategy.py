@@ -269,8 +269,9 @@ def test_the_team_ball_is_the_fresh_sighting_seen_from_nearest(shipped):
     assert d.robot(2).role == "chaser" and d.robot(2).target[:2] == (0.3, 0.0)
 
 
-def kick_for(shipped, ball, opponents, strategy="default", kicker=None):
-    table = KickTable.build(shipped.kick_strategies[strategy], shipped.kick_profiles)
+def kick_for(shipped, ball, opponents, strategy="default", kicker=None, **update):
+    st = shipped.kick_strategies[strategy].model_copy(update=update)
+    table = KickTable.build(st, shipped.kick_profiles)
     kicker = kicker or (ball[0] - 0.15, ball[1], 0.0)  # behind the ball, facing the goal
     return choose_kick(
         table, shipped.field, ball, np.array(opponents, float).reshape(-1, 2), kicker
@@ -353,9 +354,32 @@ def test_goal_counts_only_between_the_posts(shipped):
 
 def test_blocked_kicks_fall_back_to_a_valid_blocked_one_then_the_default(shipped):
     ring = [(1.0 + 0.3 * math.cos(a), 0.3 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 12)]
-    plan, notes = kick_for(shipped, (1.0, 0.0), ring)
-    assert plan.fallback in ("blocked", "default")
+    plan, notes = kick_for(shipped, (1.0, 0.0), ring, block="all")
     assert plan.fallback == "blocked" and plan.blocked
+    # with only slow kicks blocked, a walk kick goes through the ring: straight at the goal
+    plan, _ = kick_for(shipped, (1.0, 0.0), ring)
+    assert shipped.kick_strategies["default"].block == "slow"  # kicks/default.yaml
+    assert plan.fallback == "none" and not plan.blocked
+    assert not shipped.kick_profiles[plan.kick].slow and plan.heading == pytest.approx(0.0)
+
+
+def test_only_slow_kicks_are_blocked_by_an_opponent_on_the_path(shipped):
+    """An opponent 0.4 m ahead of the ball, on the line to the goal centre (heading 0 from (1, 0))
+    and outside the slow kicks' clearance: `block: all` turns every kick away from it; `block:
+    slow` lets the first walk kick in the list go straight at the goal and the slow kicks
+    still avoid it."""
+    ball, opponent = (1.0, 0.0), [(1.4, 0.0)]
+    plan_all = kick_for(shipped, ball, opponent, block="all")[0]
+    assert abs(plan_all.heading) > 0.2  # away from the opponent, whatever the kick
+    plan = kick_for(shipped, ball, opponent, block="slow")[0]
+    listed = shipped.kick_strategies["default"].kicks
+    first_walk = next(k for k in listed if not shipped.kick_profiles[k].slow)
+    assert (plan.kick, plan.fallback) == (first_walk, "none")
+    assert plan.heading == pytest.approx(0.0)
+    # the slow kicks alone (a strategy listing only them) still turn away from it
+    slow = [k for k in listed if shipped.kick_profiles[k].slow]
+    only_slow = kick_for(shipped, ball, opponent, block="slow", kicks=slow)[0]
+    assert shipped.kick_profiles[only_slow.kick].slow and abs(only_slow.heading) > 0.2
 
 
 def test_goal_shadow_puts_the_defender_on_the_ball_goal_line(shipped):

@@ -198,7 +198,9 @@ def test_shots_aim_past_the_keeper(config):
 
 
 def test_the_chaser_stays_committed_to_its_kick_while_it_stays_good(config):
-    table = KickTable.build(config.kick_strategies["default"], config.kick_profiles)
+    # every kick blockable (the 2013 rule), so that the kept walk kick can become blocked
+    st = config.kick_strategies["default"].model_copy(update={"block": "all"})
+    table = KickTable.build(st, config.kick_profiles)
     ball, kicker = (0.0, 0.5), (-0.15, 0.5, 0.0)
     first, _ = choose_kick(table, config.field, ball, np.zeros((0, 2)), kicker)
     # a kick that is still good is kept although another ranks first now

@@ -152,6 +152,11 @@ class KickStrategy(ConfigModel):
     slow_kicks_always: bool = Field(
         default=False, description="Allow slow kicks whatever the opponents (desperation)"
     )
+    block: Literal["all", "slow"] = Field(
+        default="all",
+        description="Which kicks an opponent on the path or near the landing blocks: all, or "
+        "only slow kicks (an opponent can walk into their path while they execute)",
+    )
 
 
 class KicksFile(ConfigModel):

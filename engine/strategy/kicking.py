@@ -3,8 +3,9 @@
 A kick in a direction is *valid* when its four landing points (heading +- heading sd, distance
 x (1 +- distance sd)) all land in a valid region: in the field away from the sidelines and the own
 goal, or in the opponent goal between the posts less a margin. It is *blocked* when an opponent is
-ahead on its path or near its landing point. Slow kicks are *refused* when an opponent is near the
-ball, except opponents in the ignored angle behind the robot.
+ahead on its path or near its landing point (the strategy's `block: slow`: only a slow kick, whose
+path an opponent can walk into while it executes). Slow kicks are *refused* when an opponent is
+near the ball, except opponents in the ignored angle behind the robot.
 
 Candidates are the directions relative to the goal (`DIRECTION_OFFSETS`) and, when the strategy
 passes, the directions to each teammate ahead of the ball and to a point ahead of it. The
@@ -119,6 +120,8 @@ def _options(
     blocked, usable = np.zeros(valid.shape, bool), valid
     if len(opponents) and np.count_nonzero(valid):
         blocked = _blocked(table, ball, dcos, dsin, opponents)
+        if st.block == "slow":
+            blocked &= table.slow[:, None]
         refused = _refused(table, ball, opponents, kicker)
         if refused is not None:
             usable = valid & ~refused
