@@ -1,8 +1,8 @@
 """The games evidence table of the README: the shipped config against baselines/simple, with and
-without wireless (both teams), with passing off, with the published kick search, without
-obstacle avoidance, with a drifting localisation error (both teams), and the baseline against
-itself (how often goals fall without the 2013 strategy); means with 95% confidence intervals on
-the same seeds.
+without wireless (both teams), with every kick blockable (the 2013 code), with passing off, with
+the published kick search, without obstacle avoidance, with a drifting localisation error (both
+teams), and the baseline against itself (how often goals fall without the 2013 strategy); means
+with 95% confidence intervals on the same seeds.
 
     .venv/bin/python scripts/games_evidence.py [--games 24] [--minutes 5] [--seed 1] [--jobs 2]
 """
@@ -45,6 +45,7 @@ def main() -> None:
     cells = [
         ("shipped", us),
         ("no wireless", sim(us, "wireless", enabled=False)),
+        ("every kick blocked (block: all, the 2013 code)", strategy(us, block="all")),
         ("passing off (order: shot, kick)", strategy(us, order=["shot", "kick"])),
         (
             "published kick search (order: kick; search: kick)",
