@@ -34,16 +34,16 @@ def to_correct(measured: float | None, requested: str | float) -> float | None:
     return float(requested)
 
 
-def _r2(h: int, w: int) -> np.ndarray:
-    """(H, W) squared distance of each pixel centre from the image centre, 1 at the middle of
-    each edge and 2 at a corner."""
-    yy, xx = np.mgrid[0:h, 0:w]
-    return ((xx + 0.5 - w / 2) / (w / 2)) ** 2 + ((yy + 0.5 - h / 2) / (h / 2)) ** 2
+def _r2(rows: np.ndarray, cols: np.ndarray, h: int, w: int) -> np.ndarray:
+    """Squared distance of these pixels' centres from the centre of an (h, w) image, 1 at the
+    middle of each edge and 2 at a corner."""
+    return ((cols + 0.5 - w / 2) / (w / 2)) ** 2 + ((rows + 0.5 - h / 2) / (h / 2)) ** 2
 
 
 @functools.lru_cache(maxsize=8)
 def _maps(h: int, w: int, corner: float) -> tuple[np.ndarray, np.ndarray]:
-    gain = corner ** (-_r2(h, w) / 2)  # the inverse of light falling as corner^(r^2 / 2)
+    yy, xx = np.mgrid[0:h, 0:w]
+    gain = corner ** (-_r2(yy, xx, h, w) / 2)  # the inverse of light falling as corner^(r^2 / 2)
     return gain.astype(np.float32), (128.0 * (1.0 - gain)).astype(np.float32)
 
 
@@ -80,7 +80,7 @@ def corner_light(pairs: list[tuple[np.ndarray, np.ndarray]], k: int) -> float | 
         rows, cols = rows[::STEP], cols[::STEP]
         if not len(rows):
             continue
-        r2s.append(_r2(h, w)[rows, cols])
+        r2s.append(_r2(rows, cols, h, w))
         row_ids.append(rows + h * i)  # each frame's rows apart
         logs.append(np.log(np.maximum(yuv[rows, cols, 0].astype(float), 1.0)))
     if sum(len(b) for b in row_ids) < MIN_PIXELS:
